@@ -1,0 +1,55 @@
+"""JSON responses that understand numpy and never emit NaN.
+
+Routes may return numpy arrays and scalars; they become lists and numbers. A non-finite float
+(NaN, ±inf) has no JSON spelling: it becomes ``null``, so that a response never fails to
+serialise (which would be a 500).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+from fastapi.responses import JSONResponse
+
+__all__ = ["to_jsonable", "NumpyJSONResponse"]
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Turn numpy arrays/scalars, tuples, dicts and dataclass-free containers into JSON types."""
+    if isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "fc":
+            arr = np.where(np.isfinite(obj), obj, np.nan).astype(float)
+            return _clean(arr.tolist())
+        return obj.tolist()
+    if isinstance(obj, (np.floating, float)):
+        f = float(obj)
+        return f if math.isfinite(f) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    return obj
+
+
+def _clean(x: Any) -> Any:
+    if isinstance(x, list):
+        return [_clean(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+class NumpyJSONResponse(JSONResponse):
+    """The app's default response class (see :mod:`app.main`)."""
+
+    def render(self, content: Any) -> bytes:
+        return json.dumps(
+            to_jsonable(content), ensure_ascii=False, allow_nan=False, separators=(",", ":")
+        ).encode("utf-8")

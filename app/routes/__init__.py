@@ -1,0 +1,1 @@
+"""One module per area of the app; each defines ``router`` (and optionally ``setup(app)``)."""

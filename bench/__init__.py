@@ -1,0 +1,1 @@
+"""Benchmarks (``make bench``): speed targets as ratios against a baseline in the same run."""

@@ -1,0 +1,55 @@
+"""The app skeleton: health, index, error mapping (422 with a message, never 500)."""
+
+from __future__ import annotations
+
+import pytest
+from fastapi import APIRouter
+
+from app.jsonresp import to_jsonable
+from screwzmp.errors import InvalidInputError, ScrewZmpError
+
+
+def test_health(client):
+    r = client.get("/api/health")
+    assert r.status_code == 200
+    body = r.json()
+    assert body["status"] == "ok" and body["screwzmp"]
+
+
+def test_index_page(client):
+    r = client.get("/")
+    assert r.status_code == 200 and "screwzmp" in r.text
+
+
+def test_openapi_docs(client):
+    assert client.get("/docs").status_code == 200
+    assert "/api/health" in client.get("/openapi.json").json()["paths"]
+
+
+def test_error_family_is_value_error_with_values():
+    err = InvalidInputError("the normal must not be zero", normal=[0, 0, 0])
+    assert isinstance(err, ScrewZmpError) and isinstance(err, ValueError)
+    assert str(err) == "the normal must not be zero" and err.values["normal"] == [0, 0, 0]
+
+
+def test_non_finite_floats_become_null():
+    import numpy as np
+
+    assert to_jsonable(np.array([1.0, np.nan, np.inf])) == [1.0, None, None]
+    assert to_jsonable({"a": np.float64("nan"), "b": np.int64(3)}) == {"a": None, "b": 3}
+
+
+def test_job_progress_and_cancel(client):
+    from app.jobs import progress_callback, registry
+    from screwzmp.errors import Cancelled
+
+    cb = progress_callback("t-1")
+    cb(0.5, "half way")
+    assert client.get("/api/jobs/t-1").json()["fraction"] == 0.5
+    assert client.delete("/api/jobs/t-1").json()["id"] == "t-1"
+    with pytest.raises(Cancelled):
+        cb(0.6, "more")
+    assert client.get("/api/jobs/bad id!").status_code == 422
+    registry.update("t-1", state="done")
+    events = client.get("/api/jobs/t-1/events").text
+    assert events.startswith("data: ") and '"state": "done"' in events
