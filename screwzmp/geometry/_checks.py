@@ -1,0 +1,85 @@
+"""Input checks shared by the geometry and ZMP modules (private).
+
+Every public function validates its numbers here, so that a NaN, an infinity or a wrong shape
+becomes an :class:`~screwzmp.errors.InvalidInputError` with a sentence a student understands,
+instead of a silent NaN three functions later.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from screwzmp.errors import DegenerateGeometryError, InvalidInputError
+
+__all__ = ["as_vec3", "as_batch3", "unit", "finite_scalar", "TOL"]
+
+#: Default relative tolerance of the geometric predicates (parallel, meets, lies on, ...).
+TOL = 1e-9
+
+
+def as_vec3(x: Any, name: str) -> np.ndarray:
+    """Return ``x`` as a finite float array of shape (3,), or raise InvalidInputError."""
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a vector of 3 numbers", **{name: repr(x)}) from None
+    if a.shape != (3,):
+        raise InvalidInputError(
+            f"{name} must be a vector of 3 numbers, got shape {a.shape}", **{name: a.tolist()}
+        )
+    if not np.all(np.isfinite(a)):
+        raise InvalidInputError(
+            f"{name} must contain finite numbers only (no NaN or infinity)", **{name: a.tolist()}
+        )
+    return a.copy()
+
+
+def as_batch3(x: Any, name: str, n: int | None = None, allow_single: bool = True) -> np.ndarray:
+    """Return ``x`` as a finite float array of shape (N, 3).
+
+    A single (3,) vector is accepted when ``allow_single`` and is returned as (1, 3) (numpy
+    broadcasting then applies it to every sample). ``n`` fixes N when given.
+    """
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be an array of 3-vectors", **{name: repr(x)}) from None
+    if a.ndim == 1 and allow_single and a.shape == (3,):
+        a = a[None, :]
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise InvalidInputError(
+            f"{name} must have shape (N, 3), got {a.shape}", **{name: f"shape {a.shape}"}
+        )
+    if n is not None and a.shape[0] not in (1, n):
+        raise InvalidInputError(
+            f"{name} has {a.shape[0]} rows but {n} were expected", **{name: f"shape {a.shape}"}
+        )
+    if not np.all(np.isfinite(a)):
+        bad = int(np.argmax(~np.all(np.isfinite(a), axis=1)))
+        raise InvalidInputError(
+            f"{name} must contain finite numbers only; row {bad} does not",
+            row=bad,
+            **{name: a[bad].tolist()},
+        )
+    return a
+
+
+def finite_scalar(x: Any, name: str) -> float:
+    """Return ``x`` as a finite float or raise InvalidInputError."""
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a number", **{name: repr(x)}) from None
+    if not np.isfinite(v):
+        raise InvalidInputError(f"{name} must be a finite number", **{name: v})
+    return v
+
+
+def unit(v: np.ndarray, name: str) -> np.ndarray:
+    """Return ``v / |v|``; a zero vector raises DegenerateGeometryError naming ``name``."""
+    nrm = float(np.linalg.norm(v))
+    if nrm == 0.0 or not np.isfinite(nrm):
+        raise DegenerateGeometryError(f"the {name} must not be the zero vector", **{name: v.tolist()})
+    return v / nrm
