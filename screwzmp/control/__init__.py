@@ -1,0 +1,61 @@
+"""Control with limited accelerations and global ZMP feedback (seed 000, section 27.3).
+
+* :mod:`~screwzmp.control.time_optimal` — time-optimal double integrator (eqs. 27.32-27.33).
+* :mod:`~screwzmp.control.actuators` — DC-motor actuators M1, M2 (eq. 27.34, Table 27.3).
+* :mod:`~screwzmp.control.local` — local controller with limited acceleration (27.35-27.38).
+* :mod:`~screwzmp.control.zmp_feedback` — two-body model, global ZMP feedback (27.40-27.45).
+"""
+
+from screwzmp.control.actuators import (
+    ACTUATOR_OF_JOINT_20LINK,
+    ACTUATORS,
+    M1,
+    M2,
+    SEED_9DOF_TO_20LINK,
+    TABLE_27_3_JOINTS,
+    DcActuator,
+    actuator_for_joint,
+)
+from screwzmp.control.local import LocalGains, local_control, local_gains
+from screwzmp.control.time_optimal import (
+    TimeOptimalTrajectory,
+    minimal_time,
+    proximate_time_optimal_control,
+    switch_time,
+    switching_curve,
+    time_optimal_control,
+    time_optimal_trajectory,
+)
+from screwzmp.control.zmp_feedback import (
+    TwoBodyModel,
+    two_body_model,
+    zmp_correction_torque,
+    zmp_input,
+    zmp_moment,
+)
+
+__all__ = [
+    "ACTUATORS",
+    "ACTUATOR_OF_JOINT_20LINK",
+    "DcActuator",
+    "LocalGains",
+    "M1",
+    "M2",
+    "SEED_9DOF_TO_20LINK",
+    "TABLE_27_3_JOINTS",
+    "TimeOptimalTrajectory",
+    "TwoBodyModel",
+    "actuator_for_joint",
+    "local_control",
+    "local_gains",
+    "minimal_time",
+    "proximate_time_optimal_control",
+    "switch_time",
+    "switching_curve",
+    "time_optimal_control",
+    "time_optimal_trajectory",
+    "two_body_model",
+    "zmp_correction_torque",
+    "zmp_input",
+    "zmp_moment",
+]
