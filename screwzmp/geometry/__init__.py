@@ -6,6 +6,18 @@ Orders: a wrench's Plücker coordinates are ``(m; f)`` (moment first, seed 001 e
 ``pin.Motion`` is ``[v; ω]``.
 """
 
+from screwzmp.geometry.decomposition import (
+    RULES,
+    Decomposition,
+    dec1,
+    dec2,
+    dec3,
+    decompose,
+    theorem1,
+    theorem2,
+    theorem3,
+    theorem3_moment_direction,
+)
 from screwzmp.geometry.frames import Frame, as_frame, frame_from, same_frame
 from screwzmp.geometry.line import Line
 from screwzmp.geometry.plane import Plane, tangent_basis
@@ -14,6 +26,16 @@ from screwzmp.geometry.twist import Twist
 from screwzmp.geometry.wrench import Wrench
 
 __all__ = [
+    "RULES",
+    "Decomposition",
+    "dec1",
+    "dec2",
+    "dec3",
+    "decompose",
+    "theorem1",
+    "theorem2",
+    "theorem3",
+    "theorem3_moment_direction",
     "Frame",
     "Line",
     "Plane",

@@ -8,13 +8,48 @@ from screwzmp.zmp.construction import (
     construct_zmp,
     construct_zmp_many,
 )
+from screwzmp.zmp.contacts import (
+    PressureCop,
+    center_of_pressure,
+    double_support_zmp,
+    pressure_cop,
+    pressure_cop_grid,
+    zmp_from_contacts,
+    zmp_from_contacts_many,
+)
 from screwzmp.zmp.explicit import explicit_zmp, zmp_many
+from screwzmp.zmp.recording import BUNDLED, Recording, bundled_recording, load_recording
+from screwzmp.zmp.sensors import (
+    HUMAN_LAYOUT,
+    SOLE,
+    SensorLayout,
+    sensor_cop,
+    three_sensor_deviation,
+    three_sensor_zmp,
+)
 
 __all__ = [
+    "BUNDLED",
+    "HUMAN_LAYOUT",
+    "PressureCop",
+    "Recording",
+    "SOLE",
+    "SensorLayout",
     "ZmpConstruction",
     "ZmpConstructionBatch",
+    "bundled_recording",
+    "center_of_pressure",
     "construct_zmp",
     "construct_zmp_many",
+    "double_support_zmp",
     "explicit_zmp",
+    "load_recording",
+    "pressure_cop",
+    "pressure_cop_grid",
+    "sensor_cop",
+    "three_sensor_deviation",
+    "three_sensor_zmp",
+    "zmp_from_contacts",
+    "zmp_from_contacts_many",
     "zmp_many",
 ]
