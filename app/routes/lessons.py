@@ -1,0 +1,189 @@
+"""Lesson pages, exercise checking and widget updates.
+
+* ``GET /lessons/{slug}`` — a lesson page (HTML).
+* ``GET /api/lessons`` — the lessons with their goals; ``GET /api/lessons/{slug}`` — one
+  lesson's public description (exercises without their answers, widgets, snippets).
+* ``POST /api/lessons/{slug}/exercises/{exercise}/check`` — ``{"answer": ...}`` →
+  ``{"correct", "message", "hint", "distance", "echo"}`` (HTML strings). A wrong answer is a
+  normal 200 answer with a hint; only a malformed request is 422.
+* ``GET /api/widgets`` — the widgets and their controls; ``POST /api/widgets/{name}`` —
+  ``{"values", "params", "page"}`` → numbers, plots, legend, message; the scene commands go
+  to the page's scene over its websocket (``page`` is the scene id the page attached).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Optional, Union
+
+from fastapi import APIRouter, Query
+from fastapi.responses import HTMLResponse
+from pydantic import Field
+
+from app.exercises import CheckResult
+from app.jobs import run_with_job
+from app.jsonresp import NumpyJSONResponse
+from app.lessons import all_lessons, get_lesson, goals_html, render_body
+from app.mathtext import escape, render_inline
+from app.pagekit import page
+from app.schemas import Finite, Strict
+from app.widgets import Output, get_widget, registry
+from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError
+
+router = APIRouter(tags=["lessons"])
+
+
+def _hub():
+    try:
+        from app.scene_hub import hub
+    except ImportError:  # the scene hub is not there: the page still gets numbers and plots
+        return None
+    return hub
+
+
+@router.get("/lessons/{slug}", response_class=HTMLResponse, include_in_schema=False)
+def lesson_page(slug: str) -> HTMLResponse:
+    try:
+        lesson = get_lesson(slug)
+    except InvalidInputError as exc:
+        body = f'<h1>Not found</h1><p>{escape(exc.message)}. <a href="/">All lessons</a>.</p>'
+        return HTMLResponse(page("Not found", body), status_code=404)
+    lessons = all_lessons()
+    i = [l.slug for l in lessons].index(lesson.slug)
+    prev_l = lessons[i - 1] if i > 0 else None
+    next_l = lessons[i + 1] if i + 1 < len(lessons) else None
+    nav = '<nav class="lesson-nav">'
+    nav += f'<a rel="prev" href="/lessons/{prev_l.slug}">← {escape(prev_l.title)}</a>' if prev_l else "<span></span>"
+    nav += '<a href="/">All lessons</a>'
+    nav += f'<a rel="next" href="/lessons/{next_l.slug}">{escape(next_l.title)} →</a>' if next_l else "<span></span>"
+    nav += "</nav>"
+    summary = f'<p class="summary">{render_inline(lesson.summary)}</p>' if lesson.summary else ""
+    body = f"""
+<article class="lesson" data-lesson="{escape(lesson.slug)}" data-exercises="{len(lesson.exercises)}">
+{nav}
+<h1><span class="num">Lesson {lesson.number}</span> {escape(lesson.title)}</h1>
+{summary}
+<div class="goals-box"><h2>Goals</h2>{goals_html(lesson)}
+<p class="lesson-progress" data-total="{len(lesson.exercises)}"></p></div>
+{render_body(lesson)}
+{nav}
+</article>"""
+    scripts = ("/vendor/plotly.min.js", "/static/js/scene.js", "/static/js/course.js")
+    return HTMLResponse(page(lesson.title, body, scripts=scripts, body_class="lesson-page"))
+
+
+@router.get("/api/lessons")
+def list_lessons() -> list[dict]:
+    """The lessons in order: slug, number, title, summary, goals, exercise ids, widget types."""
+    return [l.index_entry() for l in all_lessons()]
+
+
+@router.get("/api/lessons/{slug}")
+def lesson_detail(slug: str) -> dict:
+    """One lesson: its exercises (prompts, not answers), widgets, Python and REST snippets."""
+    return get_lesson(slug).public()
+
+
+class AnswerIn(Strict):
+    answer: Union[Finite, list[Finite], str] = Field(
+        description="a number (numeric, choice index), a list of numbers (vector, point) or a formula"
+    )
+
+
+class CheckOut(Strict):
+    correct: bool
+    message: str
+    hint: Optional[str] = None
+    distance: Optional[float] = None
+    echo: Optional[str] = None
+
+
+@router.post("/api/lessons/{slug}/exercises/{exercise}/check", response_model=CheckOut)
+def check_exercise(slug: str, exercise: str, body: AnswerIn) -> dict:
+    """Check an answer on the server. Wrong answers are answered 200 with a hint."""
+    lesson = get_lesson(slug)
+    ex = lesson.exercises.get(exercise)
+    if ex is None:
+        raise InvalidInputError(
+            f"lesson {slug!r} has no exercise {exercise!r}", known=sorted(lesson.exercises)
+        )
+    if isinstance(body.answer, str) and len(body.answer) > 2000:
+        raise InvalidInputError("the answer is too long")
+    result: CheckResult = ex.check(body.answer)
+    return result.as_dict()
+
+
+@router.get("/api/widgets")
+def list_widgets() -> list[dict]:
+    """Every widget with its default controls (``params`` may change them per lesson)."""
+    out = []
+    for w in registry().values():
+        try:
+            out.append(w.describe({}))
+        except ScrewZmpError:
+            out.append({"name": w.name, "title": w.title, "long": w.long, "controls": None})
+    return out
+
+
+class WidgetIn(Strict):
+    values: dict[str, Union[bool, Finite, str]] = Field(
+        default_factory=dict, description="control id → value (number, option, or true/false)"
+    )
+    params: dict[str, Any] = Field(default_factory=dict, description="the lesson's settings")
+    page: Optional[str] = Field(
+        default=None,
+        max_length=100,
+        pattern=r"^[A-Za-z0-9_-]+$",
+        description="the scene id the page attached (ScrewzmpScene.attach); omit for numbers only",
+    )
+    seq: Optional[int] = Field(default=None, description="echoed back: lets a page drop stale answers")
+
+
+def _number_json(n) -> dict:
+    return {"id": n.id, "label": render_inline(n.label), "value": n.value, "unit": n.unit,
+            "digits": n.digits}
+
+
+@router.post("/api/widgets/{name}", response_model=None)
+def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=None)) -> dict:
+    """Recompute a widget for the given control values.
+
+    Returns ``numbers``, ``plots`` (plotly figures), ``legend``, ``message`` and ``error`` (a
+    sentence when the library says the situation has no answer, e.g. the ZMP does not exist);
+    the scene commands are pushed to ``page``'s scene.
+    """
+    t0 = time.perf_counter()
+    widget = get_widget(name)
+    values = widget.validate(body.values, body.params)
+    error = kind = None
+    try:
+        if widget.long:
+            out: Output = run_with_job(job, widget.update, values, body.params)
+        else:
+            out = widget.update(values, body.params)
+    except Cancelled:
+        raise
+    except ScrewZmpError as exc:
+        out, error, kind = Output(), exc.message, exc.kind
+        partial = getattr(exc, "scene", None)
+        if partial:
+            out.scene = partial
+    pushed = 0
+    if body.page and out.scene:
+        hub = _hub()
+        if hub is not None:
+            hub.send(body.page, out.scene)
+            pushed = len(out.scene)
+    return NumpyJSONResponse({
+        "widget": name,
+        "seq": body.seq,
+        "values": values,
+        "numbers": [_number_json(n) for n in out.numbers],
+        "plots": [{"id": p.id, "data": p.data, "layout": p.layout} for p in out.plots],
+        "legend": [{"color": li.color, "label": render_inline(li.label)} for li in out.legend],
+        "message": render_inline(out.message) if out.message else "",
+        "error": render_inline(error) if error else None,
+        "error_kind": kind,
+        "scene_commands": pushed if body.page else len(out.scene),
+        "server_ms": (time.perf_counter() - t0) * 1e3,
+    })

@@ -1,0 +1,390 @@
+/* screwzmp course pages: widgets, exercises and the learner's progress (localStorage).
+ *
+ * Widgets: every <section class="widget"> gets its own scene id; control moves are sent to
+ * POST /api/widgets/{name} (at most one request in flight, the latest values win); the server
+ * pushes the scene commands to that scene over the websocket (scene.js) and answers numbers,
+ * plots (plotly.js), legend and a status line, rendered here.
+ * Exercises: answers are checked by POST /api/lessons/{slug}/exercises/{id}/check; the page
+ * never knows the answers. Done exercises are remembered in localStorage.
+ */
+(function () {
+  "use strict";
+
+  const STORE = "screwzmp.progress.v1";
+
+  function loadProgress() {
+    try { return JSON.parse(localStorage.getItem(STORE) || "{}") || {}; }
+    catch (e) { return {}; }
+  }
+  function saveDone(lesson, exercise) {
+    const p = loadProgress();
+    p[lesson] = p[lesson] || {};
+    if (!p[lesson][exercise]) p[lesson][exercise] = new Date().toISOString();
+    localStorage.setItem(STORE, JSON.stringify(p));
+  }
+  function doneCount(lesson) { return Object.keys(loadProgress()[lesson] || {}).length; }
+
+  function uid() {
+    if (window.crypto && crypto.randomUUID) return crypto.randomUUID().replace(/-/g, "");
+    return Math.random().toString(36).slice(2) + Date.now().toString(36);
+  }
+
+  function fmt(v, digits) {
+    if (v === null || v === undefined) return "—";
+    if (Array.isArray(v)) return "(" + v.map((x) => fmt(x, digits)).join(", ") + ")";
+    if (typeof v !== "number") return String(v);
+    if (!isFinite(v)) return "—";
+    const a = Math.abs(v);
+    if (a !== 0 && (a >= 1e5 || a < Math.pow(10, -digits))) return v.toExponential(Math.max(1, digits - 1));
+    let s = v.toFixed(digits);
+    if (/^-0\.?0*$/.test(s)) s = s.slice(1); // no "-0.000"
+    return s;
+  }
+
+  async function postJSON(url, body) {
+    const r = await fetch(url, {
+      method: "POST",
+      headers: { "content-type": "application/json" },
+      body: JSON.stringify(body),
+    });
+    let data = null;
+    try { data = await r.json(); } catch (e) { data = null; }
+    return { ok: r.ok, status: r.status, data };
+  }
+
+  const Course = (window.ScrewzmpCourse = window.ScrewzmpCourse || {});
+  Course.widgetHooks = Course.widgetHooks || {};
+  Course.stats = { updates: [] };
+
+  /* ------------------------------------------------------------------ widgets */
+
+  function controlValues(form) {
+    const values = {};
+    form.querySelectorAll("[data-control]").forEach((c) => {
+      const id = c.dataset.control;
+      if (c.classList.contains("slider")) {
+        const inp = c.querySelector("input[type=range]");
+        values[id] = Number(inp.value);
+      } else if (c.classList.contains("select")) {
+        values[id] = c.querySelector("select").value;
+      } else if (c.classList.contains("steps")) {
+        const r = c.querySelector("input[type=radio]:checked");
+        if (r) values[id] = r.value;
+      } else if (c.classList.contains("checkbox")) {
+        values[id] = c.querySelector("input[type=checkbox]").checked;
+      }
+    });
+    return values;
+  }
+
+  function renderNumbers(dl, numbers) {
+    const seen = new Set();
+    numbers.forEach((n) => {
+      seen.add(n.id);
+      let row = dl.querySelector(`[data-number="${CSS.escape(n.id)}"]`);
+      if (!row) {
+        row = document.createElement("div");
+        row.className = "number";
+        row.dataset.number = n.id;
+        row.innerHTML = "<dt></dt><dd><span class=\"value\"></span> <span class=\"unit\"></span></dd>";
+        dl.appendChild(row);
+      }
+      const dt = row.querySelector("dt");
+      if (dt.dataset.label !== n.label) { dt.innerHTML = n.label; dt.dataset.label = n.label; }
+      row.querySelector(".value").textContent = fmt(n.value, n.digits);
+      row.querySelector(".unit").textContent = n.unit || "";
+    });
+    dl.querySelectorAll("[data-number]").forEach((row) => {
+      if (!seen.has(row.dataset.number)) row.remove();
+    });
+  }
+
+  const PLOT_LAYOUT = {
+    margin: { l: 60, r: 20, t: 40, b: 50 },
+    font: { family: "system-ui, sans-serif", size: 13 },
+    paper_bgcolor: "rgba(0,0,0,0)",
+    plot_bgcolor: "#fbfbfd",
+    height: 320,
+  };
+
+  function renderPlots(box, plots) {
+    if (!window.Plotly) return;
+    const seen = new Set();
+    plots.forEach((p) => {
+      seen.add(p.id);
+      let div = box.querySelector(`[data-plot="${CSS.escape(p.id)}"]`);
+      if (!div) {
+        div = document.createElement("div");
+        div.className = "plot";
+        div.dataset.plot = p.id;
+        box.appendChild(div);
+      }
+      const layout = Object.assign({}, PLOT_LAYOUT, p.layout || {});
+      Plotly.react(div, p.data, layout, { displayModeBar: false, responsive: true });
+    });
+    box.querySelectorAll("[data-plot]").forEach((d) => {
+      if (!seen.has(d.dataset.plot)) { Plotly.purge(d); d.remove(); }
+    });
+  }
+
+  function renderLegend(ul, legend) {
+    ul.innerHTML = legend
+      .map((li) => `<li><span class="swatch" style="background:${li.color}"></span><span>${li.label}</span></li>`)
+      .join("");
+  }
+
+  function followJob(el, jobId) {
+    const box = el.querySelector(".widget-progress");
+    const bar = box.querySelector("progress");
+    const text = box.querySelector("span");
+    box.hidden = false;
+    bar.value = 0;
+    text.textContent = "starting…";
+    const es = new EventSource(`/api/jobs/${jobId}/events`);
+    es.onmessage = (ev) => {
+      const s = JSON.parse(ev.data);
+      bar.value = s.fraction;
+      text.textContent = s.message;
+      if (["done", "failed", "cancelled"].includes(s.state)) { es.close(); box.hidden = true; }
+    };
+    es.onerror = () => { es.close(); };
+    return es;
+  }
+
+  function initWidget(el) {
+    const name = el.dataset.widget;
+    const inst = el.dataset.instance;
+    const params = JSON.parse(el.dataset.params || "{}");
+    const form = el.querySelector(".widget-controls");
+    const sceneEl = el.querySelector(".scene");
+    const status = el.querySelector(".widget-status");
+    const pageId = uid().slice(0, 24) + "-" + inst;
+    el.dataset.page = pageId;
+    if (window.ScrewzmpScene && sceneEl) {
+      try { window.ScrewzmpScene.attach(sceneEl, pageId); }
+      catch (e) { status.textContent = "The 3D view could not start: " + e; }
+    } else if (sceneEl) {
+      sceneEl.classList.add("no-scene");
+    }
+
+    let seq = 0;
+    let inflight = false;
+    let pending = false;
+    let lastInput = performance.now();
+
+    async function send() {
+      inflight = true;
+      pending = false;
+      const mySeq = ++seq;
+      const t0 = performance.now();
+      const body = { values: controlValues(form), params, page: pageId, seq: mySeq };
+      let url = `/api/widgets/${encodeURIComponent(name)}`;
+      let es = null;
+      if (el.dataset.long === "true") {
+        const job = uid().slice(0, 32);
+        url += `?job=${job}`;
+        es = followJob(el, job);
+      }
+      el.classList.add("busy");
+      try {
+        const r = await postJSON(url, body);
+        if (r.ok && r.data) {
+          renderNumbers(el.querySelector(".widget-numbers"), r.data.numbers);
+          renderPlots(el.querySelector(".widget-plots"), r.data.plots);
+          renderLegend(el.querySelector(".legend"), r.data.legend);
+          status.classList.toggle("error", !!r.data.error);
+          status.innerHTML = r.data.error || r.data.message || "";
+          const hook = Course.widgetHooks[name];
+          if (hook && hook.afterUpdate) hook.afterUpdate(el, r.data);
+          const t1 = performance.now();
+          Course.stats.updates.push({ widget: inst, seq: mySeq, sent: t0, input: lastInput, answered: t1, server_ms: r.data.server_ms });
+          el.dataset.updated = String(mySeq);
+          el.dispatchEvent(new CustomEvent("widget-updated", { detail: r.data }));
+        } else {
+          status.classList.add("error");
+          status.textContent = (r.data && r.data.detail) || `the server answered ${r.status}`;
+        }
+      } catch (e) {
+        status.classList.add("error");
+        status.textContent = "The server could not be reached: " + e;
+      } finally {
+        if (es) { es.close(); el.querySelector(".widget-progress").hidden = true; }
+        el.classList.remove("busy");
+        inflight = false;
+        if (pending) send();
+      }
+    }
+
+    function schedule() {
+      lastInput = performance.now();
+      if (inflight) { pending = true; return; }
+      send();
+    }
+
+    form.addEventListener("input", (ev) => {
+      const c = ev.target.closest("[data-control]");
+      if (c && c.classList.contains("slider")) {
+        const inp = c.querySelector("input[type=range]");
+        c.querySelector("output").textContent = Number(inp.value).toString();
+      }
+      schedule();
+    });
+    form.addEventListener("change", (ev) => {
+      if (ev.target.type === "radio" || ev.target.type === "checkbox" || ev.target.tagName === "SELECT") schedule();
+    });
+    el._send = schedule;
+    send();
+  }
+
+  /* ---------------------------------------------------------------- exercises */
+
+  function parseNumber(s) {
+    if (typeof s !== "string") return NaN;
+    const t = s.trim().replace(",", ".").replace("−", "-");
+    if (t === "" || !/^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/.test(t)) return NaN;
+    return Number(t);
+  }
+
+  function markDone(ex, done) {
+    ex.classList.toggle("done", done);
+  }
+
+  function updateLessonProgress() {
+    const art = document.querySelector("article.lesson");
+    if (!art) return;
+    const total = Number(art.dataset.exercises || 0);
+    const ids = new Set(Array.from(document.querySelectorAll(".exercise")).map((e) => e.dataset.exercise));
+    const done = Object.keys(loadProgress()[art.dataset.lesson] || {}).filter((k) => ids.has(k)).length;
+    const p = document.querySelector(".lesson-progress");
+    if (p && total) p.textContent = `${done} of ${total} exercise${total === 1 ? "" : "s"} done`;
+    if (p) p.classList.toggle("complete", total > 0 && done === total);
+  }
+
+  function initPick(ex, pad) {
+    // a clickable square of the ground plane (x forward, y left), range ±R metres
+    const R = Number(pad.dataset.range || 0.3);
+    const size = 220;
+    const svgNS = "http://www.w3.org/2000/svg";
+    const svg = document.createElementNS(svgNS, "svg");
+    svg.setAttribute("viewBox", `0 0 ${size} ${size}`);
+    svg.setAttribute("width", size);
+    svg.setAttribute("height", size);
+    let grid = "";
+    for (let i = 0; i <= 6; i++) {
+      const p = (i * size) / 6;
+      grid += `<line x1="${p}" y1="0" x2="${p}" y2="${size}" class="g"/><line x1="0" y1="${p}" x2="${size}" y2="${p}" class="g"/>`;
+    }
+    svg.innerHTML = grid +
+      `<line x1="${size / 2}" y1="0" x2="${size / 2}" y2="${size}" class="axis"/>` +
+      `<line x1="0" y1="${size / 2}" x2="${size}" y2="${size / 2}" class="axis"/>` +
+      `<text x="${size - 4}" y="${size / 2 - 4}" text-anchor="end">x</text>` +
+      `<text x="${size / 2 + 4}" y="12">y</text>` +
+      `<text x="4" y="${size - 4}">±${R} m</text>` +
+      `<circle r="5" class="mark" visibility="hidden"/>`;
+    pad.appendChild(svg);
+    svg.addEventListener("click", (ev) => {
+      const box = svg.getBoundingClientRect();
+      const u = (ev.clientX - box.left) / box.width;
+      const v = (ev.clientY - box.top) / box.height;
+      // screen: up = +x, left = +y (seen from above, x forward)
+      const x = (0.5 - v) * 2 * R;
+      const y = (0.5 - u) * 2 * R;
+      const mark = svg.querySelector(".mark");
+      mark.setAttribute("cx", u * size);
+      mark.setAttribute("cy", v * size);
+      mark.setAttribute("visibility", "visible");
+      const c0 = ex.querySelector("input[name=c0]");
+      const c1 = ex.querySelector("input[name=c1]");
+      const c2 = ex.querySelector("input[name=c2]");
+      if (c0) c0.value = x.toFixed(3);
+      if (c1) c1.value = y.toFixed(3);
+      if (c2 && c2.value === "") c2.value = "0";
+    });
+  }
+
+  function initExercise(ex) {
+    const lesson = ex.dataset.lesson;
+    const id = ex.dataset.exercise;
+    const kind = ex.dataset.kind;
+    const form = ex.querySelector("form.answer");
+    const fb = ex.querySelector(".feedback");
+    markDone(ex, !!(loadProgress()[lesson] || {})[id]);
+    const pad = ex.querySelector(".point-pick");
+    if (pad) initPick(ex, pad);
+
+    form.addEventListener("submit", async (ev) => {
+      ev.preventDefault();
+      let answer;
+      if (kind === "numeric") {
+        answer = parseNumber(form.querySelector("input[name=answer]").value);
+        if (isNaN(answer)) { fb.className = "feedback wrong"; fb.textContent = "Please enter a number (e.g. 0.25 or -1.5e-2)."; return; }
+      } else if (kind === "vector" || kind === "point") {
+        answer = Array.from(form.querySelectorAll(".component input")).map((i) => parseNumber(i.value));
+        if (answer.some(isNaN)) { fb.className = "feedback wrong"; fb.textContent = "Please fill in every component with a number."; return; }
+      } else if (kind === "formula") {
+        answer = form.querySelector("input[name=answer]").value;
+        if (!answer.trim()) { fb.className = "feedback wrong"; fb.textContent = "Please type a formula."; return; }
+      } else if (kind === "choice") {
+        const r = form.querySelector("input[name=answer]:checked");
+        if (!r) { fb.className = "feedback wrong"; fb.textContent = "Please pick one of the choices."; return; }
+        answer = Number(r.value);
+      }
+      fb.className = "feedback checking";
+      fb.textContent = "checking…";
+      const r = await postJSON(`/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(id)}/check`, { answer });
+      if (!r.ok || !r.data) {
+        fb.className = "feedback wrong";
+        fb.textContent = (r.data && r.data.detail) || `the server answered ${r.status}`;
+        return;
+      }
+      const d = r.data;
+      fb.className = "feedback " + (d.correct ? "right" : "wrong");
+      let html = `<strong>${d.message}</strong>`;
+      if (d.echo) html += ` <span class="echo">You wrote ${d.echo}.</span>`;
+      if (d.hint) html += `<p class="hint">${d.hint}</p>`;
+      fb.innerHTML = html;
+      if (d.correct) {
+        saveDone(lesson, id);
+        markDone(ex, true);
+        updateLessonProgress();
+      }
+    });
+  }
+
+  /* -------------------------------------------------------------------- index */
+
+  function initIndex() {
+    const progress = loadProgress();
+    document.querySelectorAll(".lesson-card").forEach((card) => {
+      const total = Number(card.dataset.exercises || 0);
+      const done = Object.keys(progress[card.dataset.lesson] || {}).length;
+      const p = card.querySelector(".progress");
+      if (!p || !total) return;
+      p.textContent = `${Math.min(done, total)} of ${total} exercise${total === 1 ? "" : "s"} done`;
+      card.classList.toggle("complete", done >= total);
+      card.classList.toggle("started", done > 0);
+    });
+  }
+
+  function init() {
+    initIndex();
+    document.querySelectorAll("section.exercise").forEach(initExercise);
+    updateLessonProgress();
+    const widgets = document.querySelectorAll("section.widget");
+    const clients = new Set();
+    widgets.forEach((w) => { if (w.dataset.client) clients.add(w.dataset.client); });
+    const loads = Array.from(clients).map((src) => new Promise((res) => {
+      const s = document.createElement("script");
+      s.src = src;
+      s.onload = res;
+      s.onerror = res;
+      document.head.appendChild(s);
+    }));
+    Promise.all(loads).then(() => widgets.forEach(initWidget));
+  }
+
+  Course.progress = { load: loadProgress, done: doneCount };
+  Course.fmt = fmt;
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", init);
+  else init();
+})();

@@ -1,0 +1,238 @@
+"""Lesson widgets: one module per widget in this package, found automatically.
+
+A widget is an interactive block of a lesson page: controls (sliders, selects, checkboxes, step
+buttons) on one side, a 3D scene (meshcat, one per widget on the page) on the other, numbers
+and plots below. The page sends the control values to ``POST /api/widgets/{name}``; the
+server validates them against the widget's controls, calls the module's ``update``, pushes the
+scene commands to that page's scene (``app.scene_hub.hub.send(page_id, commands)``) and answers
+the numbers, plots, legend and a status message as JSON.
+
+A widget module ``app/widgets/<name>.py`` defines (see ``lessons/README.md`` for a worked
+example)::
+
+    TITLE = "Wrench explorer"                       # shown above the widget
+    def controls(params: dict) -> list[Control]     # what the learner can move
+    def update(values: dict, params: dict) -> Output  # values: control id -> float/str/bool
+
+and optionally ``update(values, params, progress=None)`` — a widget whose ``update`` accepts
+``progress`` is *long*: the page shows a progress bar fed by ``app.jobs`` (SSE) while it runs.
+``params`` are the lesson's settings for this widget instance (from the lesson file), so one
+widget can serve several lessons. A :class:`screwzmp.errors.ScrewZmpError` raised by
+``update`` (e.g. "the ZMP does not exist") is not a failure of the page: the framework answers
+200 with ``{"error": message}`` and the page shows it in the widget's status line.
+
+An optional client part ``app/static/js/widgets/<name>.js`` is loaded when present; it may
+register ``ScrewzmpCourse.widgetHooks[name] = {afterUpdate(el, response) {...}}``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import math
+import pkgutil
+from dataclasses import asdict, dataclass, field
+from types import ModuleType
+from typing import Any, Callable, Optional
+
+from screwzmp.errors import InvalidInputError
+
+__all__ = [
+    "Control",
+    "slider",
+    "select",
+    "checkbox",
+    "steps",
+    "Number",
+    "Plot",
+    "LegendItem",
+    "Output",
+    "Widget",
+    "registry",
+    "get_widget",
+]
+
+
+@dataclass
+class Control:
+    """One control. ``kind`` is slider | select | checkbox | steps.
+
+    slider: ``min``, ``max``, ``step``, ``value`` (float), ``unit``;
+    select / steps: ``options`` = list of (value, label) and ``value`` (str);
+    checkbox: ``value`` (bool). ``label`` may contain ``$math$``; ``group`` puts controls
+    under a common heading.
+    """
+
+    id: str
+    kind: str
+    label: str
+    value: Any
+    min: float | None = None
+    max: float | None = None
+    step: float | None = None
+    unit: str = ""
+    options: list[tuple[str, str]] = field(default_factory=list)
+    group: str = ""
+    help: str = ""
+
+    def validate(self, raw: Any) -> Any:
+        if self.kind == "slider":
+            if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
+                raise InvalidInputError(f"control {self.id!r} needs a finite number", value=raw)
+            lo, hi = self.min, self.max
+            if (lo is not None and raw < lo - 1e-9) or (hi is not None and raw > hi + 1e-9):
+                raise InvalidInputError(
+                    f"control {self.id!r} must lie between {lo} and {hi}", value=raw
+                )
+            return float(raw)
+        if self.kind in ("select", "steps"):
+            allowed = [str(v) for v, _ in self.options]
+            if str(raw) not in allowed:
+                raise InvalidInputError(
+                    f"control {self.id!r} must be one of {', '.join(allowed)}", value=raw
+                )
+            return str(raw)
+        if self.kind == "checkbox":
+            if not isinstance(raw, bool):
+                raise InvalidInputError(f"control {self.id!r} needs true or false", value=raw)
+            return raw
+        raise InvalidInputError(f"unknown control kind {self.kind!r}")
+
+
+def slider(id, label, lo, hi, value, step=None, unit="", group="", help="") -> Control:
+    step = step if step is not None else (hi - lo) / 100.0
+    return Control(id, "slider", label, float(value), float(lo), float(hi), float(step), unit,
+                   group=group, help=help)
+
+
+def select(id, label, options, value, group="", help="") -> Control:
+    return Control(id, "select", label, str(value), options=[(str(v), l) for v, l in options],
+                   group=group, help=help)
+
+
+def steps(id, label, options, value, group="", help="") -> Control:
+    return Control(id, "steps", label, str(value), options=[(str(v), l) for v, l in options],
+                   group=group, help=help)
+
+
+def checkbox(id, label, value=False, group="", help="") -> Control:
+    return Control(id, "checkbox", label, bool(value), group=group, help=help)
+
+
+@dataclass
+class Number:
+    """A number shown under the widget: ``value`` a float or a short list; ``label`` may
+    contain ``$math$``; ``id`` is stable (tests and hooks find it by ``data-number``)."""
+
+    id: str
+    label: str
+    value: Any
+    unit: str = ""
+    digits: int = 3
+
+
+@dataclass
+class Plot:
+    """A plotly figure: ``data`` (list of traces) and ``layout`` (dict)."""
+
+    id: str
+    data: list
+    layout: dict = field(default_factory=dict)
+
+
+@dataclass
+class LegendItem:
+    color: str
+    label: str  # may contain $math$
+
+
+@dataclass
+class Output:
+    """What ``update`` returns. ``scene``: meshcat command dicts for the hub (from
+    :mod:`screwzmp.scenes`); ``message``: one sentence of status (may contain $math$)."""
+
+    scene: list = field(default_factory=list)
+    numbers: list[Number] = field(default_factory=list)
+    plots: list[Plot] = field(default_factory=list)
+    legend: list[LegendItem] = field(default_factory=list)
+    message: str = ""
+
+
+@dataclass
+class Widget:
+    name: str
+    title: str
+    module: ModuleType
+    controls: Callable[[dict], list[Control]]
+    update: Callable[..., Output]
+    long: bool
+    has_client: bool
+
+    def control_map(self, params: dict) -> dict[str, Control]:
+        return {c.id: c for c in self.controls(params)}
+
+    def validate(self, values: dict, params: dict) -> dict:
+        """Fill defaults, check every value against its control; unknown ids are an error."""
+        ctrls = self.control_map(params)
+        unknown = sorted(set(values) - set(ctrls))
+        if unknown:
+            raise InvalidInputError(
+                f"widget {self.name!r} has no control {unknown[0]!r}", known=sorted(ctrls)
+            )
+        out = {}
+        for cid, c in ctrls.items():
+            out[cid] = c.validate(values[cid]) if cid in values else c.value
+        return out
+
+    def describe(self, params: dict) -> dict:
+        return {
+            "name": self.name,
+            "title": self.title,
+            "long": self.long,
+            "doc": inspect.getdoc(self.module) or "",
+            "controls": [asdict(c) for c in self.controls(params)],
+        }
+
+
+_registry: Optional[dict[str, Widget]] = None
+
+
+def _load() -> dict[str, Widget]:
+    import pathlib
+
+    static = pathlib.Path(__file__).resolve().parents[1] / "static" / "js" / "widgets"
+    out: dict[str, Widget] = {}
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        mod = importlib.import_module(f"{__name__}.{info.name}")
+        if not (callable(getattr(mod, "controls", None)) and callable(getattr(mod, "update", None))):
+            continue
+        long = "progress" in inspect.signature(mod.update).parameters
+        out[info.name] = Widget(
+            name=info.name,
+            title=getattr(mod, "TITLE", info.name),
+            module=mod,
+            controls=mod.controls,
+            update=mod.update,
+            long=long,
+            has_client=(static / f"{info.name}.js").exists(),
+        )
+    return out
+
+
+def registry() -> dict[str, Widget]:
+    """All widgets, by module name (loaded once)."""
+    global _registry
+    if _registry is None:
+        _registry = _load()
+    return _registry
+
+
+def get_widget(name: str) -> Widget:
+    w = registry().get(name)
+    if w is None:
+        raise InvalidInputError(
+            f"there is no widget called {name!r}", known=sorted(registry())
+        )
+    return w

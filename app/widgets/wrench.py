@@ -1,0 +1,135 @@
+"""Wrench explorer (lesson 1): a force ``f`` and a moment ``m`` about the world origin, set by
+sliders, drawn as seed 001 draws a wrench (Fig. 1b): the screw axis (Δ), the force arrow on it
+and two discs whose distance is the moment along the axis.
+
+Numbers: the pitch ``λ = m·f / |f|²``, the intensity ``v = |f|``, the axis direction
+``ω = f/|f|`` and its point nearest the origin ``r = f × m / |f|²`` (seed 001 eq. 2), the
+Plücker coordinates ``(m; f)`` in the world frame and in a second frame B whose origin the
+learner moves (``m_B = m − o_B × f``): the coordinates change, the screw does not.
+
+params: ``fmax`` (N, default 50), ``mmax`` (N·m, default 5), ``frame_b`` (bool, default true:
+show the frame-B controls), ``scale_newton`` (m/N), ``scale_newton_metre`` (m/(N·m)).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.widgets import LegendItem, Number, Output, checkbox, slider
+from screwzmp.geometry import Wrench
+
+TITLE = "Wrench explorer"
+
+_AXES = ("x", "y", "z")
+
+
+def controls(params: dict) -> list:
+    fmax = float(params.get("fmax", 50.0))
+    mmax = float(params.get("mmax", 5.0))
+    out = [
+        slider(f"f{a}", f"$f_{a}$", -fmax, fmax, v, step=fmax / 50, unit="N", group="force $f$")
+        for a, v in zip(_AXES, (0.0, 0.0, 30.0))
+    ]
+    out += [
+        slider(f"m{a}", f"$m_{a}$", -mmax, mmax, v, step=mmax / 50, unit="N·m",
+               group="moment $m$ about the world origin")
+        for a, v in zip(_AXES, (1.5, 0.0, 1.2))
+    ]
+    if params.get("frame_b", True):
+        out += [
+            slider(f"o{a}", f"$o_{{B,{a}}}$", -0.5, 0.5, v, step=0.01, unit="m",
+                   group="origin of frame B")
+            for a, v in zip(_AXES, (0.3, 0.2, 0.0))
+        ]
+    out.append(checkbox("show_origin_lever", "show $r$ (origin → axis)", True))
+    return out
+
+
+def _scene(w: Wrench, vals: dict, params: dict, o_b: np.ndarray) -> list:
+    from screwzmp import scenes
+
+    scale = scenes.Scale(
+        newton=float(params.get("scale_newton", 0.01)),
+        newton_metre=float(params.get("scale_newton_metre", 0.1)),
+        width=0.012,
+    )
+    cmds = []
+    cmds += _frame("frames/world", np.zeros(3), 0.25)
+    show_b = bool(params.get("frame_b", True))
+    cmds += _frame("frames/B", o_b, 0.15, visible=show_b)
+    cmds += scenes.wrench_glyph("wrench", w, scale)
+    lever = np.zeros(3)
+    if w.kind in ("general", "pure force") and vals["show_origin_lever"]:
+        lever = np.asarray(w.screw().r, float)
+    cmds += scenes.arrow_glyph("lever_r", np.zeros(3), lever, width=0.006)
+    return cmds
+
+
+def _frame(path: str, origin: np.ndarray, size: float, visible: bool = True) -> list:
+    from screwzmp import scenes
+
+    cmds = []
+    for i, color in enumerate((0xE8453C, 0x34A853, 0x4285F4)):
+        e = np.zeros(3)
+        e[i] = size if visible else 0.0
+        cmds += scenes.arrow_glyph(f"{path}/{_AXES[i]}", origin, e, width=0.008, color=color)
+    return cmds
+
+
+def update(values: dict, params: dict) -> Output:
+    f = np.array([values["fx"], values["fy"], values["fz"]])
+    m = np.array([values["mx"], values["my"], values["mz"]])
+    o_b = np.array([values.get(f"o{a}", 0.0) for a in _AXES])
+    w = Wrench(f, m)
+    kind = w.kind
+    numbers = [Number("kind", "kind of wrench", kind, digits=0)]
+    pl_world = w.plucker()
+    m_b = w.moment_about(o_b)
+    pl_b = np.concatenate([m_b, f])
+    if kind in ("general", "pure force"):
+        s = w.screw()
+        numbers += [
+            Number("pitch", "pitch $\\lambda$", float(w.pitch), "m", 4),
+            Number("intensity", "intensity $v = |f|$", float(w.intensity), "N", 3),
+            Number("omega", "axis direction $\\omega$", np.asarray(s.omega), "", 3),
+            Number("r", "axis point $r$ (world)", np.asarray(s.r), "m", 3),
+            Number("r_b", "axis point $r - o_B$ (frame B)", np.asarray(s.r) - o_b, "m", 3),
+            Number("m_axis", "moment along the axis $\\lambda f$", float(w.pitch) * f, "N·m", 3),
+        ]
+        message = (
+            f"A wrench of intensity {np.linalg.norm(f):.3g} N on a screw of pitch "
+            f"{w.pitch:.3g} m." if kind == "general" else
+            "A pure force: pitch $\\lambda = 0$, no discs (seed 001, Fig. 3a)."
+        )
+    elif kind == "pure moment":
+        numbers += [
+            Number("pitch", "pitch $\\lambda$", "∞", "", 0),
+            Number("pseudo", "pseudo-intensity $v^* = |m|$", float(np.linalg.norm(m)), "N·m", 3),
+            Number("omega", "axis direction $\\omega = m/|m|$", m / np.linalg.norm(m), "", 3),
+        ]
+        message = (
+            "A pure moment ($f = 0$): infinite pitch, only the discs (seed 001, Fig. 3b); "
+            "its axis may be drawn anywhere."
+        )
+    else:
+        message = "The zero wrench: nothing to draw."
+    numbers += [
+        Number("plucker_world", "Plücker $(m; f)$, world", pl_world, "", 2),
+        Number("plucker_b", "Plücker $(m_B; f)$, frame B", pl_b, "", 2),
+    ]
+    from screwzmp.scenes import COLORS, css
+
+    legend = [
+        LegendItem(css(COLORS["wrench"]), "wrench: force arrow and moment discs"),
+        LegendItem(css(COLORS["axis"]), "screw axis $(\\Delta)$"),
+        LegendItem(css(COLORS["lever"]), "$r$: origin → nearest axis point"),
+        LegendItem("#e8453c", "frame axes x (red), y (green), z (blue); small: frame B"),
+    ]
+    if math.isfinite(params.get("scale_newton", 0.01)):
+        n = float(params.get("scale_newton", 0.01))
+        nm = float(params.get("scale_newton_metre", 0.1))
+        message += f" Scale: 10 N ↔ {10 * n:.2g} m of arrow, 1 N·m ↔ {nm:.2g} m between the discs."
+    return Output(scene=_scene(w, values, params, o_b), numbers=numbers, legend=legend,
+                  message=message)

@@ -1,0 +1,142 @@
+"""Every lesson file: it loads, renders, its snippets run, its exercises check.
+
+Globs ``lessons/`` so lessons added later are covered without editing this file.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import pathlib
+
+import pytest
+
+from app.lessons import LessonError, all_lessons, lessons_dir, parse_lesson
+
+LESSON_FILES = sorted(lessons_dir().glob("[0-9]*-*.md"))
+IDS = [p.stem for p in LESSON_FILES]
+
+
+def _lesson(path: pathlib.Path):
+    return next(l for l in all_lessons() if l.slug == path.stem)
+
+
+def test_there_are_lessons():
+    assert len(LESSON_FILES) >= 1
+    numbers = [l.number for l in all_lessons()]
+    assert numbers == sorted(numbers) and len(set(numbers)) == len(numbers), "lesson numbers repeat"
+
+
+@pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
+def test_lesson_loads_and_renders(path, client):
+    lesson = parse_lesson(path)
+    assert lesson.title and lesson.goals
+    r = client.get(f"/lessons/{lesson.slug}")
+    assert r.status_code == 200
+    html = r.text
+    assert lesson.title.split()[0] in html
+    assert "<math" in html or "$" not in lesson.body, "math did not render"
+    for wid in lesson.widgets:
+        assert f'data-instance="{wid}"' in html
+    for eid, ex in lesson.exercises.items():
+        assert f'data-exercise="{eid}"' in html
+    # the answers never reach the page
+    detail = client.get(f"/api/lessons/{lesson.slug}").json()
+    for ex in detail["exercises"]:
+        assert "answer" not in ex and "mistakes" not in ex
+    assert lesson.slug in client.get("/").text
+
+
+@pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
+def test_lesson_python_snippet_runs(path):
+    lesson = _lesson(path)
+    if not lesson.python:
+        pytest.skip("this lesson has no Python snippet")
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(lesson.python, f"<{lesson.slug} python snippet>", "exec"), {"__name__": "__snippet__"})
+    assert out.getvalue().strip(), "the snippet should print its result"
+
+
+@pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
+def test_lesson_rest_snippets_run(path, client):
+    lesson = _lesson(path)
+    if not lesson.rest:
+        pytest.skip("this lesson has no REST snippet")
+    for r in lesson.rest:
+        resp = client.request(r.method, r.path, json=r.json)
+        assert 200 <= resp.status_code < 300, f"{r.method} {r.path}: {resp.status_code} {resp.text[:300]}"
+        assert "curl" in r.curl()
+
+
+def _wrong(ex):
+    if ex.kind == "numeric":
+        a = float(ex.answer)
+        return a + 10 * max(ex.tolerance, abs(a) * ex.rel_tolerance, 1e-3) + 1.234
+    if ex.kind in ("vector", "point"):
+        return [float(v) + 1.234 + 10 * ex.tolerance for v in ex.answer]
+    if ex.kind == "formula":
+        return f"({ex.answer}) + 1.234"
+    if ex.kind == "choice":
+        return (int(ex.answer) + 1) % len(ex.choices)
+    raise AssertionError(ex.kind)
+
+
+@pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
+def test_lesson_exercises_accept_right_reject_wrong(path, client):
+    lesson = _lesson(path)
+    for eid, ex in lesson.exercises.items():
+        url = f"/api/lessons/{lesson.slug}/exercises/{eid}/check"
+        right = client.post(url, json={"answer": ex.answer})
+        assert right.status_code == 200 and right.json()["correct"] is True, (eid, right.text)
+        wrong = client.post(url, json={"answer": _wrong(ex)})
+        body = wrong.json()
+        assert wrong.status_code == 200 and body["correct"] is False, (eid, wrong.text)
+        assert body["hint"], f"exercise {eid}: a wrong answer must get a hint"
+        for m in ex.mistakes:
+            if "answer" in m:
+                r = client.post(url, json={"answer": m["answer"]}).json()
+                assert r["correct"] is False, f"{eid}: a listed mistake is accepted as right"
+
+
+def test_bad_lesson_files_are_refused(tmp_path):
+    bad = tmp_path / "01-bad.md"
+    bad.write_text("no front matter")
+    with pytest.raises(LessonError, match="front matter"):
+        parse_lesson(bad)
+    bad.write_text('+++\ntitle = "x"\ngoals = []\n[exercises.a]\nkind = "numeric"\nprompt = "p"\nanswer = 1\n+++\nbody\n')
+    with pytest.raises(LessonError, match="never placed"):
+        parse_lesson(bad)
+    bad.write_text('+++\ntitle = "x"\ngoals = []\n+++\n::: widget nope\n')
+    with pytest.raises(LessonError, match="refers to nothing"):
+        parse_lesson(bad)
+    bad.write_text('+++\ntitle = "x"\ngoals = []\n[widgets.a]\ntype = "no_such_widget"\n+++\n::: widget a\n')
+    with pytest.raises(LessonError, match="no widget"):
+        parse_lesson(bad)
+    bad.write_text('+++\ntitle = "x"\ngoals = []\n+++\nbroken math $\\frac{a}{$ here\n')
+    with pytest.raises(LessonError):
+        parse_lesson(bad)
+
+
+def test_lesson_routes_bad_input(client):
+    assert client.get("/lessons/99-nope").status_code == 404
+    r = client.get("/api/lessons/99-nope")
+    assert r.status_code == 422 and "no lesson" in r.json()["detail"]
+    r = client.get("/api/lessons/..%2F..%2Fetc")
+    assert r.status_code in (404, 422)
+    slug = IDS[0]
+    r = client.post(f"/api/lessons/{slug}/exercises/nope/check", json={"answer": 1})
+    assert r.status_code == 422 and "no exercise" in r.json()["detail"]
+    r = client.post(f"/api/lessons/{slug}/exercises/nope/check", json={})
+    assert r.status_code == 422 and r.json()["detail"]
+    r = client.post(f"/api/lessons/{slug}/exercises/nope/check", json={"answer": 1, "extra": 2})
+    assert r.status_code == 422
+
+
+def test_index_lists_lessons_with_goals(client):
+    html = client.get("/").text
+    for lesson in all_lessons():
+        assert f'href="/lessons/{lesson.slug}"' in html
+    assert client.get("/vendor/plotly.min.js").status_code == 200
+    assert client.get("/static/js/course.js").status_code == 200
+    assert client.get("/static/css/course.css").status_code == 200
