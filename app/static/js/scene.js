@@ -1,0 +1,157 @@
+/* screwzmp 3D scenes in the browser.
+ *
+ * Needs the meshcat viewer first:  <script src="/vendor/meshcat/main.min.js"></script>
+ * then this file:                  <script src="/static/js/scene.js"></script>
+ *
+ *   const view = ScrewzmpScene.attach(element, pageId);
+ *
+ * creates a MeshCat.Viewer filling `element` and connects it to the page's scene,
+ * ws(s)://<host>/ws/scene/<pageId>. The server replays the current scene on every (re)connect
+ * and then pushes meshcat commands (msgpack, one per binary message); the connection is
+ * re-opened with a back-off when it drops. `pageId` is made by the page (1-64 of A-Z a-z 0-9 _ -;
+ * ScrewzmpScene.newPageId() makes a random one) and is the id server code draws into
+ * (app.scene_hub.hub.send(pageId, commands)).
+ *
+ * The returned view has:
+ *   view.viewer        the MeshCat.Viewer
+ *   view.applied       number of commands applied so far (replays included)
+ *   view.connected     true while the websocket is open
+ *   view.whenApplied(n)  Promise resolved once `applied >= n` and the next frame is drawn,
+ *                      with performance.now() of that frame (for latency measurements)
+ *   view.close()       close the connection and stop reconnecting
+ *
+ * Beyond meshcat's own commands it understands one convention: set_property "target" on
+ * /Cameras/default/rotated/<object> sets the point the camera looks at and orbits about
+ * (meshcat 0.3.2 has no set_target command), in the same (three.js, y-up) coordinates as its
+ * "position"; screwzmp.scenes.camera_look_at(eye, target) builds both from world points.
+ */
+(function () {
+  "use strict";
+
+  function socketUrl(pageId) {
+    const proto = location.protocol === "https:" ? "wss:" : "ws:";
+    return proto + "//" + location.host + "/ws/scene/" + encodeURIComponent(pageId);
+  }
+
+  function newPageId() {
+    const bytes = new Uint8Array(12);
+    (window.crypto || window.msCrypto).getRandomValues(bytes);
+    return Array.from(bytes, (b) => b.toString(16).padStart(2, "0")).join("");
+  }
+
+  class SceneView {
+    constructor(element, pageId) {
+      if (!window.MeshCat) {
+        throw new Error("load /vendor/meshcat/main.min.js before scene.js");
+      }
+      if (!/^[A-Za-z0-9_-]{1,64}$/.test(pageId)) {
+        throw new Error("a page id is 1 to 64 letters, digits, '_' or '-': " + pageId);
+      }
+      this.element = element;
+      this.pageId = pageId;
+      this.applied = 0;
+      this.connected = false;
+      this.closed = false;
+      this._waiters = [];
+      this._retry = 200;
+
+      if (getComputedStyle(element).position === "static") {
+        element.style.position = "relative";
+      }
+      // meshcat puts its control panel in the parent of the pane: that is `element`
+      const pane = document.createElement("div");
+      pane.className = "screwzmp-scene-pane";
+      pane.style.width = "100%";
+      pane.style.height = "100%";
+      pane.style.overflow = "hidden";
+      element.appendChild(pane);
+      this.pane = pane;
+
+      const viewer = new MeshCat.Viewer(pane);
+      this.viewer = viewer;
+      // size the 3D view to its element (meshcat uses the window height by default)
+      const setSize = viewer.set_3d_pane_size.bind(viewer);
+      viewer.set_3d_pane_size = (w, h) =>
+        setSize(w === undefined ? pane.clientWidth || 1 : w, h === undefined ? pane.clientHeight || 1 : h);
+      if (window.ResizeObserver) {
+        this._resize = new ResizeObserver(() => viewer.set_3d_pane_size());
+        this._resize.observe(pane);
+      }
+      viewer.set_3d_pane_size();
+
+      const handle = viewer.handle_command.bind(viewer);
+      viewer.handle_command = (cmd) => {
+        handle(cmd);
+        this._after(cmd);
+      };
+      this._connect();
+    }
+
+    _after(cmd) {
+      if (cmd.type === "set_property" && cmd.property === "target" &&
+          /^\/Cameras\/default\/rotated\/<object>$/.test(cmd.path)) {
+        const v = cmd.value;
+        this.viewer.controls.target.set(v[0], v[1], v[2]);
+        this.viewer.controls.update();
+      }
+      this.applied += 1;
+      this.viewer.set_dirty();
+      if (this._waiters.length) {
+        const ready = this._waiters.filter((w) => this.applied >= w.n);
+        this._waiters = this._waiters.filter((w) => this.applied < w.n);
+        if (ready.length) {
+          requestAnimationFrame(() => requestAnimationFrame((t) => ready.forEach((w) => w.resolve(t))));
+        }
+      }
+    }
+
+    _connect() {
+      if (this.closed) return;
+      const ws = new WebSocket(socketUrl(this.pageId));
+      ws.binaryType = "arraybuffer";
+      this.socket = ws;
+      this.viewer.connection = ws; // meshcat answers capture_image on it
+      ws.onopen = () => {
+        this.connected = true;
+        this._retry = 200;
+      };
+      ws.onmessage = (msg) => {
+        try {
+          this.viewer.handle_command_bytearray(new Uint8Array(msg.data));
+        } catch (err) {
+          console.error("screwzmp scene: a command could not be applied", err);
+        }
+      };
+      ws.onclose = () => {
+        this.connected = false;
+        if (this.closed) return;
+        setTimeout(() => this._connect(), this._retry);
+        this._retry = Math.min(this._retry * 2, 3000);
+      };
+    }
+
+    whenApplied(n) {
+      return new Promise((resolve) => {
+        if (this.applied >= n) {
+          requestAnimationFrame(() => requestAnimationFrame(resolve));
+        } else {
+          this._waiters.push({ n, resolve });
+        }
+      });
+    }
+
+    close() {
+      this.closed = true;
+      if (this._resize) this._resize.disconnect();
+      if (this.socket) this.socket.close();
+    }
+  }
+
+  window.ScrewzmpScene = {
+    attach(element, pageId) {
+      return new SceneView(element, pageId);
+    },
+    newPageId,
+    socketUrl,
+  };
+})();

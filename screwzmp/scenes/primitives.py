@@ -1,0 +1,165 @@
+"""Low-level meshcat building blocks shared by the glyphs: paths, placed meshes, segments.
+
+Everything here returns meshcat command objects (:mod:`meshcat.commands`) built with meshcat's own
+geometry classes; nothing is sent anywhere.
+
+Paths
+    A glyph lives under a *stable* path so that drawing it again replaces it. A path given
+    without a leading ``/`` is put under ``/meshcat`` (meshcat's own root, and the subtree that
+    :meth:`app.scene_hub.SceneHub.reset` clears): ``"wrench/grf"`` is ``/meshcat/wrench/grf``. A
+    path with a leading ``/`` is used as it is (e.g. ``/Grid``, ``/Cameras/default``).
+
+Deterministic identifiers
+    meshcat objects carry UUIDs. Here they are derived from the path (uuid5), so drawing the same
+    glyph twice yields byte-identical ``set_object`` commands; the scene hub then forwards only
+    what changed (usually a few ``set_transform``), which keeps a slider-driven scene fast.
+
+Geometry conventions
+    meshcat's (three.js's) cylinder has its axis along its local ``y`` and its centre at the
+    origin. :func:`segment_matrix` places a unit-height cylinder on a segment ``a -> b``
+    (scaled along ``y`` by ``|b - a|``).
+"""
+
+from __future__ import annotations
+
+import uuid
+
+import meshcat.geometry as g
+import meshcat.transformations as tf
+import numpy as np
+from meshcat.commands import Delete, SetObject, SetProperty, SetTransform
+from meshcat.path import Path
+
+from screwzmp.errors import InvalidInputError
+
+__all__ = [
+    "node",
+    "child",
+    "vec3",
+    "mesh",
+    "place",
+    "show",
+    "delete",
+    "rotation_y_to",
+    "frame_matrix",
+    "segment_matrix",
+    "material",
+]
+
+_NAMESPACE = uuid.UUID("6f1f7e5e-6c3a-4f43-9c1a-2b7d3c5e9a10")
+
+
+def node(path: str | Path) -> Path:
+    """The meshcat :class:`~meshcat.path.Path` of ``path`` (relative paths go under
+    ``/meshcat``)."""
+    if isinstance(path, Path):
+        return path
+    if not isinstance(path, str) or not path.strip("/"):
+        raise InvalidInputError("a scene path must be a non-empty string such as 'wrench/grf'",
+                                path=path)
+    if path.startswith("/"):
+        return Path().append(path)
+    return Path(("meshcat",)).append(path)
+
+
+def child(path: str | Path, name: str) -> Path:
+    """``path/name`` as a meshcat Path."""
+    return node(path).append(name)
+
+
+def vec3(x, name: str = "vector") -> np.ndarray:
+    """``x`` as a finite float array of shape (3,), or :class:`InvalidInputError`."""
+    a = np.asarray(x, dtype=float)
+    if a.shape != (3,):
+        raise InvalidInputError(f"the {name} must have 3 components", **{name: np.asarray(x).tolist()})
+    if not np.all(np.isfinite(a)):
+        raise InvalidInputError(f"the {name} must be finite (no NaN or infinity)", **{name: a})
+    return a
+
+
+def _stable_uuids(obj: g.Object, path: Path) -> None:
+    key = path.lower()
+    obj.uuid = str(uuid.uuid5(_NAMESPACE, key + "#object"))
+    obj.geometry.uuid = str(uuid.uuid5(_NAMESPACE, key + "#geometry"))
+    obj.material.uuid = str(uuid.uuid5(_NAMESPACE, key + "#material"))
+
+
+def material(color: int, opacity: float = 1.0, kind: str = "lambert", **extra) -> g.Material:
+    """A meshcat material of colour ``0xRRGGBB`` (``kind``: lambert, phong, basic, line)."""
+    cls = {
+        "lambert": g.MeshLambertMaterial,
+        "phong": g.MeshPhongMaterial,
+        "basic": g.MeshBasicMaterial,
+        "line": g.LineBasicMaterial,
+    }[kind]
+    m = cls(color=int(color), opacity=float(opacity), **extra)
+    if opacity < 1.0:
+        m.properties.setdefault("depthWrite", False)
+    return m
+
+
+def mesh(path: str | Path, geometry: g.Geometry, mat: g.Material, object_type=g.Mesh) -> SetObject:
+    """``set_object`` of ``geometry`` with ``mat`` at ``path`` (deterministic UUIDs)."""
+    p = node(path)
+    obj = object_type(geometry, mat)
+    _stable_uuids(obj, p)
+    return SetObject(obj, path=p)
+
+
+def place(path: str | Path, matrix: np.ndarray) -> SetTransform:
+    """``set_transform`` of the node at ``path`` to the 4x4 homogeneous ``matrix`` (world
+    coordinates if the parents are not transformed)."""
+    m = np.asarray(matrix, dtype=float)
+    if m.shape != (4, 4) or not np.all(np.isfinite(m)):
+        raise InvalidInputError("a placement must be a finite 4x4 matrix", matrix=m)
+    return SetTransform(m, node(path))
+
+
+def show(path: str | Path, visible: bool = True) -> SetProperty:
+    """Show or hide the node at ``path`` (and its children)."""
+    return SetProperty("visible", bool(visible), node(path))
+
+
+def delete(path: str | Path) -> Delete:
+    """Remove ``path`` and everything under it."""
+    return Delete(node(path))
+
+
+def rotation_y_to(direction: np.ndarray) -> np.ndarray:
+    """A 3x3 rotation taking the unit ``y`` axis to the unit vector along ``direction``."""
+    d = np.asarray(direction, dtype=float)
+    n = np.linalg.norm(d)
+    if not np.isfinite(n) or n == 0.0:
+        raise InvalidInputError("a direction must be a finite non-zero vector", direction=d)
+    d = d / n
+    y = np.array([0.0, 1.0, 0.0])
+    c = float(np.clip(y @ d, -1.0, 1.0))
+    axis = np.cross(y, d)
+    s = np.linalg.norm(axis)
+    if s < 1e-12:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    return tf.rotation_matrix(np.arctan2(s, c), axis / s)[:3, :3]
+
+
+def frame_matrix(origin, rotation=None, scale=None) -> np.ndarray:
+    """The 4x4 matrix ``[R diag(scale) | origin]``."""
+    m = np.eye(4)
+    r = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
+    if scale is not None:
+        r = r * np.asarray(scale, dtype=float)[None, :]
+    m[:3, :3] = r
+    m[:3, 3] = np.asarray(origin, dtype=float)
+    return m
+
+
+def segment_matrix(a, b, min_length: float = 1e-9) -> np.ndarray:
+    """Placement of a unit-height ``y``-axis cylinder (centred at its origin) on the segment
+    ``a -> b``: rotation ``y -> (b - a)``, scale ``|b - a|`` along ``y``, centre at the
+    midpoint."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    d = b - a
+    length = float(np.linalg.norm(d))
+    if length < min_length:
+        return frame_matrix((a + b) / 2, np.eye(3), (1.0, min_length, 1.0))
+    return frame_matrix((a + b) / 2, rotation_y_to(d), (1.0, length, 1.0))

@@ -1,0 +1,158 @@
+"""Browser tests of the 3D scenes: the served meshcat viewer draws what the hub sends.
+
+Each test opens ``/scene-test?page=<id>`` (one full-window view attached to scene ``<id>``) in
+headless Chromium, draws into that scene with :data:`app.scene_hub.hub` (the live server runs in
+this process), and checks the pixels of a screenshot. Screenshots are kept in
+``test-artifacts/screenshots/scene_*.png``.
+"""
+
+from __future__ import annotations
+
+import io
+import time
+import uuid
+
+import numpy as np
+import pytest
+
+from app.scene_hub import hub
+from screwzmp import scenes
+from screwzmp.geometry.wrench import Wrench
+from tests.conftest import screenshot
+
+pytestmark = pytest.mark.browser
+
+# seed 001 Fig. 2: |F| = 35 N, |M| = 2.4 Nm along the axis, lambda = -0.07 m (M against F)
+FIG2 = Wrench(force=[0.0, 0.0, 35.0], moment=[0.0, 0.0, -2.4])
+SCALE = scenes.Scale(newton=0.02, newton_metre=0.25, width=0.03)
+
+
+def _pixels(path) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(path).convert("RGB"), dtype=int)
+
+
+def _reddish(img: np.ndarray) -> int:
+    """Pixels of the wrench colour family (red clearly above green and blue)."""
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return int(np.sum((r > 120) & (r > g + 50) & (r > b + 50)))
+
+
+def _purplish(img: np.ndarray) -> int:
+    """Pixels of the pure-moment colour (0x9467BD: red and blue above green)."""
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return int(np.sum((b > g + 40) & (r > g + 20)))
+
+
+def _open(page, pid: str):
+    page.goto(f"/scene-test?page={pid}")
+    page.wait_for_function("() => window.scene && window.scene.connected", timeout=15000)
+
+
+def _applied(page) -> int:
+    return page.evaluate("() => window.scene.applied")
+
+
+def _wait_applied(page, n: int, timeout=15000) -> float:
+    return page.evaluate(f"() => window.scene.whenApplied({n})")
+
+
+def _fig1b(pid: str) -> int:
+    cmds = (scenes.viewer_style(grid=True)
+            + scenes.wrench_glyph("wrench", FIG2, SCALE)
+            + scenes.camera_look_at([1.1, -1.3, 0.55], [0.0, 0.0, 0.2]))
+    return hub.send(pid, cmds)
+
+
+def test_canvas_draws_the_wrench_glyph(page):
+    pid = "t" + uuid.uuid4().hex[:12]
+    _open(page, pid)
+    before = _pixels(screenshot(page, "scene_empty"))
+    base = _applied(page)
+    n = _fig1b(pid)
+    _wait_applied(page, base + n)
+    img = _pixels(screenshot(page, "scene_fig1b_wrench"))
+    assert _reddish(img) > 500, "the wrench glyph is not drawn"
+    assert np.mean(np.any(img != before, axis=-1)) > 0.01
+    assert page.console_errors == []
+
+
+def test_two_pages_keep_separate_scenes(browser, live_server):
+    ctx = browser.new_context(viewport={"width": 800, "height": 600}, base_url=live_server)
+    try:
+        a, b = ctx.new_page(), ctx.new_page()
+        pa, pb = "a" + uuid.uuid4().hex[:10], "b" + uuid.uuid4().hex[:10]
+        _open(a, pa)
+        _open(b, pb)
+        base_a, base_b = _applied(a), _applied(b)
+        b_before = _pixels(screenshot(b, "scene_two_pages_b_before"))
+        n = _fig1b(pa)
+        _wait_applied(a, base_a + n)
+        time.sleep(0.3)
+        assert _applied(b) == base_b  # b received nothing
+        img_a = _pixels(screenshot(a, "scene_two_pages_a"))
+        img_b = _pixels(screenshot(b, "scene_two_pages_b"))
+        assert _reddish(img_a) > 300
+        assert np.array_equal(img_b, b_before)  # b's view did not change at all
+        # a pure moment (purple discs) into b only: a keeps its wrench, b shows no red
+        base_a = _applied(a)
+        m = hub.send(pb, scenes.viewer_style() + scenes.pure_moment_glyph("m", [0, 0, 2.0], scale=SCALE)
+                     + scenes.camera_look_at([1.0, -1.0, 0.6], [0, 0, 0]))
+        _wait_applied(b, base_b + m)
+        img_b = _pixels(screenshot(b, "scene_two_pages_b_moment"))
+        assert _purplish(img_b) > 200 and _reddish(img_b) == 0
+        assert _applied(a) == base_a
+        assert not any(c["path"].startswith("/meshcat/wrench") for c in hub.commands(pb))
+        assert not any(c["path"].startswith("/meshcat/m/") for c in hub.commands(pa))
+    finally:
+        ctx.close()
+
+
+def test_reload_replays_the_scene(page):
+    pid = "r" + uuid.uuid4().hex[:12]
+    _open(page, pid)
+    n = _fig1b(pid)
+    _wait_applied(page, n)
+    first = _pixels(screenshot(page, "scene_before_reload"))
+    page.reload()
+    page.wait_for_function("() => window.scene && window.scene.connected")
+    # the replay: delete /meshcat + the stored state
+    stored = len(hub.commands(pid))
+    _wait_applied(page, 1 + stored)
+    again = _pixels(screenshot(page, "scene_after_reload"))
+    assert _reddish(again) > 500
+    assert np.mean(np.abs(again - first)) < 2.0  # same picture
+
+
+def test_command_to_drawn_latency(page):
+    """Control move -> updated scene: a REST call that redraws the glyph, timed in the page
+    until the frame after the last command is drawn. Printed, not asserted."""
+    pid = "l" + uuid.uuid4().hex[:12]
+    _open(page, pid)
+    n = _fig1b(pid)
+    _wait_applied(page, n)
+    times = page.evaluate(
+        """async (pid) => {
+            const out = [];
+            for (let i = 0; i < 15; i++) {
+                const m = 2.4 * (1 + i / 10);
+                const before = window.scene.applied;
+                const t0 = performance.now();
+                const r = await fetch(`/api/scene/${pid}/wrench`, {method: "POST",
+                    headers: {"content-type": "application/json"},
+                    body: JSON.stringify({force: [0, 0, 35], moment: [0, 0, -m], path: "wrench",
+                                          scale: {newton: 0.02, newton_metre: 0.25, width: 0.03}})});
+                const sent = (await r.json()).messages;
+                const t1 = await window.scene.whenApplied(before + sent);
+                out.push(t1 - t0);
+            }
+            return out;
+        }""",
+        pid,
+    )
+    times = np.array(times)
+    print(f"\nscene latency (REST call -> frame drawn), ms: median {np.median(times):.1f}, "
+          f"p95 {np.percentile(times, 95):.1f}, max {times.max():.1f} over {len(times)}")
+    screenshot(page, "scene_after_latency")
+    assert page.console_errors == []
