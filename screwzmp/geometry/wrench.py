@@ -150,11 +150,12 @@ class Wrench:
 
     @property
     def is_pure_force(self) -> bool:
-        """Non-zero force with zero pitch, f·m = 0 (relative ``TOL``), seed 001 eq. 3."""
+        """Non-zero force with zero pitch, f·m = 0 (to ``TOL``), seed 001 eq. 3."""
         nf = float(np.linalg.norm(self.force))
         if nf <= FORCE_ATOL:
             return False
-        return abs(float(self.force @ self.moment)) <= TOL * nf * float(np.linalg.norm(self.moment)) + 0.0
+        # |λ| ≤ TOL·max(1 m, |m|/|f|): relative to the wrench's own lever, at least 1 m
+        return abs(float(self.force @ self.moment)) <= TOL * nf * max(nf, float(np.linalg.norm(self.moment)))
 
     @property
     def kind(self) -> str:
