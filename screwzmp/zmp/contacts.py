@@ -205,7 +205,7 @@ def pressure_cop_grid(xs: Any, ys: Any, pressure: Any, height: float = 0.0) -> n
     """CoP of pressures sampled on a grid (batch): ``pressure`` (..., len(xs), len(ys)) → (..., 3).
 
     Composite Simpson rule (``scipy.integrate.simpson``) on each axis: error O(h⁴) for smooth
-    pressures (h the grid step); exact for pressures polynomial of degree ≤ 3 in each variable.
+    pressures (h the grid step); exact for pressures polynomial of degree ≤ 2 in each variable (the moment integrands are then cubic).
     """
     from scipy.integrate import simpson
 

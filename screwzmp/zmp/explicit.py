@@ -106,18 +106,19 @@ def zmp_many(
     d = a - o  # moment about o: m_o = m + (a − o) × f
     if np.any(d):
         m = m + np.cross(np.broadcast_to(d, f.shape), f)
-    if np.array_equal(nrm, _Z):
-        fn = fz
-        cx, cy = -m[:, 1], m[:, 0]
-        out = np.empty_like(f)
-        np.divide(cx, fn, out=out[:, 0])
-        np.divide(cy, fn, out=out[:, 1])
-        out[:, 2] = 0.0
-        if np.any(o):
-            out += o
-    else:
-        fn = f @ nrm
-        out = np.cross(nrm, m) / fn[:, None] + o
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if np.array_equal(nrm, _Z):  # eq. 15 directly (the ground frame is the world's)
+            fn = fz
+            out = np.empty_like(f)
+            np.divide(m[:, 1], fn, out=out[:, 0])
+            np.negative(out[:, 0], out=out[:, 0])
+            np.divide(m[:, 0], fn, out=out[:, 1])
+            out[:, 2] = 0.0
+            if np.any(o):
+                out += o
+        else:
+            fn = f @ nrm
+            out = np.cross(nrm, m) / fn[:, None] + o
 
     ok = fn > tol * np.sqrt(fx * fx + fy * fy + fz * fz)
     if not ok.all():
