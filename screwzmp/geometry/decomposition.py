@@ -112,7 +112,9 @@ class Decomposition:
 
 # -- helpers ------------------------------------------------------------------------------
 def _fail(message: str, condition: str, **values: Any) -> DecompositionError:
-    return DecompositionError(message, condition=condition, **values)
+    err = DecompositionError(message, condition=condition, **values)
+    err.values["condition"] = condition  # so that the app's 422 body names it too
+    return err
 
 
 def _in_frame(x: AxisLike, w: Wrench) -> AxisLike:

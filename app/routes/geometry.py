@@ -1,0 +1,268 @@
+"""Geometry and ZMP routes (seed 001 screws/wrenches/decompositions; every ZMP formula).
+
+Units SI. Every wrench in a request is ``force`` (N) and ``moment`` (N·m) about ``point``
+(default the world origin), world axes. 6-vectors in answers state their order.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal, Optional, Union
+
+import numpy as np
+import pinocchio as pin
+from fastapi import APIRouter, File, Query, UploadFile
+from pydantic import Field
+
+from app.jsonresp import NumpyJSONResponse
+from app.schemas import Finite, Strict, Vec3
+from screwzmp.errors import InvalidInputError, RecordingFormatError
+from screwzmp.geometry import RULES, Line, Plane, Screw, Wrench
+from screwzmp.zmp import (
+    HUMAN_LAYOUT,
+    SOLE,
+    SensorLayout,
+    bundled_recording,
+    construct_zmp,
+    double_support_zmp,
+    explicit_zmp,
+    load_recording,
+    sensor_cop,
+    three_sensor_zmp,
+    zmp_from_contacts,
+)
+
+router = APIRouter(tags=["geometry"])
+
+_ORIGIN = [0.0, 0.0, 0.0]
+MAX_UPLOAD = 20 * 1024 * 1024
+
+
+# -- request bodies ---------------------------------------------------------------------------
+class WrenchIn(Strict):
+    force: Vec3 = Field(description="force f (N), world axes")
+    moment: Vec3 = Field(description="moment m (N·m) about `point`, world axes")
+    point: Vec3 = Field(default=_ORIGIN, description="the point the moment is about (m)")
+
+    def wrench(self) -> Wrench:
+        """The wrench in world coordinates (moment about the world origin)."""
+        f = np.asarray(self.force)
+        return Wrench(f, np.asarray(self.moment) + np.cross(self.point, f))
+
+
+class GroundIn(Strict):
+    point: Vec3 = Field(default=_ORIGIN, description="a point of the ground plane (m)")
+    normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
+
+    def plane(self) -> Plane:
+        return Plane(self.point, self.normal)
+
+
+class ZmpIn(WrenchIn):
+    ground: GroundIn = Field(default_factory=GroundIn)
+
+
+class ContactIn(Strict):
+    point: Vec3
+    force: Vec3
+    moment: Vec3 = Field(default=_ORIGIN, description="moment measured at the contact point")
+
+
+class ContactsIn(Strict):
+    contacts: list[ContactIn] = Field(min_length=1, max_length=10000)
+    height: Finite = Field(default=0.0, description="the ZMP height p_z (m)")
+
+
+class AxisIn(Strict):
+    point: Vec3 = Field(default=_ORIGIN, description="a point on the axis (m)")
+    direction: Vec3 = Field(description="axis direction (its sign is the intensity's reference)")
+    pitch: Union[Finite, Literal["inf"], None] = Field(
+        default=None,
+        description='pitch λ (m); "inf" for a pure moment; omitted: the rule\'s own (0 for a '
+        "force axis, inf for a moment axis)",
+    )
+
+    def axis(self) -> Union[Line, Screw]:
+        if self.pitch is None:
+            return Line(self.point, self.direction)
+        lam = math.inf if self.pitch == "inf" else float(self.pitch)
+        return Screw(self.direction, self.point, lam)
+
+
+class DecomposeIn(WrenchIn):
+    rule: Literal["DEC1", "DEC2", "DEC3", "theorem1", "theorem2", "theorem3", "general"]
+    axes: list[AxisIn] = Field(min_length=2, max_length=2, description="the two target screws/axes")
+
+
+class SensorIn(Strict):
+    force: Vec3 = Field(description="F (N) in sensor axes")
+    moment: Vec3 = Field(description="M (N·m) about the sensor origin, sensor axes")
+    dz: Finite = Field(default=0.0, description="sensor origin above the surface along its z (m)")
+
+
+class SensorBatchIn(Strict):
+    forces: list[Vec3] = Field(min_length=1, max_length=200000)
+    moments: list[Vec3] = Field(min_length=1, max_length=200000)
+    dz: Finite = 0.0
+
+
+class LayoutIn(Strict):
+    d1: Finite = Field(default=HUMAN_LAYOUT.d1, gt=0)
+    d2: Finite = Field(default=HUMAN_LAYOUT.d2, gt=0)
+    s: Finite = Field(default=HUMAN_LAYOUT.s, gt=0)
+
+
+class ThreeSensorsIn(Strict):
+    R_A: Finite = Field(ge=0)
+    R_B: Finite = Field(ge=0)
+    R_C: Finite = Field(ge=0)
+    layout: LayoutIn = Field(default_factory=LayoutIn)
+
+
+class FootIn(Strict):
+    point: Vec3
+    force: Vec3
+
+
+class DoubleSupportIn(Strict):
+    right: FootIn
+    left: FootIn
+
+
+# -- helpers ----------------------------------------------------------------------------------
+def _screw_dict(w: Wrench):
+    s = w.screw()
+    return {
+        "axis_point": s.r,
+        "axis_direction": s.omega,
+        "pitch": None if s.is_pure_moment else s.pitch,
+        "pure_moment": s.is_pure_moment,
+        "intensity": w.intensity,
+        "pseudo_intensity": w.pseudo_intensity,
+        "kind": w.kind,
+        "plucker": w.plucker(),
+        "plucker_order": "(m; f): moment about the world origin first, then force",
+    }
+
+
+# -- routes -----------------------------------------------------------------------------------
+@router.post("/api/screw")
+def screw(body: WrenchIn):
+    """The screw (axis point closest to the origin, unit direction along f, pitch λ; λ = ∞ is
+    answered as ``pitch: null, pure_moment: true``), intensity v = |f|, pseudo-intensity v* of
+    a pure moment, and the Plücker coordinates ``(m; f)`` about the world origin."""
+    return NumpyJSONResponse(_screw_dict(body.wrench()))
+
+
+@router.post("/api/zmp")
+async def zmp(body: ZmpIn):
+    """The ZMP of a ground reaction wrench on a ground plane of any orientation: seed 001's
+    graphical construction (every step) and eq. 15, which must agree; ``moment_at_zmp`` is the
+    wrench's moment about the ZMP (normal to the ground)."""
+    w, g = body.wrench(), body.ground.plane()
+    c = construct_zmp(w, g)
+    return NumpyJSONResponse({
+        "zmp": c.zmp,
+        "explicit_zmp": explicit_zmp(w, g),
+        "construction": c.to_dict(),
+        "moment_at_zmp": c.moment_at_zmp,
+    })
+
+
+@router.post("/api/zmp/contacts")
+def zmp_contacts(body: ContactsIn):
+    """Seed 002 (A), (B): the ZMP at height p_z from N forces and moments measured at points."""
+    P = np.array([c.point for c in body.contacts])
+    F = np.array([c.force for c in body.contacts])
+    T = np.array([c.moment for c in body.contacts])
+    return NumpyJSONResponse({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)})
+
+
+@router.post("/api/zmp/double-support")
+def zmp_double_support(body: DoubleSupportIn):
+    """Seed 002's double-support formula (no contact moments, both feet at one height)."""
+    return NumpyJSONResponse({"zmp": double_support_zmp(body.right.point, body.right.force, body.left.point, body.left.force)})
+
+
+@router.post("/api/zmp/sensor")
+def zmp_sensor(body: SensorIn):
+    """CoP of a 6-axis sensor / force plate in sensor axes: COPx = (−My − Fx·dz)/Fz,
+    COPy = (Mx − Fy·dz)/Fz, COPz = −dz."""
+    return NumpyJSONResponse({"cop": sensor_cop(body.force, body.moment, dz=body.dz)})
+
+
+@router.post("/api/zmp/sensor/batch")
+def zmp_sensor_batch(body: SensorBatchIn):
+    """Batch form of ``/api/zmp/sensor``; samples with |Fz| ≤ 1 N are ``null``."""
+    if len(body.forces) != len(body.moments):
+        raise InvalidInputError("forces and moments must have the same number of rows")
+    return NumpyJSONResponse({"cop": sensor_cop(body.forces, body.moments, dz=body.dz, min_fz=1.0, invalid="nan")})
+
+
+@router.post("/api/zmp/three-sensors")
+def zmp_three_sensors(body: ThreeSensorsIn):
+    """Seed 000 eq. 27.39: the ZMP (sole frame, origin at the nominal point 0) from the vertical
+    forces of sensors A (heel, x = −d2), B and C (front, x = d1, y = ±s)."""
+    L = SensorLayout(body.layout.d1, body.layout.d2, body.layout.s)
+    return NumpyJSONResponse({
+        "zmp": three_sensor_zmp(body.R_A, body.R_B, body.R_C, L),
+        "sensors": {"A": L.positions()[0], "B": L.positions()[1], "C": L.positions()[2]},
+        "sole": SOLE,
+    })
+
+
+@router.post("/api/decompose")
+def decompose(body: DecomposeIn):
+    """Decompose the wrench onto two axes/screws with a rule of seed 001 §IV (``rule``): DEC1,
+    DEC2, DEC3, theorem1, theorem2, theorem3 or the general linear solve. Infeasible → 422 with
+    ``values.condition`` naming the failed condition."""
+    w = body.wrench()
+    a1, a2 = (a.axis() for a in body.axes)
+    if body.rule in ("theorem2", "general"):
+        a1, a2 = (a if isinstance(a, Screw) else Screw.on_axis(a, 0.0) for a in (a1, a2))
+    if body.rule in ("DEC2", "DEC3", "theorem1", "theorem3") and isinstance(a2, Line):
+        a2 = Screw.on_axis(a2, math.inf)
+    return NumpyJSONResponse(RULES[body.rule](w, a1, a2).to_dict())
+
+
+def _cop_answer(rec, dz: float, step: int):
+    cop = rec.cop(dz=dz)
+    out = {
+        "n": len(rec),
+        "rate_hz": rec.rate_hz,
+        "source": rec.source if rec.source not in ("upload", "text") else rec.source,
+        "time": None if rec.time is None else rec.time[::step],
+        "cop": cop[::step, :2],
+        "dz": dz,
+    }
+    if rec.cop_lab is not None:
+        d = cop[:, :2] - rec.cop_lab
+        out["cop_lab"] = rec.cop_lab[::step]
+        out["max_difference"] = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else None
+    return out
+
+
+@router.post("/api/recordings/cop")
+def recording_cop(
+    file: UploadFile = File(..., description="tab-separated (BDS) or CSV with Fx..Mz columns"),
+    dz: float = Query(0.0, description="sensor origin above the surface along its z (m)"),
+    step: int = Query(1, ge=1, le=1000, description="return every step-th sample"),
+) -> NumpyJSONResponse:
+    """Upload a recording; answer the library's CoP series (m, plate axes) and, if the file has
+    COPx/COPy columns, the lab's and the largest difference."""
+    if not math.isfinite(dz):
+        raise InvalidInputError("dz must be a finite number")
+    data = file.file.read(MAX_UPLOAD + 1)
+    if len(data) > MAX_UPLOAD:
+        raise RecordingFormatError("the file is larger than 20 MB; upload a shorter recording")
+    return NumpyJSONResponse(_cop_answer(load_recording(data, dz=dz), dz, step))
+
+
+@router.get("/api/recordings/bundled/{name}")
+def bundled_cop(
+    name: str,
+    step: int = Query(1, ge=1, le=1000, description="return every step-th sample"),
+) -> NumpyJSONResponse:
+    """The CoP series of a recording shipped with the library (``BDS00001``: quiet standing,
+    Santos & Duarte 2016), next to the lab's own CoP."""
+    return NumpyJSONResponse(_cop_answer(bundled_recording(name), 0.0, step))
