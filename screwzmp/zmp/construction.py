@@ -163,8 +163,14 @@ class ZmpConstructionBatch:
     theta: np.ndarray
 
 
-def _rowdot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("ij,ij->i", a, b)
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Column-wise dot product of (3, N) arrays."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Column-wise a × b of (3, N) arrays (or (3, 1) against (3, N))."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def construct_zmp_many(
@@ -177,7 +183,9 @@ def construct_zmp_many(
 ) -> ZmpConstructionBatch:
     """Vectorised :func:`construct_zmp` for (N, 3) forces and moments (about ``about``).
 
-    Computed relative to the ground point ``o`` (better conditioned far from the origin).
+    Computed relative to the ground point ``o`` (better conditioned far from the origin), with
+    the closed forms of the module docstring and ``l = −(λ / f·n) f × n`` (= f × m'_⊥ / |f|²).
+    Internally works on contiguous (3, N) arrays; the results are (N, 3) views of them.
     """
     if invalid not in ("raise", "nan"):
         raise InvalidInputError('invalid must be "raise" or "nan"', invalid=invalid)
@@ -187,10 +195,15 @@ def construct_zmp_many(
     a = as_batch3(about, "about", n=N)
     g = (Plane.horizontal() if ground is None else ground).in_world()
     o, n = g.point, g.normal
+    nc, oc = n[:, None], o[:, None]
 
-    m_o = m + np.cross(np.broadcast_to(a - o, f.shape), f)
-    nf2 = _rowdot(f, f)
-    fn = f @ n
+    F = np.ascontiguousarray(f.T)
+    Mo = np.ascontiguousarray(m.T)
+    d = (a - o).T
+    if np.any(d):
+        Mo = Mo + _cross(np.broadcast_to(d, F.shape), F)
+    nf2 = _dot(F, F)
+    fn = n[0] * F[0] + n[1] * F[1] + n[2] * F[2]
     ok = fn > tol * np.sqrt(nf2)
     if not ok.all():
         i = int(np.flatnonzero(~ok)[0])
@@ -198,19 +211,23 @@ def construct_zmp_many(
             check_normal_force(float(fn[i]), float(np.sqrt(nf2[i])), tol)
     with np.errstate(divide="ignore", invalid="ignore"):
         inv2 = 1.0 / nf2
-        lam = _rowdot(f, m_o) * inv2
-        r_rel = np.cross(f, m_o) * inv2[:, None]  # axis point relative to o
-        P_rel = r_rel - ((r_rel @ n) / fn)[:, None] * f  # step 1
-        f_n = (nf2 / fn)[:, None] * n  # step 2
-        f_perp = f - f_n
-        m_n = lam[:, None] * f_n
-        m_perp = lam[:, None] * f_perp
-        l = np.cross(f, m_perp) * inv2[:, None]  # step 3
-        P = P_rel + o
+        lam = _dot(F, Mo) * inv2
+        r = _cross(F, Mo)
+        r *= inv2  # axis point relative to o
+        P = r - (_dot(r, np.broadcast_to(nc, r.shape)) / fn) * F  # step 1 (relative to o)
+        f_n = (nf2 / fn) * nc  # step 2
+        f_perp = F - f_n
+        m_n = lam * f_n
+        m_perp = lam * f_perp
+        l = _cross(F, np.broadcast_to(nc, F.shape))  # step 3
+        l *= -lam / fn
+        P += oc
         z = P + l  # step 4
-        theta = np.arctan2(np.linalg.norm(np.cross(f, n), axis=1), fn)
+        theta = np.arctan2(np.sqrt(np.maximum(nf2 - fn * fn, 0.0)), fn)
+        r += oc
+    r, P, f_n, f_perp, m_n, m_perp, l, z = (x.T for x in (r, P, f_n, f_perp, m_n, m_perp, l, z))
     arrays = dict(
-        pitch=lam, axis_point=r_rel + o, P=P, f_n=f_n, f_perp=f_perp, m_n=m_n, m_perp=m_perp,
+        pitch=lam, axis_point=r, P=P, f_n=f_n, f_perp=f_perp, m_n=m_n, m_perp=m_perp,
         l=l, zmp=z, m_bar_n=m_n, theta=theta,
     )
     if not ok.all():
