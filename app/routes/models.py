@@ -1,0 +1,175 @@
+"""Biped model routes: the seed's two mechanisms, their dynamics and the ZMP of their motion.
+
+* ``GET  /api/models`` — the models (name, title, joints, mass, sole).
+* ``GET  /api/models/{name}`` — joints (name, role, parent link, axis, position in the upright
+  reference posture), links (mass, inertia), total mass, sole size, topology MS.
+* ``GET  /api/models/{name}/urdf`` — the URDF text.
+* ``POST /api/models/{name}/zmp`` — ``{"q", "v", "a"}`` (seed numbering q1..qn, radians, rad/s,
+  rad/s²) with optional external wrenches and support → the ZMP, the ground wrench, the CoP or
+  the imaginary ZMP, the balance margin and the unbalanced moment.
+* ``POST /api/models/{name}/zmp/trajectory`` — the same along N samples (arrays (N, n)).
+* ``POST /api/models/{name}/dynamics`` — ``P = H q̈ + h`` (seed eq. 27.27), ``H``, ``h``.
+* ``POST /api/models/{name}/static`` — static balance of a posture (CoM projection in the polygon).
+
+Units SI; world frame: origin on the ground under the stance (right) ankle, x forward, y left,
+z up. Wrong lengths, NaN, unknown models or links answer 422 with a sentence.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Optional, Union
+
+import numpy as np
+from fastapi import APIRouter
+from fastapi.responses import Response
+from pydantic import Field
+
+from app.jsonresp import NumpyJSONResponse
+from app.schemas import Finite, Strict, Vec3
+from screwzmp.geometry import Plane, Wrench
+from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped
+from screwzmp.models.support import static_equilibrium
+
+router = APIRouter(tags=["models"])
+
+_ORIGIN = [0.0, 0.0, 0.0]
+JointVector = list[Finite]
+
+
+class ExternalIn(Strict):
+    link: Union[str, int] = Field(description='the link pushed: "link10", "stance_sole", or a seed link number')
+    force: Vec3 = Field(description="force (N), world axes")
+    moment: Vec3 = Field(default=_ORIGIN, description="moment (N·m) about `point`, world axes")
+    point: Vec3 = Field(default=_ORIGIN, description="point the force acts through (m), world")
+
+    def external(self) -> ExternalWrench:
+        f = np.asarray(self.force)
+        return ExternalWrench(self.link, Wrench(f, np.asarray(self.moment) + np.cross(self.point, f)))
+
+
+class SupportIn(Strict):
+    mode: Literal["single", "double"] = Field(default="single", description="single: the stance sole; "
+                                              "double: convex hull of both soles")
+    swing_sole: Optional[Vec3] = Field(default=None, description="(x, y, yaw) of the swing foot on the "
+                                       "ground [m, m, rad]; default: placed by the configuration q")
+
+
+class GroundIn(Strict):
+    point: Vec3 = Field(default=_ORIGIN)
+    normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
+
+
+class StateIn(Strict):
+    q: JointVector = Field(max_length=64, description="joint angles q1..qn (rad), seed numbering")
+    v: Optional[JointVector] = Field(default=None, max_length=64, description="joint velocities (rad/s); default 0")
+    a: Optional[JointVector] = Field(default=None, max_length=64, description="joint accelerations (rad/s²); default 0")
+    external: list[ExternalIn] = Field(default_factory=list, max_length=32,
+                                       description="external wrenches on links (a push, wires)")
+
+
+class ZmpStateIn(StateIn):
+    support: SupportIn = Field(default_factory=SupportIn)
+    ground: Optional[GroundIn] = Field(default=None, description="default: the floor z = 0 (support "
+                                       "analysis only on the floor)")
+
+
+class TrajectoryIn(Strict):
+    q: list[JointVector] = Field(min_length=1, max_length=20000, description="(N, n) joint angles (rad)")
+    v: Optional[list[JointVector]] = Field(default=None, max_length=20000)
+    a: Optional[list[JointVector]] = Field(default=None, max_length=20000)
+
+
+class PostureIn(Strict):
+    q: JointVector = Field(max_length=64)
+    support: SupportIn = Field(default_factory=SupportIn)
+
+
+def _array(x, b, what):
+    """A ragged list of lists becomes a clear 422 instead of a numpy error."""
+    if x is None:
+        return None
+    lengths = {len(r) for r in x}
+    if len(lengths) != 1:
+        from screwzmp.errors import InvalidInputError
+
+        raise InvalidInputError(f"every row of {what} must have {b.n} numbers (one per joint)",
+                                row_lengths=sorted(lengths))
+    return np.asarray(x, dtype=float)
+
+
+@router.get("/api/models")
+def list_models():
+    """The seed's biped models."""
+    out = []
+    for name in BIPED_NAMES:
+        b = load_biped(name)
+        out.append({"name": name, "title": b.table.title, "n": b.n, "joint_names": list(b.joint_names),
+                    "total_mass": b.total_mass, "sole": b.sole, "roles": b.roles,
+                    "url": f"/api/models/{name}"})
+    return NumpyJSONResponse({"models": out})
+
+
+@router.get("/api/models/{name}")
+def get_model(name: str):
+    """Joints, links, mass, sole and topology of one model."""
+    return NumpyJSONResponse(load_biped(name).describe())
+
+
+@router.get("/api/models/{name}/urdf", response_class=Response)
+def get_urdf(name: str) -> Response:
+    """The model's URDF (generated from the seed table)."""
+    from screwzmp.models.urdf import urdf_text
+
+    b = load_biped(name)
+    return Response(urdf_text(b.table), media_type="application/xml")
+
+
+@router.post("/api/models/{name}/zmp")
+def model_zmp(name: str, body: ZmpStateIn):
+    """The ZMP of the mechanism in the state (q, v, a) (seed eqs. 27.2-27.7) and its support
+    analysis: inside → CoP = ZMP; outside → imaginary ZMP, CoP on the nearest edge,
+    unbalanced moment R_z·d."""
+    b = load_biped(name)
+    ground = None if body.ground is None else Plane(body.ground.point, body.ground.normal)
+    r = b.zmp(body.q, body.v, body.a, ground=ground,
+              external=[e.external() for e in body.external] or None,
+              support=body.support.mode, swing_sole=body.support.swing_sole)
+    out = r.to_dict()
+    out["model"] = name
+    return NumpyJSONResponse(out)
+
+
+@router.post("/api/models/{name}/zmp/trajectory")
+def model_zmp_trajectory(name: str, body: TrajectoryIn):
+    """ZMPs along a trajectory ((N, n) arrays), single support; samples without a ZMP (the
+    ground would pull) are null with valid = false."""
+    b = load_biped(name)
+    Q = _array(body.q, b, "q")
+    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"))
+    return NumpyJSONResponse({"model": name, "zmp": r.zmp, "valid": r.valid, "normal_force": r.normal_force,
+            "forces": r.forces, "moments": r.moments, "margin": r.margin, "inside": r.inside,
+            "cop": r.cop, "unbalanced_moment": r.unbalanced_moment,
+            "support": r.support.to_dict() if r.support is not None else None})
+
+
+@router.post("/api/models/{name}/dynamics")
+def model_dynamics(name: str, body: StateIn):
+    """Seed eq. 27.27: P = H(q) q̈ + h(q, q̇) in the seed numbering (P[0:2]: unpowered joints)."""
+    b = load_biped(name)
+    ext = [e.external() for e in body.external] or None
+    P = b.inverse_dynamics(body.q, body.v, body.a, external=ext)
+    v = np.zeros(b.n) if body.v is None else body.v
+    w = b.ground_wrench(body.q, body.v, body.a, external=ext)
+    return NumpyJSONResponse({"model": name, "P": P, "H": b.mass_matrix(body.q), "h": b.bias(body.q, v),
+            "powered": b.powered, "unpowered_torques": P[~b.powered],
+            "ground_wrench": {"force": w.force, "moment": w.moment}})
+
+
+@router.post("/api/models/{name}/static")
+def model_static(name: str, body: PostureIn):
+    """Static balance of a frozen posture: the CoM's vertical projection in the support polygon."""
+    b = load_biped(name)
+    s = static_equilibrium(b, body.q, mode=body.support.mode, swing_sole=body.support.swing_sole)
+    out = s.to_dict()
+    out["model"] = name
+    return NumpyJSONResponse(out)
