@@ -127,3 +127,17 @@ def test_frames_do_not_mix_silently():
 def test_bad_input(bad):
     with pytest.raises(InvalidInputError):
         Wrench(bad, [0, 0, 0])
+
+
+@S
+@given(wrenches(), frames(), frames(), vec3(2.0))
+def test_frame_tagged_points(w, A, B, p):
+    from screwzmp.geometry import Point
+
+    P = Point(p, frame=A)
+    # the moment about a tagged point does not depend on the frames of the wrench or the point
+    expected = w.moment_about(P.in_world().coords)
+    assert rel_close(B.rotation @ w.expressed_in(B).moment_about(P), expected, scale=10)
+    assert P.expressed_in(B).isclose(P)
+    with pytest.raises(FrameMismatchError):
+        _ = P - Point(p)

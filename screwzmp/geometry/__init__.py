@@ -21,6 +21,7 @@ from screwzmp.geometry.decomposition import (
 from screwzmp.geometry.frames import Frame, as_frame, frame_from, same_frame
 from screwzmp.geometry.line import Line
 from screwzmp.geometry.plane import Plane, tangent_basis
+from screwzmp.geometry.point import Point
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.twist import Twist
 from screwzmp.geometry.wrench import Wrench
@@ -39,6 +40,7 @@ __all__ = [
     "Frame",
     "Line",
     "Plane",
+    "Point",
     "Screw",
     "Twist",
     "Wrench",

@@ -73,7 +73,15 @@ class Wrench:
 
     # -- moments and frames -------------------------------------------------------------
     def moment_about(self, point: Any) -> np.ndarray:
-        """The moment about ``point`` (coordinates in this wrench's frame): ``m + (o − p) × f``."""
+        """The moment about ``point``: ``m + (o − p) × f`` (o = this frame's origin).
+
+        ``point``: coordinates in this wrench's frame, or a :class:`~screwzmp.geometry.point.Point`
+        in any frame (converted). The result is along this wrench's frame axes.
+        """
+        from screwzmp.geometry.point import Point
+
+        if isinstance(point, Point):
+            point = point.expressed_in(self.frame).coords
         p = as_vec3(point, "point")
         return self.moment - np.cross(p, self.force)
 
