@@ -106,18 +106,25 @@ def minimal_time(dq, dq_dot, omega):
     om = _omega(omega)
     sig = _side(a, b, om)
     rad = np.maximum(sig * a / om + b * b / (2 * om * om), 0.0)
+    rad = np.where(_on_curve(a, b, om), 0.0, rad)
     return np.where(sig == 0, 0.0, sig * b / om + 2.0 * np.sqrt(rad))
 
 
+def _on_curve(a, b, om) -> np.ndarray:
+    s = -b * np.abs(b) / (2.0 * om)
+    return np.abs(a - s) <= 1e-12 * (np.abs(a) + np.abs(s) + 1e-300)
+
+
 def switch_time(dq, dq_dot, omega):
-    """The time (s) at which the time-optimal control switches sign (0 if it starts on the
-    switching curve, where it never switches)."""
+    """The time (s) at which the time-optimal trajectory reaches the switching curve and the
+    control changes sign; 0 if it starts on the curve (no switch at all)."""
     a = _finite("dq", dq)
     b = _finite("dq_dot", dq_dot)
     om = _omega(omega)
     sig = _side(a, b, om)
     rad = np.maximum(sig * a / om + b * b / (2 * om * om), 0.0)
-    return np.where(sig == 0, 0.0, np.maximum(sig * b / om + np.sqrt(rad), 0.0))
+    ts = np.maximum(sig * b / om + np.sqrt(rad), 0.0)
+    return np.where((sig == 0) | _on_curve(a, b, om), 0.0, ts)
 
 
 @dataclass(frozen=True)
@@ -168,6 +175,8 @@ def time_optimal_trajectory(alpha: float, beta: float, omega: float, n: int = 20
         raise InvalidInputError("t_end must not be negative", t_end=t_end)
     t = np.linspace(0.0, t_end, n)
     u1, u2 = -sig * om, sig * om
+    if bool(_on_curve(a, b, om)):
+        u2 = u1  # already on the curve: one braking arc, no switch
     # state at the switch
     q_s = a + b * ts + 0.5 * u1 * ts**2
     v_s = b + u1 * ts
@@ -202,12 +211,18 @@ def proximate_time_optimal_control(dq, dq_dot, omega, bandwidth: float = 25.0,
     a = _finite("dq", dq)
     b = _finite("dq_dot", dq_dot)
     om = _omega(omega)
-    if not (0 < margin <= 1) or not (np.isfinite(bandwidth) and bandwidth > 0):
+    bandwidth = np.asarray(bandwidth, dtype=float)
+    if not (0 < margin <= 1) or not np.all(np.isfinite(bandwidth) & (bandwidth > 0)):
         raise InvalidInputError("the proximate law needs 0 < margin ≤ 1 and a positive bandwidth",
                                 margin=margin, bandwidth=bandwidth)
-    kp = bandwidth**2
+    return _proximate(a, b, om, bandwidth, margin)
+
+
+def _proximate(a, b, om, bandwidth, margin=0.9):
+    """The proximate law without input checks (the simulation's inner loop)."""
+    kp = bandwidth * bandwidth
     kv = np.sqrt(2 * kp / margin)
-    y_l = om / kp
-    far = -np.sign(a) * (np.sqrt(2 * margin * om * np.abs(a)) - om / kv)
-    v_ref = np.where(np.abs(a) <= y_l, -(kp / kv) * a, far)
+    absa = np.abs(a)
+    far = -np.sign(a) * (np.sqrt(2 * margin * om * absa) - om / kv)
+    v_ref = np.where(absa <= om / kp, -(kp / kv) * a, far)
     return np.clip(kv * (v_ref - b), -om, om)

@@ -106,11 +106,12 @@ def two_body_model(axis, joint_point, mass, com, inertia_about_com, zmp_point) -
         raise InvalidInputError("the upper body's mass must be positive", mass=mass)
     r_kc = c - pk
     r_ok = pk - o
-    perp = np.eye(3) - np.outer(a, a)
-    rkc_p, rok_p = perp @ r_kc, perp @ r_ok
-    ell, L = float(np.linalg.norm(rkc_p)), float(np.linalg.norm(rok_p))
-    J = float(a @ Ic @ a + m * (rkc_p @ rkc_p))  # parallel axes: J_k* = J_C + m ℓ²
-    kappa = float(m * (rok_p @ rkc_p))
+    rkc_p = r_kc - (r_kc @ a) * a   # components in the plane normal to the axis
+    rok_p = r_ok - (r_ok @ a) * a
+    ell2, L2 = float(rkc_p @ rkc_p), float(rok_p @ rok_p)
+    ell, L = ell2**0.5, L2**0.5
+    J = float(a @ Ic @ a) + m * ell2  # parallel axes: J_k* = J_C + m ℓ²
+    kappa = m * float(rok_p @ rkc_p)
     cos_pa = kappa / (m * ell * L) if ell * L > 1e-15 else 1.0
     return TwoBodyModel(m, J, ell, L, cos_pa, kappa, a, pk, c, o)
 

@@ -1,0 +1,132 @@
+"""A simple smooth nominal half-step of the 20-link biped for the control example (27.3.3).
+
+The seed synthesises its nominal with the prescribed-synergy method (section 27.2); the gait
+synthesis of this library (``screwzmp.synthesis``) works on the 14-link model. For the control
+example we need only *a* dynamically balanced single-support half-step of the 20-link model, so
+we state a simple one (it is a choice, not the seed's):
+
+* **Frontal plane, constant.** The stance leg leans sideways by γ at the frontal ankle (q3 = -γ)
+  and the pelvis is levelled again at the frontal hip (q8 = +γ), so that the whole body's mass
+  centre stands over the middle of the stance sole (γ is solved for: γ ≈ -0.17 rad, the
+  stance leg leans to the right, q3 ≈ +0.17). The other
+  joints the seed leaves out of its subsystem modelling (hip rotations q7, q10, swing frontal
+  q9, q14, arms q17-q20) stay at 0.
+* **Sagittal plane, smooth.** Over the half-step T the hip travels from behind the ankle to in
+  front of it like an inverted pendulum, ``x_h(t) = p + X sinh((t - T/2)/τ)/sinh(T/2τ)`` with
+  τ = sqrt(z_h/g) and p the middle of the sole, so the ZMP stays near p; the stance knee is
+  slightly flexed (constant), the pelvis and trunk stay upright (q6 = -(q4 + q5), q15 = 0); the
+  swing thigh swings from behind to in front with a cosine profile, the swing knee flexes
+  (clearance) and the swing foot stays level.
+
+Angles follow :mod:`screwzmp.models.biped` (q4 > 0: shank leans back; q6 > 0: hip extension;
+q11 > 0: swing thigh backwards; q12 > 0 knee flexion; q15 > 0 trunk leans back). All joint
+trajectories are analytic, with exact velocities and accelerations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from screwzmp.errors import InvalidInputError
+
+__all__ = ["NominalHalfStep", "nominal_half_step"]
+
+_G = 9.81
+
+
+@dataclass(frozen=True)
+class NominalHalfStep:
+    """The nominal: ``T`` (s) and the parameters; :meth:`__call__` gives (q, v, a) in the seed
+    order (N, 20) for times ``t`` (N,)."""
+
+    T: float
+    gamma: float          # frontal lean of the stance leg (rad)
+    p: float              # point the hip swings over, x (m), ahead of the ankle
+    X: float              # half travel of the hip (m)
+    knee: float           # constant stance knee flexion (rad)
+    swing: float          # swing thigh amplitude (rad)
+    swing_knee: float     # swing knee flexion (base, rad)
+    swing_knee_bump: float  # extra swing knee flexion at mid swing (rad)
+    leg: float = 0.86     # ankle-to-hip length of the stance leg (m), Table 27.2
+    n: int = 20
+
+    def __call__(self, t):
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        N = t.shape[0]
+        q = np.zeros((N, self.n))
+        v = np.zeros_like(q)
+        a = np.zeros_like(q)
+        T = self.T
+        # frontal, constant
+        q[:, 2] = -self.gamma
+        q[:, 7] = self.gamma
+        # stance leg: hip abscissa x_h(t), sinh profile (inverted pendulum about p)
+        zh = self.leg * np.cos(self.gamma)
+        tau = np.sqrt(zh / _G)
+        s = (t - T / 2) / tau
+        S = np.sinh(T / (2 * tau))
+        xh = self.p + self.X * np.sinh(s) / S
+        xh_d = self.X * np.cosh(s) / (S * tau)
+        xh_dd = self.X * np.sinh(s) / (S * tau**2)
+        # the leg is a straight segment of length L' (knee flexion shortens it slightly; keep the
+        # shank angle as the leg angle minus half the knee flexion)
+        Lp = self.leg * np.cos(self.knee / 2) * np.cos(self.gamma)
+        u = xh / Lp
+        th = np.arcsin(u)             # leg leans forward by th: shank leans back by -th
+        c = np.sqrt(1 - u * u)
+        th_d = xh_d / (Lp * c)
+        th_dd = xh_dd / (Lp * c) + (u / c) * th_d**2   # d/dt of xh_d / (Lp c)
+        # the knee (flexed by `knee`) lies ahead of the ankle-hip line: shank back-angle
+        # -th - knee/2, thigh back-angle q4 + q5 = -th + knee/2
+        q[:, 3], v[:, 3], a[:, 3] = -th - self.knee / 2, -th_d, -th_dd
+        q[:, 4] = self.knee
+        q[:, 5], v[:, 5], a[:, 5] = -(q[:, 3] + q[:, 4]), th_d, th_dd
+        # swing leg: thigh from +swing (behind) to -swing (in front), cosine profile
+        w = np.pi / T
+        q[:, 10] = self.swing * np.cos(w * t)
+        v[:, 10] = -self.swing * w * np.sin(w * t)
+        a[:, 10] = -self.swing * w * w * np.cos(w * t)
+        q[:, 11] = self.swing_knee + self.swing_knee_bump * np.sin(w * t) ** 2
+        v[:, 11] = self.swing_knee_bump * w * np.sin(2 * w * t)
+        a[:, 11] = 2 * self.swing_knee_bump * w * w * np.cos(2 * w * t)
+        q[:, 12], v[:, 12], a[:, 12] = -(q[:, 10] + q[:, 11]), -(v[:, 10] + v[:, 11]), -(a[:, 10] + a[:, 11])
+        return q, v, a
+
+
+@lru_cache(maxsize=16)
+def nominal_half_step(T: float = 0.75, X: float = 0.08, swing: float = 0.3) -> NominalHalfStep:
+    """The nominal half-step of duration ``T`` (s): hip travel ±``X`` (m) about the middle of the
+    stance sole, swing thigh ±``swing`` (rad). γ and the hip's mid-point p are solved so that
+    the nominal ZMP is, on average over the half-step, at the middle of the sole. Cached."""
+    from screwzmp.models import load_biped
+
+    for name, val, lo, hi in (("T", T, 0.2, 3.0), ("X", X, 0.0, 0.15), ("swing", swing, 0.0, 0.6)):
+        if not (np.isfinite(val) and lo <= val <= hi):
+            raise InvalidInputError(f"the nominal half-step needs {lo} ≤ {name} ≤ {hi}", **{name: val})
+    b = load_biped("vukobratovic20")
+    sole = b.sole
+    centre = 0.5 * (sole["toe"] - sole["heel"])  # middle of the sole, x (m) ahead of the ankle
+    t = np.linspace(0.0, T, 31)
+
+    def mean_zmp(gamma: float, p: float) -> np.ndarray:
+        nom = NominalHalfStep(T, gamma, p, X, 0.1, swing, 0.45, 0.3)
+        q, v, a = nom(t)
+        f, m = b.ground_wrench_many(q, v, a)
+        # ZMP on the plane z = 0 from the moment about O: x = -m_y/f_z, y = m_x/f_z
+        return np.array([np.mean(-m[:, 1] / f[:, 2]) - centre, np.mean(m[:, 0] / f[:, 2])])
+
+    x = np.array([0.15, centre])  # (γ, p)
+    for _ in range(12):  # Newton with a finite-difference Jacobian
+        r = mean_zmp(*x)
+        if np.max(np.abs(r)) < 1e-6:
+            break
+        J = np.empty((2, 2))
+        for k in range(2):
+            dx = np.zeros(2)
+            dx[k] = 1e-5
+            J[:, k] = (mean_zmp(*(x + dx)) - r) / 1e-5
+        x = x - np.linalg.solve(J, r)
+    return NominalHalfStep(T, float(x[0]), float(x[1]), X, 0.1, swing, 0.45, 0.3)
