@@ -237,6 +237,14 @@ def get_lesson(slug: str) -> Lesson:
 # rendering
 
 
+def _slider_text(value: float, step: float | None) -> str:
+    import math
+
+    step = step or 0.01
+    dec = max(0, min(4, math.ceil(-math.log10(step) - 1e-9) + (1 if step < 1 and abs(math.log10(step) % 1) > 1e-6 else 0)))
+    return f"{round(value, dec):g}"
+
+
 def _render_control(c) -> str:
     label = render_inline(c.label)
     cid = escape(c.id)
@@ -246,7 +254,7 @@ def _render_control(c) -> str:
         return (
             f'<label class="control slider" data-control="{cid}"><span class="control-label">{label}</span>'
             f'<input type="range" name="{cid}" min="{c.min}" max="{c.max}" step="{c.step}" value="{c.value}">'
-            f'<output>{c.value:g}</output>{unit}{help_html}</label>'
+            f'<output>{_slider_text(c.value, c.step)}</output>{unit}{help_html}</label>'
         )
     if c.kind == "select":
         opts = "".join(
@@ -291,6 +299,17 @@ def render_widget(lesson: Lesson, use: WidgetUse) -> str:
         for g, items in groups.items()
     )
     caption = f'<p class="widget-caption">{render_inline(use.caption)}</p>' if use.caption else ""
+    presets = widget.preset_list(params)
+    if presets:
+        opts = '<option value="">choose an example…</option>' + "".join(
+            f'<option value="{escape(p["id"])}" data-values="{escape(json.dumps(p["values"]))}">'
+            f'{escape(p["label"])}</option>'
+            for p in presets
+        )
+        controls_html = (
+            f'<label class="control preset"><span class="control-label">Example</span>'
+            f'<select name="_preset" class="preset-select">{opts}</select></label>' + controls_html
+        )
     client = f' data-client="/static/js/widgets/{escape(use.type)}.js"' if widget.has_client else ""
     return f"""
 <section class="widget" id="widget-{escape(use.id)}" data-widget="{escape(use.type)}" data-instance="{escape(use.id)}"

@@ -20,6 +20,7 @@ def page(title: str, body: str, *, scripts: tuple[str, ...] = (), body_class: st
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>{escape(title)} · screwzmp</title>
+<link rel="icon" href="data:,">
 <link rel="stylesheet" href="/static/css/course.css">
 {tags}
 </head>

@@ -68,7 +68,8 @@ def lesson_page(slug: str) -> HTMLResponse:
 {render_body(lesson)}
 {nav}
 </article>"""
-    scripts = ("/vendor/plotly.min.js", "/static/js/scene.js", "/static/js/course.js")
+    scripts = ("/vendor/plotly.min.js", "/vendor/meshcat/main.min.js", "/static/js/scene.js",
+               "/static/js/course.js")
     return HTMLResponse(page(lesson.title, body, scripts=scripts, body_class="lesson-page"))
 
 
@@ -168,12 +169,14 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
         partial = getattr(exc, "scene", None)
         if partial:
             out.scene = partial
+    if out.error and error is None:
+        error, kind = out.error, "no_answer"
+    commands = (out.camera if body.seq is None or body.seq <= 1 else []) + out.scene
     pushed = 0
-    if body.page and out.scene:
+    if body.page and commands:
         hub = _hub()
         if hub is not None:
-            hub.send(body.page, out.scene)
-            pushed = len(out.scene)
+            pushed = hub.send(body.page, commands)
     return NumpyJSONResponse({
         "widget": name,
         "seq": body.seq,
@@ -184,6 +187,7 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
         "message": render_inline(out.message) if out.message else "",
         "error": render_inline(error) if error else None,
         "error_kind": kind,
-        "scene_commands": pushed if body.page else len(out.scene),
+        "scene_commands": len(commands),
+        "scene_forwarded": pushed,
         "server_ms": (time.perf_counter() - t0) * 1e3,
     })

@@ -14,7 +14,9 @@ example)::
     def controls(params: dict) -> list[Control]     # what the learner can move
     def update(values: dict, params: dict) -> Output  # values: control id -> float/str/bool
 
-and optionally ``update(values, params, progress=None)`` — a widget whose ``update`` accepts
+and optionally ``presets(params) -> [(id, label, values), ...]`` (examples the learner picks
+from a menu above the controls: the page sets those control values and updates), and
+``update(values, params, progress=None)`` — a widget whose ``update`` accepts
 ``progress`` is *long*: the page shows a progress bar fed by ``app.jobs`` (SSE) while it runs.
 ``params`` are the lesson's settings for this widget instance (from the lesson file), so one
 widget can serve several lessons. A :class:`screwzmp.errors.ScrewZmpError` raised by
@@ -148,14 +150,23 @@ class LegendItem:
 
 @dataclass
 class Output:
-    """What ``update`` returns. ``scene``: meshcat command dicts for the hub (from
-    :mod:`screwzmp.scenes`); ``message``: one sentence of status (may contain $math$)."""
+    """What ``update`` returns.
+
+    ``scene``: meshcat commands for the page's scene (from :mod:`screwzmp.scenes`), sent on
+    every update; ``camera``: commands sent only on a page's first update (the camera, the
+    viewer's grid/background), so that a learner who orbits the view keeps it; ``message``:
+    one sentence of status (may contain $math$); ``error``: a sentence shown in red when the
+    situation has no answer although the drawing is still meaningful (e.g. "DEC1 does not
+    apply: the axes do not meet").
+    """
 
     scene: list = field(default_factory=list)
     numbers: list[Number] = field(default_factory=list)
     plots: list[Plot] = field(default_factory=list)
     legend: list[LegendItem] = field(default_factory=list)
     message: str = ""
+    error: str = ""
+    camera: list = field(default_factory=list)
 
 
 @dataclass
@@ -167,6 +178,17 @@ class Widget:
     update: Callable[..., Output]
     long: bool
     has_client: bool
+    presets: Callable[[dict], list] | None = None
+
+    def preset_list(self, params: dict) -> list[dict]:
+        """``[{"id", "label", "values"}]`` from the module's optional ``presets(params)``
+        (a list of ``(id, label, values)``); each preset's values are validated."""
+        if self.presets is None:
+            return []
+        out = []
+        for pid, label, vals in self.presets(params):
+            out.append({"id": str(pid), "label": label, "values": self.validate(vals, params)})
+        return out
 
     def control_map(self, params: dict) -> dict[str, Control]:
         return {c.id: c for c in self.controls(params)}
@@ -217,6 +239,7 @@ def _load() -> dict[str, Widget]:
             update=mod.update,
             long=long,
             has_client=(static / f"{info.name}.js").exists(),
+            presets=getattr(mod, "presets", None) if callable(getattr(mod, "presets", None)) else None,
         )
     return out
 

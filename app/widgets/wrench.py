@@ -35,7 +35,7 @@ def controls(params: dict) -> list:
     out += [
         slider(f"m{a}", f"$m_{a}$", -mmax, mmax, v, step=mmax / 50, unit="N·m",
                group="moment $m$ about the world origin")
-        for a, v in zip(_AXES, (1.5, 0.0, 1.2))
+        for a, v in zip(_AXES, (4.0, 0.0, 1.2))
     ]
     if params.get("frame_b", True):
         out += [
@@ -55,8 +55,13 @@ def _scene(w: Wrench, vals: dict, params: dict, o_b: np.ndarray) -> list:
         newton_metre=float(params.get("scale_newton_metre", 0.1)),
         width=0.012,
     )
-    cmds = []
+    from screwzmp.scenes.ground import ground_plane
+    from screwzmp.scenes.labels import label
+
+    cmds = ground_plane("floor", None, size=1.0, grid=0.1, opacity=0.18)
     cmds += _frame("frames/world", np.zeros(3), 0.25)
+    cmds += label("labels/origin", "origin", [0.0, 0.0, -0.03])
+    cmds += label("labels/B", "B", o_b + np.array([0.0, 0.0, -0.03]))
     show_b = bool(params.get("frame_b", True))
     cmds += _frame("frames/B", o_b, 0.15, visible=show_b)
     cmds += scenes.wrench_glyph("wrench", w, scale)
@@ -131,5 +136,9 @@ def update(values: dict, params: dict) -> Output:
         n = float(params.get("scale_newton", 0.01))
         nm = float(params.get("scale_newton_metre", 0.1))
         message += f" Scale: 10 N ↔ {10 * n:.2g} m of arrow, 1 N·m ↔ {nm:.2g} m between the discs."
+    from screwzmp import scenes
+
+    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
+        [[-0.3, -0.3, 0.0], [0.3, 0.3, 0.0], [0.0, 0.0, 0.35]], direction=(1.0, -1.4, 0.6), margin=1.0)
     return Output(scene=_scene(w, values, params, o_b), numbers=numbers, legend=legend,
-                  message=message)
+                  message=message, camera=camera)

@@ -31,7 +31,11 @@
 
   function fmt(v, digits) {
     if (v === null || v === undefined) return "—";
-    if (Array.isArray(v)) return "(" + v.map((x) => fmt(x, digits)).join(", ") + ")";
+    if (Array.isArray(v)) {
+      // rounding noise (1e-17 next to 0.1) reads as zero in a vector
+      const big = Math.max(0, ...v.map((x) => (typeof x === "number" && isFinite(x) ? Math.abs(x) : 0)));
+      return "(" + v.map((x) => fmt(typeof x === "number" && Math.abs(x) < 1e-12 * big ? 0 : x, digits)).join(", ") + ")";
+    }
     if (typeof v !== "number") return String(v);
     if (!isFinite(v)) return "—";
     const a = Math.abs(v);
@@ -57,6 +61,12 @@
   Course.stats = { updates: [] };
 
   /* ------------------------------------------------------------------ widgets */
+
+  function sliderText(inp) {
+    const step = Number(inp.step) || 0.01;
+    const dec = Math.max(0, Math.min(4, Math.ceil(-Math.log10(step) - 1e-9) + (step < 1 && Math.abs(Math.log10(step) % 1) > 1e-6 ? 1 : 0)));
+    return Number(Number(inp.value).toFixed(dec)).toString();
+  }
 
   function controlValues(form) {
     const values = {};
@@ -161,7 +171,7 @@
     const pageId = uid().slice(0, 24) + "-" + inst;
     el.dataset.page = pageId;
     if (window.ScrewzmpScene && sceneEl) {
-      try { window.ScrewzmpScene.attach(sceneEl, pageId); }
+      try { el._view = window.ScrewzmpScene.attach(sceneEl, pageId); }
       catch (e) { status.textContent = "The 3D view could not start: " + e; }
     } else if (sceneEl) {
       sceneEl.classList.add("no-scene");
@@ -221,15 +231,46 @@
       send();
     }
 
+    function setControl(id, v) {
+      const c = form.querySelector(`[data-control="${CSS.escape(id)}"]`);
+      if (!c) return;
+      if (c.classList.contains("slider")) {
+        const inp = c.querySelector("input[type=range]");
+        inp.value = v;
+        c.querySelector("output").textContent = sliderText(inp);
+      } else if (c.classList.contains("select")) {
+        c.querySelector("select").value = v;
+      } else if (c.classList.contains("steps")) {
+        c.querySelectorAll("input[type=radio]").forEach((r) => { r.checked = r.value === String(v); });
+      } else if (c.classList.contains("checkbox")) {
+        c.querySelector("input[type=checkbox]").checked = !!v;
+      }
+    }
+    const presetSel = form.querySelector(".preset-select");
+    if (presetSel) {
+      presetSel.addEventListener("change", (ev) => {
+        ev.stopPropagation();
+        const opt = presetSel.selectedOptions[0];
+        if (!opt || !opt.dataset.values) return;
+        const vals = JSON.parse(opt.dataset.values);
+        Object.keys(vals).forEach((k) => setControl(k, vals[k]));
+        schedule();
+      });
+      presetSel.addEventListener("input", (ev) => ev.stopPropagation());
+    }
+    el._setControl = setControl;
+
     form.addEventListener("input", (ev) => {
+      if (ev.target.classList.contains("preset-select")) return;
       const c = ev.target.closest("[data-control]");
       if (c && c.classList.contains("slider")) {
         const inp = c.querySelector("input[type=range]");
-        c.querySelector("output").textContent = Number(inp.value).toString();
+        c.querySelector("output").textContent = sliderText(inp);
       }
       schedule();
     });
     form.addEventListener("change", (ev) => {
+      if (ev.target.classList.contains("preset-select")) return;
       if (ev.target.type === "radio" || ev.target.type === "checkbox" || ev.target.tagName === "SELECT") schedule();
     });
     el._send = schedule;

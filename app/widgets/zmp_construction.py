@@ -1,0 +1,232 @@
+"""The ZMP by construction (lesson 3): seed 001 section V, one step at a time, on a ground plane
+the learner tilts, with the explicit formula (eq. 15) beside it.
+
+The ground reaction wrench ``W^grf`` is set by ``f`` and ``m`` (about the world origin); the
+ground is the plane through the origin with unit normal
+``n = (sin β cos α, −sin α, cos β cos α)`` (tilt ``α`` about x, then ``β`` about y).
+
+Steps (``step`` control, cumulative):
+
+1. ``P``: the screw axis (Δ) meets the ground.
+2. Theorem 2 at ``P``: ``W^grf = W'_n + W'_⊥`` (normal to the ground / perpendicular to
+   ``W^grf``, both of pitch λ through P).
+3. the lever ``l`` from ``P``, ``|l| = |λ| |f'_⊥| / |f|``, perpendicular to the plane of
+   ``W^grf`` and ``W'_n``.
+4. ``ZMP = P + l``; the wrench there is the pure force ``f`` plus the normal moment ``m̄_n``.
+
+Every number comes from :func:`screwzmp.zmp.construct_zmp` and :func:`screwzmp.zmp.explicit_zmp`;
+the sweep plot uses their batch forms over a range of tangential force ``f_x``.
+
+params: ``steps`` (bool, default true: show the step control; false shows everything),
+``sweep`` (bool, default true: the sweep plots).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.widgets import LegendItem, Number, Output, Plot, slider, steps
+from screwzmp.errors import ScrewZmpError
+from screwzmp.geometry import Plane, Wrench
+from screwzmp.zmp import construct_zmp, construct_zmp_many, explicit_zmp, zmp_many
+
+TITLE = "Constructing the ZMP"
+
+STEPS = [
+    ("1", "1. $P$: the axis $(\\Delta)$ meets the ground"),
+    ("2", "2. Theorem 2: $W = W'_n + W'_\\perp$ through $P$"),
+    ("3", "3. the lever $l$, $|l| = |\\lambda|\\,|f'_\\perp|/|f|$"),
+    ("4", "4. the ZMP $= P + l$"),
+]
+
+SCALE = dict(newton=0.0006, newton_metre=0.004, width=0.008)
+_EXPLICIT = 0xFF7F0E  # the explicit formula's answer (orange ring)
+
+
+def controls(params: dict) -> list:
+    out = []
+    if params.get("steps", True):
+        out.append(steps("step", "construction step", STEPS, "1"))
+    out += [
+        slider("alpha", "tilt $\\alpha$ about $x$", -0.5, 0.5, 0.0, step=0.01, unit="rad", group="the ground"),
+        slider("beta", "tilt $\\beta$ about $y$", -0.5, 0.5, 0.0, step=0.01, unit="rad", group="the ground"),
+        slider("fx", "$f_x$", -250, 250, 150, step=5, unit="N", group="ground force $f$"),
+        slider("fy", "$f_y$", -250, 250, 80, step=5, unit="N", group="ground force $f$"),
+        slider("fz", "$f_z$", 50, 800, 500, step=10, unit="N", group="ground force $f$"),
+        slider("mx", "$m_x$", -100, 100, 30, step=1, unit="N·m", group="moment $m$ about the origin"),
+        slider("my", "$m_y$", -100, 100, -40, step=1, unit="N·m", group="moment $m$ about the origin"),
+        slider("mz", "$m_z$", -100, 100, 80, step=1, unit="N·m", group="moment $m$ about the origin"),
+    ]
+    return out
+
+
+def ground_normal(alpha: float, beta: float) -> np.ndarray:
+    """Unit normal of the ground tilted by ``alpha`` about x, then ``beta`` about y."""
+    return np.array([math.sin(beta) * math.cos(alpha), -math.sin(alpha), math.cos(beta) * math.cos(alpha)])
+
+
+def _sweep(w: Wrench, alpha: float, beta: float) -> list[Plot]:
+    """The ZMP by both routes over a sweep of the ground's tilt α (β fixed)."""
+    alphas = np.linspace(-0.5, 0.5, 51)
+    built = np.full((alphas.size, 3), np.nan)
+    formula = np.full((alphas.size, 3), np.nan)
+    for i, a in enumerate(alphas):  # 51 planes: one library call each (a few ms in all)
+        g = Plane([0.0, 0.0, 0.0], ground_normal(float(a), beta))
+        try:
+            built[i] = construct_zmp(w, g).zmp
+            formula[i] = explicit_zmp(w, g)
+        except ScrewZmpError:
+            pass  # no ZMP on this plane (Remark 1): a gap in the curves
+    diff = np.linalg.norm(built - formula, axis=1)
+    xs = alphas.tolist()
+    coords = []
+    for i, (axis, color) in enumerate((("x", "#1f77b4"), ("y", "#2ca02c"), ("z", "#9467bd"))):
+        coords.append({"x": xs, "y": built[:, i], "type": "scatter", "mode": "lines",
+                       "name": f"z_{axis} construction", "line": {"color": color, "width": 3}})
+        coords.append({"x": xs, "y": formula[:, i], "type": "scatter", "mode": "markers",
+                       "name": f"z_{axis} eq. 15", "marker": {"color": color, "size": 6, "symbol": "circle-open"}})
+    lo, hi = float(np.nanmin(built)) if np.isfinite(built).any() else 0.0, float(np.nanmax(built)) if np.isfinite(built).any() else 1.0
+    coords.append({"x": [alpha, alpha], "y": [lo, hi], "type": "scatter", "mode": "lines",
+                   "name": "current tilt", "line": {"color": "#888", "dash": "dot", "width": 1}})
+    dmax = float(np.nanmax(diff)) if np.isfinite(diff).any() else 0.0
+    return [
+        Plot("zmp_vs_tilt", coords, {
+            "title": {"text": "ZMP over a sweep of the tilt α: construction (lines) and eq. 15 (circles)", "font": {"size": 14}},
+            "xaxis": {"title": {"text": "ground tilt α about x [rad]"}},
+            "yaxis": {"title": {"text": "ZMP coordinate [m]"}},
+            "legend": {"orientation": "h", "y": -0.3},
+            "height": 400,
+        }),
+        Plot("difference", [{"x": xs, "y": diff, "type": "scatter", "mode": "lines+markers",
+                             "name": "|construction − eq. 15|", "line": {"color": "#d62728"},
+                             "marker": {"size": 4}}], {
+            "title": {"text": "Their difference |z_construction − z_eq.15|: zero up to rounding", "font": {"size": 14}},
+            "xaxis": {"title": {"text": "ground tilt α about x [rad]"}},
+            "margin": {"l": 90, "r": 20, "t": 40, "b": 50},
+            "yaxis": {"title": {"text": "difference [m]"}, "exponentformat": "e",
+                      "range": [0, max(1e-15, 1.3 * dmax)]},
+            "height": 300,
+        }),
+    ]
+
+
+def update(values: dict, params: dict) -> Output:
+    from screwzmp import scenes
+    from screwzmp.scenes import COLORS, css
+    from screwzmp.scenes.ground import ground_plane, point_marker, zmp_marker
+    from screwzmp.scenes.labels import label
+
+    step = int(values.get("step", "4"))
+    f = np.array([values["fx"], values["fy"], values["fz"]])
+    m = np.array([values["mx"], values["my"], values["mz"]])
+    n = ground_normal(values["alpha"], values["beta"])
+    ground = Plane([0.0, 0.0, 0.0], n)
+    w = Wrench(f, m)
+    scale = scenes.Scale(**SCALE)
+
+    cmds = ground_plane("ground", ground, size=0.8, grid=0.1, normal_arrow=0.12)
+    legend = [
+        LegendItem(css(COLORS["ground"]), "ground plane (arrow: normal $n$)"),
+        LegendItem(css(COLORS["wrench"]), "$W^{grf}$: force arrow, moment discs, axis $(\\Delta)$"),
+        LegendItem(css(COLORS["point"]), "$P$: $(\\Delta)$ meets the ground"),
+    ]
+    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
+        [[-0.35, -0.35, 0.0], [0.35, 0.35, 0.0], [0.0, 0.0, 0.35]], direction=(1.0, -1.3, 0.8))
+    plots = _sweep(w, values["alpha"], values["beta"]) if params.get("sweep", True) else []
+    try:
+        c = construct_zmp(w, ground)
+        z_eq = explicit_zmp(w, ground)
+    except ScrewZmpError as exc:
+        cmds += scenes.wrench_glyph("W", w, scale)
+        for p in ("P", "Wn", "Wperp", "l", "zmp", "zmp_eq15", "at_zmp_f", "at_zmp_m", "labels"):
+            cmds.append(scenes.show(p, False))
+        exc.scene = cmds
+        raise
+
+    cmds += scenes.wrench_glyph("W", w, scale, near=c.P)
+    cmds += point_marker("P", c.P, radius=0.012, color=COLORS["point"])
+    cmds.append(scenes.show("labels", True))
+    cmds += label("labels/P", "P", c.P - 0.04 * n)
+    cmds += label("labels/zmp", "ZMP", c.zmp + 0.05 * n)
+    cmds.append(scenes.show("labels/zmp", step >= 4))
+    cmds += label("labels/n", "n", 0.14 * n)
+    numbers = [
+        Number("pitch", "pitch $\\lambda$ of $W^{grf}$", c.pitch, "m", 4),
+        Number("P", "1. $P$ (world)", c.P, "m", 4),
+    ]
+    show2, show3, show4 = step >= 2, step >= 3, step >= 4
+    if show2:
+        cmds += scenes.wrench_glyph("Wn", c.W_n, scale, near=c.P, color=COLORS["normal"])
+        cmds += scenes.wrench_glyph("Wperp", c.W_perp, scale, near=c.P, color=COLORS["perp"])
+        legend += [LegendItem(css(COLORS["normal"]), "$W'_n$: normal to the ground, through $P$"),
+                   LegendItem(css(COLORS["perp"]), "$W'_\\perp$: perpendicular to $W^{grf}$, through $P$")]
+        numbers += [
+            Number("f_n", "2. $f'_n$", c.f_n, "N", 2),
+            Number("f_perp", "2. $f'_\\perp$", c.f_perp, "N", 2),
+            Number("m_n", "2. $m'_n = \\lambda f'_n$", c.m_n, "N·m", 2),
+            Number("m_perp", "2. $m'_\\perp = \\lambda f'_\\perp$", c.m_perp, "N·m", 2),
+            Number("perp_check", "2. $f'_\\perp \\cdot f$ (zero)", float(c.f_perp @ f), "N²", 3),
+        ]
+    else:
+        cmds += [scenes.show("Wn", False), scenes.show("Wperp", False)]
+    if show3:
+        cmds += scenes.arrow_glyph("l", c.P, c.l, width=0.006, color=COLORS["lever"])
+        legend.append(LegendItem(css(COLORS["lever"]), "$l$: from $P$ to the ZMP"))
+        f_perp_n = float(np.linalg.norm(c.f_perp))
+        numbers += [
+            Number("l", "3. $l$", c.l, "m", 4),
+            Number("l_norm", "3. $|l|$", float(np.linalg.norm(c.l)), "m", 4),
+            Number("l_formula", "3. $|\\lambda|\\,|f'_\\perp|/|f|$", abs(c.pitch) * f_perp_n / float(np.linalg.norm(f)), "m", 4),
+            Number("theta", "angle $\\theta$ between $f'_n$ and $f$", c.theta, "rad", 3),
+            Number("l_small", "Remark 2: $|\\lambda|\\theta$", c.l_small_angle, "m", 4),
+        ]
+    else:
+        cmds.append(scenes.show("l", False))
+    if show4:
+        cmds += zmp_marker("zmp", c.zmp, n, radius=0.014)
+        # the explicit answer: an orange ring around the same point
+        cmds += scenes.pure_force_glyph("at_zmp_f", f, c.zmp, scale, color=0xF2A0A1)
+        cmds += scenes.pure_moment_glyph("at_zmp_m", c.m_bar_n, c.zmp + 0.02 * n, scale, color=COLORS["moment"]) \
+            if np.linalg.norm(c.m_bar_n) > 1e-12 else [scenes.show("at_zmp_m", False)]
+        legend += [LegendItem(css(COLORS["zmp"]), "ZMP (construction)"),
+                   LegendItem(css(_EXPLICIT), "ZMP by eq. 15 (ring)"),
+                   LegendItem("#f2a0a1", "$f$ moved to the ZMP (pure force)"),
+                   LegendItem(css(COLORS["moment"]), "$\\bar m_n$: the moment left at the ZMP, normal to the ground")]
+        moment_zmp = w.moment_about(c.zmp)
+        tangential = moment_zmp - (moment_zmp @ n) * n
+        numbers += [
+            Number("zmp", "4. ZMP $= P + l$", c.zmp, "m", 4),
+            Number("zmp_eq15", "eq. 15 (explicit)", z_eq, "m", 4),
+            Number("difference", "$|$construction $-$ eq. 15$|$", float(np.linalg.norm(c.zmp - z_eq)), "m", 2),
+            Number("m_bar_n", "$\\bar m_n$ = moment about the ZMP", moment_zmp, "N·m", 3),
+            Number("tangential", "its part along the ground (zero)", float(np.linalg.norm(tangential)), "N·m", 2),
+        ]
+    else:
+        cmds += [scenes.show("zmp", False), scenes.show("at_zmp_f", False), scenes.show("at_zmp_m", False)]
+    cmds += _ring("zmp_eq15", z_eq, n, 0.022, _EXPLICIT, visible=show4)
+    msgs = {
+        1: "Step 1: follow the screw axis $(\\Delta)$ of $W^{grf}$ down to the ground; it meets it at $P$.",
+        2: "Step 2: at $P$, split $W^{grf}$ into $W'_n$ (normal to the ground) and $W'_\\perp$ (perpendicular to $W^{grf}$), both of pitch $\\lambda$ (Theorem 2).",
+        3: "Step 3: the lever $l$ from $P$ is perpendicular to the plane of $W^{grf}$ and $W'_n$, of length $|\\lambda| |f'_\\perp|/|f|$.",
+        4: "Step 4: $P + l$ is the ZMP: there $W^{grf}$ is the pure force $f$ plus a moment normal to the ground. Eq. 15 (orange ring) gives the same point.",
+    }
+    return Output(scene=cmds, numbers=numbers, plots=plots, legend=legend, message=msgs[step],
+                  camera=camera)
+
+
+def _ring(path: str, point: np.ndarray, normal: np.ndarray, radius: float, color: int, visible: bool) -> list:
+    """A flat ring (torus) on the ground around ``point``: the explicit formula's answer."""
+    import meshcat.geometry as g
+
+    from screwzmp.scenes.primitives import child, frame_matrix, material, mesh, place, rotation_y_to, show
+
+    node = child(path, "ring")
+    # meshcat has no torus: a thin open cylinder (a tube wall) standing on the ground
+    cmds = [mesh(node, g.Cylinder(0.004, radius, radius), material(color, 0.9))]
+    if visible:
+        cmds += [place(node, frame_matrix(point + 0.002 * normal, rotation_y_to(normal))), show(node, True)]
+    else:
+        cmds.append(show(node, False))
+    return cmds
