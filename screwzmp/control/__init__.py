@@ -4,6 +4,8 @@
 * :mod:`~screwzmp.control.actuators` — DC-motor actuators M1, M2 (eq. 27.34, Table 27.3).
 * :mod:`~screwzmp.control.local` — local controller with limited acceleration (27.35-27.38).
 * :mod:`~screwzmp.control.zmp_feedback` — two-body model, global ZMP feedback (27.40-27.45).
+* :mod:`~screwzmp.control.nominal` — a simple smooth nominal half-step of the 20-link biped.
+* :mod:`~screwzmp.control.simulation` — the single-support simulation of example 27.3.3.
 """
 
 from screwzmp.control.actuators import (
@@ -17,6 +19,14 @@ from screwzmp.control.actuators import (
     actuator_for_joint,
 )
 from screwzmp.control.local import LocalGains, local_control, local_gains
+from screwzmp.control.nominal import NominalHalfStep, nominal_half_step
+from screwzmp.control.simulation import (
+    ACTUATED_JOINTS,
+    COMPENSATING_JOINTS,
+    SimulationResult,
+    sensor_forces,
+    simulate_half_step,
+)
 from screwzmp.control.time_optimal import (
     TimeOptimalTrajectory,
     minimal_time,
@@ -35,7 +45,14 @@ from screwzmp.control.zmp_feedback import (
 )
 
 __all__ = [
+    "ACTUATED_JOINTS",
     "ACTUATORS",
+    "COMPENSATING_JOINTS",
+    "NominalHalfStep",
+    "SimulationResult",
+    "nominal_half_step",
+    "sensor_forces",
+    "simulate_half_step",
     "ACTUATOR_OF_JOINT_20LINK",
     "DcActuator",
     "LocalGains",

@@ -112,7 +112,7 @@ def nominal_half_step(T: float = 0.75, X: float = 0.08, swing: float = 0.3) -> N
     t = np.linspace(0.0, T, 31)
 
     def mean_zmp(gamma: float, p: float) -> np.ndarray:
-        nom = NominalHalfStep(T, gamma, p, X, 0.1, swing, 0.45, 0.3)
+        nom = NominalHalfStep(T, gamma, p, X, 0.1, swing, 0.5, 0.3)
         q, v, a = nom(t)
         f, m = b.ground_wrench_many(q, v, a)
         # ZMP on the plane z = 0 from the moment about O: x = -m_y/f_z, y = m_x/f_z
@@ -129,4 +129,4 @@ def nominal_half_step(T: float = 0.75, X: float = 0.08, swing: float = 0.3) -> N
             dx[k] = 1e-5
             J[:, k] = (mean_zmp(*(x + dx)) - r) / 1e-5
         x = x - np.linalg.solve(J, r)
-    return NominalHalfStep(T, float(x[0]), float(x[1]), X, 0.1, swing, 0.45, 0.3)
+    return NominalHalfStep(T, float(x[0]), float(x[1]), X, 0.1, swing, 0.5, 0.3)

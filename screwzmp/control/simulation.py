@@ -84,7 +84,8 @@ def sensor_forces(force, moment, layout: SensorLayout = HUMAN_LAYOUT) -> np.ndar
 class SimulationResult:
     """The outcome of :func:`simulate_half_step` (seed order for joint arrays, SI units).
 
-    ``t`` (N,) s; ``q``, ``dq``, ``dq_dot`` (N, 20) angles and deviations from the nominal;
+    ``t`` (N,) s; ``q``, ``dq``, ``dq_dot`` (N, 20) angles and deviations from the nominal,
+    ``v``, ``a`` (N, 20) the joint velocities and accelerations (rad/s, rad/s²);
     ``zmp`` (N, 3) the actual ZMP (world, on the ground), ``zmp_nominal`` (N, 3),
     ``zmp_deviation`` (N, 2) (Δx, Δy) actual minus nominal, ``zmp_measured_deviation`` (N, 2)
     from the sensors (eq. 27.39); ``margin`` (N,) distance from the ZMP to the nearest sole edge
@@ -98,6 +99,8 @@ class SimulationResult:
     q: np.ndarray
     dq: np.ndarray
     dq_dot: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
     zmp: np.ndarray
     zmp_nominal: np.ndarray
     zmp_deviation: np.ndarray
@@ -137,7 +140,7 @@ class SimulationResult:
 
     def as_dict(self) -> dict:
         d = {k: getattr(self, k) for k in (
-            "t", "q", "dq", "dq_dot", "zmp", "zmp_nominal", "zmp_deviation",
+            "t", "q", "dq", "dq_dot", "v", "a", "zmp", "zmp_nominal", "zmp_deviation",
             "zmp_measured_deviation", "margin", "currents", "inputs", "torques", "d_currents",
             "d_inputs", "zmp_input", "sensors", "normal_force", "tipped", "tip_time", "tip_edge",
             "parameters")}
@@ -327,6 +330,7 @@ def simulate_half_step(
     # ---- outputs ----------------------------------------------------------------------------
     out_q = qn.copy()
     out_v = vn.copy()
+    out_a = an.copy()
     zmp = np.empty((N + 1, 3))
     zmp_meas = np.empty((N + 1, 2))
     margin = np.empty(N + 1)
@@ -363,6 +367,7 @@ def simulate_half_step(
         fz_o[k] = fz
         out_q[k, fs] = qr[ri]
         out_v[k, fs] = vr[ri]
+        out_a[k, fs] = a[ri]
         cur_o[k] = cur
         tq_o[k] = P
         Rs = S_inv @ np.array((fz, moment[0], moment[1]))
@@ -446,7 +451,8 @@ def simulate_half_step(
     n_out = last + 1
     sl = slice(0, n_out)
     res = SimulationResult(
-        t=t[sl], q=out_q[sl], dq=out_q[sl] - qn[sl], dq_dot=out_v[sl] - vn[sl], zmp=zmp[sl],
+        t=t[sl], q=out_q[sl], dq=out_q[sl] - qn[sl], dq_dot=out_v[sl] - vn[sl],
+        v=out_v[sl], a=out_a[sl], zmp=zmp[sl],
         zmp_nominal=zmp_n[sl], zmp_deviation=zmp[sl, :2] - zmp_n[sl, :2],
         zmp_measured_deviation=zmp_meas[sl], margin=margin[sl], currents=cur_o[sl],
         inputs=u_o[sl], torques=tq_o[sl], d_currents=cur_o[sl] - i_n[sl],

@@ -1,0 +1,97 @@
+"""Control routes (seed 000, section 27.3): the time-optimal law and the biped simulation.
+
+* ``POST /api/control/time-optimal`` — ``{"dq": α, "dq_dot": β, "omega": Ω}`` → the
+  time-optimal trajectory of eqs. 27.32-27.33 back to (0, 0): ``t``, ``dq``, ``dq_dot``, ``u``,
+  ``switch_time``, ``final_time``, and the switching curve for a phase-plane plot.
+* ``POST /api/control/simulate`` — one single-support half-step of the 20-link biped with the
+  DC motors, the local law with limited acceleration and (optionally) the ZMP feedback
+  (defaults: the seed's example 27.3.3 with Ω_max = 5 rad/s² and ZMP feedback through the
+  ankle, k_ZMP = 0.5) → time series and whether (and when, at which edge) the biped tipped.
+  ``?job=<id>`` reports progress (``/api/jobs/<id>/events``) and allows cancelling.
+
+Units SI, radians. Bad parameters answer 422 with a sentence.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Optional
+
+import numpy as np
+from fastapi import APIRouter, Query
+from pydantic import Field
+
+from app.jobs import run_with_job
+from app.jsonresp import NumpyJSONResponse
+from app.schemas import Finite, Strict
+from screwzmp.control import (
+    ACTUATED_JOINTS,
+    simulate_half_step,
+    switching_curve,
+    time_optimal_trajectory,
+)
+
+router = APIRouter(tags=["control"])
+
+
+class TimeOptimalIn(Strict):
+    dq: Finite = Field(description="initial deviation α (rad)")
+    dq_dot: Finite = Field(default=0.0, description="initial deviation rate β (rad/s)")
+    omega: Finite = Field(default=5.0, description="acceleration bound Ω > 0 (rad/s²)")
+    n: int = Field(default=201, ge=2, le=5001, description="number of samples")
+
+
+@router.post("/api/control/time-optimal")
+def time_optimal(body: TimeOptimalIn):
+    """The time-optimal return of the double integrator Δq̈ = u, |u| ≤ Ω (seed eqs. 27.32-27.33)."""
+    tr = time_optimal_trajectory(body.dq, body.dq_dot, body.omega, n=body.n)
+    vmax = max(abs(body.dq_dot), float(np.sqrt(2 * body.omega * abs(body.dq))), 1e-3) * 1.2
+    v = np.linspace(-vmax, vmax, 101)
+    out = tr.as_dict()
+    out["curve"] = {"dq": switching_curve(v, body.omega), "dq_dot": v}
+    out["law"] = ("u = +Ω below the switching curve Δq = -Δq̇|Δq̇|/(2Ω) (and on its branch "
+                  "Δq̇ < 0), u = -Ω above it (and on its branch Δq̇ > 0)")
+    return NumpyJSONResponse(out)
+
+
+class SimulateIn(Strict):
+    model: Literal["vukobratovic20"] = Field(default="vukobratovic20")
+    disturbance: dict[str, Finite] = Field(
+        default_factory=lambda: {"q15": 0.2}, max_length=8,
+        description="initial angle deviations of actuated joints (rad), e.g. the trunk q15 leaning "
+                    "back 0.2 rad; joints: " + ", ".join(ACTUATED_JOINTS))
+    omega_max: Finite = Field(default=5.0, description="Ω_max of every actuated joint (rad/s²)")
+    zmp_feedback: bool = Field(default=True, description="global ZMP feedback (eqs. 27.40-27.45)")
+    k_zmp: Finite = Field(default=0.5, description="the gain k_ZMP of eq. 27.45")
+    compensating_joint: Literal["ankle", "hip"] = Field(default="ankle")
+    T: Finite = Field(default=0.75, description="duration of the half-step (s)")
+    law: Literal["proximate", "bang-bang"] = Field(
+        default="proximate", description="realisation of the time-optimal law: 'proximate' (no "
+        "chattering) or 'bang-bang' (eq. 27.33 literally; it chatters at the sampling rate)")
+    force_feedback: bool = Field(default=True, description="the k4 ΔP term of eq. 27.37")
+    compensating_bandwidth: Finite = Field(
+        default=3.0, description="linear-zone bandwidth of the compensating joint's own law (rad/s)")
+    stop_on_tip: bool = Field(default=True)
+    every: int = Field(default=1, ge=1, le=100, description="return every k-th sample (1 ms each)")
+
+
+@router.post("/api/control/simulate")
+def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
+    """Simulate the disturbed half-step of seed example 27.3.3 (see the module text)."""
+    res = run_with_job(
+        job, simulate_half_step, model=body.model, disturbance=body.disturbance,
+        omega_max=body.omega_max, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
+        compensating_joint=body.compensating_joint, T=body.T, law=body.law,
+        force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
+        stop_on_tip=body.stop_on_tip,
+    )
+    d = res.as_dict()
+    k = body.every
+    if k > 1:
+        n = len(res.t)
+        idx = np.unique(np.r_[np.arange(0, n, k), n - 1])
+        for key, val in list(d.items()):
+            if isinstance(val, np.ndarray) and val.shape[:1] == (n,):
+                d[key] = val[idx]
+    d["margin"] = np.where(np.isfinite(d["margin"]), d["margin"], -1.0)
+    d["sole"] = d["parameters"]["sole"]
+    return NumpyJSONResponse(d)
