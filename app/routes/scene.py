@@ -7,7 +7,9 @@
   the rest of ``app/static`` by :mod:`app.routes.pages`.
 * ``WS /ws/scene/{page_id}`` — the page's scene (:mod:`app.scene_hub`).
 * ``DELETE /api/scene/{page_id}`` — empty a page's scene; ``GET /api/scene/{page_id}`` — what it
-  holds; ``POST /api/scene/{page_id}/wrench`` — draw one wrench glyph (seed 001 Fig. 1b).
+  holds; ``POST /api/scene/{page_id}/wrench`` — draw one wrench glyph (seed 001 Fig. 1b);
+  ``POST /api/scene/{page_id}/figure/{name}`` — one of seed 001's figures;
+  ``POST /api/scene/{page_id}/biped`` — a seed 000 biped in a posture or along a trajectory.
 * ``GET /scene-test?page=...`` — a bare page with one 3D view, for the browser tests.
 """
 
@@ -23,9 +25,12 @@ from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 from pydantic import Field
 
+import numpy as np
+
 from app.scene_hub import check_page_id, hub
 from app.schemas import Finite, Strict, Vec3
 from screwzmp import scenes
+from screwzmp.errors import InvalidInputError
 from screwzmp.geometry.wrench import Wrench
 
 router = APIRouter(tags=["scenes"])
@@ -83,6 +88,61 @@ def draw_wrench(page_id: str, body: WrenchGlyphIn) -> dict:
         "disc_small": lay.disc_small.tolist(),
         "messages": sent,
     }
+
+
+@router.post("/api/scene/{page_id}/figure/{name}")
+def draw_figure(page_id: str, name: str, step: int = Query(4, ge=0, le=4),
+                tilt: Finite = Query(0.15, ge=-1.2, le=1.2, description="ground tilt for fig6 [rad]")
+                ) -> dict:
+    """Replace a page's scene by one of seed 001's figures: fig1a (screw), fig1b/fig2 (wrench
+    with its reference scale), fig3a (pure force), fig3b (pure moment), fig6 (ZMP construction
+    up to ``step`` on a ground tilted by ``tilt``)."""
+    check_page_id(page_id)
+    cmds = scenes.seed_figure(name, step=step, tilt=tilt)
+    hub.reset(page_id)
+    return {"page": page_id, "figure": name, "messages": hub.send(page_id, cmds)}
+
+
+class TrajectoryIn(Strict):
+    times: list[Finite] = Field(min_length=2, max_length=2000, description="seconds, increasing")
+    q: list[list[Finite]] = Field(min_length=2, max_length=2000,
+                                  description="joint angles (rad), one row per time, seed order")
+    loop: bool = True
+
+
+class BipedSceneIn(Strict):
+    model: str = Field("vukobratovic14", description="a name of screwzmp.models.BIPED_NAMES")
+    q: list[Finite] | None = Field(None, description="posture (rad), seed order q1..qn; default upright")
+    support: bool = Field(True, description="draw the ground, the support polygon and the CoM")
+    trajectory: TrajectoryIn | None = None
+
+
+@router.post("/api/scene/{page_id}/biped")
+def draw_biped(page_id: str, body: BipedSceneIn) -> dict:
+    """Replace a page's scene by a biped of seed 000 from its URDF, in posture ``q``, optionally
+    animated along ``trajectory``, with the ground, support polygon and centre of mass."""
+    from screwzmp.models import load_biped
+
+    check_page_id(page_id)
+    b = load_biped(body.model)
+    q = b.neutral() if body.q is None else np.asarray(body.q, float)
+    if q.shape != (b.n,):
+        raise InvalidInputError(f"{body.model} has {b.n} joint angles q1..q{b.n}", got=len(q))
+    cmds = scenes.viewer_style(grid=False) + scenes.biped("biped", b, q)
+    if body.support:
+        cmds += scenes.ground_plane("ground", None, size=1.6, center=[0.1, 0.0, 0.0], grid=0.1)
+        cmds += scenes.support_polygon("support", b.support_polygon(q))
+        cmds += scenes.com_marker("com", b.com(q))
+    if body.trajectory is not None:
+        Q = np.asarray(body.trajectory.q, float)
+        if Q.ndim != 2 or Q.shape[1] != b.n:
+            raise InvalidInputError(f"each trajectory row needs {b.n} joint angles", shape=list(Q.shape))
+        cmds += scenes.biped_animation("biped", b, body.trajectory.times, Q, loop=body.trajectory.loop)
+    pts = scenes.biped_points(b, q)
+    cmds += scenes.camera_frame(np.vstack([pts, pts.max(axis=0) + [0, 0, 0.25]]),
+                                direction=(1.0, -1.2, 0.45), margin=1.05)
+    hub.reset(page_id)
+    return {"page": page_id, "model": b.name, "messages": hub.send(page_id, cmds)}
 
 
 @router.delete("/api/scene/{page_id}")

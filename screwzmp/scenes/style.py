@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["Scale", "COLORS", "css"]
+__all__ = ["Scale", "COLORS", "css", "nice_number"]
 
 
 @dataclass(frozen=True)
@@ -53,12 +53,7 @@ class Scale:
         """A scale on which a force of magnitude ``force`` [N] is drawn ``length`` [m] long, and a
         moment of magnitude ``moment`` [Nm] (if non-zero) spans ``length`` too. Both are
         rounded down to 1, 2 or 5 times a power of ten so the scale reads easily."""
-        def nice(per_unit: float) -> float:
-            e = math.floor(math.log10(per_unit))
-            base = per_unit / 10**e
-            step = 5.0 if base >= 5 else 2.0 if base >= 2 else 1.0
-            return step * 10**e
-
+        nice = nice_number
         if not (math.isfinite(force) and math.isfinite(moment) and math.isfinite(length)) or length <= 0:
             raise InvalidInputError("Scale.fit needs finite magnitudes and a positive length",
                                     force=force, moment=moment, length=length)
@@ -82,7 +77,7 @@ COLORS: dict[str, int] = {
     "point": 0x111111,         # the point P of the construction
     "normal": 0x17BECF,        # W'_n, the wrench normal to the ground (cyan)
     "perp": 0xBCBD22,          # W'_perp, the wrench perpendicular to W^grf (olive)
-    "lever": 0x1F77B4,         # the vector l from P to the ZMP
+    "lever": 0x0B3D91,         # the vector l from P to the ZMP (dark blue)
     "scale": 0x222222,         # the reference scale bars
     "link": 0xB0B8C0,          # biped links without their own colour
     "left": 0x4E79A7,          # left leg
@@ -94,3 +89,15 @@ COLORS: dict[str, int] = {
 def css(color: int) -> str:
     """``0xRRGGBB`` as a CSS colour ``"#rrggbb"``."""
     return f"#{int(color) & 0xFFFFFF:06x}"
+
+
+def nice_number(x: float) -> float:
+    """The largest of 1, 2, 5 times a power of ten that is ``<= x`` (``x > 0``)."""
+    if not (math.isfinite(x) and x > 0):
+        raise InvalidInputError("nice_number needs a positive finite number", x=x)
+    e = math.floor(math.log10(x))
+    base = x / 10**e
+    if base >= 9.999999999:  # rounding of log10 at exact powers of ten
+        return 10.0 ** (e + 1)
+    step = 5.0 if base >= 5 - 1e-9 else 2.0 if base >= 2 - 1e-9 else 1.0
+    return step * 10**e

@@ -16,8 +16,9 @@
 The arrow and the discs "can (independently) be freely translated along the axis without losing
 meaning" (seed 001, Fig. 2b). Here both are put at one *anchor*: the foot on the axis of the
 perpendicular from the point ``near`` (default: the world origin, so the anchor is the point
-``r = f × m / |f|²`` of seed 001 eq. 2). The arrow starts at the anchor; the discs are centred
-on it.
+``r = f × m / |f|²`` of seed 001 eq. 2). The arrow starts at the anchor; the pair of discs
+follows beyond its tip (``discs="after"``, a gap of two glyph widths), or is centred on the
+arrow's middle or on the anchor; a pure moment's discs are centred on the anchor.
 
 All lengths are in metres in world coordinates. Every glyph is a fixed set of children under
 its path (``axis``, ``shaft``, ``head``, ``disc_large``, ``disc_small``, ``tick_large``,
@@ -80,9 +81,10 @@ class WrenchLayout:
 
     ``kind``: ``"zero"``, ``"pure force"``, ``"pure moment"`` or ``"general"``.
     ``direction``: unit vector of the drawn axis (ω = f/|f|; for a pure moment m/|m|).
-    ``anchor``: the point of the axis where the arrow starts and the discs are centred.
+    ``anchor``: the point of the axis where the arrow starts.
     ``tip``: the arrow's tip, ``anchor + scale.newton * f`` (equal to the anchor if f = 0).
-    ``disc_large``, ``disc_small``: the centres of the two discs; their distance is
+    ``disc_large``, ``disc_small``: the centres of the two discs (placed as ``discs`` says);
+    their distance is
     ``scale.newton_metre * |m_axis|`` and ``disc_small - disc_large`` points along ``m_axis``.
     ``m_axis``: the moment along the axis, ``λ f`` (the whole ``m`` for a pure moment).
     ``axis_ends``: the two ends of the drawn piece of the axis.
@@ -101,8 +103,11 @@ class WrenchLayout:
     force: np.ndarray = field(repr=False, default=None)
 
 
-def wrench_layout(wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0)) -> WrenchLayout:
-    """The geometry of the glyph of ``wrench`` (see the module docstring)."""
+def wrench_layout(wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0), discs: str = "after"
+                  ) -> WrenchLayout:
+    """The geometry of the glyph of ``wrench`` (see the module docstring). ``discs``: where the
+    pair of discs sits on the axis: ``"after"`` the arrow's tip (default), around its
+    ``"middle"``, or around the ``"anchor"``."""
     w = as_world_wrench(wrench)
     near = vec3(near, "near point")
     f, m = np.asarray(w.force, float), np.asarray(w.moment, float)
@@ -125,10 +130,19 @@ def wrench_layout(wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0)) -> Wrenc
     tip = anchor + scale.newton * f
     d = scale.newton_metre * float(np.linalg.norm(m_axis))
     e = m_axis / np.linalg.norm(m_axis) if d > 0 else omega
-    disc_large = anchor - 0.5 * d * e
-    disc_small = anchor + 0.5 * d * e
+    if discs not in ("after", "middle", "anchor"):
+        raise InvalidInputError("discs is 'after', 'middle' or 'anchor'", discs=discs)
+    if kind == "pure moment" or discs == "anchor":
+        mid = anchor
+    elif discs == "middle":
+        mid = (anchor + tip) / 2
+    else:  # beyond the arrow's tip, with a gap of two glyph widths
+        mid = tip + (0.5 * d + 2.0 * scale.width) * np.sign(float((tip - anchor) @ omega)) * omega
+    disc_large = mid - 0.5 * d * e
+    disc_small = mid + 0.5 * d * e
     # the axis covers the arrow and the discs, with a margin
-    ts = np.array([0.0, float((tip - anchor) @ omega), -0.5 * d, 0.5 * d])
+    tm = float((mid - anchor) @ omega)
+    ts = np.array([0.0, float((tip - anchor) @ omega), tm - 0.5 * d, tm + 0.5 * d])
     lo, hi = ts.min(), ts.max()
     margin = max(0.25 * (hi - lo), 4.0 * scale.width)
     ends = (anchor + (lo - margin) * omega, anchor + (hi + margin) * omega)
@@ -194,7 +208,7 @@ def _disc_parts(path, names, centers, radii, normal, thickness, color, visible=T
 # -- glyphs ---------------------------------------------------------------------------------
 
 def wrench_glyph(path: str, wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0),
-                 color: int | None = None, show_axis: bool = True) -> list:
+                 color: int | None = None, show_axis: bool = True, discs: str = "after") -> list:
     """Commands drawing ``wrench`` at ``path`` as in seed 001 Fig. 1b (pure force and pure
     moment as in Fig. 3).
 
@@ -202,9 +216,9 @@ def wrench_glyph(path: str, wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0)
     ``(force (3,), moment about the world origin (3,))``. ``scale``: the reference lengths
     (:class:`~screwzmp.scenes.Scale`); ``near``: the anchor is the axis point nearest to it;
     ``color``: ``0xRRGGBB`` (default: ``COLORS['wrench']``, ``COLORS['moment']`` for a pure
-    moment). The zero wrench hides everything.
+    moment); ``discs``: see :func:`wrench_layout`. The zero wrench hides everything.
     """
-    lay = wrench_layout(wrench, scale, near)
+    lay = wrench_layout(wrench, scale, near, discs)
     width = scale.width
     if color is None:
         color = COLORS["moment"] if lay.kind == "pure moment" else COLORS["wrench"]
@@ -213,7 +227,7 @@ def wrench_glyph(path: str, wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0)
     cmds = _axis_part(path, *lay.axis_ends, width, COLORS["axis"], show_axis and lay.kind != "zero")
     cmds += _arrow_parts(path, lay.anchor, lay.tip, width, color, has_force)
     cmds += _disc_parts(path, ("disc_large", "disc_small"), (lay.disc_large, lay.disc_small),
-                        (3.2 * width, 1.8 * width), lay.direction, 0.3 * width, color, has_moment)
+                        (4.0 * width, 2.2 * width), lay.direction, 0.3 * width, color, has_moment)
     cmds += [show(child(path, "tick_large"), False), show(child(path, "tick_small"), False)]
     return cmds
 

@@ -20,6 +20,10 @@
  *                      with performance.now() of that frame (for latency measurements)
  *   view.close()       close the connection and stop reconnecting
  *
+ * Labels: set_property "label" (a string) on a path shows that text in the page, as an HTML
+ * label that follows the node's origin on screen (hidden with the node, removed with it);
+ * set_property "label_color" (a CSS colour) colours it. screwzmp.scenes.label() builds these.
+ *
  * Beyond meshcat's own commands it understands one convention: set_property "target" on
  * /Cameras/default/rotated/<object> sets the point the camera looks at and orbits about
  * (meshcat 0.3.2 has no set_target command), in the same (three.js, y-up) coordinates as its
@@ -79,6 +83,9 @@
       }
       viewer.set_3d_pane_size();
 
+      this._labels = new Map();
+      requestAnimationFrame(() => this._placeLabels());
+
       const handle = viewer.handle_command.bind(viewer);
       viewer.handle_command = (cmd) => {
         handle(cmd);
@@ -93,6 +100,16 @@
         const v = cmd.value;
         this.viewer.controls.target.set(v[0], v[1], v[2]);
         this.viewer.controls.update();
+      } else if (cmd.type === "set_property" && (cmd.property === "label" || cmd.property === "label_color")) {
+        this._setLabel(cmd.path, cmd.property, cmd.value);
+      } else if (cmd.type === "delete") {
+        const p = cmd.path.replace(/\/+$/, "");
+        for (const key of Array.from(this._labels.keys())) {
+          if (key === p || key.startsWith(p + "/")) {
+            this._labels.get(key).div.remove();
+            this._labels.delete(key);
+          }
+        }
       }
       this.applied += 1;
       this.viewer.set_dirty();
@@ -101,6 +118,46 @@
         this._waiters = this._waiters.filter((w) => this.applied < w.n);
         if (ready.length) {
           requestAnimationFrame(() => requestAnimationFrame((t) => ready.forEach((w) => w.resolve(t))));
+        }
+      }
+    }
+
+    _setLabel(path, prop, value) {
+      let entry = this._labels.get(path);
+      if (!entry) {
+        const div = document.createElement("div");
+        div.className = "screwzmp-scene-label";
+        div.style.cssText = "position:absolute;left:0;top:0;pointer-events:none;white-space:nowrap;" +
+          "font:600 13px/1.2 system-ui,sans-serif;color:#222;padding:1px 4px;border-radius:3px;" +
+          "background:rgba(255,255,255,0.7);transform:translate(6px,-50%);display:none";
+        this.element.appendChild(div);
+        const parts = path.split("/").filter((x) => x.length > 0);
+        entry = { div, node: this.viewer.scene_tree.find(parts) };
+        this._labels.set(path, entry);
+      }
+      if (prop === "label") entry.div.textContent = String(value);
+      else entry.div.style.color = String(value);
+    }
+
+    _placeLabels() {
+      requestAnimationFrame(() => this._placeLabels());
+      if (this._labels.size === 0) return;
+      const THREE = MeshCat.THREE;
+      const cam = this.viewer.camera;
+      const w = this.pane.clientWidth, h = this.pane.clientHeight;
+      const v = new THREE.Vector3();
+      for (const entry of this._labels.values()) {
+        let obj = entry.node.object, shown = !!entry.div.textContent;
+        for (let o = obj; o && shown; o = o.parent) shown = o.visible;
+        if (shown) {
+          obj.updateWorldMatrix(true, false);
+          v.setFromMatrixPosition(obj.matrixWorld).project(cam);
+          shown = v.z < 1 && v.z > -1 && Math.abs(v.x) <= 1.05 && Math.abs(v.y) <= 1.05;
+        }
+        entry.div.style.display = shown ? "block" : "none";
+        if (shown) {
+          entry.div.style.left = ((v.x + 1) / 2 * w).toFixed(1) + "px";
+          entry.div.style.top = ((1 - v.y) / 2 * h).toFixed(1) + "px";
         }
       }
     }

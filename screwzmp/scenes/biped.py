@@ -1,0 +1,198 @@
+"""The biped from its URDF, in any posture, and animated along a trajectory.
+
+The model is a :class:`screwzmp.models.Biped` (``load_biped("vukobratovic14")``; anything with
+``urdf()`` returning a ``yourdfpy.URDF`` and ``link_placements(q)`` returning world
+``pin.SE3`` placements of the URDF links works). Joint angles ``q`` are in *seed numbering*
+(``q1 .. qn``, radians), as everywhere in ``screwzmp.models``.
+
+Scene layout under ``path``: one node per URDF link that has visuals, ``path/<link>``, placed by
+:func:`biped_posture` (a ``set_transform`` per link: the link frame in the world), and under it
+``path/<link>/v<i>``, the link's i-th visual (box, cylinder, sphere from meshcat's own
+primitives; a mesh file through trimesh) with its URDF ``<origin>`` and material colour. So a new
+posture costs one small ``set_transform`` per link, and :func:`biped_animation` animates the same
+nodes with a meshcat animation (``set_animation``: keyframes of position and quaternion per link,
+played by the viewer).
+"""
+
+from __future__ import annotations
+
+import os
+from functools import lru_cache
+
+import meshcat.geometry as g
+import meshcat.transformations as tf
+import numpy as np
+from meshcat.animation import Animation, AnimationClip, js_position, js_quaternion
+from meshcat.commands import SetAnimation
+
+from screwzmp.errors import InvalidInputError, ModelError
+from screwzmp.scenes.primitives import child, frame_matrix, material, mesh, node, place, segment_matrix, vec3
+from screwzmp.scenes.style import COLORS
+from screwzmp.scenes.ground import point_marker
+
+__all__ = ["biped", "biped_posture", "biped_animation", "biped_points", "com_marker", "urdf_visuals"]
+
+
+def _rgb(rgba) -> tuple[int, float]:
+    c = np.clip(np.asarray(rgba, float), 0.0, 1.0)
+    r, gr, b = (int(round(255 * x)) for x in c[:3])
+    return (r << 16) | (gr << 8) | b, float(c[3]) if len(c) > 3 else 1.0
+
+
+@lru_cache(maxsize=16)
+def _visuals_of_file(urdf_path: str) -> tuple:
+    import yourdfpy
+
+    return _visuals_of_urdf(yourdfpy.URDF.load(urdf_path), os.path.dirname(urdf_path))
+
+
+def _visuals_of_urdf(u, base_dir: str) -> tuple:
+    """``((link, i, kind, params, origin 4x4, color, alpha), ...)`` for every visual."""
+    mats = {m.name: m.color.rgba for m in (u.robot.materials or []) if m.color is not None}
+    out = []
+    for link in u.robot.links:
+        for i, v in enumerate(link.visuals or []):
+            geo = v.geometry
+            origin = np.eye(4) if v.origin is None else np.asarray(v.origin, float)
+            rgba = None
+            if v.material is not None:
+                rgba = v.material.color.rgba if v.material.color is not None else mats.get(v.material.name)
+            color, alpha = _rgb(rgba) if rgba is not None else (COLORS["link"], 1.0)
+            if geo.box is not None:
+                item = ("box", tuple(float(x) for x in geo.box.size))
+            elif geo.cylinder is not None:
+                item = ("cylinder", (float(geo.cylinder.radius), float(geo.cylinder.length)))
+            elif geo.sphere is not None:
+                item = ("sphere", (float(geo.sphere.radius),))
+            elif geo.mesh is not None:
+                fn = geo.mesh.filename
+                if fn.startswith("file://"):
+                    fn = fn[7:]
+                if not os.path.isabs(fn):
+                    fn = os.path.join(base_dir, fn)
+                scale = tuple(geo.mesh.scale) if geo.mesh.scale is not None else (1.0, 1.0, 1.0)
+                item = ("mesh", (fn, scale))
+            else:  # pragma: no cover - URDF allows nothing else
+                continue
+            out.append((link.name, i, item[0], item[1], origin, color, alpha))
+    return tuple(out)
+
+
+def urdf_visuals(model) -> tuple:
+    """The visuals of ``model``'s URDF (cached per URDF file): tuples
+    ``(link, index, kind, params, origin (4, 4), color 0xRRGGBB, alpha)``."""
+    path = getattr(model, "urdf_path", None)
+    if path is not None and os.path.isfile(str(path)):
+        return _visuals_of_file(os.path.abspath(str(path)))
+    if not hasattr(model, "urdf"):
+        raise InvalidInputError("a biped model needs urdf() or urdf_path", model=repr(model))
+    return _visuals_of_urdf(model.urdf(), os.getcwd())
+
+
+def _geometry(kind: str, params) -> tuple[g.Geometry, np.ndarray]:
+    """meshcat geometry + its intrinsic placement (URDF cylinders are along z, meshcat's along y)."""
+    if kind == "box":
+        return g.Box(list(params)), np.eye(4)
+    if kind == "cylinder":
+        radius, length = params
+        c = g.Cylinder(length, radius)
+        c.radialSegments = 24
+        return c, tf.rotation_matrix(np.pi / 2, [1.0, 0.0, 0.0])
+    if kind == "sphere":
+        return g.Sphere(params[0]), np.eye(4)
+    if kind == "mesh":
+        import trimesh
+
+        fn, scale = params
+        try:
+            m = trimesh.load(fn, force="mesh")
+        except Exception as exc:
+            raise ModelError(f"the URDF mesh {fn} cannot be read", file=fn) from exc
+        return g.TriangularMeshGeometry(np.asarray(m.vertices) * np.asarray(scale), m.faces), np.eye(4)
+    raise ModelError(f"unknown URDF geometry {kind}")  # pragma: no cover
+
+
+def biped(path: str, model, q=None, opacity: float = 1.0, color: int | None = None) -> list:
+    """Commands drawing ``model`` from its URDF under ``path``, in posture ``q`` (seed
+    numbering, radians; default the upright ``q = 0``). ``color`` overrides the URDF colours;
+    ``opacity`` < 1 makes the figure translucent (to see a ZMP construction through it)."""
+    cmds = []
+    for link, i, kind, params, origin, c, alpha in urdf_visuals(model):
+        geom, intrinsic = _geometry(kind, params)
+        p = child(path, f"{link}/v{i}")
+        cmds.append(mesh(p, geom, material(c if color is None else color, alpha * opacity, kind="phong")))
+        cmds.append(place(p, origin @ intrinsic))
+    q = np.zeros(model.n) if q is None else q
+    return cmds + biped_posture(path, model, q)
+
+
+def _visual_links(model) -> list[str]:
+    seen = []
+    for link, *_ in urdf_visuals(model):
+        if link not in seen:
+            seen.append(link)
+    return seen
+
+
+def biped_posture(path: str, model, q) -> list:
+    """One ``set_transform`` per link with visuals: the link frames in the world at posture ``q``
+    ((n,) seed numbering, radians), from ``model.link_placements(q)`` (pinocchio forward
+    kinematics)."""
+    placements = model.link_placements(q)
+    cmds = []
+    for link in _visual_links(model):
+        if link not in placements:
+            raise ModelError(f"the model gives no placement for the URDF link {link}", link=link)
+        cmds.append(place(child(path, link), np.asarray(placements[link].homogeneous, float)))
+    return cmds
+
+
+def biped_points(model, q) -> np.ndarray:
+    """World origins of the link frames at ``q`` ((k, 3)), e.g. to frame the camera on the
+    figure (:func:`screwzmp.scenes.camera_frame`)."""
+    pl = model.link_placements(q)
+    return np.array([np.asarray(pl[k].translation, float) for k in pl])
+
+
+def biped_animation(path: str, model, times, qs, play: bool = True, repetitions: int = 1,
+                    loop: bool = False) -> list:
+    """A meshcat animation of the figure drawn by :func:`biped` along the trajectory ``qs``
+    ((N, n) seed numbering, radians) at ``times`` ((N,) seconds, increasing). The viewer plays it
+    (``repetitions`` times, or forever if ``loop``); its controls pause and scrub it."""
+    t = np.asarray(times, dtype=float)
+    Q = np.asarray(qs, dtype=float)
+    if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise InvalidInputError("animation times must be (N,) increasing finite seconds, N >= 2",
+                                shape=list(t.shape))
+    if Q.ndim != 2 or Q.shape[0] != len(t) or not np.all(np.isfinite(Q)):
+        raise InvalidInputError("the trajectory must be (N, n) finite joint angles, one row per time",
+                                shape=list(Q.shape), times=len(t))
+    links = _visual_links(model)
+    clips = {link: AnimationClip(fps=1, name="default") for link in links}  # fps 1: times in s
+    t = t - t[0]
+    for ti, qi in zip(t, Q):
+        pl = model.link_placements(qi)
+        for link in links:
+            m = np.asarray(pl[link].homogeneous, float)
+            clips[link].set_property(float(ti), "position", "vector3", [float(x) for x in js_position(m)])
+            clips[link].set_property(float(ti), "quaternion", "quaternion",
+                                     [float(x) for x in js_quaternion(m)])
+    anim = Animation(default_framerate=1)
+    for link in links:
+        anim.clips[child(path, link)] = clips[link]
+    reps = 1_000_000 if loop else int(repetitions)
+    return [SetAnimation(anim, play=bool(play), repetitions=reps)]
+
+
+def com_marker(path: str, com, ground_height: float = 0.0, radius: float = 0.025) -> list:
+    """The centre of mass: a black ball at ``com`` (m) and a thin plumb line down to the ground
+    plane ``z = ground_height`` (its vertical projection, for static balance)."""
+    c = vec3(com, "centre of mass")
+    cmds = point_marker(path, c, radius=radius, color=COLORS["com"])
+    line = child(path, "plumb")
+    from screwzmp.scenes.wrench import _cyl
+
+    foot = np.array([c[0], c[1], ground_height])
+    cmds += [mesh(line, _cyl(1.0, 0.12 * radius), material(COLORS["com"], 0.6)),
+             place(line, segment_matrix(foot, c))]
+    return cmds

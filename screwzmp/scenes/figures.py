@@ -1,0 +1,93 @@
+"""Seed 001's figures as ready-made scenes (used by the scene test page and as examples).
+
+``seed_figure(name)`` returns the commands of a whole scene (viewer style, glyphs, reference
+scale, camera): ``"fig1a"`` (a screw with pitch ticks), ``"fig1b"`` / ``"fig2"`` (the wrench of
+Fig. 2: |F| = 35 N, |M| = 2.4 Nm along the axis, λ = -0.07 m, with its reference scale),
+``"fig3a"`` (a pure force), ``"fig3b"`` (a pure moment), ``"fig6"`` (the ZMP construction on a
+tilted ground). The numbers of Fig. 2 are the seed's; the axis placements and the ground
+of Fig. 6 are our choice (the seed's drawings carry no coordinates).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from screwzmp.errors import InvalidInputError
+from screwzmp.geometry.plane import Plane
+from screwzmp.geometry.screw import Screw
+from screwzmp.geometry.wrench import Wrench
+from screwzmp.scenes.camera import camera_eye_from_commands, camera_frame, camera_look_at, viewer_style
+from screwzmp.scenes.construction import zmp_construction
+from screwzmp.scenes.labels import label
+from screwzmp.scenes.reference import reference_scale, screen_axes
+from screwzmp.scenes.style import COLORS, Scale
+from screwzmp.scenes.wrench import (
+    pure_force_glyph,
+    pure_moment_glyph,
+    screw_glyph,
+    wrench_glyph,
+    wrench_layout,
+)
+
+__all__ = ["FIGURES", "FIG2_AXIS", "FIG2_WRENCH", "FIG2_SCALE", "FIG6_SCALE", "seed_figure"]
+
+#: the axis of our Fig. 2 (through the origin, leaning a little so the discs read as discs)
+FIG2_AXIS = np.array([0.3, 0.15, 1.0]) / np.linalg.norm([0.3, 0.15, 1.0])
+#: seed 001 Fig. 2: |F| = 35 N, |M| = 2.4 Nm along the axis against F (λ = -0.0686 m, "-0.07 m")
+FIG2_WRENCH = Wrench(35.0 * FIG2_AXIS, -2.4 * FIG2_AXIS)
+#: a scale on which Fig. 2 reads well: 10 N <-> 0.2 m, 1 Nm <-> 0.25 m
+FIG2_SCALE = Scale(newton=0.02, newton_metre=0.25, width=0.02)
+#: the scale of our Fig. 6 (a 34 N ground force with a 0.5 m pitch)
+FIG6_SCALE = Scale(newton=0.008, newton_metre=0.015, width=0.007)
+
+FIGURES = ("fig1a", "fig1b", "fig2", "fig3a", "fig3b", "fig6")
+
+
+def seed_figure(name: str, step: int = 4, tilt: float = 0.15) -> list:
+    """The commands of one of :data:`FIGURES` (``step``, ``tilt`` [rad]: for ``"fig6"``)."""
+    s = FIG2_SCALE
+    direction = np.array([0.6, -1.0, 0.75])
+    lay = wrench_layout(FIG2_WRENCH, s)
+    pts = np.array([*lay.axis_ends, lay.tip, lay.disc_large, lay.disc_small])
+    cam = camera_frame(pts, direction=direction, margin=0.95)
+    eye, target = camera_eye_from_commands(cam)
+    along, up = screen_axes(eye, target)
+    ref = reference_scale("reference", s, origin=target - 0.55 * along - 0.35 * up, along=along,
+                          up=up, length=0.2)
+    base = viewer_style(grid=False)
+    if name == "fig1a":
+        return base + screw_glyph("screw", Screw(FIG2_AXIS, [0, 0, 0], -0.07), s, length=0.9) \
+            + label("labels/screw", "S: pitch λ = −0.07 m", 0.4 * FIG2_AXIS) + ref + cam
+    if name in ("fig1b", "fig2"):
+        return base + wrench_glyph("wrench", FIG2_WRENCH, s) \
+            + label("labels/wrench", "W: |F| = 35 N, |M| = 2.4 Nm, λ = −0.07 m",
+                    0.35 * FIG2_AXIS + 0.06 * along,
+                    COLORS["wrench"]) + ref + cam
+    if name == "fig3a":
+        return base + pure_force_glyph("force", 35.0 * FIG2_AXIS, [0, 0, 0], s) \
+            + label("labels/force", "pure force (λ = 0)", 0.72 * FIG2_AXIS) + ref + cam
+    if name == "fig3b":
+        return base + pure_moment_glyph("moment", 2.4 * FIG2_AXIS, [0, 0, 0.3], s) \
+            + label("labels/moment", "pure moment (λ = ∞)", 0.62 * FIG2_AXIS) + ref + cam
+    if name == "fig6":
+        from screwzmp.zmp import construct_zmp
+
+        ground = Plane([0.0, 0.0, 0.0], [np.sin(tilt), 0.0, np.cos(tilt)])
+        f = np.array([12.0, 5.0, 30.0])
+        w = Wrench(f, 0.5 * f + np.cross([0.1, 0.05, 0.4], f))  # pitch 0.5 m
+        res = construct_zmp(w, ground)
+        sc = FIG6_SCALE
+        mid = (res.P + res.zmp) / 2
+        n = ground.normal
+        side = np.cross(n, res.l)
+        side = side / np.linalg.norm(side)
+        if side[1] > 0:
+            side = -side
+        lhat = res.l / np.linalg.norm(res.l)
+        eye6, target6 = mid + 0.55 * side - 0.5 * lhat + 0.45 * n, mid + 0.12 * n
+        along6, up6 = screen_axes(eye6, target6)
+        return base + zmp_construction("construction", res, sc, step=step, ground_size=0.7) \
+            + reference_scale("reference", sc, origin=target6 - 0.36 * along6 + 0.16 * up6,
+                              along=along6, up=up6, length=0.1) \
+            + camera_look_at(eye6, target6)
+    raise InvalidInputError(f"there is no figure {name!r}", known=list(FIGURES))
