@@ -1,0 +1,85 @@
+"""Stability of mechanisms with unpowered joints (seed 000, section 27.4).
+
+* :mod:`~screwzmp.stability.subsystems` — powered, pendulum and composite subsystems, the whole
+  system (eqs. 27.47-27.59).
+* :mod:`~screwzmp.stability.lyapunov` — local feedback, stability degree, Lyapunov functions,
+  regions (eqs. 27.62-27.71, 27.82-27.85).
+* :mod:`~screwzmp.stability.aggregation` — the aggregation matrix, the sufficient test
+  G·V_o < 0, shrinkage, practical stability (eqs. 27.74-27.78).
+* :mod:`~screwzmp.stability.coupling` — coupling numbers ξ_ij (eqs. 27.73, 27.80).
+* :mod:`~screwzmp.stability.mechanism` — the nine-DOF sagittal mechanism with motors (Fig. 27.25).
+* :mod:`~screwzmp.stability.analysis` — the full analysis for the three control laws (27.4.3).
+* :mod:`~screwzmp.stability.seed_example` — the numbers printed in the seed's example.
+"""
+
+from screwzmp.stability.aggregation import (
+    AggregationResult,
+    PracticalStability,
+    aggregation_matrix,
+    aggregation_test,
+    implied_level_constants,
+    largest_proven_levels,
+    practical_stability,
+)
+from screwzmp.stability.analysis import (
+    LAWS,
+    LawResult,
+    StabilityAnalysis,
+    SubsystemReport,
+    analyse,
+    powered_local_gains,
+)
+from screwzmp.stability.coupling import CouplingEstimate
+from screwzmp.stability.lyapunov import (
+    Constraint,
+    LyapunovFunction,
+    closed_loop,
+    level_constant,
+    lqr_gains,
+    lyapunov_function,
+    place_gains,
+    stability_degree,
+)
+from screwzmp.stability.mechanism import SagittalMechanism
+from screwzmp.stability.subsystems import (
+    Subsystem,
+    actuator_terms,
+    composite_subsystem,
+    pendulum_constants,
+    pendulum_subsystem,
+    powered_subsystem,
+    whole_system,
+)
+
+__all__ = [
+    "AggregationResult",
+    "Constraint",
+    "CouplingEstimate",
+    "LAWS",
+    "LawResult",
+    "LyapunovFunction",
+    "PracticalStability",
+    "SagittalMechanism",
+    "StabilityAnalysis",
+    "Subsystem",
+    "SubsystemReport",
+    "actuator_terms",
+    "aggregation_matrix",
+    "aggregation_test",
+    "analyse",
+    "closed_loop",
+    "composite_subsystem",
+    "implied_level_constants",
+    "largest_proven_levels",
+    "level_constant",
+    "lqr_gains",
+    "lyapunov_function",
+    "pendulum_constants",
+    "pendulum_subsystem",
+    "place_gains",
+    "powered_local_gains",
+    "powered_subsystem",
+    "practical_stability",
+    "stability_degree",
+    "whole_system",
+]

@@ -1,0 +1,198 @@
+"""Decoupled subsystems under local feedback and their Lyapunov functions (seed 000, eqs.
+27.62-27.71, 27.82-27.85).
+
+* Local feedback ``Δu_i = -k_iᵀ Δx_i`` (eq. 27.63) closes each decoupled subsystem:
+  ``Ã_i = A_i - b_i k_iᵀ`` (eq. 27.64).
+* Its stability degree is ``Π_i = min_p |Re σ_p|`` over the poles σ_p (eq. 27.82); we return
+  ``-max Re σ_p`` so that a negative number flags an unstable closed loop.
+* The Lyapunov function ``V_i = (Δxᵀ H_i Δx)^½`` (eq. 27.69) uses H_i from the Lyapunov matrix
+  equation ``Ãᵀ H + H Ã = -G`` (eq. 27.70), solved by
+  :func:`scipy.linalg.solve_continuous_lyapunov`. The seed suggests ``G = Π H`` so that
+  ``V̇ ≤ -Π V`` (eq. 27.68); we realise that exactly by choosing ``G = G_0 + 2 γ H`` with a
+  positive definite ``G_0`` and a rate ``γ`` just below the pole bound, i.e. solving
+  ``(Ã + γ I)ᵀ H + H (Ã + γ I) = -G_0``. Then along the decoupled loop
+  ``V̇ = -Δxᵀ(G_0 + 2γH)Δx / (2V) ≤ -γ V``, and the certified rate of this V is
+  ``Π_V = γ + λ_min(H⁻¹ G_0)/2`` (computed, not assumed).
+* The region ``X̃_i = {V_i ≤ V_io}`` must lie in the region X_i where the linear analysis holds
+  (eqs. 27.71, 27.83-27.85): ``|k_iᵀ Δx| < ū_m`` (input limit), ``|k̄_iᵀ Δx| ≤ k̄_m`` (motor
+  velocity-torque characteristic) and ``|Δq_j| ≤ Δq_j,max`` (allowed deviations). On the
+  ellipsoid ``{xᵀ H x ≤ V²}`` the largest ``|cᵀx|`` is ``V (cᵀ H⁻¹ c)^½``, so the largest
+  admissible level is ``V_io = min_c bound_c / (cᵀ H⁻¹ c)^½`` — exact, no sampling.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+from scipy.linalg import eigh, solve_continuous_lyapunov
+from scipy.signal import place_poles
+
+from screwzmp.errors import InvalidInputError, SolverError
+
+__all__ = [
+    "closed_loop",
+    "stability_degree",
+    "place_gains",
+    "lqr_gains",
+    "LyapunovFunction",
+    "lyapunov_function",
+    "Constraint",
+    "level_constant",
+]
+
+
+def closed_loop(A, b, k) -> np.ndarray:
+    """``Ã = A - b kᵀ`` (eq. 27.64) for the local feedback ``Δu = -kᵀ Δx`` (eq. 27.63).
+
+    ``A`` (n, n), ``b`` (n,), ``k`` (n,) → (n, n).
+    """
+    A = np.asarray(A, dtype=float)
+    b = np.asarray(b, dtype=float).reshape(-1)
+    k = np.asarray(k, dtype=float).reshape(-1)
+    n = A.shape[0]
+    if A.shape != (n, n) or b.shape != (n,) or k.shape != (n,):
+        raise InvalidInputError(
+            f"the gains k must have one entry per state ({n})", shape=list(k.shape)
+        )
+    if not np.all(np.isfinite(k)):
+        raise InvalidInputError("the feedback gains must be finite", k=k.tolist())
+    return A - np.outer(b, k)
+
+
+def stability_degree(A_cl) -> float:
+    """``Π = min_p |Re σ_p|`` (eq. 27.82) if every pole is in the left half-plane; in general
+    ``-max_p Re σ_p`` (negative: the closed loop is unstable, so no Π exists)."""
+    return float(-np.max(np.linalg.eigvals(np.asarray(A_cl, dtype=float)).real))
+
+
+def place_gains(A, b, poles) -> np.ndarray:
+    """Gains k with the closed-loop poles ``poles`` (scipy.signal.place_poles): (n,)."""
+    A = np.asarray(A, dtype=float)
+    poles = np.asarray(poles)
+    if poles.shape != (A.shape[0],):
+        raise InvalidInputError(
+            f"give one pole per state ({A.shape[0]})", poles=np.asarray(poles).tolist()
+        )
+    if np.any(np.real(poles) >= 0):
+        raise InvalidInputError(
+            "the poles must have negative real parts for an exponentially stable loop",
+            poles=[complex(p) for p in poles.tolist()],
+        )
+    try:
+        res = place_poles(A, np.asarray(b, dtype=float).reshape(-1, 1), poles)
+    except ValueError as exc:
+        raise SolverError(f"pole placement failed: {exc}") from None
+    return res.gain_matrix.reshape(-1)
+
+
+def lqr_gains(A, b, Q, r: float) -> np.ndarray:
+    """The LQR gains ``k = r⁻¹ bᵀ X`` with X from the Riccati equation (scipy): (n,)."""
+    from scipy.linalg import solve_continuous_are
+
+    A = np.asarray(A, dtype=float)
+    bb = np.asarray(b, dtype=float).reshape(-1, 1)
+    try:
+        X = solve_continuous_are(A, bb, np.asarray(Q, dtype=float), np.array([[float(r)]]))
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise SolverError(f"the Riccati equation has no stabilising solution: {exc}") from None
+    return (bb.T @ X).reshape(-1) / float(r)
+
+
+@dataclass(frozen=True)
+class LyapunovFunction:
+    """``V(Δx) = (Δxᵀ H Δx)^½`` (eq. 27.69) of one decoupled closed-loop subsystem.
+
+    ``H`` (n, n) symmetric positive definite; ``A_cl`` the closed loop Ã; ``pole_degree`` Π of
+    eq. 27.82; ``rate`` the certified Π_V with ``V̇ ≤ -Π_V V`` along Ã (used in G, eq. 27.75).
+    """
+
+    H: np.ndarray
+    A_cl: np.ndarray
+    pole_degree: float
+    rate: float
+    G0: np.ndarray = field(repr=False, default=None)
+
+    def __call__(self, dx) -> np.ndarray:
+        """V for (n,) or (N, n) deviations → scalar or (N,)."""
+        dx = np.asarray(dx, dtype=float)
+        return np.sqrt(np.einsum("...i,ij,...j->...", dx, self.H, dx))
+
+    def gradient(self, dx) -> np.ndarray:
+        """grad V = H Δx / V, for (n,) or (N, n)."""
+        dx = np.asarray(dx, dtype=float)
+        return (dx @ self.H) / self(dx)[..., None]
+
+    def derivative_rate(self, dx) -> np.ndarray:
+        """V̇/V along the decoupled loop, Δxᵀ Ãᵀ H Δx / V² (≤ -rate)."""
+        dx = np.asarray(dx, dtype=float)
+        num = np.einsum("...i,ij,...j->...", dx, self.H @ self.A_cl, dx)
+        return num / self(dx) ** 2
+
+
+def lyapunov_function(A_cl, G0=None, margin: float = 0.05) -> LyapunovFunction:
+    """V_i of eq. 27.69 with H_i from eq. 27.70 (see the module text for the choice of G).
+
+    ``A_cl`` (n, n) Hurwitz closed-loop matrix; ``G0`` (n, n) positive definite (default: the
+    identity scaled to H's conditioning, i.e. ``I``); ``margin`` in (0, 1): the shift is
+    ``γ = (1 - margin) Π`` so that ``Ã + γI`` stays Hurwitz.
+    """
+    A_cl = np.asarray(A_cl, dtype=float)
+    n = A_cl.shape[0]
+    Pi = stability_degree(A_cl)
+    if Pi <= 0:
+        raise InvalidInputError(
+            "the closed-loop subsystem is not exponentially stable (a pole has Re σ ≥ 0), "
+            "so it has no quadratic Lyapunov function: choose other gains",
+            max_real_part=-Pi,
+        )
+    if not (0.0 < margin < 1.0):
+        raise InvalidInputError("the margin must lie in (0, 1)", margin=margin)
+    G0 = np.eye(n) if G0 is None else np.asarray(G0, dtype=float)
+    if G0.shape != (n, n) or np.any(np.linalg.eigvalsh(0.5 * (G0 + G0.T)) <= 0):
+        raise InvalidInputError("G of eq. 27.70 must be symmetric positive definite")
+    gamma = (1.0 - margin) * Pi
+    As = A_cl + gamma * np.eye(n)
+    H = solve_continuous_lyapunov(As.T, -G0)
+    H = 0.5 * (H + H.T)
+    lam = np.linalg.eigvalsh(H)
+    if lam.min() <= 0 or not np.all(np.isfinite(H)):
+        raise SolverError("the Lyapunov equation gave no positive definite H", eig_min=float(lam.min()))
+    Q = -(A_cl.T @ H + H @ A_cl)
+    rate = float(eigh(0.5 * (Q + Q.T), H, eigvals_only=True).min() / 2.0)
+    return LyapunovFunction(H, A_cl, Pi, rate, G0)
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A linear bound ``|cᵀ Δx| ≤ bound`` that X̃_i must respect (eqs. 27.83-27.85)."""
+
+    c: np.ndarray
+    bound: float
+    label: str
+
+
+def level_constant(H, constraints: Sequence[Constraint]) -> tuple[float, str]:
+    """The largest ``V_io`` with ``{V ≤ V_io} ⊆ ∩ {|cᵀx| ≤ bound}`` (eq. 27.71), and the label
+    of the constraint that sets it. ``V_io = min bound / (cᵀ H⁻¹ c)^½``."""
+    H = np.asarray(H, dtype=float)
+    if not constraints:
+        raise InvalidInputError("at least one constraint (an allowed deviation) bounds X̃_i")
+    Hinv = np.linalg.inv(H)
+    best, label = np.inf, ""
+    for con in constraints:
+        c = np.asarray(con.c, dtype=float)
+        if con.bound <= 0 or not np.isfinite(con.bound):
+            raise InvalidInputError(
+                f"the bound of '{con.label}' must be a positive number", bound=con.bound
+            )
+        span = float(np.sqrt(c @ Hinv @ c))
+        if span == 0:
+            continue
+        v = con.bound / span
+        if v < best:
+            best, label = v, con.label
+    if not np.isfinite(best):
+        raise InvalidInputError("the constraints do not bound the region")
+    return float(best), label

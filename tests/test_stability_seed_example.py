@@ -1,0 +1,78 @@
+"""Seed 000, example 27.4.3: A_z^8* rebuilt from its ingredients, and Table 27.4 recomputed.
+
+What the printed Table 27.4 supports, row by row (law 1, 2, 3 = complete feedback + ZMP, local
++ ZMP, local only):
+
+* η = β_i (eq. 27.77) is consistent with G·V_o for every row of every law (|Δ| ≤ 0.2 %), and
+  G⁻¹(G·V_o) recovers one V_o for laws 1 and 2: V_o ≈ (2.055, 0.6507, 0.4256, 0.1545, 0.7517,
+  0.7395, 0.1814, 0.3552).
+* That V_o agrees with the printed V_io list at entries 3-7 only; the printed 0.65 is V_20
+  (the text labels it "V_30"), the printed "V_20 = 1.0399" fits no row, and V_80 is 0.355, not
+  the printed 0.3291. With the printed list, G·V_o matches the printed product in rows 4 and 5
+  only (the diagonal rows whose V_io the list prints right).
+* Law 3, rows 2 and 7: the printed G rows lack the entries 0.172, 0.003 (row 2) and 0.198 (row
+  7) that law 2 has, while the printed G·V_o and η equal law 2's: one of the two was copied or
+  lost in extraction. Row 2 is insensitive (0.13 out of 1535), row 7 recomputes to -4.10
+  instead of the printed -3.95.
+* Every printed G·V_o entry is negative: the seed's verdict is "stable" for all three laws.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from screwzmp.control.actuators import M1
+from screwzmp.stability import seed_example as se
+from screwzmp.stability.aggregation import aggregation_test, implied_level_constants
+from screwzmp.stability.subsystems import composite_subsystem
+
+V_IMPLIED = np.array([2.055, 0.6507, 0.4256, 0.1545, 0.7517, 0.7395, 0.1814, 0.3552])
+
+
+def test_composite_matrix_rebuilt_exactly():
+    s = composite_subsystem(se.COMPOSITE_C0, se.COMPOSITE_FN, se.COMPOSITE_D1, se.COMPOSITE_D2, M1)
+    np.testing.assert_array_equal(s.A, se.A_Z8_PRINTED)
+    # f_z and b_z: the printed six-row arrays minus their extra row, and f̄_c = f2(M1) in the
+    # powered column where the extraction shows 0
+    np.testing.assert_array_equal(s.F[:, 0], se.F_Z8_PRINTED[:5, 0])
+    assert s.F[3, 1] == M1.f2 and se.F_Z8_PRINTED[3, 1] == 0.0
+    np.testing.assert_array_equal(s.B, np.r_[se.B_Z8_PRINTED[:4], se.B_Z8_PRINTED[5]])
+
+
+@pytest.mark.parametrize("law", [0, 1, 2])
+def test_eta_is_beta_of_the_printed_product(law):
+    res = aggregation_test(se.G_TABLE_27_4[law], V_IMPLIED)
+    # η_i = -(G V_o)_i / V_io with the printed product and the implied levels
+    eta = -se.GV0_TABLE_27_4[law] / V_IMPLIED
+    np.testing.assert_allclose(eta, se.ETA_TABLE_27_4[law], rtol=2e-3)
+    assert res.stable  # the seed's verdict: stable for every law
+
+
+@pytest.mark.parametrize("law", [0, 1])
+def test_printed_rows_are_consistent_for_laws_1_and_2(law):
+    res = aggregation_test(se.G_TABLE_27_4[law], V_IMPLIED)
+    np.testing.assert_allclose(res.GV0, se.GV0_TABLE_27_4[law], rtol=3e-3, atol=0.02)
+    np.testing.assert_allclose(res.beta, se.ETA_TABLE_27_4[law], rtol=3e-3)
+    v = implied_level_constants(se.G_TABLE_27_4[law], se.GV0_TABLE_27_4[law])
+    np.testing.assert_allclose(v, V_IMPLIED, rtol=2e-3)
+
+
+def test_law_3_rows_2_and_7_disagree_with_their_own_G():
+    res = aggregation_test(se.G_TABLE_27_4[2], V_IMPLIED)
+    agree = np.isclose(res.GV0, se.GV0_TABLE_27_4[2], rtol=3e-3, atol=0.02)
+    assert agree.tolist() == [True, True, True, True, True, True, False, True]
+    # row 2: the missing 0.172·V6 + 0.003·V7 = 0.13 is within the printing precision
+    assert abs(res.GV0[1] - se.GV0_TABLE_27_4[2][1]) < 0.2
+    assert res.GV0[6] == pytest.approx(-4.10, abs=0.01)
+    # law 2's row 7 (with the 0.198 entry) gives the printed -3.95
+    assert (se.G_TABLE_27_4[1][6] @ V_IMPLIED) == pytest.approx(-3.95, abs=0.01)
+
+
+def test_printed_level_list_disagrees_where_documented():
+    agree = np.isclose(se.V0_PRINTED, V_IMPLIED, rtol=3e-3)
+    assert agree.tolist() == [False, False, True, True, True, True, True, False]
+    res = aggregation_test(se.G_TABLE_27_4[0], se.V0_PRINTED)
+    rows_ok = np.isclose(res.GV0, se.GV0_TABLE_27_4[0], rtol=3e-3, atol=0.02)
+    assert rows_ok.tolist() == [False, False, False, True, True, False, False, False]
+    assert res.stable  # even with the printed list, every row stays negative
