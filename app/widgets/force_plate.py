@@ -84,11 +84,11 @@ def update(values: dict, params: dict) -> Output:
     layout.update({"height": 380, "legend": {"orientation": "h", "y": -0.25}})
 
     mean = np.r_[cop.mean(axis=0), 0.0]
-    path = np.column_stack([cop[::10] - mean[:2], np.full(len(cop[::10]), 0.001)]) * [5, 5, 1]
+    path = np.column_stack([cop[::5] - mean[:2], np.full(len(cop[::5]), 0.001)]) * [10, 10, 1]
     cmds = ground_plane("plate", Plane.horizontal(), size=0.4, grid=0.05)
     cmds += polyline("cop_path", path, color=COLORS["cop"])
-    cmds += cop_marker("cop_mean", [0.0, 0.0, 0.0])
-    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_look_at([0.0, -0.25, 0.35], [0, 0, 0])
+    cmds += cop_marker("cop_mean", [0.0, 0.0, 0.0], radius=0.006)
+    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame([[-0.12, -0.12, 0.0], [0.12, 0.12, 0.0]], direction=(0.25, -0.6, 1.0))
     numbers = [
         Number("n", "samples", len(rec), "", 0),
         Number("rate", "rate", rec.rate_hz, "Hz", 1),
@@ -96,8 +96,8 @@ def update(values: dict, params: dict) -> Output:
         Number("range", "range of COPx, COPy", np.ptp(cop, axis=0), "m", 4),
         Number("maxdiff", "largest $|$library $-$ lab$|$", float(np.abs(diff).max()), "m", 2),
     ]
-    legend = [LegendItem(css(COLORS["ground"]), "force plate (grid 5 cm)"),
-              LegendItem(css(COLORS["cop"]), "CoP path around its mean, magnified 5×")]
+    legend = [LegendItem(css(COLORS["ground"]), "force plate (grid 5 cm = 5 mm of CoP)"),
+              LegendItem(css(COLORS["cop"]), "CoP path around its mean, magnified 10× (dot: the mean)")]
     return Output(scene=cmds, numbers=numbers, plots=[Plot("cop", data, layout)], legend=legend,
                   message="The library's $(-M_y/F_z,\\ M_x/F_z)$ reproduces the lab's CoP to the file's rounding.",
                   camera=camera)

@@ -36,7 +36,7 @@ def controls(params: dict) -> list:
         slider("fz", "$F_z$", 50, 800, 600, step=10, unit="N", group="6-axis sensor (ground on foot, sensor axes)"),
         slider("mx", "$M_x$", -40, 40, 3, step=0.5, unit="N·m", group="6-axis sensor (ground on foot, sensor axes)"),
         slider("my", "$M_y$", -60, 60, -15, step=0.5, unit="N·m", group="6-axis sensor (ground on foot, sensor axes)"),
-        slider("dz", "sensor origin above the sole $dz$", 0, 0.12, 0.08, step=0.005, unit="m",
+        slider("dz", "height $dz$", 0, 0.12, 0.08, step=0.005, unit="m",
                group="6-axis sensor (ground on foot, sensor axes)"),
     ]
 
@@ -55,7 +55,7 @@ def update(values: dict, params: dict) -> Output:
     cmds = ground_plane("ground", Plane.horizontal(), size=0.45, grid=0.05)
     cmds += support_polygon("sole", _sole())
     camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
-        [[-0.1, -0.1, 0.0], [0.18, 0.1, 0.0], [0.0, 0.0, 0.2]], direction=(0.9, -1.2, 0.9))
+        [[-0.09, -0.06, 0.0], [0.17, 0.06, 0.0], [0.0, 0.0, 0.14]], direction=(0.9, -1.2, 0.9), margin=1.0)
     legend = [LegendItem(css(COLORS["support"]), "sole (0.24 m × 0.10 m)"),
               LegendItem(css(COLORS["zmp"]), "ZMP")]
     L = HUMAN_LAYOUT

@@ -37,13 +37,13 @@ def controls(params: dict) -> list:
     g = "contact forces (ground on foot)"
     return [
         select("mode", "situation", [("contacts", "one foot, three contacts"), ("double", "double support")], "contacts"),
-        slider("f1", "$f_{1z}$ (heel / right foot)", 0, 600, 300, step=10, unit="N", group=g),
-        slider("f2", "$f_{2z}$ (toe left / left foot)", 0, 600, 150, step=10, unit="N", group=g),
-        slider("f3", "$f_{3z}$ (toe right; one foot only)", 0, 600, 150, step=10, unit="N", group=g),
-        slider("fx", "tangential $f_{jx}$ (each contact)", -100, 100, 40, step=5, unit="N", group=g),
-        slider("h", "height $p_{jz}$ of the measuring points", 0, 0.1, 0.04, step=0.005, unit="m",
+        slider("f1", "$f_{1z}$ heel (R foot)", 0, 600, 300, step=10, unit="N", group=g),
+        slider("f2", "$f_{2z}$ left toe (L foot)", 0, 600, 150, step=10, unit="N", group=g),
+        slider("f3", "$f_{3z}$ right toe", 0, 600, 150, step=10, unit="N", group=g),
+        slider("fx", "each $f_{jx}$", -100, 100, 40, step=5, unit="N", group=g),
+        slider("h", "height $p_{jz}$", 0, 0.1, 0.04, step=0.005, unit="m",
                group="where the forces are measured"),
-        slider("tau", "moment $\\tau_{1y}$ at contact 1", -20, 20, 0, step=0.5, unit="N·m",
+        slider("tau", "heel $\\tau_{1y}$", -20, 20, 0, step=0.5, unit="N·m",
                group="where the forces are measured"),
     ]
 
@@ -105,7 +105,7 @@ def update(values: dict, params: dict) -> Output:
     if mode == "contacts" and tau != 0:
         legend.insert(2, LegendItem(css(COLORS["moment"]), "measured moment $\\tau_{1}$"))
     camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
-        [[-0.12, -0.18, 0.0], [0.2, 0.18, 0.0], [0.0, 0.0, 0.2]], direction=(0.9, -1.2, 0.9))
+        [[-0.1, -0.14, 0.0], [0.18, 0.14, 0.0], [0.0, 0.0, 0.12]], direction=(0.9, -1.2, 0.9), margin=1.0)
 
     try:
         z = zmp_from_contacts(P, F, T, height=0.0)
