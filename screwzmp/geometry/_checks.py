@@ -13,7 +13,7 @@ import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
 
-__all__ = ["as_vec3", "as_batch3", "unit", "finite_scalar", "TOL"]
+__all__ = ["as_vec3", "as_batch3", "unit", "finite_scalar", "cross3", "TOL"]
 
 #: Default relative tolerance of the geometric predicates (parallel, meets, lies on, ...).
 TOL = 1e-9
@@ -29,11 +29,21 @@ def as_vec3(x: Any, name: str) -> np.ndarray:
         raise InvalidInputError(
             f"{name} must be a vector of 3 numbers, got shape {a.shape}", **{name: a.tolist()}
         )
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise InvalidInputError(
             f"{name} must contain finite numbers only (no NaN or infinity)", **{name: a.tolist()}
         )
     return a.copy()
+
+
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a × b`` for two 3-vectors (several times faster than ``np.cross`` at this size);
+    other shapes go to ``np.cross``."""
+    if np.ndim(a) != 1 or np.ndim(b) != 1:
+        return np.cross(a, b)
+    a0, a1, a2 = a[0], a[1], a[2]
+    b0, b1, b2 = b[0], b[1], b[2]
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], dtype=float)
 
 
 def as_batch3(x: Any, name: str, n: int | None = None, allow_single: bool = True) -> np.ndarray:

@@ -43,7 +43,7 @@ from typing import Any, Union
 import numpy as np
 
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, unit
+from screwzmp.geometry._checks import TOL, as_vec3, unit, cross3
 from screwzmp.geometry.frames import same_frame
 from screwzmp.geometry.line import Line
 from screwzmp.geometry.screw import Screw
@@ -180,7 +180,7 @@ def _solve(w: Wrench, screws) -> np.ndarray:
 def _dec1_axes(axis: Line, l1: Line, l2: Line, tol: float) -> tuple[str, bool, str]:
     """Check DEC1's conditions on three lines; return (case, unique, why) or raise."""
     d, d1, d2 = axis.direction, l1.direction, l2.direction
-    c12 = np.cross(d1, d2)
+    c12 = cross3(d1, d2)
     if np.linalg.norm(c12) <= tol:  # the two given axes are parallel
         if l1.same_axis(l2, tol):
             if not axis.same_axis(l1, tol):
@@ -191,13 +191,13 @@ def _dec1_axes(axis: Line, l1: Line, l2: Line, tol: float) -> tuple[str, bool, s
                 )
             return ("coinciding", False, "the two given axes coincide with the force's axis: "
                     "any split v'_1 + v'_2 = v works; this one splits it equally")
-        if np.linalg.norm(np.cross(d, d1)) > tol:
+        if np.linalg.norm(cross3(d, d1)) > tol:
             raise _fail(
                 "the given axes are parallel to each other but not to the force's axis "
                 "(DEC1 case 2 needs all three axes parallel)",
                 "parallel",
             )
-        normal = np.cross(d1, l2.point - l1.point)
+        normal = cross3(d1, l2.point - l1.point)
         normal /= np.linalg.norm(normal)
         off = float((axis.point - l1.point) @ normal)
         if abs(off) > tol * _scale(axis.point, l1.point, l2.point):
@@ -262,9 +262,9 @@ def dec2(wrench: Wrench, axis1: Any, axis2: Any, tol: float = TOL) -> Decomposit
     m = w.moment
     d = m / np.linalg.norm(m)
     d1, d2 = s1.omega, s2.omega
-    c12 = np.cross(d1, d2)
+    c12 = cross3(d1, d2)
     if np.linalg.norm(c12) <= tol:
-        if np.linalg.norm(np.cross(d, d1)) > tol:
+        if np.linalg.norm(cross3(d, d1)) > tol:
             raise _fail(
                 "the given axes are parallel to each other but not to the moment (DEC2 case 2)",
                 "parallel",
@@ -299,19 +299,19 @@ def dec3(wrench: Wrench, force_axis: AxisLike, moment_axis: Any, tol: float = TO
     sm = _as_direction_screw(moment_axis, w, "moment axis")
     ax = w.axis()
     d = ax.direction
-    if np.linalg.norm(np.cross(d, lf.direction)) > tol:
+    if np.linalg.norm(cross3(d, lf.direction)) > tol:
         raise _fail("the new force axis is not parallel to the force's axis (DEC3)", "parallel")
     r = lf.point - ax.point
     r_perp = r - (r @ d) * d
     F = w.force
-    Mp = -np.cross(r, F)
+    Mp = -cross3(r, F)
     if np.linalg.norm(r_perp) <= tol * _scale(lf.point, ax.point):
         why = "the axes coincide: F' = F and M' = 0 (any moment axis)"
         case = "coinciding"
     else:
-        plane_normal = np.cross(d, r_perp)
+        plane_normal = cross3(d, r_perp)
         plane_normal /= np.linalg.norm(plane_normal)
-        if np.linalg.norm(np.cross(plane_normal, sm.omega)) > tol:
+        if np.linalg.norm(cross3(plane_normal, sm.omega)) > tol:
             raise _fail(
                 "the moment axis is not perpendicular to the plane spanned by the two force "
                 "axes (DEC3)",
@@ -342,7 +342,7 @@ def theorem1(wrench: Wrench, force_axis: AxisLike, moment_axis: Any, tol: float 
             "force_axis_coincides",
             distance=ax.distance(lf),
         )
-    if np.linalg.norm(np.cross(ax.direction, sm.omega)) > tol:
+    if np.linalg.norm(cross3(ax.direction, sm.omega)) > tol:
         raise _fail(
             "the moment axis is not parallel to the wrench's axis (Theorem 1); try Theorem 3",
             "moment_axis_parallel",
@@ -393,9 +393,9 @@ def theorem3_moment_direction(wrench: Wrench, force_axis: AxisLike, tol: float =
     w = wrench
     lf, _ = _as_line(force_axis, w, "force axis", 0.0)
     ax = w.axis()
-    if np.linalg.norm(np.cross(ax.direction, lf.direction)) > tol:
+    if np.linalg.norm(cross3(ax.direction, lf.direction)) > tol:
         raise _fail("the force axis is not parallel to the wrench's axis (Theorem 3)", "parallel")
-    return np.cross(ax.direction, lf.point - ax.point) + w.pitch * ax.direction
+    return cross3(ax.direction, lf.point - ax.point) + w.pitch * ax.direction
 
 
 def theorem3(wrench: Wrench, force_axis: AxisLike, moment_axis: Any, tol: float = TOL) -> Decomposition:
@@ -410,7 +410,7 @@ def theorem3(wrench: Wrench, force_axis: AxisLike, moment_axis: Any, tol: float 
     if w.is_pure_moment:  # v = 0: the force part vanishes, the moment must lie along ω'_m
         lf, sf = _as_line(force_axis, w, "force axis", 0.0)
         m = w.moment
-        if np.linalg.norm(np.cross(m / np.linalg.norm(m), sm.omega)) > tol:
+        if np.linalg.norm(cross3(m / np.linalg.norm(m), sm.omega)) > tol:
             raise _fail("the wrench is a pure moment not parallel to ω'_m (Theorem 3 with v = 0)",
                         "condition_7")
         return _build("Theorem 3", w, (sf, sm), np.array([0.0, float(m @ sm.omega)]), True,
@@ -419,7 +419,7 @@ def theorem3(wrench: Wrench, force_axis: AxisLike, moment_axis: Any, tol: float 
     c = theorem3_moment_direction(w, lf, tol)
     v = w.intensity
     nc = float(np.linalg.norm(c))
-    if nc > tol * _scale(lf.point, w.axis().point) and np.linalg.norm(np.cross(c / nc, sm.omega)) > tol:
+    if nc > tol * _scale(lf.point, w.axis().point) and np.linalg.norm(cross3(c / nc, sm.omega)) > tol:
         raise _fail(
             "condition (7) fails: ω ∧ (r'_f − r) + λω is not parallel to the moment axis ω'_m, "
             "so no pure moment along ω'_m can make up the difference (Theorem 3)",

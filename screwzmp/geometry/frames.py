@@ -34,6 +34,7 @@ __all__ = [
 ]
 
 Frame = Optional[pin.SE3]
+_I3 = np.eye(3)
 
 
 def as_frame(frame: Any) -> Frame:
@@ -55,10 +56,15 @@ def as_frame(frame: Any) -> Frame:
             raise InvalidInputError(
                 "a frame must be a pinocchio SE3 pose or a 4x4 matrix", shape=list(m.shape)
             )
-    if not np.all(np.isfinite(m)):
+    if not np.isfinite(m).all():
         raise InvalidInputError("a frame pose must contain finite numbers only")
     r = m[:3, :3]
-    if not np.allclose(r.T @ r, np.eye(3), atol=1e-9) or np.linalg.det(r) < 0:
+    det = float(
+        r[0, 0] * (r[1, 1] * r[2, 2] - r[1, 2] * r[2, 1])
+        - r[0, 1] * (r[1, 0] * r[2, 2] - r[1, 2] * r[2, 0])
+        + r[0, 2] * (r[1, 0] * r[2, 1] - r[1, 1] * r[2, 0])
+    )
+    if float(np.abs(r.T @ r - _I3).max()) > 1e-9 or det < 0:
         raise InvalidInputError(
             "a frame's rotation must be orthonormal with determinant +1", rotation=r.tolist()
         )

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, unit
+from screwzmp.geometry._checks import TOL, as_vec3, unit, cross3
 from screwzmp.geometry.frames import (
     Frame,
     as_frame,
@@ -86,13 +86,13 @@ class Line:
             raise DegenerateGeometryError(
                 "these are not Plücker coordinates of a line: d·m must be 0", d_dot_m=float(d @ m)
             )
-        return cls(np.cross(d, m) / nd**2, d, frame)
+        return cls(cross3(d, m) / nd**2, d, frame)
 
     # -- coordinates --------------------------------------------------------------------
     @property
     def moment(self) -> np.ndarray:
         """``m = p × d`` (3,)."""
-        return np.cross(self.point, self.direction)
+        return cross3(self.point, self.direction)
 
     def plucker(self) -> np.ndarray:
         """Plücker coordinates ``(m; d)`` (6,), moment first (seed 001 order)."""
@@ -122,7 +122,7 @@ class Line:
     def distance_to_point(self, p: Any) -> float:
         """Distance from point ``p`` (same frame) to the line."""
         p = as_vec3(p, "point")
-        return float(np.linalg.norm(np.cross(p - self.point, self.direction)))
+        return float(np.linalg.norm(cross3(p - self.point, self.direction)))
 
     def contains(self, p: Any, tol: float = TOL) -> bool:
         p = as_vec3(p, "point")
@@ -131,7 +131,7 @@ class Line:
     def is_parallel(self, other: "Line", tol: float = TOL) -> bool:
         """Directions parallel or antiparallel (within ``tol`` radians)."""
         require_same_frame(self.frame, other.frame, "two lines")
-        return float(np.linalg.norm(np.cross(self.direction, other.direction))) <= tol
+        return float(np.linalg.norm(cross3(self.direction, other.direction))) <= tol
 
     def same_axis(self, other: "Line", tol: float = TOL) -> bool:
         """The two lines are the same undirected axis."""
@@ -156,7 +156,7 @@ class Line:
         """
         require_same_frame(self.frame, other.frame, "two lines")
         d1, d2 = self.direction, other.direction
-        c = np.cross(d1, d2)
+        c = cross3(d1, d2)
         s2 = float(c @ c)
         if np.sqrt(s2) <= tol:
             raise DegenerateGeometryError(
@@ -166,18 +166,18 @@ class Line:
                 direction_b=d2.tolist(),
             )
         w = other.point - self.point
-        t1 = float(np.cross(w, d2) @ c) / s2
-        t2 = float(np.cross(w, d1) @ c) / s2
+        t1 = float(cross3(w, d2) @ c) / s2
+        t2 = float(cross3(w, d1) @ c) / s2
         return self.at(t1), other.at(t2)
 
     def distance(self, other: "Line", tol: float = TOL) -> float:
         """Shortest distance between two lines (parallel lines included)."""
         require_same_frame(self.frame, other.frame, "two lines")
-        c = np.cross(self.direction, other.direction)
+        c = cross3(self.direction, other.direction)
         w = other.point - self.point
         nc = float(np.linalg.norm(c))
         if nc <= tol:
-            return float(np.linalg.norm(np.cross(w, self.direction)))
+            return float(np.linalg.norm(cross3(w, self.direction)))
         return abs(float(w @ c)) / nc
 
     def intersection(self, other: "Line", tol: float = TOL) -> np.ndarray:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import TOL
+from screwzmp.geometry._checks import TOL, cross3
 from screwzmp.geometry.frames import Frame
 from screwzmp.geometry.line import Line
 
@@ -87,7 +87,7 @@ class Screw:
         w, r = self.omega, self.r
         if self.is_pure_moment:
             return np.concatenate([w, np.zeros(3)])
-        return np.concatenate([np.cross(r, w) + self.pitch * w, w])
+        return np.concatenate([cross3(r, w) + self.pitch * w, w])
 
     # -- frames -------------------------------------------------------------------------
     def in_world(self) -> "Screw":

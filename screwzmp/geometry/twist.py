@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import as_vec3, finite_scalar
+from screwzmp.geometry._checks import as_vec3, finite_scalar, cross3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame
 
 __all__ = ["Twist"]
@@ -55,7 +55,7 @@ class Twist:
 
     def velocity_at(self, point: Any) -> np.ndarray:
         """Velocity of the body point at ``point`` (this frame's coordinates): v + ω × p."""
-        return self.linear + np.cross(self.angular, as_vec3(point, "point"))
+        return self.linear + cross3(self.angular, as_vec3(point, "point"))
 
     def in_world(self) -> "Twist":
         if self.frame is None:

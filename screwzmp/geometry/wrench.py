@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, finite_scalar
+from screwzmp.geometry._checks import TOL, as_vec3, finite_scalar, cross3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame, same_frame
 from screwzmp.geometry.screw import Screw
 
@@ -83,7 +83,7 @@ class Wrench:
         if isinstance(point, Point):
             point = point.expressed_in(self.frame).coords
         p = as_vec3(point, "point")
-        return self.moment - np.cross(p, self.force)
+        return self.moment - cross3(p, self.force)
 
     def in_world(self) -> "Wrench":
         """The same wrench with world coordinates (moment about the world origin)."""
@@ -211,7 +211,7 @@ class Wrench:
             if nm == 0.0:
                 raise DegenerateGeometryError("the zero wrench has no screw axis")
             return Screw(m / nm, np.zeros(3), math.inf, self.frame)
-        return Screw(f / nf, np.cross(f, m) / nf**2, float(f @ m) / nf**2, self.frame)
+        return Screw(f / nf, cross3(f, m) / nf**2, float(f @ m) / nf**2, self.frame)
 
     def axis(self):
         """The screw axis (Δ) as a :class:`~screwzmp.geometry.line.Line`, directed along f."""

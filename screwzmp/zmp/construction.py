@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import TOL, as_batch3
+from screwzmp.geometry._checks import TOL, as_batch3, cross3
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench
@@ -113,12 +113,12 @@ def construct_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL)
     f_perp = f - f_n
     m_n = lam * f_n
     m_perp = lam * f_perp
-    W_n = Wrench(f_n, np.cross(P, f_n) + m_n)
-    W_perp = Wrench(f_perp, np.cross(P, f_perp) + m_perp)
+    W_n = Wrench(f_n, cross3(P, f_n) + m_n)
+    W_perp = Wrench(f_perp, cross3(P, f_perp) + m_perp)
 
-    l = np.cross(f, m_perp) / nf**2  # step 3
+    l = cross3(f, m_perp) / nf**2  # step 3
     z = P + l  # step 4
-    theta = float(np.arctan2(np.linalg.norm(np.cross(f, n)), fn))
+    theta = float(np.arctan2(np.linalg.norm(cross3(f, n)), fn))
     return ZmpConstruction(
         wrench=w,
         ground=g,
