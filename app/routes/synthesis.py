@@ -1,0 +1,120 @@
+"""Gait synthesis routes (seed 000, section 27.2).
+
+* ``POST /api/synthesis[?job=ID]`` — one single-support half-step by the semi-inverse method:
+  ``{"model": "vukobratovic14", "zmp_law": "I".."V" | {"times", "dx", "dy"}, "step_length": 0.6,
+  "half_step_duration": 0.75, "rate": 100, "method": "semi-inverse" | "preview" | "both"}`` →
+  ``{"t" [N], "q", "v", "a" [N][n], "zmp_reference" [N][3], "zmp" [N][3] (full multibody),
+  "torques" [N][n], "vertical_reaction", "friction_demand", "repeatability", ...}`` in the seed's
+  joint numbering, radians. ``method="both"`` adds ``"preview"`` (Kajita's preview control on
+  the same model, step and law) and ``"comparison"`` (both measured the same way). Progress and
+  cancellation: ``?job=ID`` with ``/api/jobs/ID/events`` and ``DELETE /api/jobs/ID``.
+* ``POST /api/double-support`` — ``{"zmp": [x, y], "force": [Tx, Ty, Rz], "foot_a": {...},
+  "foot_b": {...}, "mu"}`` → R_a, R_b, T_a, T_b, the feet's pressure centres (eqs. 27.20-27.26);
+  a ZMP outside the enveloping polygon or a friction demand outside the cone → 422 with the
+  reason.
+
+Defaults are the seed's example: S = 0.6 m, T = 1.5 s (half-step 0.75 s), law I, 100 samples/s.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Optional, Union
+
+from fastapi import APIRouter
+from pydantic import Field
+
+from app.jobs import run_with_job
+from app.jsonresp import NumpyJSONResponse
+from app.schemas import Finite, Strict, Vec2, Vec3
+from screwzmp.errors import InvalidInputError
+from screwzmp.models import load_biped
+from screwzmp.progress import report
+from screwzmp.synthesis import synthesize
+from screwzmp.synthesis.double_support import Foot, distribute
+from screwzmp.synthesis.preview import compare, preview_synthesize
+
+router = APIRouter(tags=["synthesis"])
+
+
+class CustomLaw(Strict):
+    times: list[Finite] = Field(description="start of each piece [s], the first 0")
+    dx: list[Finite] = Field(description="forward displacement of the ZMP per piece [m]")
+    dy: Optional[list[Finite]] = Field(default=None, description="lateral displacement per piece [m]")
+
+
+class SynthesisIn(Strict):
+    model: Literal["vukobratovic14"] = Field(default="vukobratovic14",
+                                             description="the 14-link biped of Table 27.1")
+    zmp_law: Union[Literal["I", "II", "III", "IV", "V"], CustomLaw] = Field(
+        default="I", description="a law of Fig. 27.16 or a piecewise-constant law")
+    step_length: Finite = Field(default=0.6, description="S [m], distance between the feet at the exchange")
+    half_step_duration: Finite = Field(default=0.75, description="T/2 [s] (seed: T = 1.5 s)")
+    rate: Finite = Field(default=100.0, description="output samples per second")
+    swing_foot: Literal["human", "flat"] = "human"
+    method: Literal["semi-inverse", "preview", "both"] = "semi-inverse"
+
+
+class FootIn(Strict):
+    center: Vec2 = Field(description="centre of the sole [m], world x, y")
+    yaw: Finite = 0.0
+    length: Finite = 0.24
+    width: Finite = 0.10
+
+    def foot(self) -> Foot:
+        return Foot(tuple(self.center), self.yaw, self.length, self.width)
+
+
+class DoubleSupportIn(Strict):
+    zmp: list[Finite] = Field(description="ZMP [m], (x, y) or (x, y, 0)", min_length=2, max_length=3)
+    force: Vec3 = Field(description="total ground reaction [N]: friction Tx, Ty and vertical Rz")
+    foot_a: FootIn = Field(default_factory=lambda: FootIn(center=[0.06, 0.0]))
+    foot_b: FootIn = Field(default_factory=lambda: FootIn(center=[0.66, 0.27]))
+    mu: Finite = Field(default=0.6, description="friction coefficient")
+
+
+def _law(spec):
+    if isinstance(spec, CustomLaw):
+        d = {"times": spec.times, "dx": spec.dx}
+        if spec.dy is not None:
+            d["dy"] = spec.dy
+        return d
+    return spec
+
+
+def _run(body: SynthesisIn, progress=None) -> dict:
+    biped = load_biped(body.model)
+    law = _law(body.zmp_law)
+    kw = dict(step_length=body.step_length, half_step=body.half_step_duration, rate=body.rate,
+              swing_foot=body.swing_foot)
+    if body.method == "preview":
+        return preview_synthesize(biped, law, progress=progress, **kw).to_dict()
+    if body.method == "semi-inverse":
+        return synthesize(biped, law, progress=progress, **kw).to_dict()
+
+    def part(lo, hi):
+        if progress is None:
+            return None
+        return lambda f, m: progress(lo + (hi - lo) * f, m)
+
+    semi = synthesize(biped, law, progress=part(0.0, 0.7), **kw)
+    prev = preview_synthesize(biped, law, progress=part(0.7, 0.99), **kw)
+    out = semi.to_dict()
+    out["preview"] = prev.to_dict()
+    out["comparison"] = compare(semi, prev)
+    report(progress, 1.0, "done")
+    return out
+
+
+@router.post("/api/synthesis")
+def synthesis(body: SynthesisIn, job: Optional[str] = None):
+    """Semi-inverse synthesis of a half-step (and/or preview control), with progress."""
+    if body.method == "both" and body.zmp_law is None:  # pragma: no cover - schema forbids
+        raise InvalidInputError("a ZMP law is required")
+    return NumpyJSONResponse(run_with_job(job, _run, body))
+
+
+@router.post("/api/double-support")
+def double_support(body: DoubleSupportIn):
+    """Distribute the ground reaction between the feet (eqs. 27.20-27.26), friction cone 27.21."""
+    r = distribute(body.zmp, body.force, body.foot_a.foot(), body.foot_b.foot(), body.mu)
+    return NumpyJSONResponse(r.to_dict())
