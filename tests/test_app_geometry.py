@@ -129,3 +129,11 @@ def test_recordings(client):
     r = client.post("/api/recordings/cop", files={"file": ("b.bin", b"\xff\xfe\x00\x01", "application/octet-stream")})
     assert r.status_code == 422 and "not a text file" in r.json()["detail"]
     assert client.post("/api/recordings/cop").status_code == 422
+
+
+@pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning")
+def test_overflowing_input_is_422_not_null(client):
+    r = client.post("/api/zmp", json={"force": [1e300, 0, 1e300], "moment": [1e300, 1e300, 0]})
+    assert r.status_code == 422 and ("overflow" in r.json()["detail"] or "parallel" in r.json()["detail"])
+    r = client.post("/api/zmp/sensor", json={"force": [1e308, 0, 1], "moment": [0, 1e308, 0], "dz": 10})
+    assert r.status_code == 422 and "overflow" in r.json()["detail"]

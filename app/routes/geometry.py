@@ -130,6 +130,28 @@ class DoubleSupportIn(Strict):
 
 
 # -- helpers ----------------------------------------------------------------------------------
+def _finite(content):
+    """The answer, refusing any non-finite number in it (inputs near 1e308 overflow)."""
+
+    def walk(x):
+        if isinstance(x, dict):
+            return all(walk(v) for v in x.values())
+        if isinstance(x, (list, tuple)):
+            return all(walk(v) for v in x)
+        if isinstance(x, np.ndarray):
+            return x.dtype.kind not in "fc" or bool(np.isfinite(x).all())
+        if isinstance(x, (float, np.floating)):
+            return math.isfinite(x)
+        return True
+
+    if not walk(content):
+        raise InvalidInputError(
+            "the result is not a finite number: the input values are too large (they overflow); "
+            "use SI values of a realistic size"
+        )
+    return NumpyJSONResponse(content)
+
+
 def _screw_dict(w: Wrench):
     s = w.screw()
     return {
@@ -151,7 +173,7 @@ def screw(body: WrenchIn):
     """The screw (axis point closest to the origin, unit direction along f, pitch λ; λ = ∞ is
     answered as ``pitch: null, pure_moment: true``), intensity v = |f|, pseudo-intensity v* of
     a pure moment, and the Plücker coordinates ``(m; f)`` about the world origin."""
-    return NumpyJSONResponse(_screw_dict(body.wrench()))
+    return _finite(_screw_dict(body.wrench()))
 
 
 @router.post("/api/zmp")
@@ -161,7 +183,7 @@ async def zmp(body: ZmpIn):
     wrench's moment about the ZMP (normal to the ground)."""
     w, g = body.wrench(), body.ground.plane()
     c = construct_zmp(w, g)
-    return NumpyJSONResponse({
+    return _finite({
         "zmp": c.zmp,
         "explicit_zmp": explicit_zmp(w, g),
         "construction": c.to_dict(),
@@ -175,20 +197,20 @@ def zmp_contacts(body: ContactsIn):
     P = np.array([c.point for c in body.contacts])
     F = np.array([c.force for c in body.contacts])
     T = np.array([c.moment for c in body.contacts])
-    return NumpyJSONResponse({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)})
+    return _finite({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)})
 
 
 @router.post("/api/zmp/double-support")
 def zmp_double_support(body: DoubleSupportIn):
     """Seed 002's double-support formula (no contact moments, both feet at one height)."""
-    return NumpyJSONResponse({"zmp": double_support_zmp(body.right.point, body.right.force, body.left.point, body.left.force)})
+    return _finite({"zmp": double_support_zmp(body.right.point, body.right.force, body.left.point, body.left.force)})
 
 
 @router.post("/api/zmp/sensor")
 def zmp_sensor(body: SensorIn):
     """CoP of a 6-axis sensor / force plate in sensor axes: COPx = (−My − Fx·dz)/Fz,
     COPy = (Mx − Fy·dz)/Fz, COPz = −dz."""
-    return NumpyJSONResponse({"cop": sensor_cop(body.force, body.moment, dz=body.dz)})
+    return _finite({"cop": sensor_cop(body.force, body.moment, dz=body.dz)})
 
 
 @router.post("/api/zmp/sensor/batch")
@@ -204,7 +226,7 @@ def zmp_three_sensors(body: ThreeSensorsIn):
     """Seed 000 eq. 27.39: the ZMP (sole frame, origin at the nominal point 0) from the vertical
     forces of sensors A (heel, x = −d2), B and C (front, x = d1, y = ±s)."""
     L = SensorLayout(body.layout.d1, body.layout.d2, body.layout.s)
-    return NumpyJSONResponse({
+    return _finite({
         "zmp": three_sensor_zmp(body.R_A, body.R_B, body.R_C, L),
         "sensors": {"A": L.positions()[0], "B": L.positions()[1], "C": L.positions()[2]},
         "sole": SOLE,
@@ -222,7 +244,7 @@ def decompose(body: DecomposeIn):
         a1, a2 = (a if isinstance(a, Screw) else Screw.on_axis(a, 0.0) for a in (a1, a2))
     if body.rule in ("DEC2", "DEC3", "theorem1", "theorem3") and isinstance(a2, Line):
         a2 = Screw.on_axis(a2, math.inf)
-    return NumpyJSONResponse(RULES[body.rule](w, a1, a2).to_dict())
+    return _finite(RULES[body.rule](w, a1, a2).to_dict())
 
 
 def _cop_answer(rec, dz: float, step: int):

@@ -103,7 +103,8 @@ class Decomposition:
                     "moment": c.moment,
                     "axis_point": s.r,
                     "axis_direction": s.omega,
-                    "pitch": s.pitch,
+                    "pitch": None if s.is_pure_moment else s.pitch,  # None: λ = ∞
+                    "pure_moment": s.is_pure_moment,
                 }
                 for c, s in zip(self.components, self.screws)
             ],

@@ -118,6 +118,8 @@ def construct_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL)
 
     l = cross3(f, m_perp) / nf**2  # step 3
     z = P + l  # step 4
+    if not (np.isfinite(z).all() and np.isfinite(f_n).all()):
+        raise InvalidInputError("the construction overflows: the input values are too large", zmp=z.tolist())
     theta = float(np.arctan2(np.linalg.norm(cross3(f, n)), fn))
     return ZmpConstruction(
         wrench=w,

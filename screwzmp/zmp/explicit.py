@@ -72,7 +72,10 @@ def explicit_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL) 
     f, m = w0.force, w0.moment
     check_normal_force(float(f[2]), float(np.linalg.norm(f)), tol)
     z0 = np.array([-m[1] / f[2], m[0] / f[2], 0.0])  # eq. 15
-    return np.asarray(psi0.act(z0), dtype=float)
+    z = np.asarray(psi0.act(z0), dtype=float)
+    if not np.isfinite(z).all():
+        raise InvalidInputError("the ZMP is not a finite point: the input values overflow", zmp=z.tolist())
+    return z
 
 
 def zmp_many(
