@@ -47,7 +47,7 @@ def test_shrinkage_bounds_the_comparison_system(system):
 def test_a_failed_test_says_not_proven_not_unstable():
     G = np.array([[-1.0, 2.0], [2.0, -1.0]])
     res = aggregation_test(G, [1.0, 1.0])
-    assert not res.stable and res.failing == (0, 1)
+    assert not res.stable and res.failing == (1, 2)
     assert "NOT PROVEN" in res.verdict and "unstable" in res.verdict  # "does not mean ... unstable"
     # with smaller coupling the same diagonal passes
     assert aggregation_test([[-1.0, 0.5], [0.5, -1.0]], [1.0, 1.0]).stable

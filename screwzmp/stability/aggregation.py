@@ -105,7 +105,7 @@ class AggregationResult:
     ``GV0`` (m,) the product; ``beta`` (m,) the β_i of eq. 27.77; ``shrinkage_rate`` β = min β_i
     (1/s; > 0 iff the test passes); ``stable`` True iff every component of G·V_o is negative,
     i.e. asymptotic stability in X̃(0) is PROVEN. ``stable`` False means NOT PROVEN, not unstable.
-    ``failing`` lists the (0-based) subsystems whose row is ≥ 0; ``verdict`` says it in words.
+    ``failing`` lists the subsystems (numbered from 1) whose row is ≥ 0; ``verdict`` says it.
     """
 
     G: np.ndarray
@@ -153,7 +153,7 @@ def aggregation_test(G, V0) -> AggregationResult:
     GV0 = G @ V0
     beta = -GV0 / V0
     rate = float(beta.min())
-    failing = tuple(int(i) for i in np.flatnonzero(GV0 >= 0))
+    failing = tuple(int(i) + 1 for i in np.flatnonzero(GV0 >= 0))
     stable = not failing
     if stable:
         verdict = (
@@ -161,7 +161,7 @@ def aggregation_test(G, V0) -> AggregationResult:
             f"(sufficient condition, eq. 27.74); the regions shrink at least as exp(-{rate:.4g} t)."
         )
     else:
-        rows = ", ".join(str(i + 1) for i in failing)
+        rows = ", ".join(str(i) for i in failing)
         verdict = (
             f"G·V_o is not negative in row(s) {rows}: stability is NOT PROVEN by this test. "
             "The test is sufficient, not necessary, so this does not mean the system is "

@@ -4,14 +4,16 @@ Fig. 27.25), built on the 20-link model (Table 27.2) by freezing the inactive DO
 The mechanism (eq. 27.46, ``P = H(q) q̈ + h(q, q̇)``, from pinocchio through
 :class:`screwzmp.models.Biped`) is joined with the DC motors of eq. 27.34 at the eight powered
 joints, and the unpowered joint q2 (rotation about the foot edge in the sagittal plane) has no
-torque, ``P_N = 0``. For a state ``x`` of the nine angles and velocities and the eight rotor
+torque beyond its nominal one. For a state ``x`` of the nine angles and velocities and the eight rotor
 currents, the accelerations and joint torques solve the linear system
 
     powered j:   q̈_j - f2_j P_j = a22_j q̇_j + a23_j i_j      (motor, eq. 27.34, row 2)
     every joint: P = H_aa q̈_a + H_af q̈_f + h                  (mechanism, eq. 27.46)
-    unpowered:   P_N = 0
+    unpowered:   P_N = P_N°
 
-(``a`` the nine active joints, ``f`` the frozen ones following their nominal). This is the exact
+(``a`` the nine active joints, ``f`` the frozen ones following their nominal; more precisely
+``P_N = P_N°``, the nominal's own ground moment about the edge, zero for a nominal whose ZMP is
+on the joint axis). This is the exact
 "true system" against which the decoupled subsystems are compared: the coupling of subsystem
 ``i`` is whatever its exact state derivative has beyond ``A_i x_i + b_i u_i``.
 
@@ -70,8 +72,9 @@ class SagittalMechanism:
 
     ``biped``: the 20-link :class:`screwzmp.models.Biped`; ``q0, v0, a0`` (20,) the nominal
     angles, velocities and accelerations of all twenty joints (default: the upright posture at
-    rest). The nominal acceleration of the unpowered joint is recomputed so that ``P_N = 0``
-    (the nominal must be dynamically balanced about the foot edge); the nominal currents follow
+    rest). The unpowered joint keeps the nominal generalised force ``P_N°`` that the nominal
+    motion needs (the ground moment about the foot edge; zero when the nominal ZMP is on the
+    joint axis) and receives no deviation torque, ``ΔP_N = 0``; the nominal currents follow
     from eq. 27.34 (:meth:`DcActuator.current_for`).
     """
 
@@ -102,13 +105,12 @@ class SagittalMechanism:
         self.q0 = np.zeros(n) if q0 is None else biped._vec(q0, "q0", batch=False).copy()
         self.v0 = np.zeros(n) if v0 is None else biped._vec(v0, "v0", batch=False).copy()
         a0 = np.zeros(n) if a0 is None else biped._vec(a0, "a0", batch=False).copy()
-        # balance the nominal about the foot edge: P_N(q0, v0, a0) = 0
-        H = biped.mass_matrix(self.q0)
-        h = biped.bias(self.q0, self.v0)
+        # the unpowered joint keeps its nominal generalised force (zero when the nominal ZMP is
+        # at the joint, e.g. standing upright); deviations add no torque there: ΔP_N = 0
         kN = biped.index(UNPOWERED)
-        a0[kN] -= (H[kN] @ a0 + h[kN]) / H[kN, kN]
         self.a0 = a0
-        P0 = H @ a0 + h
+        P0 = biped.mass_matrix(self.q0) @ a0 + biped.bias(self.q0, self.v0)
+        self.PN0 = float(P0[kN])
         self.P0 = P0[self._a[self._p]]
         va = self.v0[self._a[self._p]]
         aa = a0[self._a[self._p]]
@@ -156,6 +158,7 @@ class SagittalMechanism:
         base = H[np.ix_(self._a, self._f)] @ self.a0[self._f] + h[self._a]
         M = np.array(Haa)
         rhs = -base.copy()
+        rhs[self._N] += self.PN0
         p = self._p
         vp = va[p]
         # powered rows: q̈_j - f2_j (Haa q̈)_j = a22 v + a23 i + f2 base_j

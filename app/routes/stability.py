@@ -1,0 +1,182 @@
+"""Stability routes (seed 000, section 27.4): composite subsystems and the aggregation test.
+
+* ``POST /api/stability/composite`` — ``{"c0", "f_n", "d1": [3], "d2": [2], "actuator": {"a22",
+  "a23", "a32", "a33", "b", "f"}}`` (or ``"actuator": "M1"``/``"M2"`` of Table 27.3) →
+  ``{"A": 5×5, "F": 5×2, "B": [5]}`` of eqs. 27.53-27.55.
+* ``POST /api/stability/aggregation`` — ``{"G": m×m, "V0": [m]}`` → ``{"GV0", "beta" (β_i of
+  eq. 27.77), "shrinkage_rate" (β), "stable", "failing", "verdict"}``; plus ``"proven_levels"``:
+  smaller regions that would pass when the given ones do not (or null).
+* ``POST /api/stability/analyse`` — the full analysis of the nine-DOF sagittal biped for the
+  three control laws of example 27.4.3 (``?job=<id>`` for progress and cancelling).
+* ``GET /api/stability/seed-example`` — the numbers printed in the seed's example (Table 27.4
+  etc.) and what recomputing them gives.
+
+"stable": true means G·V_o < 0 PROVES asymptotic stability in X̃(0); false means NOT PROVEN —
+the test is sufficient, not necessary, so it never says "unstable". Units SI, radians. Bad input
+answers 422 with a sentence.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Optional, Union
+
+import numpy as np
+from fastapi import APIRouter, Query
+from pydantic import Field
+
+from app.jobs import run_with_job
+from app.jsonresp import NumpyJSONResponse
+from app.schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
+from screwzmp.errors import InvalidInputError
+from screwzmp.stability import (
+    aggregation_test,
+    analyse,
+    composite_subsystem,
+    implied_level_constants,
+    largest_proven_levels,
+)
+from screwzmp.stability import seed_example as se
+
+router = APIRouter(tags=["stability"])
+
+
+class ActuatorIn(Strict):
+    a22: Finite
+    a23: Finite
+    a32: Finite
+    a33: Finite
+    b: Finite
+    f: Finite
+
+
+class CompositeIn(Strict):
+    c0: Finite = Field(description="c_o* of the pendulum, eq. 27.50 (1/s²)")
+    f_n: Finite = Field(description="f̄_N of the pendulum, eq. 27.50 (1/(kg·m²))")
+    d1: Vec3 = Field(description="D1: influence of the powered joint on the unpowered one")
+    d2: Vec2 = Field(description="D2: influence of the unpowered joint on the powered one")
+    actuator: Union[ActuatorIn, Literal["M1", "M2"]] = Field(
+        description="the powered joint's actuator terms of eq. 27.34, or a Table 27.3 name")
+
+
+def _actuator(a):
+    if isinstance(a, str):
+        from screwzmp.control.actuators import ACTUATORS
+
+        return ACTUATORS[a]
+    return a.model_dump()
+
+
+@router.post("/api/stability/composite")
+def composite(body: CompositeIn):
+    """The composite subsystem matrices A_z*, F_z, B_z (seed eqs. 27.53-27.55)."""
+    s = composite_subsystem(body.c0, body.f_n, body.d1, body.d2, _actuator(body.actuator))
+    return NumpyJSONResponse({"A": s.A, "F": s.F, "B": s.B, "states": list(s.states)})
+
+
+class AggregationIn(Strict):
+    G: Matrix = Field(description="aggregation matrix G (m × m), eq. 27.75", max_length=64)
+    V0: Vector = Field(description="levels V_io > 0 of the regions X̃_i (m)", max_length=64)
+
+
+@router.post("/api/stability/aggregation")
+def aggregation(body: AggregationIn):
+    """The sufficient test G·V_o < 0 and the shrinkage rate (seed eqs. 27.74-27.77)."""
+    rows = {len(r) for r in body.G}
+    if len(rows) > 1:
+        raise InvalidInputError("every row of G must have the same length", row_lengths=sorted(rows))
+    res = aggregation_test(np.array(body.G, dtype=float), np.array(body.V0, dtype=float))
+    out = res.as_dict()
+    out["proven_levels"] = None if res.stable else largest_proven_levels(res.G, res.V0)
+    out["sufficient_only"] = "a failed test means 'not proven', not 'unstable'"
+    return NumpyJSONResponse(out)
+
+
+class AnalyseIn(Strict):
+    laws: list[Literal[1, 2, 3]] = Field(default=[1, 2, 3], min_length=1, max_length=3)
+    nominal: Literal["upright", "half-step"] = Field(
+        default="upright", description="upright posture at rest, or the control example's "
+        "nominal half-step (sampled at `nominal_samples` instants)")
+    nominal_samples: int = Field(default=3, ge=1, le=20)
+    dt: Finite = Field(default=0.005, description="control sampling period Δt (s)")
+    omega: Finite = Field(default=10.0, description="bandwidth ω of the local acceleration law (rad/s)")
+    zeta: Finite = Field(default=1.0, description="damping ζ of the local acceleration law")
+    omega_max: Finite = Field(default=5.0, description="Ω_max bounding joint accelerations in X̃ (rad/s²)")
+    composite_poles: Optional[list[Finite]] = Field(default=None, min_length=5, max_length=5)
+    gains: Optional[dict[Literal["1", "2", "3", "4", "5", "6", "7", "8"], list[Finite]]] = None
+    deviations: Optional[list[Union[Finite, list[Finite]]]] = Field(
+        default=None, min_length=8, max_length=8,
+        description="allowed deviations (rad): seven numbers, then [q2, q4] for the composite")
+    input_limit: Optional[Finite] = Field(default=None, description="|Δu| bound (V), eq. 27.83")
+    k_zmp: Finite = Field(default=0.5)
+    d1: Optional[Vec3] = None
+    d2: Optional[Vec2] = None
+    decomposition: Literal["loaded", "seed"] = "loaded"
+    samples: int = Field(default=200, ge=0, le=5000)
+    seed: int = Field(default=0, ge=0)
+
+
+def _analyse(body: AnalyseIn, progress=None):
+    nominal = None
+    if body.nominal == "half-step":
+        from screwzmp.control.nominal import nominal_half_step
+
+        nom = nominal_half_step()
+        t = np.linspace(0.0, nom.T, body.nominal_samples)
+        q, v, a = nom(t)
+        nominal = list(zip(q, v, a))
+    gains = None if body.gains is None else {int(k): v for k, v in body.gains.items()}
+    return analyse(
+        body.laws,
+        nominal=nominal,
+        dt=body.dt,
+        omega=body.omega,
+        zeta=body.zeta,
+        omega_max=body.omega_max,
+        composite_poles=body.composite_poles,
+        gains=gains,
+        deviations=body.deviations,
+        input_limit=body.input_limit,
+        k_zmp=body.k_zmp,
+        d1=body.d1,
+        d2=body.d2,
+        decomposition=body.decomposition,
+        samples=body.samples,
+        seed=body.seed,
+        progress=progress,
+    )
+
+
+@router.post("/api/stability/analyse")
+def analyse_route(body: AnalyseIn, job: Optional[str] = Query(default=None)):
+    """The full stability analysis of the nine-DOF sagittal biped (seed 27.4.3 from first
+    principles): per law the decoupled subsystems (poles, Π, H, V_io), ξ, G, G·V_o, β, the
+    verdict, and the eigenvalue check of the linearised closed loop."""
+    return NumpyJSONResponse(run_with_job(job, lambda progress=None: _analyse(body, progress)).as_dict())
+
+
+@router.get("/api/stability/seed-example")
+def seed_example():
+    """The seed's printed example 27.4.3 and Table 27.4, with the recomputed rows."""
+    laws = []
+    for k in range(3):
+        G = se.G_TABLE_27_4[k]
+        implied = implied_level_constants(G, se.GV0_TABLE_27_4[k], se.ETA_TABLE_27_4[k])
+        laws.append({
+            "law": k + 1,
+            "description": se.CONTROL_LAWS[k],
+            "G": G,
+            "GV0_printed": se.GV0_TABLE_27_4[k],
+            "eta_printed": se.ETA_TABLE_27_4[k],
+            "V0_implied": implied,
+            "with_printed_V0": aggregation_test(G, se.V0_PRINTED).as_dict(),
+        })
+    return NumpyJSONResponse({
+        "A_z8": se.A_Z8_PRINTED,
+        "c0": se.COMPOSITE_C0,
+        "f_n": se.COMPOSITE_FN,
+        "d1": se.COMPOSITE_D1,
+        "d2": se.COMPOSITE_D2,
+        "V0_printed": se.V0_PRINTED,
+        "deviations": [d if isinstance(d, float) else list(d) for d in se.DEVIATIONS_PRINTED],
+        "laws": laws,
+    })

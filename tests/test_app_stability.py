@@ -1,0 +1,93 @@
+"""REST routes of the stability area: composite, aggregation, analyse (with progress), seed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from screwzmp.stability import seed_example as se
+
+M1 = {"a22": -3.0, "a23": 0.13, "a32": -1e5, "a33": -450.0, "b": 2000.0, "f": -7e-4}
+
+
+def test_composite_reproduces_the_seed(client):
+    body = {"c0": 0.882, "f_n": 0.01387, "d1": [-80, -10, 0], "d2": [300, 100], "actuator": M1}
+    r = client.post("/api/stability/composite", json=body)
+    assert r.status_code == 200
+    out = r.json()
+    np.testing.assert_array_equal(out["A"], se.A_Z8_PRINTED)
+    assert np.array(out["F"]).shape == (5, 2) and out["F"][3][1] == -7e-4
+    assert out["B"] == [0, 0, 0, 0, 2000]
+    r2 = client.post("/api/stability/composite", json={**body, "actuator": "M1"})
+    assert r2.json()["A"] == out["A"]
+
+
+@pytest.mark.parametrize("law", [0, 1])
+def test_aggregation_on_table_27_4(client, law):
+    V = [2.055, 0.6507, 0.4256, 0.1545, 0.7517, 0.7395, 0.1814, 0.3552]
+    r = client.post("/api/stability/aggregation", json={"G": se.G_TABLE_27_4[law].tolist(), "V0": V})
+    assert r.status_code == 200
+    out = r.json()
+    assert out["stable"] is True and out["shrinkage_rate"] > 0
+    np.testing.assert_allclose(out["GV0"], se.GV0_TABLE_27_4[law], rtol=3e-3, atol=0.02)
+    np.testing.assert_allclose(out["beta"], se.ETA_TABLE_27_4[law], rtol=3e-3)
+
+
+def test_aggregation_not_proven_is_not_unstable(client):
+    r = client.post("/api/stability/aggregation", json={"G": [[-1, 2], [0.1, -1]], "V0": [1, 1]})
+    out = r.json()
+    assert out["stable"] is False and out["failing"] == [1]
+    assert "NOT PROVEN" in out["verdict"] and "not mean" in out["verdict"]
+    Vs = np.array(out["proven_levels"])  # smaller regions that pass
+    assert np.all(np.array([[-1, 2], [0.1, -1]]) @ Vs < 0) and np.all(Vs <= 1 + 1e-12)
+
+
+@pytest.mark.parametrize(
+    "body,word",
+    [
+        ({"G": [[-1, 0], [0]], "V0": [1, 1]}, "same length"),
+        ({"G": [[-1, 0, 0], [0, -1, 0]], "V0": [1, 1]}, "square"),
+        ({"G": [[-1, 0], [0, -1]], "V0": [1, 0]}, "positive"),
+        ({"G": [[-1, 0], [0, -1]], "V0": [1, 1, 1]}, "one level"),
+        ({"G": [[-1, -1], [0, -1]], "V0": [1, 1]}, "≥ 0"),
+    ],
+)
+def test_aggregation_bad_input(client, body, word):
+    r = client.post("/api/stability/aggregation", json=body)
+    assert r.status_code == 422 and word in r.json()["detail"]
+
+
+def test_composite_bad_input(client):
+    body = {"c0": 0.882, "f_n": 0.0, "d1": [-80, -10, 0], "d2": [300, 100], "actuator": M1}
+    r = client.post("/api/stability/composite", json=body)
+    assert r.status_code == 422 and "f̄_N" in r.json()["detail"]
+    r = client.post("/api/stability/composite", json={**body, "f_n": 0.01, "d1": [1, 2]})
+    assert r.status_code == 422
+
+
+def test_analyse_with_progress(client):
+    r = client.post("/api/stability/analyse?job=stab-1", json={"laws": [1, 3], "samples": 20})
+    assert r.status_code == 200
+    out = r.json()
+    assert [law["law"] for law in out["laws"]] == [1, 3]
+    for law in out["laws"]:
+        assert isinstance(law["stable"], bool) and "verdict" in law
+        assert len(law["subsystems"]) == 8 and len(law["V0"]) == 8
+    assert "not 'unstable'" in out["sufficient_only"]
+    job = client.get("/api/jobs/stab-1").json()
+    assert job["state"] == "done" and job["fraction"] == 1.0
+
+
+def test_analyse_bad_input(client):
+    r = client.post("/api/stability/analyse", json={"dt": -0.1})
+    assert r.status_code == 422 and "dt" in r.json()["detail"]
+    r = client.post("/api/stability/analyse", json={"laws": [5]})
+    assert r.status_code == 422
+    r = client.post("/api/stability/analyse", json={"gains": {"1": [1.0, 2.0]}})
+    assert r.status_code == 422 and "gains" in r.json()["detail"]
+
+
+def test_seed_example_route(client):
+    out = client.get("/api/stability/seed-example").json()
+    assert out["A_z8"] == se.A_Z8_PRINTED.tolist()
+    np.testing.assert_allclose(out["laws"][0]["V0_implied"][:2], [2.055, 0.6507], rtol=2e-3)
