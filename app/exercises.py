@@ -200,10 +200,9 @@ class Exercise:
                         hint = f"Almost: {name} has the wrong sign."
                         break
         unit = self.unit or "m"
-        return self._wrong(
-            (hint + " " if hint else "") + (self.hint or "") + f" (You are {d:.3g} {unit} away.)",
-            distance=d,
-        )
+        parts = [hint] if hint else ([self.hint] if self.hint else [])
+        parts.append(f"(You are {d:.3g} {unit} away.)")
+        return self._wrong(" ".join(parts), distance=d)
 
     def _parse(self, text: str):
         return parse_formula(text, self.variables)
