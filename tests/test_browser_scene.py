@@ -126,16 +126,17 @@ def test_reload_replays_the_scene(page):
 
 
 def test_command_to_drawn_latency(page):
-    """Control move -> updated scene: a REST call that redraws the glyph, timed in the page
-    until the frame after the last command is drawn. Printed, not asserted."""
+    """Control move -> updated scene: a REST call that redraws the glyph, timed in the page: until
+    the answer, until the commands are applied, until the render that includes them, until the
+    next frame. Printed, not asserted (headless Chromium rasterises WebGL in software here)."""
     pid = "l" + uuid.uuid4().hex[:12]
     _open(page, pid)
     n = _fig1b(pid)
     _wait_applied(page, n)
-    times = page.evaluate(
+    rows = page.evaluate(
         """async (pid) => {
             const out = [];
-            for (let i = 0; i < 15; i++) {
+            for (let i = 0; i < 20; i++) {
                 const m = 2.4 * (1 + i / 10);
                 const before = window.scene.applied;
                 const t0 = performance.now();
@@ -143,16 +144,89 @@ def test_command_to_drawn_latency(page):
                     headers: {"content-type": "application/json"},
                     body: JSON.stringify({force: [0, 0, 35], moment: [0, 0, -m], path: "wrench",
                                           scale: {newton: 0.02, newton_metre: 0.25, width: 0.03}})});
+                const tAnswer = performance.now();
                 const sent = (await r.json()).messages;
-                const t1 = await window.scene.whenApplied(before + sent);
-                out.push(t1 - t0);
+                const tApplied = await new Promise((res) => {
+                    const poll = () => window.scene.applied >= before + sent ? res(performance.now())
+                                                                              : setTimeout(poll, 0);
+                    poll();
+                });
+                const tRendered = await window.scene.whenApplied(before + sent);
+                const tFrame = await new Promise((res) => requestAnimationFrame(res));
+                out.push([tAnswer - t0, tApplied - t0, tRendered - t0, tFrame - t0]);
             }
             return out;
         }""",
         pid,
     )
-    times = np.array(times)
-    print(f"\nscene latency (REST call -> frame drawn), ms: median {np.median(times):.1f}, "
-          f"p95 {np.percentile(times, 95):.1f}, max {times.max():.1f} over {len(times)}")
+    a = np.array(rows)
+    names = ("REST answer", "commands applied", "rendered", "next frame")
+    print("\nscene latency, control -> scene (ms, 20 moves): "
+          + "; ".join(f"{k} median {np.median(a[:, i]):.0f} p95 {np.percentile(a[:, i], 95):.0f}"
+                      for i, k in enumerate(names)))
     screenshot(page, "scene_after_latency")
+    assert page.console_errors == []
+
+
+def _post(page, url, body=None):
+    return page.evaluate(
+        """async ([url, body]) => {
+            const r = await fetch(url, {method: "POST", headers: {"content-type": "application/json"},
+                                        body: JSON.stringify(body || {})});
+            return [r.status, await r.json()];
+        }""",
+        [url, body],
+    )
+
+
+def _background_share(img: np.ndarray) -> float:
+    """Share of pixels that look like the light background (near-grey, bright)."""
+    spread = img.max(axis=-1) - img.min(axis=-1)
+    return float(np.mean((spread < 12) & (img.min(axis=-1) > 200)))
+
+
+@pytest.mark.parametrize("figure", ["fig1a", "fig2", "fig3a", "fig3b", "fig6:1", "fig6:2", "fig6:3", "fig6"])
+def test_seed_figures_draw_with_labels(page, figure):
+    name, _, step = figure.partition(":")
+    pid = "f" + uuid.uuid4().hex[:12]
+    _open(page, pid)
+    base = _applied(page)
+    status, body = _post(page, f"/api/scene/{pid}/figure/{name}" + (f"?step={step}" if step else ""))
+    assert status == 200, body
+    _wait_applied(page, base + 1 + body["messages"])  # the reset's delete + the figure
+    img = _pixels(screenshot(page, f"scene_{figure.replace(':', '_step')}"))
+    assert _background_share(img) < 0.995, "nothing drawn"
+    labels = page.eval_on_selector_all(".screwzmp-scene-label",
+                                       "els => els.filter(e => e.style.display !== 'none').map(e => e.textContent)")
+    if name == "fig2":
+        assert {"0.2 m", "10 N", "0.5 Nm"} <= set(labels)
+        assert _reddish(img) > 300
+    if name == "fig6":
+        want = {"1": {"P"}, "2": {"P", "W′ₙ", "W′⊥"}, "3": {"P", "l"}, "": {"ZMP", "l", "P"}}[step]
+        assert want <= set(labels), labels
+        if step in ("1", "2"):
+            assert "ZMP" not in labels
+    assert page.console_errors == []
+
+
+def test_biped_posture_and_animation(page):
+    pid = "b" + uuid.uuid4().hex[:12]
+    _open(page, pid)
+    from screwzmp.models import load_biped
+
+    b = load_biped("vukobratovic14")
+    t = np.linspace(0, 2.0, 41)
+    q = np.zeros((len(t), b.n))
+    q[:, 2] = 0.25 * np.sin(2 * np.pi * t / 2.0)   # stance ankle: the figure sways
+    q[:, 6] = -0.6 * (1 - np.cos(2 * np.pi * t / 2.0)) / 2  # swing knee bends
+    base = _applied(page)
+    status, body = _post(page, f"/api/scene/{pid}/biped",
+                         {"model": "vukobratovic14", "trajectory": {"times": t.tolist(), "q": q.tolist()}})
+    assert status == 200, body
+    _wait_applied(page, base + 1 + body["messages"])
+    first = _pixels(screenshot(page, "scene_biped_animation_a"))
+    time.sleep(0.5)
+    second = _pixels(screenshot(page, "scene_biped_animation_b"))
+    assert _background_share(first) < 0.9  # the figure and the ground fill the view
+    assert np.mean(np.any(first != second, axis=-1)) > 0.002, "the animation does not play"
     assert page.console_errors == []

@@ -43,13 +43,13 @@ CONSTRUCTION_PARTS = {
 
 
 def zmp_construction(path: str, result, scale: Scale = Scale(), step: int = 4,
-                     ground_size: float | None = None, labels: bool = True, discs: str = "middle"
+                     ground_size: float | None = None, labels: bool = True, discs: str = "after"
                      ) -> list:
     """Commands drawing seed 001 Fig. 6 from a :class:`~screwzmp.zmp.ZmpConstruction`, up to
     ``step`` (0: the ground and W^grf only; 4: everything). ``ground_size``: width of the drawn
     ground (default: fits P, the ZMP and the force arrow's foot with a margin). ``discs``: where
-    each wrench's discs sit (:func:`~screwzmp.scenes.wrench_layout`; default around the middle
-    of its arrow, which keeps the figure compact)."""
+    each wrench's discs sit (:func:`~screwzmp.scenes.wrench_layout`; default beyond the tip of
+    its arrow, which keeps the neighbourhood of P readable)."""
     for attr in ("wrench", "ground", "P", "W_n", "W_perp", "l", "zmp", "m_bar_n"):
         if not hasattr(result, attr):
             raise InvalidInputError("zmp_construction needs the result of construct_zmp",

@@ -38,37 +38,49 @@ FIG2_WRENCH = Wrench(35.0 * FIG2_AXIS, -2.4 * FIG2_AXIS)
 #: a scale on which Fig. 2 reads well: 10 N <-> 0.2 m, 1 Nm <-> 0.25 m
 FIG2_SCALE = Scale(newton=0.02, newton_metre=0.25, width=0.02)
 #: the scale of our Fig. 6 (a 34 N ground force with a 0.5 m pitch)
-FIG6_SCALE = Scale(newton=0.008, newton_metre=0.015, width=0.007)
+FIG6_SCALE = Scale(newton=0.008, newton_metre=0.01, width=0.007)
 
 FIGURES = ("fig1a", "fig1b", "fig2", "fig3a", "fig3b", "fig6")
+
+
+def _framed(glyphs: list, points, scale: Scale, direction=(0.6, -1.0, 0.75)) -> list:
+    """A whole small figure: light viewer, the glyphs, the camera on ``points`` and the reference
+    scale in the lower left of the view, facing the camera."""
+    cam = camera_frame(np.asarray(points, float), direction=direction, margin=1.0)
+    eye, target = camera_eye_from_commands(cam)
+    along, up = screen_axes(eye, target)
+    span = float(np.ptp(np.asarray(points, float), axis=0).max())
+    ref = reference_scale("reference", scale, origin=target - 0.5 * span * along - 0.3 * span * up,
+                          along=along, up=up, length=0.2)
+    return viewer_style(grid=False) + glyphs + ref + cam
 
 
 def seed_figure(name: str, step: int = 4, tilt: float = 0.15) -> list:
     """The commands of one of :data:`FIGURES` (``step``, ``tilt`` [rad]: for ``"fig6"``)."""
     s = FIG2_SCALE
-    direction = np.array([0.6, -1.0, 0.75])
-    lay = wrench_layout(FIG2_WRENCH, s)
-    pts = np.array([*lay.axis_ends, lay.tip, lay.disc_large, lay.disc_small])
-    cam = camera_frame(pts, direction=direction, margin=0.95)
-    eye, target = camera_eye_from_commands(cam)
-    along, up = screen_axes(eye, target)
-    ref = reference_scale("reference", s, origin=target - 0.55 * along - 0.35 * up, along=along,
-                          up=up, length=0.2)
-    base = viewer_style(grid=False)
+    a = FIG2_AXIS
+    side = np.cross(a, [0.0, 0.0, 1.0])
+    side = 0.06 * side / np.linalg.norm(side)
     if name == "fig1a":
-        return base + screw_glyph("screw", Screw(FIG2_AXIS, [0, 0, 0], -0.07), s, length=0.9) \
-            + label("labels/screw", "S: pitch λ = −0.07 m", 0.4 * FIG2_AXIS) + ref + cam
+        g = screw_glyph("screw", Screw(a, [0, 0, 0], -0.07), s, length=0.9) \
+            + label("labels/screw", "S: pitch λ = −0.07 m", 0.25 * a - side)
+        return _framed(g, [-0.45 * a, 0.45 * a], s)
     if name in ("fig1b", "fig2"):
-        return base + wrench_glyph("wrench", FIG2_WRENCH, s) \
-            + label("labels/wrench", "W: |F| = 35 N, |M| = 2.4 Nm, λ = −0.07 m",
-                    0.35 * FIG2_AXIS + 0.06 * along,
-                    COLORS["wrench"]) + ref + cam
+        lay = wrench_layout(FIG2_WRENCH, s)
+        g = wrench_glyph("wrench", FIG2_WRENCH, s) \
+            + label("labels/wrench", "W: |F| = 35 N, |M| = 2.4 Nm, λ = −0.07 m", lay.tip - 0.3 * a - side,
+                    COLORS["wrench"])
+        return _framed(g, [*lay.axis_ends, lay.disc_large, lay.disc_small], s)
     if name == "fig3a":
-        return base + pure_force_glyph("force", 35.0 * FIG2_AXIS, [0, 0, 0], s) \
-            + label("labels/force", "pure force (λ = 0)", 0.72 * FIG2_AXIS) + ref + cam
+        lay = wrench_layout(Wrench(35.0 * a, np.zeros(3)), s)
+        g = pure_force_glyph("force", 35.0 * a, [0, 0, 0], s) \
+            + label("labels/force", "pure force (λ = 0)", 0.4 * a - side)
+        return _framed(g, list(lay.axis_ends), s)
     if name == "fig3b":
-        return base + pure_moment_glyph("moment", 2.4 * FIG2_AXIS, [0, 0, 0.3], s) \
-            + label("labels/moment", "pure moment (λ = ∞)", 0.62 * FIG2_AXIS) + ref + cam
+        lay = wrench_layout(Wrench(np.zeros(3), 2.4 * a), s, near=[0, 0, 0])
+        g = pure_moment_glyph("moment", 2.4 * a, [0, 0, 0], s) \
+            + label("labels/moment", "pure moment (λ = ∞)", 0.1 * a - side)
+        return _framed(g, list(lay.axis_ends), s)
     if name == "fig6":
         from screwzmp.zmp import construct_zmp
 
@@ -84,9 +96,10 @@ def seed_figure(name: str, step: int = 4, tilt: float = 0.15) -> list:
         if side[1] > 0:
             side = -side
         lhat = res.l / np.linalg.norm(res.l)
-        eye6, target6 = mid + 0.55 * side - 0.5 * lhat + 0.45 * n, mid + 0.12 * n
+        eye6, target6 = mid + 0.6 * side - 0.5 * lhat + 0.5 * n, mid + 0.16 * n
         along6, up6 = screen_axes(eye6, target6)
-        return base + zmp_construction("construction", res, sc, step=step, ground_size=0.7) \
+        return viewer_style(grid=False) + zmp_construction("construction", res, sc, step=step,
+                                                           ground_size=0.7) \
             + reference_scale("reference", sc, origin=target6 - 0.36 * along6 + 0.16 * up6,
                               along=along6, up=up6, length=0.1) \
             + camera_look_at(eye6, target6)

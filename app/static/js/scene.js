@@ -15,9 +15,10 @@
  * The returned view has:
  *   view.viewer        the MeshCat.Viewer
  *   view.applied       number of commands applied so far (replays included)
+ *   view.rendered      the value `applied` had at the last render of the 3D view
  *   view.connected     true while the websocket is open
- *   view.whenApplied(n)  Promise resolved once `applied >= n` and the next frame is drawn,
- *                      with performance.now() of that frame (for latency measurements)
+ *   view.whenApplied(n)  Promise resolved right after the first render that includes the
+ *                      first n commands, with performance.now() then (for latency measurements)
  *   view.close()       close the connection and stop reconnecting
  *
  * Labels: set_property "label" (a string) on a path shows that text in the page, as an HTML
@@ -86,6 +87,14 @@
       this._labels = new Map();
       requestAnimationFrame(() => this._placeLabels());
 
+      // count what has been drawn: meshcat renders in its own animation loop when dirty
+      this.rendered = 0;
+      const render = viewer.render.bind(viewer);
+      viewer.render = () => {
+        render();
+        this._rendered();
+      };
+
       const handle = viewer.handle_command.bind(viewer);
       viewer.handle_command = (cmd) => {
         handle(cmd);
@@ -113,12 +122,15 @@
       }
       this.applied += 1;
       this.viewer.set_dirty();
+    }
+
+    _rendered() {
+      this.rendered = this.applied;
       if (this._waiters.length) {
-        const ready = this._waiters.filter((w) => this.applied >= w.n);
-        this._waiters = this._waiters.filter((w) => this.applied < w.n);
-        if (ready.length) {
-          requestAnimationFrame(() => requestAnimationFrame((t) => ready.forEach((w) => w.resolve(t))));
-        }
+        const now = performance.now();
+        const ready = this._waiters.filter((w) => this.rendered >= w.n);
+        this._waiters = this._waiters.filter((w) => this.rendered < w.n);
+        ready.forEach((w) => w.resolve(now));
       }
     }
 
@@ -189,10 +201,11 @@
 
     whenApplied(n) {
       return new Promise((resolve) => {
-        if (this.applied >= n) {
-          requestAnimationFrame(() => requestAnimationFrame(resolve));
+        if (this.rendered >= n) {
+          resolve(performance.now());
         } else {
           this._waiters.push({ n, resolve });
+          this.viewer.set_dirty();
         }
       });
     }
