@@ -140,3 +140,20 @@ def test_index_lists_lessons_with_goals(client):
     assert client.get("/vendor/plotly.min.js").status_code == 200
     assert client.get("/static/js/course.js").status_code == 200
     assert client.get("/static/css/course.css").status_code == 200
+
+
+def test_readme_widget_example_runs():
+    """The worked widget example of lessons/README.md is real code."""
+    import re
+    import types
+
+    from app.widgets import Widget
+
+    src = (lessons_dir() / "README.md").read_text()
+    code = re.search(r"```python\n(# app/widgets/cop_demo.py.*?)```", src, re.S).group(1)
+    mod = types.ModuleType("cop_demo")
+    exec(compile(code, "README.md", "exec"), mod.__dict__)
+    w = Widget("cop_demo", mod.TITLE, mod, mod.controls, mod.update, False, False, mod.presets)
+    assert w.preset_list({})[0]["values"]["load"] == 800.0
+    out = w.update(w.validate({}, {}), {})
+    assert out.scene and out.numbers and out.plots and out.camera

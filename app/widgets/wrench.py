@@ -43,8 +43,25 @@ def controls(params: dict) -> list:
                    group="origin of frame B")
             for a, v in zip(_AXES, (0.3, 0.2, 0.0))
         ]
+    out.append(slider("s", "shrink $f$ to $s f$", 0.0, 1.0, 1.0, step=0.01,
+                      help="the limit $s \\to 0$ with $m$ kept: a pure moment"))
     out.append(checkbox("show_origin_lever", "show $r$ (origin → axis)", True))
     return out
+
+
+def presets(params: dict) -> list:
+    """Examples: seed 001 Fig. 2, a pure force, a pure moment, the two limits."""
+    zero_b = {"ox": 0.3, "oy": 0.2, "oz": 0.0} if params.get("frame_b", True) else {}
+    base = dict(fx=0.0, fy=0.0, fz=30.0, mx=4.0, my=0.0, mz=1.2, s=1.0, show_origin_lever=True, **zero_b)
+    return [
+        ("general", "a general wrench", base),
+        ("fig2", "seed 001 Fig. 2: |F| = 35 N, |M| = 2.4 N·m, λ = −0.07 m",
+         dict(base, fz=35.0, mx=0.0, mz=-2.4)),
+        ("pure_force", "a pure force (m ⟂ f, λ = 0)", dict(base, mz=0.0)),
+        ("pure_moment", "a pure moment (f = 0, λ = ∞)", dict(base, fz=0.0, mx=0.0, mz=2.0)),
+        ("limit_parallel", "limit s → 0 with m ∥ f: the axis stays", dict(base, mx=0.0, mz=1.2, s=0.2)),
+        ("limit_skew", "limit s → 0 with m ⟂ f: the axis runs away", dict(base, mx=1.0, mz=1.2, s=0.5)),
+    ]
 
 
 def _scene(w: Wrench, vals: dict, params: dict, o_b: np.ndarray) -> list:
@@ -84,7 +101,7 @@ def _frame(path: str, origin: np.ndarray, size: float, visible: bool = True) -> 
 
 
 def update(values: dict, params: dict) -> Output:
-    f = np.array([values["fx"], values["fy"], values["fz"]])
+    f = values.get("s", 1.0) * np.array([values["fx"], values["fy"], values["fz"]])
     m = np.array([values["mx"], values["my"], values["mz"]])
     o_b = np.array([values.get(f"o{a}", 0.0) for a in _AXES])
     w = Wrench(f, m)
