@@ -22,7 +22,7 @@ from typing import Literal, Optional, Union
 import numpy as np
 from fastapi import APIRouter
 from fastapi.responses import Response
-from pydantic import Field
+from pydantic import Field, StrictInt, StrictStr
 
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict, Vec3
@@ -37,7 +37,7 @@ JointVector = list[Finite]
 
 
 class ExternalIn(Strict):
-    link: Union[str, int] = Field(description='the link pushed: "link10", "stance_sole", or a seed link number')
+    link: Union[StrictStr, StrictInt] = Field(description='the link pushed: "link10", "stance_sole", or a seed link number')
     force: Vec3 = Field(description="force (N), world axes")
     moment: Vec3 = Field(default=_ORIGIN, description="moment (N·m) about `point`, world axes")
     point: Vec3 = Field(default=_ORIGIN, description="point the force acts through (m), world")
