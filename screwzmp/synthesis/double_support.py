@@ -21,8 +21,8 @@ ZMP elsewhere in the enveloping polygon (the convex hull of both soles) the feet
 centres move off the sole centres: every point of the hull is ``λ p_a + (1 − λ) p_b`` with
 ``p_a`` on sole a and ``p_b`` on sole b, and we take the pair closest to the centres (first the
 common shift of A and B perpendicular to AB, exact when it stays on both soles; otherwise the
-convex least-squares problem in the perspective variables ``λ p_a``, ``(1 − λ) p_b``, solved by
-scipy's SLSQP). Then ``ℓ_a = p_a − p``, ``ℓ_b = p_b − p`` and all of 27.20-27.26 hold exactly.
+linear programme in the perspective variables ``λ p_a``, ``(1 − λ) p_b`` that puts both pressure
+centres as deep inside their soles as possible, scipy's ``linprog``). Then ``ℓ_a = p_a − p``, ``ℓ_b = p_b − p`` and all of 27.20-27.26 hold exactly.
 
 Refusals (:class:`~screwzmp.errors.InfeasibleError`, with the reason): a ZMP outside the
 enveloping polygon, a ground that would have to pull (``R_z ≤ 0``), a friction demand outside
@@ -34,7 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize
+from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
 from screwzmp.errors import InfeasibleError, InvalidInputError
@@ -165,28 +165,22 @@ def _points(p: np.ndarray, fa: Foot, fb: Foot) -> tuple[np.ndarray, np.ndarray, 
         pa, pb = A + d, B + d
         if fa.contains(pa, 1e-12) and fb.contains(pb, 1e-12):
             return pa, pb, 1.0 - s, bool(np.linalg.norm(d) < 1e-12)
-    # convex least squares in u = λ p_a, w = (1 − λ) p_b, λ: u + w = p, u ∈ λ·sole_a, w ∈ (1−λ)·sole_b
+    # otherwise a linear programme in u = λ p_a, λ (then w = p − u = (1 − λ) p_b):
+    # u ∈ λ·sole_a and w ∈ (1 − λ)·sole_b, maximising the smallest slack t (pressure centres
+    # as deep inside their soles as this ZMP allows)
     Na, ca = fa.halfplanes()
     Nb, cb = fb.halfplanes()
-
-    def split(z):
-        return z[:2], p - z[:2], z[2]
-
-    def obj(z):
-        u, w, lam = split(z)
-        return float(np.sum((u - lam * A) ** 2) + np.sum((w - (1.0 - lam) * B) ** 2))
-
-    cons = [{"type": "ineq", "fun": lambda z: split(z)[2] * ca - Na @ split(z)[0]},
-            {"type": "ineq", "fun": lambda z: (1.0 - split(z)[2]) * cb - Nb @ split(z)[1]}]
-    lam0 = float(np.clip(1.0 - s, 0.05, 0.95))
-    res = minimize(obj, np.array([*(lam0 * A), lam0]), method="SLSQP", constraints=cons,
-                   bounds=[(None, None), (None, None), (1e-9, 1.0 - 1e-9)],
-                   options={"ftol": 1e-14, "maxiter": 200})
-    u, w, lam = split(res.x)
-    pa, pb = u / lam, w / (1.0 - lam)
-    if not (fa.contains(pa, 1e-7) and fb.contains(pb, 1e-7)):
-        raise InfeasibleError("no pressure centres on the two soles reproduce this ZMP",
-                              zmp=p.tolist())
+    A_ub = np.vstack([np.column_stack([Na, -ca, np.ones(4)]),
+                      np.column_stack([-Nb, cb, np.ones(4)])])
+    b_ub = np.concatenate([np.zeros(4), cb - Nb @ p])
+    res = linprog(c=[0, 0, 0, -1.0], A_ub=A_ub, b_ub=b_ub,
+                  bounds=[(None, None), (None, None), (0.0, 1.0), (None, 1.0)], method="highs")
+    if not res.success or res.x[3] < -1e-9:
+        raise InfeasibleError("no pressure centres on the two soles reproduce this ZMP", zmp=p.tolist())
+    u, lam = res.x[:2], float(res.x[2])
+    if lam < 1e-12 or lam > 1 - 1e-12:  # all on one foot: its own pressure centre is the ZMP
+        return (p.copy(), fb.center.copy(), 1.0, False) if lam > 0.5 else (fa.center.copy(), p.copy(), 0.0, False)
+    pa, pb = u / lam, (p - u) / (1.0 - lam)
     return pa, pb, float(lam), False
 
 

@@ -388,8 +388,8 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
             k4 = rhs(x + hj * k3, p1, zp)
             x = x + hj / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             if not np.all(np.isfinite(x)) or np.any(np.abs(x[..., :2]) > _MAX_TRUNK):
-                raise SolverError("no periodic solution: the trunk would have to lean by more than "
-                                  "80° to hold the ZMP on this law", time=float(tg[0, j]))
+                raise SolverError("no periodic solution found: holding the ZMP on this law would "
+                                  "make the trunk lean by more than 80°", time=float(tg[0, j]))
             if keep:
                 path.append(x)
         return (x, np.stack(path, axis=1)) if keep else x

@@ -1,0 +1,57 @@
+"""REST: POST /api/synthesis (progress, cancel) and /api/double-support."""
+
+import numpy as np
+
+from app.jobs import registry
+
+
+def test_synthesis_default_is_the_seed_example(client):
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "III"})
+    assert r.status_code == 200, r.text
+    d = r.json()
+    N = len(d["t"])
+    assert N == 76 and np.isclose(d["t"][-1], 0.75)
+    for k in ("q", "v", "a", "torques"):
+        assert np.asarray(d[k]).shape == (N, 14)
+    assert np.asarray(d["zmp_reference"]).shape == (N, 3)
+    assert d["zmp_error_max"] < 1e-3 and d["repeatability_max"] < 1e-6
+    assert d["joint_names"][8:10] == ["q9", "q10"]
+    assert d["synergy"]["step_length"] == 0.6
+
+
+def test_custom_law_and_progress_job(client):
+    job = "synth-test-1"
+    r = client.post(f"/api/synthesis?job={job}",
+                    json={"zmp_law": {"times": [0, 0.4], "dx": [0.0, 0.02]}, "rate": 50})
+    assert r.status_code == 200, r.text
+    assert len(r.json()["t"]) == 39  # 0, 0.02, …, 0.74 and the end T/2 = 0.75
+    snap = client.get(f"/api/jobs/{job}").json()
+    assert snap["state"] == "done" and snap["fraction"] == 1.0
+
+
+def test_cancel(client):
+    job = "synth-cancel-1"
+    registry.cancel(job)
+    r = client.post(f"/api/synthesis?job={job}", json={})
+    assert r.status_code == 422 and r.json()["error"] == "cancelled"
+
+
+def test_bad_parameters_422(client):
+    for body, word in (({"zmp_law": "VI"}, "zmp_law"), ({"step_length": 3}, "step_length"),
+                       ({"zmp_law": {"times": [0, 0.2], "dx": [0]}}, "same length"),
+                       ({"zmp_law": {"times": [0], "dx": [0.4]}}, "stance sole"),
+                       ({"rate": 1}, "rate"), ({"model": "vukobratovic20"}, "model")):
+        r = client.post("/api/synthesis", json=body)
+        assert r.status_code == 422, body
+        assert word in r.json()["detail"], r.json()
+
+
+def test_double_support(client):
+    r = client.post("/api/double-support", json={"zmp": [0.36, 0.135], "force": [20, 0, 700]})
+    assert r.status_code == 200
+    d = r.json()
+    assert np.isclose(d["R_a"] + d["R_b"], 700) and np.isclose(d["R_a"], d["R_b"])
+    r = client.post("/api/double-support", json={"zmp": [2, 0], "force": [0, 0, 700]})
+    assert r.status_code == 422 and "enveloping polygon" in r.json()["detail"]
+    r = client.post("/api/double-support", json={"zmp": [0.36, 0.135], "force": [600, 0, 700], "mu": 0.5})
+    assert r.status_code == 422 and "friction" in r.json()["detail"]
