@@ -37,7 +37,7 @@ def _close(x, y, rel=REL):
 def test_two_routes_to_the_ground_wrench_and_the_zmp(name):
     b = load_biped(name)
 
-    @settings(deadline=None, max_examples=60)
+    @settings(deadline=None, max_examples=150)
     @given(states(b.n))
     def check(s):
         q, v, a = s
@@ -55,7 +55,7 @@ def test_two_routes_to_the_ground_wrench_and_the_zmp(name):
     check()
 
 
-@settings(deadline=None, max_examples=25)
+@settings(deadline=None, max_examples=50)
 @given(states(14), arrays(np.float64, 3, elements=st.floats(-80, 80)),
        arrays(np.float64, 3, elements=st.floats(-1.0, 1.0)))
 def test_two_routes_with_a_push(s, force, where):
