@@ -103,3 +103,35 @@ def test_zmp_widget_says_when_the_zmp_does_not_exist(client):
                     json={"values": {"fx": -250, "fy": 0, "fz": 50, "beta": 0.5, "alpha": 0.0}})
     body = r.json()
     assert r.status_code == 200 and body["error"] and "ground" in body["error"]
+
+
+def test_long_widget_reports_progress_through_jobs(client, monkeypatch):
+    """A widget whose update() takes ``progress`` is run with app.jobs: the job ends 'done'."""
+    import types
+
+    from app import widgets as W
+    from screwzmp.progress import report
+
+    mod = types.ModuleType("slow_demo")
+    seen = []
+
+    def controls(params):
+        return [W.slider("n", "n", 1, 10, 3, step=1)]
+
+    def update(values, params, progress=None):
+        for i in range(int(values["n"])):
+            report(progress, (i + 1) / values["n"], f"step {i + 1}")
+            seen.append(i)
+        return W.Output(numbers=[W.Number("n", "n", values["n"])])
+
+    mod.controls, mod.update = controls, update
+    widget = W.Widget("slow_demo", "slow", mod, controls, update, long=True, has_client=False)
+    monkeypatch.setitem(W.registry(), "slow_demo", widget)
+    r = client.post("/api/widgets/slow_demo?job=slow-1", json={"values": {"n": 4}})
+    assert r.status_code == 200 and seen == [0, 1, 2, 3]
+    job = client.get("/api/jobs/slow-1").json()
+    assert job["state"] == "done" and job["fraction"] == 1.0
+    # cancelled before it starts: 422 "cancelled", never a 500
+    client.delete("/api/jobs/slow-2")
+    r = client.post("/api/widgets/slow_demo?job=slow-2", json={"values": {"n": 2}})
+    assert r.status_code == 422 and "cancel" in r.json()["detail"]

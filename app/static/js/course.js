@@ -302,7 +302,7 @@
   }
 
   function initPick(ex, pad) {
-    // a clickable square of the ground plane (x forward, y left), range ±R metres
+    // a clickable square of the ground plane seen from above (x right, y up), range ±R metres
     const R = Number(pad.dataset.range || 0.3);
     const size = 220;
     const svgNS = "http://www.w3.org/2000/svg";
@@ -327,9 +327,9 @@
       const box = svg.getBoundingClientRect();
       const u = (ev.clientX - box.left) / box.width;
       const v = (ev.clientY - box.top) / box.height;
-      // screen: up = +x, left = +y (seen from above, x forward)
-      const x = (0.5 - v) * 2 * R;
-      const y = (0.5 - u) * 2 * R;
+      // seen from above (z towards the viewer): x to the right, y up
+      const x = (u - 0.5) * 2 * R;
+      const y = (0.5 - v) * 2 * R;
       const mark = svg.querySelector(".mark");
       mark.setAttribute("cx", u * size);
       mark.setAttribute("cy", v * size);
