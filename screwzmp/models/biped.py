@@ -232,6 +232,16 @@ class Biped:
             raise ModelError(f"{self.name} has joints q1..q{self.n}, not q{k}", joint=k)
         return k - 1
 
+    def joint_id(self, joint: str | int) -> int:
+        """Pinocchio joint id (index into ``model.joints``, ``data.oMi``, ``data.f``) of a seed
+        joint given as ``"q5"``, ``5`` or a role key."""
+        return int(self._jid[self.index(joint)])
+
+    @property
+    def joint_ids(self) -> np.ndarray:
+        """Pinocchio joint ids of q1..qn, seed order, (n,) int."""
+        return self._jid.copy()
+
     def _link_joint_id(self, link: str | int) -> int:
         """Pinocchio joint id that carries ``link`` (a link name, sole frame or seed number)."""
         if isinstance(link, (int, np.integer)) and not isinstance(link, bool):
