@@ -259,4 +259,4 @@ def test_describe_is_plain_data():
 def test_public_pinocchio_joint_ids():
     b = load_biped("vukobratovic20")
     assert b.joint_id("q15") == b.model.getJointId("q15") == b.joint_id("trunk_sagittal") == b.joint_ids[14]
-    assert [b.model.names[j] for j in b.joint_ids] == list(b.joint_names)
+    assert [b.model.names[int(j)] for j in b.joint_ids] == list(b.joint_names)
