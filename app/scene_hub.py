@@ -144,8 +144,8 @@ def _running_loop():
 
 @dataclass
 class _Page:
-    state: "OrderedDict[tuple, bytes]" = field(default_factory=OrderedDict)
-    paths: dict = field(default_factory=dict)  # key -> path (for deletes)
+    state: "OrderedDict[tuple, bytes]" = field(default_factory=OrderedDict)  # key -> packed
+    lowered: dict = field(default_factory=dict)  # key -> lowered command (to spot no-ops)
     connections: list = field(default_factory=list)
     touched: float = field(default_factory=time.monotonic)
     disconnected: float | None = None
@@ -178,13 +178,13 @@ class SceneHub:
         if hasattr(commands, "lower") and not isinstance(commands, (list, tuple)):
             commands = [commands]
         lowered = [_lower(c) for c in commands]
-        packed = [umsgpack.packb(d) for d in lowered]  # outside the lock: the slow part
         with self._lock:
             self._sweep_locked()
             page = self._page_locked(page_id)
             out = []
-            for data, msg in zip(lowered, packed):
-                if self._apply_locked(page, data, msg):
+            for data in lowered:
+                msg = self._apply_locked(page, data)
+                if msg is not None:
                     out.append(msg)
             page.touched = time.monotonic()
             if out:
@@ -202,7 +202,7 @@ class SceneHub:
             if page is None:
                 return
             page.state.clear()
-            page.paths.clear()
+            page.lowered.clear()
             for conn in page.connections:
                 conn.push([_RESET], self.max_queue)
 
@@ -319,23 +319,42 @@ class SceneHub:
         return page
 
     @staticmethod
-    def _apply_locked(page: _Page, data: dict, msg: bytes) -> bool:
+    def _apply_locked(page: _Page, data: dict) -> bytes | None:
+        """Apply one lowered command to the page's state; the message to forward, or None when
+        it changes nothing. Unchanged commands are recognised on the lowered form (a C-level
+        comparison of nested dicts), so only what changed is packed."""
         kind = data["type"]
         if kind == "delete":
             prefix = data.get("path", "")
-            for k in [k for k, p in page.paths.items() if _under(p, prefix)]:
+            for k in [k for k, d in page.lowered.items() if _under(d.get("path", ""), prefix)]:
                 page.state.pop(k, None)
-                page.paths.pop(k, None)
-            return True
+                page.lowered.pop(k, None)
+            return _pack(data)
         key = _key(data)
         if key is None:  # capture_image, controls: forwarded, not part of the state
-            return True
-        if page.state.get(key) == msg and not data.get("path", "").startswith("/Cameras"):
-            return False  # no change (the camera is always re-sent: the user may have orbited)
+            return _pack(data)
+        old = page.lowered.get(key)
+        if old is not None and not data.get("path", "").startswith("/Cameras"):
+            try:
+                if old == data:
+                    return None  # no change (the camera is always re-sent: the user may orbit)
+            except ValueError:  # an array compared: treat as changed
+                pass
+        msg = _pack(data)
         page.state.pop(key, None)  # re-inserted last: replay keeps the order of sending
         page.state[key] = msg
-        page.paths[key] = data.get("path", "")
-        return True
+        page.lowered[key] = data
+        return msg
+
+
+def _pack(data: dict) -> bytes:
+    try:
+        return umsgpack.packb(data)
+    except umsgpack.UnsupportedTypeException as exc:
+        raise InvalidInputError(
+            "a scene command holds a value that cannot be sent (use plain numbers, lists, strings)",
+            error=str(exc)[:200],
+        ) from None
 
 
 #: The app's hub (one per process).

@@ -61,6 +61,13 @@ def test_animation_keyframes():
     assert [k["time"] for k in pos["keys"]] == pytest.approx(t)
     last = b.link_placements(Q[-1])["link4"].translation
     assert pos["keys"][-1]["value"] == pytest.approx(list(last), abs=1e-12)
+    zmp = np.column_stack([0.05 * np.sin(t), np.zeros_like(t), np.zeros_like(t)])
+    (cmd,) = scenes.biped_animation("robot", b, t, Q, points={"zmp": zmp})
+    clips = {a["path"]: a["clip"] for a in cmd.lower()["animations"]}
+    keys = clips["/meshcat/zmp"]["tracks"][0]["keys"]
+    np.testing.assert_allclose([k["value"] for k in keys], zmp, atol=1e-15)
+    with pytest.raises(InvalidInputError):
+        scenes.biped_animation("robot", b, t, Q, points={"zmp": zmp[:3]})
     with pytest.raises(InvalidInputError):
         scenes.biped_animation("robot", b, [0.0, 0.0], np.zeros((2, b.n)))
     with pytest.raises(InvalidInputError):

@@ -155,10 +155,14 @@ def biped_points(model, q) -> np.ndarray:
 
 
 def biped_animation(path: str, model, times, qs, play: bool = True, repetitions: int = 1,
-                    loop: bool = False) -> list:
+                    loop: bool = False, points: dict | None = None) -> list:
     """A meshcat animation of the figure drawn by :func:`biped` along the trajectory ``qs``
     ((N, n) seed numbering, radians) at ``times`` ((N,) seconds, increasing). The viewer plays it
-    (``repetitions`` times, or forever if ``loop``); its controls pause and scrub it."""
+    (``repetitions`` times, or forever if ``loop``); its controls pause and scrub it.
+
+    ``points``: ``{path: (N, 3) world positions}`` of other nodes that move with it (e.g. a ZMP
+    marker drawn at the origin under ``"zmp"``, animated along the ZMP trajectory); their node is
+    translated to each position at the same times."""
     t = np.asarray(times, dtype=float)
     Q = np.asarray(qs, dtype=float)
     if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
@@ -180,6 +184,15 @@ def biped_animation(path: str, model, times, qs, play: bool = True, repetitions:
     anim = Animation(default_framerate=1)
     for link in links:
         anim.clips[child(path, link)] = clips[link]
+    for other, pos in (points or {}).items():
+        P = np.asarray(pos, dtype=float)
+        if P.shape != (len(t), 3) or not np.all(np.isfinite(P)):
+            raise InvalidInputError(f"the positions of {other!r} must be (N, 3) finite, one per time",
+                                    shape=list(P.shape), times=len(t))
+        clip = AnimationClip(fps=1, name="default")
+        for ti, p in zip(t, P):
+            clip.set_property(float(ti), "position", "vector3", [float(x) for x in p])
+        anim.clips[node(other)] = clip
     reps = 1_000_000 if loop else int(repetitions)
     return [SetAnimation(anim, play=bool(play), repetitions=reps)]
 

@@ -3,9 +3,12 @@
  * Needs the meshcat viewer first:  <script src="/vendor/meshcat/main.min.js"></script>
  * then this file:                  <script src="/static/js/scene.js"></script>
  *
- *   const view = ScrewzmpScene.attach(element, pageId);
+ *   const view = ScrewzmpScene.attach(element, pageId);            // or
+ *   const view = ScrewzmpScene.attach(element, pageId, {controls: false});
  *
  * creates a MeshCat.Viewer filling `element` and connects it to the page's scene,
+ * (option `controls: false` hides meshcat's "Open Controls" panel, which holds the scene tree
+ * and the animation player),
  * ws(s)://<host>/ws/scene/<pageId>. The server replays the current scene on every (re)connect
  * and then pushes meshcat commands (msgpack, one per binary message); the connection is
  * re-opened with a back-off when it drops. `pageId` is made by the page (1-64 of A-Z a-z 0-9 _ -;
@@ -45,7 +48,8 @@
   }
 
   class SceneView {
-    constructor(element, pageId) {
+    constructor(element, pageId, options) {
+      options = options || {};
       if (!window.MeshCat) {
         throw new Error("load /vendor/meshcat/main.min.js before scene.js");
       }
@@ -74,6 +78,9 @@
 
       const viewer = new MeshCat.Viewer(pane);
       this.viewer = viewer;
+      if (options.controls === false && viewer.gui) {
+        viewer.gui.domElement.style.display = "none";
+      }
       // size the 3D view to its element (meshcat uses the window height by default)
       const setSize = viewer.set_3d_pane_size.bind(viewer);
       viewer.set_3d_pane_size = (w, h) =>
@@ -218,8 +225,8 @@
   }
 
   window.ScrewzmpScene = {
-    attach(element, pageId) {
-      return new SceneView(element, pageId);
+    attach(element, pageId, options) {
+      return new SceneView(element, pageId, options);
     },
     newPageId,
     socketUrl,
