@@ -33,3 +33,30 @@ def test_step_posture_closes_the_chain(name, step, shift, clearance):
 def test_too_long_a_step():
     with pytest.raises(InfeasibleError, match="longer than the legs"):
         step_posture(load_biped("vukobratovic14"), 2.0)
+
+
+@pytest.mark.parametrize("name", BIPED_NAMES)
+def test_planted_accelerations_keep_the_swing_sole_still(name):
+    import pinocchio as pin
+
+    from screwzmp.models.postures import planted_accelerations
+
+    b = load_biped(name)
+    rng = np.random.default_rng(4)
+    q = step_posture(b, 0.35, 0.4, 0.03)
+    v = np.zeros(b.n)
+    a = rng.normal(0, 2.0, b.n)
+    a[:2] = 0.0  # the unpowered foot-edge joints stay at rest in double support
+    if name.endswith("14"):  # its legs are sagittal: only the trunk and the stance ankle move freely
+        keep = [b.index(r) for r in ("stance_ankle", "trunk_sagittal", "trunk_frontal")]
+        a = np.where(np.isin(np.arange(b.n), keep) | (np.arange(b.n) >= 10), a, 0.0)
+    a2 = planted_accelerations(b, q, a, v)
+    m, d = b.model, b.model.createData()
+    pin.forwardKinematics(m, d, b.to_pin(q), b.to_pin(v), b.to_pin(a2))
+    pin.updateFramePlacements(m, d)
+    acc = pin.getFrameAcceleration(m, d, m.getFrameId("swing_sole"), pin.ReferenceFrame.LOCAL).vector
+    assert np.abs(acc).max() < 1e-9
+    kept = [b.index(r) for r in ("trunk_sagittal", "trunk_frontal")]
+    assert np.allclose(a2[kept], a[kept])
+    with pytest.raises(InfeasibleError, match="planted"):
+        planted_accelerations(b, q, a, v, free=["trunk_sagittal"])

@@ -5,6 +5,8 @@ the trunk's two angles), accelerations of the trunk and of the stance ankle at a
 the mechanism is at rest (q̇ = 0), and a push at the chest. The library
 (:meth:`screwzmp.models.Biped.zmp`) gives the ground wrench of that motion (pinocchio RNEA,
 seed eq. 27.2), its ZMP (seed 001's construction), and judges it against the support polygon:
+in double support the other leg joints' accelerations follow so that the left foot stays planted
+(:func:`screwzmp.models.postures.planted_accelerations`);
 single support = the right sole; double support = convex hull of both soles. Inside: the
 CoP is the ZMP. Outside: an imaginary ZMP, the CoP on the nearest edge, the balance margin
 negative and the unbalanced moment ``R_z·d``.
@@ -24,7 +26,7 @@ import numpy as np
 from app.widgets import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.errors import ScrewZmpError
 from screwzmp.models import load_biped, push
-from screwzmp.models.postures import step_posture
+from screwzmp.models.postures import planted_accelerations, step_posture
 
 TITLE = "ZMP, CoP and the imaginary ZMP of a biped"
 
@@ -81,6 +83,8 @@ def _state(b, values: dict):
     a[b.index("trunk_frontal")] = values["acc_roll"]
     ankle = "stance_ankle" if "stance_ankle" in b.roles else "stance_ankle_sagittal"
     a[b.index(ankle)] = values["acc_ankle"]
+    if values["support"] == "double" and values["lift"] == 0.0 and np.any(a):
+        a = planted_accelerations(b, q, a)  # both feet stay on the ground: a closed chain
     trunk = b.roles["trunk_frontal"]
     X = b.link_placements(q)[f"link{trunk}"]
     point = X.act(-b.table.link(trunk).r_own)  # the trunk's mass centre, world

@@ -14,7 +14,7 @@ from screwzmp.models.external import ExternalWrench, push, total_external
 from screwzmp.models.inertia import point_mass_inertia, skew
 from screwzmp.models.link_sum import gravito_inertial_wrench, link_terms, zmp_by_link_sum
 from screwzmp.models.multibody_zmp import ZmpBatch, ZmpResult, multibody_zmp, multibody_zmp_many
-from screwzmp.models.postures import step_posture
+from screwzmp.models.postures import planted_accelerations, step_posture
 from screwzmp.models.support import (
     Assessment,
     StaticBalance,
@@ -48,6 +48,7 @@ __all__ = [
     "load_biped",
     "multibody_zmp",
     "multibody_zmp_many",
+    "planted_accelerations",
     "point_mass_inertia",
     "push",
     "read_table",

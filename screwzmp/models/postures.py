@@ -15,6 +15,9 @@ table), keeping the pelvis upright and both feet flat:
 
 Other joints keep the values of ``base`` (e.g. the trunk angles). The pelvis is lowered when a
 leg would have to stretch beyond ``reach`` of its length.
+
+:func:`planted_accelerations` then makes joint accelerations consistent with double support
+(the swing sole does not accelerate: ``J q̈ + J̇ q̇ = 0``), by adjusting the free leg joints.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ import numpy as np
 
 from screwzmp.errors import InfeasibleError, InvalidInputError
 
-__all__ = ["LEG_ROLES", "leg_lengths", "step_posture"]
+__all__ = ["LEG_ROLES", "PLANTED_FREE", "leg_lengths", "step_posture", "planted_accelerations"]
 
 #: roles of the sagittal leg joints (ankle, knee, hip) of each model
 LEG_ROLES = {
@@ -33,6 +36,17 @@ LEG_ROLES = {
                        ("swing_hip", "swing_knee", "swing_ankle")),
     "vukobratovic20": (("stance_ankle_sagittal", "stance_knee", "stance_hip_sagittal"),
                        ("swing_hip_sagittal", "swing_knee", "swing_ankle_sagittal")),
+}
+
+
+#: joints whose accelerations :func:`planted_accelerations` adjusts by default: every leg joint
+#: but the stance ankle (the 14-link legs are sagittal only, so out-of-plane motions of the
+#: swing foot cannot be cancelled there)
+PLANTED_FREE = {
+    "vukobratovic14": ("stance_knee", "stance_hip", "swing_hip", "swing_knee", "swing_ankle"),
+    "vukobratovic20": ("stance_knee", "stance_hip_sagittal", "stance_hip_transverse", "stance_hip_frontal",
+                       "swing_hip_frontal", "swing_hip_transverse", "swing_hip_sagittal", "swing_knee",
+                       "swing_ankle_sagittal", "swing_ankle_frontal"),
 }
 
 
@@ -99,3 +113,42 @@ def step_posture(biped, step: float = 0.0, shift: float = 0.5, drop: float = 0.0
     psi = np.arctan2(-shank[0], -shank[1])         # shank dir, ψ = q6 + q7
     q[biped.index(sh)], q[biped.index(sk)], q[biped.index(sa)] = q6, psi - q6, -psi
     return q
+
+
+def planted_accelerations(biped, q: Any, a: Any, v: Any = None, free: Any = None,
+                          frame: str = "swing_sole") -> np.ndarray:
+    """Accelerations (n,) that keep the swing sole planted (double support, a closed chain).
+
+    The mechanism is rooted at the stance foot; in double support the swing sole must not
+    move either: its spatial acceleration ``J(q) q̈ + J̇(q, q̇) q̇`` must vanish (6 equations).
+    The accelerations of the ``free`` joints (default :data:`PLANTED_FREE`: the leg joints other
+    than the stance ankle) are replaced by the minimum-norm least-squares solution of that
+    condition; the other joints keep ``a``. Raises :class:`InfeasibleError` if the free joints
+    cannot cancel the sole's acceleration (residual above 1e-9 relative), e.g. an unpowered
+    foot-edge joint or, in the sagittal 14-link legs, an out-of-plane motion of the swing foot.
+    """
+    import pinocchio as pin
+
+    q = np.asarray(biped._vec(q, "q (joint angles, rad)", batch=False))
+    a = np.array(biped._vec(a, "a (joint accelerations, rad/s²)", batch=False))
+    v = np.zeros(biped.n) if v is None else np.asarray(biped._vec(v, "v (joint velocities, rad/s)", batch=False))
+    if free is None:
+        free = PLANTED_FREE[biped.name]
+    idx = np.array([biped.index(j) for j in free])
+    m, d = biped.model, biped.data
+    fid = m.getFrameId(frame)
+    qp, vp = biped.to_pin(q), biped.to_pin(v)
+    pin.forwardKinematics(m, d, qp, vp, np.zeros(biped.n))
+    pin.updateFramePlacements(m, d)
+    drift = pin.getFrameAcceleration(m, d, fid, pin.ReferenceFrame.LOCAL).vector
+    J = biped.from_pin(pin.computeFrameJacobian(m, d, qp, fid, pin.ReferenceFrame.LOCAL))
+    fixed = np.setdiff1d(np.arange(biped.n), idx)
+    rhs = -(J[:, fixed] @ a[fixed] + drift)
+    sol, *_ = np.linalg.lstsq(J[:, idx], rhs, rcond=None)
+    a[idx] = sol
+    resid = J @ a + drift
+    scale = max(1.0, float(np.abs(J[:, fixed] @ a[fixed]).max()))
+    if np.abs(resid).max() > 1e-9 * scale:
+        raise InfeasibleError("the free joints cannot keep the swing sole planted with these "
+                              "accelerations", residual=float(np.abs(resid).max()))
+    return a
