@@ -260,3 +260,16 @@ def test_public_pinocchio_joint_ids():
     b = load_biped("vukobratovic20")
     assert b.joint_id("q15") == b.model.getJointId("q15") == b.joint_id("trunk_sagittal") == b.joint_ids[14]
     assert [b.model.names[int(j)] for j in b.joint_ids] == list(b.joint_names)
+
+
+@pytest.mark.parametrize("name", BIPED_NAMES)
+def test_every_link_frame_points_down_in_the_reference_posture(name):
+    """The table reading: at q = 0 every link frame is the world turned by pi about x (z down)."""
+    b = load_biped(name)
+    X = b.link_placements(b.neutral())
+    for k in range(1, b.n + 1):
+        assert np.allclose(X[f"link{k}"].rotation, R0, atol=1e-12), k
+    # and r~_{i,i} points from the mass centre to the own joint, in that frame
+    joints, coms = b.table.reference_geometry()
+    for lk in b.table.links:
+        assert np.allclose(coms[lk.id - 1] + R0 @ lk.r_own, joints[lk.id - 1], atol=1e-15)
