@@ -3,8 +3,8 @@
 * The ZMP along a 1000-sample trajectory of the 20-link model (``Biped.zmp_many``: RNEA per
   sample, ground wrench, ZMP, support polygon, margin, CoP, unbalanced moment) vs 1000 bare
   ``pin.rnea`` calls on the same states (target: within 3x).
-* The seed's link-sum route (``link_sum.gravito_inertial_wrench``, a reference implementation
-  with a Python loop over links) vs the same bare RNEA (informative: no target).
+* The seed's link-sum route (``link_sum.gravito_inertial_wrench``: numpy kinematics from the
+  table, vectorised over the samples) vs the same bare RNEA (informative: no target).
 * Batch inverse dynamics ``Biped.inverse_dynamics`` (N, n) vs bare RNEA (target: within 2x).
 """
 
@@ -65,11 +65,12 @@ def main() -> list[dict]:
                 "note": f"zmp_many {t_zmp * 1e3:.2f} ms, bare rnea {t_bare * 1e3:.2f} ms; "
                         f"{int(res.inside.sum())}/{N} samples inside the stance sole"})
 
-    n_ls = 100
-    t_ls = _best(lambda: [gravito_inertial_wrench(b, q[k], v[k], a[k]) for k in range(n_ls)], 3) * N / n_ls
-    out.append({"name": "seed link-sum route (reference, Python loop over links) / bare pin.rnea",
+    t_ls = _best(lambda: gravito_inertial_wrench(b, q, v, a))
+    f, m_ = gravito_inertial_wrench(b, q, v, a)
+    err = float(np.abs(f + res.forces).max() / np.abs(res.forces).max())
+    out.append({"name": "seed link-sum route (numpy table kinematics, batch) / bare pin.rnea",
                 "ratio": t_ls / t_bare, "target": "informative", "ok": True,
-                "note": f"{t_ls * 1e3:.1f} ms per 1000 samples (timed on {n_ls})"})
+                "note": f"{t_ls * 1e3:.2f} ms per 1000 samples; max relative difference to RNEA {err:.1e}"})
 
     t_id = _best(lambda: b.inverse_dynamics(q, v, a))
     out.append({"name": "20-link inverse dynamics (N, n) in seed order / bare pin.rnea",

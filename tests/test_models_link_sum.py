@@ -2,7 +2,8 @@
 
 Route A: pinocchio's RNEA, the spatial force through joint q1 (Biped.ground_wrench), then
 seed 001's construction / explicit eq. 15. Route B: the seed's own D'Alembert sum over links,
-Σ OC_i × (F_i + G_i) + M_i (eq. 27.2), with masses and inertias read from the table, then eq. 27.7.
+Σ OC_i × (F_i + G_i) + M_i (eq. 27.2), with kinematics, masses and inertias from the table
+alone (numpy, no pinocchio), then eq. 27.7.
 """
 
 from __future__ import annotations
@@ -78,3 +79,36 @@ def test_link_terms_at_rest_are_the_weights():
     assert np.allclose(t["G"][:, 2], -9.81 * masses)
     joints, coms = b.table.reference_geometry()
     assert np.allclose(t["OC"], coms, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", BIPED_NAMES)
+def test_table_kinematics_equal_pinocchio_forward_kinematics(name):
+    """The numpy recursion from the table (no pinocchio) and pinocchio on the URDF agree."""
+    import pinocchio as pin
+
+    from screwzmp.models.link_sum import link_kinematics
+
+    b = load_biped(name)
+    rng = np.random.default_rng(8)
+    q, v, a = rng.uniform(-1, 1, b.n), rng.normal(0, 2, b.n), rng.normal(0, 4, b.n)
+    k = link_kinematics(b, q, v, a)
+    m, d = b.model, b.model.createData()
+    pin.forwardKinematics(m, d, b.to_pin(q), b.to_pin(v), b.to_pin(a))
+    for i in range(b.n):
+        X = d.oMi[b.joint_id(i + 1)]
+        assert np.allclose(k["R"][i], X.rotation, atol=1e-12)
+        assert np.allclose(k["p"][i], X.translation, atol=1e-12)
+        assert np.allclose(k["omega"][i], X.rotation @ d.v[b.joint_id(i + 1)].angular, atol=1e-10)
+        assert np.allclose(k["epsilon"][i], X.rotation @ d.a[b.joint_id(i + 1)].angular, atol=1e-10)
+
+
+def test_batch_route_b_equals_route_a_along_a_trajectory():
+    b = load_biped("vukobratovic20")
+    rng = np.random.default_rng(9)
+    N = 200
+    Q, V, A = rng.uniform(-0.6, 0.6, (N, b.n)), rng.normal(0, 1, (N, b.n)), rng.normal(0, 2, (N, b.n))
+    f, m = gravito_inertial_wrench(b, Q, V, A)
+    F, M = b.ground_wrench_many(Q, V, A)
+    assert f.shape == (N, 3)
+    assert np.abs(F + f).max() <= REL * np.abs(F).max()
+    assert np.abs(M + m).max() <= REL * np.abs(M).max()

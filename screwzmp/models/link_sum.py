@@ -17,12 +17,13 @@ On a horizontal ground through O the ZMP follows from eq. 27.7,
 
     x_ZMP = S_y / R_z,   y_ZMP = −S_x / R_z,   S = Σ OC_i × (F_i + G_i) + Σ M_i + m_ext,O.
 
-This module computes it from the link kinematics only (pinocchio's forward kinematics for
-``R_i, p_i, ω_i, ε_i`` and the link-frame accelerations; masses, mass centres and moments of
-inertia straight from the seed table, not from the pinocchio model), so that it is an
-independent check of :meth:`Biped.ground_wrench` (pinocchio's RNEA through joint q1). The two
-agree to ~1e-12 relative (``tests/test_models_link_sum.py``, hypothesis on random states).
-It is a reference implementation (a Python loop over the links), not the fast path.
+Independence: this module uses **nothing of pinocchio**. The link kinematics come from the seed
+table alone (:func:`link_kinematics`, a numpy recursion from the support outwards, the
+"series of + joints" of MS), the masses and moments from the table too. So it is an independent
+check of :meth:`Biped.ground_wrench` (pinocchio's RNEA through joint q1, on the model read from
+the generated URDF): the two agree to ~1e-15 relative (``tests/test_models_link_sum.py``,
+hypothesis on random states of both models). Every function has a batch form: ``q, v, a`` of
+shape (N, n) give (N, …) arrays, vectorised over the samples (a loop over the n links only).
 """
 
 from __future__ import annotations
@@ -30,46 +31,91 @@ from __future__ import annotations
 from typing import Any, Sequence
 
 import numpy as np
-import pinocchio as pin
 
 from screwzmp.errors import GroundPullsError, ZmpUndefinedError
 from screwzmp.models.external import ExternalWrench, total_external
+from screwzmp.models.tables import R0
 
-__all__ = ["link_terms", "gravito_inertial_wrench", "zmp_by_link_sum"]
+__all__ = ["link_kinematics", "link_terms", "gravito_inertial_wrench", "zmp_by_link_sum"]
+
+
+def _rodrigues(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Rotations (N, 3, 3) by ``angle`` (N,) about the unit ``axis`` (3,)."""
+    k = axis
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def link_kinematics(biped, q: Any, v: Any = None, a: Any = None) -> dict[str, np.ndarray]:
+    """World kinematics of every link from the seed table alone (no pinocchio), batch.
+
+    ``q, v, a``: (n,) or (N, n), seed order. Recursion from the support (joint 1 at O; link frames
+    = ``R0`` at q = 0; joint ``j`` turns link ``j`` about its table axis ``e~_j``):
+
+        R_j = R_p exp(q_j [e~_j]×),           p_j = p_p + R_p (r~_{p,j} − r~_{p,p}),
+        ω_j = ω_p + u_j q̇_j,                  ε_j = ε_p + u_j q̈_j + ω_p × u_j q̇_j,   u_j = R_j e~_j,
+        a_j = a_p + ε_p × d + ω_p × (ω_p × d),  d = p_j − p_p,
+        C_j = p_j − R_j r~_{j,j},  a_C = a_j + ε_j × (C_j − p_j) + ω_j × (ω_j × (C_j − p_j)).
+
+    Returns arrays (N, n, ...) (or without the N axis for a single state): ``R`` (3, 3) link
+    rotations, ``p`` joint positions, ``C`` mass centres, ``omega``, ``epsilon``, ``a_C``.
+    """
+    q, v, a = biped._state(q, v, a, batch=True)
+    single = q.ndim == 1
+    q, v, a = np.atleast_2d(q), np.atleast_2d(v), np.atleast_2d(a)
+    N, n = q.shape
+    t = biped.table
+    R = np.empty((N, n, 3, 3))
+    p = np.empty((N, n, 3))
+    w = np.empty((N, n, 3))
+    e = np.empty((N, n, 3))
+    aj = np.empty((N, n, 3))  # acceleration of the joint point (origin of the link frame)
+    C = np.empty((N, n, 3))
+    aC = np.empty((N, n, 3))
+    zero = np.zeros((N, 3))
+    for lk in t.links:  # parents are numbered before their children
+        j = lk.id - 1
+        par = int(t.parent[j]) - 1
+        if par < 0:
+            Rp, pp, wp, ep, ap = np.broadcast_to(R0, (N, 3, 3)), zero, zero, zero, zero
+            d = np.zeros((N, 3))
+        else:
+            pl = t.link(par + 1)
+            Rp, pp, wp, ep, ap = R[:, par], p[:, par], w[:, par], e[:, par], aj[:, par]
+            d = Rp @ (pl.r[lk.id] - pl.r_own)
+        R[:, j] = Rp @ _rodrigues(lk.axis, q[:, j])
+        p[:, j] = pp + d
+        u = R[:, j] @ lk.axis
+        w[:, j] = wp + u * v[:, j, None]
+        e[:, j] = ep + u * a[:, j, None] + np.cross(wp, u * v[:, j, None])
+        aj[:, j] = ap + np.cross(ep, d) + np.cross(wp, np.cross(wp, d))
+        c = -(R[:, j] @ lk.r_own)  # from the joint to the mass centre, world
+        C[:, j] = p[:, j] + c
+        aC[:, j] = aj[:, j] + np.cross(e[:, j], c) + np.cross(w[:, j], np.cross(w[:, j], c))
+    out = {"R": R, "p": p, "C": C, "omega": w, "epsilon": e, "a_C": aC}
+    return {k: x[0] for k, x in out.items()} if single else out
 
 
 def link_terms(biped, q: Any, v: Any = None, a: Any = None) -> dict[str, np.ndarray]:
-    """Per-link D'Alembert terms of seed eq. 27.2 at one state (seed link order, world frame).
+    """Per-link D'Alembert terms of seed eq. 27.2 (seed link order, world frame), batch.
 
-    Returns ``{"OC": (n, 3) mass centres [m], "F": (n, 3) inertial forces [N], "G": (n, 3)
-    gravity forces [N], "M": (n, 3) inertial moments about C_i [N m], "omega", "epsilon": (n, 3)
-    angular velocity/acceleration [rad/s, rad/s²], "a_C": (n, 3) mass-centre accelerations}``.
+    Returns ``{"OC": mass centres [m], "F": inertial forces [N], "G": gravity forces [N],
+    "M": inertial moments about C_i [N m], "omega", "epsilon", "a_C"}``, each (n, 3) for one
+    state or (N, n, 3) for a batch.
     """
-    q, v, a = biped._state(q, v, a)
-    m, d = biped.model, biped.data
-    pin.forwardKinematics(m, d, biped.to_pin(q), biped.to_pin(v), biped.to_pin(a))
-    g = biped.gravity
-    n = biped.n
-    OC, F, G, M = (np.zeros((n, 3)) for _ in range(4))
-    om, eps, aC = (np.zeros((n, 3)) for _ in range(3))
-    for k, lk in enumerate(biped.table.links):
-        jid = int(biped._jid[k])
-        X = d.oMi[jid]
-        R, p = X.rotation, X.translation
-        c = -lk.r_own  # mass centre in the link frame (origin at the own joint)
-        vl, al = d.v[jid], d.a[jid]  # spatial velocity/acceleration, link frame, at its origin
-        w = vl.angular
-        # classical acceleration of the point c: a_lin + α × c + ω × (v_lin + ω × c)
-        ac_local = al.linear + np.cross(al.angular, c) + np.cross(w, vl.linear + np.cross(w, c))
-        OC[k] = p + R @ c
-        om[k] = R @ w
-        eps[k] = R @ al.angular
-        aC[k] = R @ ac_local
-        I = R @ np.diag(lk.J) @ R.T
-        F[k] = -lk.mass * aC[k]
-        G[k] = lk.mass * g
-        M[k] = -(I @ eps[k] + np.cross(om[k], I @ om[k]))
-    return {"OC": OC, "F": F, "G": G, "M": M, "omega": om, "epsilon": eps, "a_C": aC}
+    k = link_kinematics(biped, q, v, a)
+    t = biped.table
+    m = np.array([lk.mass for lk in t.links])
+    J = np.array([lk.J for lk in t.links])  # (n, 3) principal moments, link frames
+    R, om, eps = k["R"], k["omega"], k["epsilon"]
+    # I ω in the world = R diag(J) Rᵀ ω, without forming I
+    Iom = np.einsum("...ij,...j->...i", R, J * np.einsum("...ji,...j->...i", R, om))
+    Ieps = np.einsum("...ij,...j->...i", R, J * np.einsum("...ji,...j->...i", R, eps))
+    F = -m[:, None] * k["a_C"]
+    G = np.broadcast_to(m[:, None] * biped.gravity, F.shape).copy()
+    M = -(Ieps + np.cross(om, Iom))
+    return {"OC": k["C"], "F": F, "G": G, "M": M, "omega": om, "epsilon": eps, "a_C": k["a_C"]}
 
 
 def gravito_inertial_wrench(biped, q: Any, v: Any = None, a: Any = None,
@@ -77,25 +123,32 @@ def gravito_inertial_wrench(biped, q: Any, v: Any = None, a: Any = None,
                             ) -> tuple[np.ndarray, np.ndarray]:
     """The seed's sums ``(Σ (F_i + G_i) + f_ext, Σ OC_i × (F_i + G_i) + M_i + m_ext,O)``.
 
-    World frame, moment about O. The ground wrench is minus this (eq. 27.2).
+    World frame, moment about O; (3,), (3,) for one state, (N, 3), (N, 3) for a batch (the
+    external wrenches constant). The ground wrench is minus this (eq. 27.2).
     """
     t = link_terms(biped, q, v, a)
     FG = t["F"] + t["G"]
     ef, em = total_external(external)
-    force = FG.sum(axis=0) + ef
-    moment = (np.cross(t["OC"], FG) + t["M"]).sum(axis=0) + em
+    force = FG.sum(axis=-2) + ef
+    moment = (np.cross(t["OC"], FG) + t["M"]).sum(axis=-2) + em
     return force, moment
 
 
 def zmp_by_link_sum(biped, q: Any, v: Any = None, a: Any = None,
                     external: Sequence[ExternalWrench] | None = None) -> np.ndarray:
-    """The ZMP on the ground z = 0 by seed eq. 27.7 from the sum over links, (3,) world [m]."""
+    """The ZMP on the ground z = 0 by seed eq. 27.7 from the sum over links: (3,) or (N, 3).
+
+    Raises :class:`ZmpUndefinedError` if ``R_z = 0`` and :class:`GroundPullsError` if ``R_z < 0``
+    (for a batch: if any sample does)."""
     force, S = gravito_inertial_wrench(biped, q, v, a, external)
-    Rz = -force[2]
-    if abs(Rz) <= 1e-12 * max(1.0, np.linalg.norm(force)):
+    f2, S2 = np.atleast_2d(force), np.atleast_2d(S)
+    Rz = -f2[:, 2]
+    tiny = np.abs(Rz) <= 1e-12 * np.maximum(1.0, np.linalg.norm(f2, axis=1))
+    if np.any(tiny):
         raise ZmpUndefinedError("the vertical ground reaction is zero: the ZMP does not exist",
-                                normal_force=float(Rz))
-    if Rz < 0:
+                                sample=int(np.argmax(tiny)))
+    if np.any(Rz < 0):
         raise GroundPullsError("the ground would have to pull the mechanism down (R_z < 0)",
-                               normal_force=float(Rz))
-    return np.array([S[1] / Rz, -S[0] / Rz, 0.0])
+                               sample=int(np.argmax(Rz < 0)))
+    z = np.column_stack([S2[:, 1] / Rz, -S2[:, 0] / Rz, np.zeros(len(Rz))])
+    return z[0] if np.ndim(force) == 1 else z
