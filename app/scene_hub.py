@@ -32,6 +32,10 @@ Isolation and freeing
     freed ``idle`` seconds after its last command. At most ``max_pages`` scenes are kept (the
     least recently used unconnected one goes first).
 
+Origin
+    A browser connection whose ``Origin`` is not this app's own host is refused (code 1008), so
+    another site open in the same browser cannot read a page's scene.
+
 Threads
     :meth:`SceneHub.send` and :meth:`SceneHub.reset` are thread-safe and may be called from plain
     ``def`` routes (which run in worker threads) as well as from the event loop; they never
@@ -50,6 +54,7 @@ import time
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any, Iterable
+from urllib.parse import urlsplit
 
 import umsgpack
 from meshcat.commands import Delete
@@ -231,6 +236,11 @@ class SceneHub:
         command until the browser goes away."""
         if not isinstance(page_id, str) or not PAGE_ID_PATTERN.match(page_id):
             await websocket.close(code=1008, reason="invalid page id")
+            return
+        origin = websocket.headers.get("origin")
+        if origin is not None and urlsplit(origin).netloc != websocket.headers.get("host", ""):
+            # a page of another site may not read this app's scenes (browsers always send Origin)
+            await websocket.close(code=1008, reason="cross-origin scene connections are refused")
             return
         await websocket.accept()
         conn = _Connection(asyncio.get_running_loop(), asyncio.Queue())

@@ -182,6 +182,15 @@ def test_invalid_page_id_is_refused(client):
     assert r.status_code == 422 and "page id" in r.json()["detail"]
 
 
+def test_cross_origin_connection_is_refused(client):
+    with pytest.raises(WebSocketDisconnect) as exc:
+        with client.websocket_connect(f"/ws/scene/{pid()}", headers={"origin": "http://evil.example"}) as ws:
+            ws.receive_bytes()
+    assert exc.value.code == 1008
+    with client.websocket_connect(f"/ws/scene/{pid()}", headers={"origin": "http://testserver"}) as ws:
+        assert umsgpack.unpackb(ws.receive_bytes())["type"] == "delete"
+
+
 def test_slow_connection_is_closed_for_a_fresh_replay():
     async def run():
         conn = _Connection(asyncio.get_running_loop(), asyncio.Queue())
@@ -214,6 +223,9 @@ def test_rest_routes(client):
     assert r.status_code == 200, r.text
     assert client.post(f"/api/scene/{p}/biped", json={"model": "nope"}).status_code == 422
     assert client.post(f"/api/scene/{p}/biped", json={"q": [0.0, 1.0]}).status_code == 422
+    ragged = {"trajectory": {"times": [0, 1], "q": [[0.0] * 14, [0.0]]}}
+    r = client.post(f"/api/scene/{p}/biped", json=ragged)
+    assert r.status_code == 422 and "14 joint angles" in r.json()["detail"]
     viewer = client.get("/vendor/meshcat/main.min.js")
     assert viewer.status_code == 200 and b"MeshCat" in viewer.content[:200000]
     assert client.get("/static/js/scene.js").status_code == 200

@@ -125,6 +125,28 @@ def test_reload_replays_the_scene(page):
     assert np.mean(np.abs(again - first)) < 2.0  # same picture
 
 
+def test_dropped_connection_reconnects_and_replays(page):
+    pid = "c" + uuid.uuid4().hex[:12]
+    _open(page, pid)
+    n = _fig1b(pid)
+    _wait_applied(page, n)
+    before = _pixels(screenshot(page, "scene_before_drop"))
+    applied = _applied(page)
+    page.evaluate("() => window.scene.socket.close()")
+    page.wait_for_function(f"() => window.scene.connected && window.scene.applied > {applied}",
+                           timeout=15000)
+    stored = len(hub.commands(pid))
+    _wait_applied(page, applied + 1 + stored)  # delete /meshcat + the stored scene, once
+    time.sleep(0.2)
+    assert _applied(page) == applied + 1 + stored
+    after = _pixels(screenshot(page, "scene_after_reconnect"))
+    assert np.mean(np.abs(after - before)) < 2.0
+    # and the page goes on receiving new commands
+    m = hub.send(pid, scenes.zmp_marker("z", [0.2, 0.0, 0.0]))
+    _wait_applied(page, applied + 1 + stored + m)
+    assert page.console_errors == []
+
+
 def test_command_to_drawn_latency(page):
     """Control move -> updated scene: a REST call that redraws the glyph, timed in the page: until
     the answer, until the commands are applied, until the render that includes them, until the

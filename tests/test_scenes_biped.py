@@ -72,6 +72,8 @@ def test_animation_keyframes():
         scenes.biped_animation("robot", b, [0.0, 0.0], np.zeros((2, b.n)))
     with pytest.raises(InvalidInputError):
         scenes.biped_animation("robot", b, t, Q[:, :3])
+    with pytest.raises(InvalidInputError):
+        scenes.biped_animation("robot", b, [0.0, 1.0], [[0.0] * b.n, [0.0]])
 
 
 def test_com_marker():

@@ -134,10 +134,11 @@ def draw_biped(page_id: str, body: BipedSceneIn) -> dict:
         cmds += scenes.support_polygon("support", b.support_polygon(q))
         cmds += scenes.com_marker("com", b.com(q))
     if body.trajectory is not None:
-        Q = np.asarray(body.trajectory.q, float)
-        if Q.ndim != 2 or Q.shape[1] != b.n:
-            raise InvalidInputError(f"each trajectory row needs {b.n} joint angles", shape=list(Q.shape))
-        cmds += scenes.biped_animation("biped", b, body.trajectory.times, Q, loop=body.trajectory.loop)
+        if any(len(row) != b.n for row in body.trajectory.q):
+            raise InvalidInputError(f"each trajectory row needs the {b.n} joint angles of {b.name}",
+                                    lengths=sorted({len(row) for row in body.trajectory.q}))
+        cmds += scenes.biped_animation("biped", b, body.trajectory.times, body.trajectory.q,
+                                       loop=body.trajectory.loop)
     pts = scenes.biped_points(b, q)
     cmds += scenes.camera_frame(np.vstack([pts, pts.max(axis=0) + [0, 0, 0.25]]),
                                 direction=(1.0, -1.2, 0.45), margin=1.05)

@@ -163,8 +163,12 @@ def biped_animation(path: str, model, times, qs, play: bool = True, repetitions:
     ``points``: ``{path: (N, 3) world positions}`` of other nodes that move with it (e.g. a ZMP
     marker drawn at the origin under ``"zmp"``, animated along the ZMP trajectory); their node is
     translated to each position at the same times."""
-    t = np.asarray(times, dtype=float)
-    Q = np.asarray(qs, dtype=float)
+    try:
+        t = np.asarray(times, dtype=float)
+        Q = np.asarray(qs, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError("the animation needs (N,) times and (N, n) joint angles "
+                                "(every row the same length)") from None
     if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         raise InvalidInputError("animation times must be (N,) increasing finite seconds, N >= 2",
                                 shape=list(t.shape))
