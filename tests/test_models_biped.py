@@ -273,3 +273,14 @@ def test_every_link_frame_points_down_in_the_reference_posture(name):
     joints, coms = b.table.reference_geometry()
     for lk in b.table.links:
         assert np.allclose(coms[lk.id - 1] + R0 @ lk.r_own, joints[lk.id - 1], atol=1e-15)
+
+
+@pytest.mark.parametrize("name", BIPED_NAMES)
+def test_forward_dynamics_works_with_the_massless_links(name):
+    """The seed's zero-mass links need no fake mass: ABA gives H^-1 (P - h) (no leaf is massless)."""
+    b = load_biped(name)
+    q, v, a = random_state(b)
+    P = b.inverse_dynamics(q, v, a)
+    qdd = b.from_pin(pin.aba(b.model, b.data, b.to_pin(q), b.to_pin(v), b.to_pin(P)))
+    assert np.allclose(qdd, a, rtol=1e-7, atol=1e-7)
+    assert np.all(np.isfinite(qdd))
