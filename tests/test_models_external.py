@@ -45,3 +45,26 @@ def test_total_external():
     assert np.allclose(total_external(None)[0], 0)
     with pytest.raises(InvalidInputError):
         total_external([Wrench([1, 0, 0])])
+
+
+def test_reharob_style_wires_carry_weight_and_move_the_zmp():
+    """Seed 000, 27.5.4: wires pulling up on the trunk reduce the ground reaction; pulling along
+    the CoM's vertical keeps the ZMP, pulling off it moves the ZMP as statics predicts."""
+    from screwzmp.models import wire
+
+    b = load_biped("vukobratovic14")
+    q = b.neutral()
+    c = b.com(q)
+    W = b.total_mass * 9.81
+    r0 = b.zmp(q)
+    up = wire("link10", [c[0], c[1], 1.4], [c[0], c[1], 3.0], 0.3 * W)
+    r = b.zmp(q, external=[up])
+    assert r.normal_force == pytest.approx(0.7 * W)
+    assert np.allclose(r.zmp, r0.zmp, atol=1e-12)
+    side = wire("link10", [0.1, c[1], 1.4], [0.1, c[1], 3.0], 0.3 * W)  # 0.1 m ahead of the CoM
+    r = b.zmp(q, external=[side])
+    assert r.zmp[0] == pytest.approx((W * c[0] - 0.3 * W * 0.1) / (0.7 * W))
+    with pytest.raises(InvalidInputError, match="only pull"):
+        wire("link10", [0, 0, 1], [0, 0, 2], -5.0)
+    with pytest.raises(InvalidInputError, match="anchor"):
+        wire("link10", [0, 0, 1], [0, 0, 1], 5.0)

@@ -10,7 +10,7 @@ sum over links, the independent route), ``multibody_zmp`` (ZMP + support analysi
 """
 
 from screwzmp.models.biped import GRAVITY, Biped, load_biped
-from screwzmp.models.external import ExternalWrench, push, total_external
+from screwzmp.models.external import ExternalWrench, push, total_external, wire
 from screwzmp.models.inertia import point_mass_inertia, skew
 from screwzmp.models.link_sum import gravito_inertial_wrench, link_terms, zmp_by_link_sum
 from screwzmp.models.multibody_zmp import ZmpBatch, ZmpResult, multibody_zmp, multibody_zmp_many
@@ -58,6 +58,7 @@ __all__ = [
     "support_polygon",
     "total_external",
     "urdf_text",
+    "wire",
     "write_urdf",
     "zmp_by_link_sum",
 ]

@@ -21,7 +21,7 @@ import numpy as np
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Wrench
 
-__all__ = ["ExternalWrench", "push", "total_external"]
+__all__ = ["ExternalWrench", "push", "wire", "total_external"]
 
 
 @dataclass(frozen=True)
@@ -50,6 +50,25 @@ def push(link: str | int, force: Any, point: Any) -> ExternalWrench:
     f = _vec3(force, "the push force")
     p = _vec3(point, "the push point")
     return ExternalWrench(link, Wrench(f, np.cross(p, f)))
+
+
+def wire(link: str | int, attachment: Any, anchor: Any, tension: float) -> ExternalWrench:
+    """A wire of tension ``tension`` [N] (a wire only pulls: ``tension >= 0``) from the world point
+    ``attachment`` on ``link`` to the fixed ``anchor`` [m], e.g. one of the RehaRob wires that
+    carry part of the patient's weight at the trunk and pelvis (seed 000, 27.5.4): the pure force
+    ``tension · (anchor − attachment)/|anchor − attachment|`` through ``attachment``."""
+    p = _vec3(attachment, "the wire's attachment point")
+    o = _vec3(anchor, "the wire's anchor point")
+    t = float(tension)
+    if not np.isfinite(t) or t < 0:
+        raise InvalidInputError("a wire can only pull: its tension must be a finite number >= 0 N",
+                                tension=t)
+    d = o - p
+    L = float(np.linalg.norm(d))
+    if L == 0.0:
+        raise InvalidInputError("a wire needs its anchor away from its attachment point",
+                                attachment=p.tolist(), anchor=o.tolist())
+    return push(link, t * d / L, p)
 
 
 def _vec3(x: Any, what: str) -> np.ndarray:
