@@ -8,7 +8,6 @@ this process), and checks the pixels of a screenshot. Screenshots are kept in
 
 from __future__ import annotations
 
-import io
 import time
 import uuid
 

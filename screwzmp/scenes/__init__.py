@@ -32,9 +32,11 @@ Units and frames
     :func:`reference_scale`.
 
 Glyphs (seed 001's figures)
-    ``wrench_glyph(path, wrench, scale, near=, color=)``  Fig. 1b: arrow = force on the screw axis,
-        two discs on the axis whose distance is |m_axis| = |λ f|, from the large to the small disc
-        in the direction of the moment along the axis. ``wrench_layout`` gives the numbers.
+    ``wrench_glyph(path, wrench, scale, near=, color=, discs=)``  Fig. 1b: arrow = force on the
+        screw axis, starting at the axis point nearest to ``near``; two discs on the axis whose
+        distance is |m_axis| = |λ f|, from the large to the small disc in the direction of the
+        moment along the axis; ``discs="after"`` (beyond the arrow's tip, default), ``"middle"``
+        or ``"anchor"``. ``wrench_layout`` gives the same numbers (anchor, tip, disc centres).
     ``pure_force_glyph(path, force, point, scale)``  Fig. 3a (λ = 0): no discs.
     ``pure_moment_glyph(path, moment, point, scale)``  Fig. 3b (λ = ∞): discs only.
     ``screw_glyph(path, screw, scale)``  Fig. 1a: the axis with two ticks |λ| apart (1 m per m).
@@ -54,7 +56,9 @@ Biped (seed 000's models, ``screwzmp.models.load_biped``)
     ``biped(path, model, q=None, opacity=)``  the figure from its URDF (meshcat primitives; meshes
         via trimesh), in posture q (seed numbering q1..qn, radians).
     ``biped_posture(path, model, q)``  only the link placements (one ``set_transform`` per link).
-    ``biped_animation(path, model, times, qs, loop=)``  a meshcat animation along a trajectory.
+    ``biped_animation(path, model, times, qs, loop=, points=)``  a meshcat animation along a
+        trajectory; ``points={"zmp": (N, 3)}`` moves other nodes (a marker drawn at the origin)
+        in step with it. The viewer's "Open Controls" panel plays, pauses and scrubs it.
     ``biped_points(model, q)``  link origins, for ``camera_frame``; ``com_marker(path, com)``.
 
 Camera, viewer, labels, legend
@@ -63,10 +67,17 @@ Camera, viewer, labels, legend
         target). ``camera_frame(points, direction=)`` frames a set of points.
     ``viewer_style(grid=, axes=, background=)``  meshcat's grid, axes triad, background.
     ``label(path, text, position, color=)``  an HTML text label that follows a 3D point (shown
-        by ``/static/js/scene.js``).
+        by ``/static/js/scene.js``; hidden with its node, removed with it).
     ``legend(*kinds)``  ``[{"color": "#rrggbb", "label": ...}]`` for the page's legend, with the
         colours of :data:`COLORS` (``css(color)`` converts one).
     ``seed_figure(name)``  a whole scene of seed 001 Fig. 1a, 1b/2, 3a, 3b or 6.
+
+In the browser
+    ``/static/js/scene.js``: ``ScrewzmpScene.attach(element, pageId, {controls})`` makes the view
+    and keeps it connected to ``/ws/scene/{pageId}``; ``view.applied`` counts the commands
+    applied and ``view.whenApplied(n)`` resolves after the render that shows the first n.
+    ``GET /scene-test?page=<id>`` is a bare page with one view (for trying scenes out); the
+    routes ``POST /api/scene/{page}/wrench``, ``/figure/{name}`` and ``/biped`` draw into a page.
 """
 
 from screwzmp.scenes.biped import (
@@ -152,4 +163,5 @@ __all__ = [
     "wrench_glyph",
     "wrench_layout",
     "zmp_construction",
+    "zmp_marker",
 ]

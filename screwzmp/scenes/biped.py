@@ -26,7 +26,7 @@ from meshcat.animation import Animation, AnimationClip, js_position, js_quaterni
 from meshcat.commands import SetAnimation
 
 from screwzmp.errors import InvalidInputError, ModelError
-from screwzmp.scenes.primitives import child, frame_matrix, material, mesh, node, place, segment_matrix, vec3
+from screwzmp.scenes.primitives import child, material, mesh, node, place, segment_matrix, vec3
 from screwzmp.scenes.style import COLORS
 from screwzmp.scenes.ground import point_marker
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.scenes.labels import label
-from screwzmp.scenes.primitives import child, frame_matrix, material, mesh, place, segment_matrix, vec3
+from screwzmp.scenes.primitives import child, material, mesh, place, segment_matrix, vec3
 from screwzmp.scenes.style import COLORS, Scale, nice_number
 from screwzmp.scenes.wrench import _arrow_parts, _cyl, _disc_parts
 
