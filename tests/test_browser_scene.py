@@ -250,4 +250,13 @@ def test_biped_posture_and_animation(page):
     second = _pixels(screenshot(page, "scene_biped_animation_b"))
     assert _background_share(first) < 0.9  # the figure and the ground fill the view
     assert np.mean(np.any(first != second, axis=-1)) > 0.002, "the animation does not play"
+    # stopped: back to a static posture
+    base = _applied(page)
+    m = hub.send(pid, scenes.stop_animation() + scenes.biped_posture("biped", b, b.neutral()))
+    _wait_applied(page, base + m)
+    time.sleep(0.2)
+    still_a = _pixels(screenshot(page, "scene_biped_stopped_a"))
+    time.sleep(0.4)
+    still_b = _pixels(screenshot(page, "scene_biped_stopped_b"))
+    assert np.array_equal(still_a, still_b), "the figure still moves after stop_animation"
     assert page.console_errors == []

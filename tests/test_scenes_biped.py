@@ -76,6 +76,12 @@ def test_animation_keyframes():
         scenes.biped_animation("robot", b, [0.0, 1.0], [[0.0] * b.n, [0.0]])
 
 
+def test_stop_animation():
+    (cmd,) = scenes.stop_animation()
+    d = cmd.lower()
+    assert d["type"] == "set_animation" and d["animations"] == [] and d["options"]["play"] is False
+
+
 def test_com_marker():
     b = load_biped("vukobratovic14")
     c = b.com(b.neutral())

@@ -58,7 +58,8 @@ Biped (seed 000's models, ``screwzmp.models.load_biped``)
     ``biped_posture(path, model, q)``  only the link placements (one ``set_transform`` per link).
     ``biped_animation(path, model, times, qs, loop=, points=)``  a meshcat animation along a
         trajectory; ``points={"zmp": (N, 3)}`` moves other nodes (a marker drawn at the origin)
-        in step with it. The viewer's "Open Controls" panel plays, pauses and scrubs it.
+        in step with it. The viewer's "Open Controls" panel plays, pauses and scrubs it;
+        ``stop_animation()`` ends it (one animation per page).
     ``biped_points(model, q)``  link origins, for ``camera_frame``; ``com_marker(path, com)``.
 
 Camera, viewer, labels, legend
@@ -86,6 +87,7 @@ from screwzmp.scenes.biped import (
     biped_points,
     biped_posture,
     com_marker,
+    stop_animation,
     urdf_visuals,
 )
 from screwzmp.scenes.camera import (
@@ -157,6 +159,7 @@ __all__ = [
     "screw_glyph",
     "seed_figure",
     "show",
+    "stop_animation",
     "support_polygon",
     "urdf_visuals",
     "viewer_style",

@@ -30,7 +30,8 @@ from screwzmp.scenes.primitives import child, material, mesh, node, place, segme
 from screwzmp.scenes.style import COLORS
 from screwzmp.scenes.ground import point_marker
 
-__all__ = ["biped", "biped_posture", "biped_animation", "biped_points", "com_marker", "urdf_visuals"]
+__all__ = ["biped", "biped_posture", "biped_animation", "stop_animation", "biped_points", "com_marker",
+           "urdf_visuals"]
 
 
 def _rgb(rgba) -> tuple[int, float]:
@@ -199,6 +200,12 @@ def biped_animation(path: str, model, times, qs, play: bool = True, repetitions:
         anim.clips[node(other)] = clip
     reps = 1_000_000 if loop else int(repetitions)
     return [SetAnimation(anim, play=bool(play), repetitions=reps)]
+
+
+def stop_animation() -> list:
+    """Stop and forget the page's animation (meshcat keeps one at a time): an empty
+    ``set_animation``. Send it before going back to static postures."""
+    return [SetAnimation(Animation(), play=False)]
 
 
 def com_marker(path: str, com, ground_height: float = 0.0, radius: float = 0.025) -> list:
