@@ -226,7 +226,15 @@ def test_rest_routes(client):
     ragged = {"trajectory": {"times": [0, 1], "q": [[0.0] * 14, [0.0]]}}
     r = client.post(f"/api/scene/{p}/biped", json=ragged)
     assert r.status_code == 422 and "14 joint angles" in r.json()["detail"]
+    import os
+
+    import meshcat
+
     viewer = client.get("/vendor/meshcat/main.min.js")
-    assert viewer.status_code == 200 and b"MeshCat" in viewer.content[:200000]
+    installed = os.path.join(os.path.dirname(meshcat.__file__), "viewer", "dist", "main.min.js")
+    with open(installed, "rb") as fh:
+        assert viewer.status_code == 200 and viewer.content == fh.read()  # the installed viewer
+    page = client.get(f"/scene-test?page={p}").text
+    assert "http://" not in page and "https://" not in page  # no CDN
     assert client.get("/static/js/scene.js").status_code == 200
     assert client.get(f"/scene-test?page={p}").status_code == 200

@@ -97,7 +97,7 @@ def ground_plane(path: str, plane=None, size: float = 1.0, center=None, grid: fl
         ]
     else:
         cmds.append(show(lines, False))
-    cmds += _arrow_parts(child(path, "normal"), c, c + normal_arrow * n, 0.15 * max(normal_arrow, 1e-9),
+    cmds += _arrow_parts(child(path, "normal"), c, c + normal_arrow * n, 0.06 * max(normal_arrow, 1e-9),
                          COLORS["ground_grid"], normal_arrow > 0)
     return cmds
 
