@@ -27,8 +27,10 @@ State and replay
 
 Isolation and freeing
     Pages never see each other's scenes: commands go only to the connections of their page id.
-    When the last connection of a page closes, its scene is kept for ``grace`` seconds (a reload
-    reconnects in that time) and then freed. A scene that was drawn into but never connected is
+    When the last connection of a page closes, its scene is kept for ``grace`` seconds (30; a
+    reload or a dropped connection reconnects in that time) and then freed; a view that comes
+    back later gets an empty scene, and ``scene.js`` tells its page with the DOM event
+    ``screwzmp-scene-connected`` (``detail.reconnect``) so that it can redraw. A scene that was drawn into but never connected is
     freed ``idle`` seconds after its last command. At most ``max_pages`` scenes are kept (the
     least recently used unconnected one goes first).
 
@@ -165,7 +167,7 @@ class SceneHub:
     number of scenes; ``max_queue``: messages a slow connection may fall behind.
     """
 
-    def __init__(self, grace: float = 10.0, idle: float = 120.0, max_pages: int = 2000,
+    def __init__(self, grace: float = 30.0, idle: float = 120.0, max_pages: int = 2000,
                  max_queue: int = 20000) -> None:
         self.grace = float(grace)
         self.idle = float(idle)

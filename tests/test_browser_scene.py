@@ -131,6 +131,9 @@ def test_dropped_connection_reconnects_and_replays(page):
     _wait_applied(page, n)
     before = _pixels(screenshot(page, "scene_before_drop"))
     applied = _applied(page)
+    page.evaluate("""() => { window.reconnects = [];
+        document.getElementById("view").addEventListener("screwzmp-scene-connected",
+            (e) => window.reconnects.push(e.detail.reconnect)); }""")
     page.evaluate("() => window.scene.socket.close()")
     page.wait_for_function(f"() => window.scene.connected && window.scene.applied > {applied}",
                            timeout=15000)
@@ -138,6 +141,7 @@ def test_dropped_connection_reconnects_and_replays(page):
     _wait_applied(page, applied + 1 + stored)  # delete /meshcat + the stored scene, once
     time.sleep(0.2)
     assert _applied(page) == applied + 1 + stored
+    assert page.evaluate("() => window.reconnects") == [True]
     after = _pixels(screenshot(page, "scene_after_reconnect"))
     assert np.mean(np.abs(after - before)) < 2.0
     # and the page goes on receiving new commands

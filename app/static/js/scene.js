@@ -24,6 +24,11 @@
  *                      first n commands, with performance.now() then (for latency measurements)
  *   view.close()       close the connection and stop reconnecting
  *
+ * Every time the websocket opens, `element` receives the DOM event "screwzmp-scene-connected"
+ * (bubbling; detail {pageId, reconnect}). The server keeps a closed page's scene for a grace
+ * period (30 s) and replays it; a page that was away longer gets an empty scene and may redraw
+ * on this event when detail.reconnect is true.
+ *
  * Labels: set_property "label" (a string) on a path shows that text in the page, as an HTML
  * label that follows the node's origin on screen (hidden with the node, removed with it);
  * set_property "label_color" (a CSS colour) colours it. screwzmp.scenes.label() builds these.
@@ -39,6 +44,14 @@
   function socketUrl(pageId) {
     const proto = location.protocol === "https:" ? "wss:" : "ws:";
     return proto + "//" + location.host + "/ws/scene/" + encodeURIComponent(pageId);
+  }
+
+  function element_dispatch(el, name, detail) {
+    try {
+      el.dispatchEvent(new CustomEvent(name, { detail, bubbles: true }));
+    } catch (err) {
+      console.error("screwzmp scene: a listener failed", err);
+    }
   }
 
   function newPageId() {
@@ -190,6 +203,11 @@
       ws.onopen = () => {
         this.connected = true;
         this._retry = 200;
+        this.connections = (this.connections || 0) + 1;
+        // pages may listen to redraw after a long outage (the server frees a closed page's
+        // scene after its grace period): detail.reconnect is true from the second open on
+        element_dispatch(this.element, "screwzmp-scene-connected",
+                         { pageId: this.pageId, reconnect: this.connections > 1 });
       };
       ws.onmessage = (msg) => {
         try {
