@@ -1,0 +1,146 @@
+"""The time-optimal return of one joint deviation (lesson 8; seed 000, eqs. 27.32-27.33).
+
+The learner sets the initial deviation (Δq, Δq̇) = (α, β) of the trunk joint q15 and the
+acceleration bound Ω. The library (:func:`screwzmp.control.time_optimal_trajectory`) gives the
+bang-bang trajectory back to (0, 0): first u = -σΩ until the state meets the switching curve
+Δq = -Δq̇|Δq̇|/(2Ω), then u = +σΩ along it. Plots: the phase plane (the switching curve, the
+regions where u = +Ω and u = -Ω, the trajectory, the present state) and Δq, Δq̇, u over time.
+The 3D view: the 20-link biped standing, its trunk leaning by the present Δq15 (positive: back),
+a ghost of the upright trunk for comparison. A time slider scrubs along the trajectory.
+
+params: none.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.widgets import LegendItem, Number, Output, Plot, slider
+from screwzmp.control import switching_curve, time_optimal_trajectory
+
+TITLE = "The time-optimal law: bang-bang back to the nominal"
+
+_PLUS = "#2ca02c"
+_MINUS = "#d62728"
+
+
+def controls(params: dict) -> list:
+    return [
+        slider("alpha", "initial deviation $\\alpha = \\Delta q(0)$", -0.4, 0.4, 0.2, step=0.01,
+               unit="rad", group="initial state"),
+        slider("beta", "initial rate $\\beta = \\Delta\\dot q(0)$", -1.5, 1.5, 0.0, step=0.05,
+               unit="rad/s", group="initial state"),
+        slider("omega", "acceleration bound $\\Omega$", 0.5, 10.0, 5.0, step=0.5, unit="rad/s²",
+               group="limit"),
+        slider("time", "time $t$", 0.0, 1.0, 0.0, step=0.01, unit="× T*", group="scrub",
+               help="as a fraction of the minimal time T*"),
+    ]
+
+
+def presets(params: dict) -> list:
+    return [
+        ("seed", "the seed's trunk disturbance: 0.2 rad, Ω = 5", {"alpha": 0.2, "beta": 0.0, "omega": 5.0}),
+        ("moving", "already moving back towards 0", {"alpha": 0.2, "beta": -0.6, "omega": 5.0}),
+        ("overshoot", "moving away: brake first", {"alpha": 0.1, "beta": 1.0, "omega": 3.0}),
+        ("on_curve", "on the switching curve: no switch", {"alpha": 0.1, "beta": -1.0, "omega": 5.0}),
+    ]
+
+
+def _phase_plot(tr, omega: float, now: tuple[float, float]) -> Plot:
+    vmax = max(1.6, float(np.max(np.abs(tr.dq_dot))) * 1.2)
+    v = np.linspace(-vmax, vmax, 161)
+    s = switching_curve(v, omega)
+    qmax = max(0.45, float(np.max(np.abs(tr.dq))) * 1.2)
+    data = [
+        # the two regions, as filled bands left and right of the curve (x = Δq, y = Δq̇)
+        {"x": np.r_[s, -qmax, -qmax], "y": np.r_[v, vmax, -vmax], "type": "scatter", "mode": "none",
+         "fill": "toself", "fillcolor": "rgba(44,160,44,0.10)", "name": "u = +Ω (below the curve)",
+         "hoverinfo": "skip"},
+        {"x": np.r_[s, qmax, qmax], "y": np.r_[v, vmax, -vmax], "type": "scatter", "mode": "none",
+         "fill": "toself", "fillcolor": "rgba(214,39,40,0.10)", "name": "u = −Ω (above the curve)",
+         "hoverinfo": "skip"},
+        {"x": s, "y": v, "type": "scatter", "mode": "lines", "name": "switching curve",
+         "line": {"color": "#444", "width": 2, "dash": "dash"}},
+        {"x": tr.dq, "y": tr.dq_dot, "type": "scatter", "mode": "lines", "name": "trajectory",
+         "line": {"color": "#1f77b4", "width": 3}},
+        {"x": [now[0]], "y": [now[1]], "type": "scatter", "mode": "markers", "name": "state at t",
+         "marker": {"color": "#1f77b4", "size": 12}},
+        {"x": [0.0], "y": [0.0], "type": "scatter", "mode": "markers", "name": "nominal (0, 0)",
+         "marker": {"color": "#000", "size": 9, "symbol": "x"}},
+    ]
+    return Plot("phase", data, {
+        "title": {"text": "Phase plane of the deviation"},
+        "xaxis": {"title": {"text": "Δq [rad]"}, "range": [-qmax, qmax], "zeroline": True},
+        "yaxis": {"title": {"text": "Δq̇ [rad/s]"}, "range": [-vmax, vmax], "zeroline": True},
+        "legend": {"orientation": "h", "y": -0.2}, "height": 420,
+    })
+
+
+def _time_plot(tr, t_now: float) -> Plot:
+    T = max(tr.final_time, 1e-6)
+    return Plot("time", [
+        {"x": tr.t, "y": tr.dq, "type": "scatter", "mode": "lines", "name": "Δq [rad]",
+         "line": {"color": "#1f77b4", "width": 3}},
+        {"x": tr.t, "y": tr.dq_dot, "type": "scatter", "mode": "lines", "name": "Δq̇ [rad/s]",
+         "line": {"color": "#ff7f0e", "width": 2}},
+        {"x": tr.t, "y": tr.u, "type": "scatter", "mode": "lines", "name": "u = Δq̈ [rad/s²]",
+         "line": {"color": "#7f7f7f", "width": 2, "shape": "hv"}, "yaxis": "y2"},
+        {"x": [t_now, t_now], "y": [-1, 1], "type": "scatter", "mode": "lines", "name": "t",
+         "line": {"color": "#aaa", "dash": "dot"}, "yaxis": "y3", "showlegend": False},
+    ], {
+        "title": {"text": "Over time: the acceleration is always ±Ω, one switch"},
+        "xaxis": {"title": {"text": "t [s]"}, "range": [0, T * 1.05]},
+        "yaxis": {"title": {"text": "Δq, Δq̇"}},
+        "yaxis2": {"title": {"text": "u [rad/s²]"}, "overlaying": "y", "side": "right"},
+        "yaxis3": {"overlaying": "y", "range": [-1, 1], "visible": False},
+        "legend": {"orientation": "h", "y": -0.25}, "height": 360,
+    })
+
+
+def update(values: dict, params: dict) -> Output:
+    from screwzmp import scenes
+    from screwzmp.models import load_biped
+    from screwzmp.scenes import COLORS, css
+
+    a, b_, om = values["alpha"], values["beta"], values["omega"]
+    tr = time_optimal_trajectory(a, b_, om, n=301)
+    T = tr.final_time
+    t_now = values["time"] * T
+    k = int(np.clip(np.searchsorted(tr.t, t_now), 0, len(tr.t) - 1))
+    dq_now, dqd_now = float(tr.dq[k]), float(tr.dq_dot[k])
+    u_now = float(tr.u[min(k, len(tr.u) - 1)]) if T > 0 else 0.0
+
+    biped = load_biped("vukobratovic20")
+    q = biped.neutral()
+    q[biped.index("q15")] = dq_now
+    cmds = list(scenes.biped("biped", biped, q, opacity=0.95))
+    cmds += scenes.biped("ghost", biped, biped.neutral(), opacity=0.18, color=0x999999)
+    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
+        scenes.biped_points(biped, biped.neutral()), direction=(0.35, -1.0, 0.3))
+
+    numbers = [
+        Number("final_time", "minimal time $T^*$", T, "s", 3),
+        Number("switch_time", "switch at $t_s$", tr.switch_time, "s", 3),
+        Number("state", "$(\\Delta q, \\Delta\\dot q)$ at $t$", [dq_now, dqd_now], "rad, rad/s", 3),
+        Number("u", "acceleration $u$ at $t$", u_now, "rad/s²", 2),
+    ]
+    if b_ == 0.0:
+        numbers.append(Number("closed_form", "closed form $2\\sqrt{|\\alpha|/\\Omega}$",
+                              float(2 * np.sqrt(abs(a) / om)), "s", 3))
+    first = "−Ω" if (tr.u[0] < 0) else "+Ω"
+    msg = (f"From ({a:.2f} rad, {b_:.2f} rad/s) the fastest way back with |u| ≤ {om:g} rad/s² is "
+           f"{first} for {tr.switch_time:.3f} s, then the opposite until $T^* = {T:.3f}$ s.")
+    if T == 0:
+        msg = "Already at the nominal: nothing to do."
+    elif tr.switch_time == 0:
+        msg = (f"The state starts on the switching curve: a single braking arc of {T:.3f} s "
+               "reaches the nominal.")
+    legend = [
+        LegendItem(_PLUS, "region where the law gives u = +Ω"),
+        LegendItem(_MINUS, "region where the law gives u = −Ω"),
+        LegendItem(css(COLORS["link"]), "the biped, trunk at $q_{15} = \\Delta q(t)$ (+ leans back)"),
+        LegendItem("#999999", "the upright trunk (nominal)"),
+    ]
+    return Output(scene=cmds, camera=camera, numbers=numbers,
+                  plots=[_phase_plot(tr, om, (dq_now, dqd_now)), _time_plot(tr, t_now)],
+                  legend=legend, message=msg)
