@@ -30,8 +30,10 @@ The model
   (default 1 ms). Justification: the control is piecewise constant on exactly these intervals,
   so a fixed step never straddles a control jump; the fastest modes of the closed system are the
   motors' electrical poles (|λ| ≲ 450 1/s, :meth:`DcActuator.poles`), so |λ Δt| ≤ 0.45, well
-  inside RK4's stability region, with local error O((λΔt)^5) ≈ 2e-3 of a fast transient per step;
-  tests compare with scipy's adaptive ``solve_ivp`` (DOP853) on the same sampled control.
+  inside RK4's stability region (|λΔt| < 2.78) with a local error of order (λΔt)^5/120 ≈ 1e-4
+  of a fast transient. Checked against scipy's adaptive DOP853 (rtol 1e-10) under the same
+  sampled inputs over 300 ms of the seed example: angles agree to 3e-9 rad, velocities to
+  1e-6 rad/s, currents to 3e-3 A of 90 A (tests/test_control_simulation.py).
 
 Deviations are always "actual minus nominal": Δq, Δq̇, Δi, ΔP (joint torque), ΔR (sensors).
 """
@@ -231,8 +233,13 @@ def simulate_half_step(
     ("ankle" = q4 or "hip" = q6): the global control of eqs. 27.40-27.45. ``T`` the half-step
     (s), ``dt`` the sampling and integration step (s). ``law``: ``"proximate"`` (default: the
     time-optimal switching parabola realised without chattering) or ``"bang-bang"`` (eq. 27.33
-    literally, which chatters at the sampling rate). ``force_feedback``: the k4 ΔP term of
-    eq. 27.37. ``progress(fraction, message)`` is called every 5 % (may raise Cancelled).
+    literally, which chatters at the sampling rate); ``bandwidth`` its linear-zone natural
+    frequency (rad/s) for every joint but the compensating one, which gets
+    ``compensating_bandwidth`` (soft, default 3 rad/s) while the ZMP feedback is on: with a
+    stiff local loop the ankle would refuse the accelerations the ZMP feedback asks of it.
+    ``force_feedback``: the k4 ΔP term of eq. 27.37. ``stop_on_tip``: stop when the ZMP reaches
+    the sole's edge (the flat-foot model ends there). ``progress(fraction, message)`` is called
+    every 5 % (may raise Cancelled).
     """
     if model != "vukobratovic20":
         raise ModelError("the control example of seed 000 (27.3.3) uses the 20-link model "
