@@ -65,8 +65,10 @@ def zmp_construction(path: str, result, scale: Scale = Scale(), step: int = 4,
         extent = max(np.linalg.norm(l), scale.newton * np.linalg.norm(f) * 0.5, 0.1)
         ground_size = 2.5 * extent
     center = (P + z) / 2
+    # a very translucent ground: W'_perp points below it (f'_perp has the component -|f| sin θ
+    # tan θ along n), and the construction must stay visible
     cmds = ground_plane(f"{path}/ground", result.ground, size=ground_size, center=center,
-                        grid=_grid_step(ground_size))
+                        grid=_grid_step(ground_size), opacity=0.3)
     cmds += wrench_glyph(f"{path}/W", result.wrench, scale, near=P, discs=discs)
     cmds += point_marker(f"{path}/P", P, radius=0.8 * w, color=COLORS["point"])
     cmds += wrench_glyph(f"{path}/W_n", result.W_n, scale, near=P, color=COLORS["normal"],

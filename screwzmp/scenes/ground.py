@@ -77,7 +77,8 @@ def ground_plane(path: str, plane=None, size: float = 1.0, center=None, grid: fl
     n = rot[:, 2]
     slab = child(path, "slab")
     cmds = [
-        mesh(slab, g.Box([size, size, thickness]), material(color, opacity)),
+        # front faces only: a translucent slab would otherwise be two layers deep
+        mesh(slab, g.Box([size, size, thickness]), material(color, opacity, side=0)),
         place(slab, frame_matrix(c - 0.5 * thickness * n, rot)),
     ]
     lines = child(path, "grid")

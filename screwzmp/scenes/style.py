@@ -76,7 +76,7 @@ COLORS: dict[str, int] = {
     "izmp": 0xE377C2,          # an imaginary ZMP, outside the support polygon (pink)
     "point": 0x111111,         # the point P of the construction
     "normal": 0x17BECF,        # W'_n, the wrench normal to the ground (cyan)
-    "perp": 0xBCBD22,          # W'_perp, the wrench perpendicular to W^grf (olive)
+    "perp": 0xC79A00,          # W'_perp, the wrench perpendicular to W^grf (mustard)
     "lever": 0x0B3D91,         # the vector l from P to the ZMP (dark blue)
     "scale": 0x222222,         # the reference scale bars
     "link": 0xB0B8C0,          # biped links without their own colour
