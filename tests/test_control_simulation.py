@@ -118,6 +118,21 @@ def test_seed_fig_27_23_local_feedback_only(runs):
         assert t.tipped and t.tip_edge == "heel" and t.tip_time < 0.05
 
 
+def test_seed_fig_27_23_read_as_the_gains_k1_to_k3_and_k5_without_force_feedback():
+    """Another reading of "only local feedback gains": eq. 27.37 without the k4 ΔP term (the
+    measured joint torque). At Ω_max = 5 this matches the seed's words best: the trunk converges,
+    the hip drifts a little (~0.01 rad) and comes back, the ankle does not move, no tipping. At
+    Ω_max = 3 the trunk's gravity load (|f2 ΔP| ≈ 3.6 rad/s² of "lost" acceleration) exceeds the
+    bound and the trunk falls further back instead of converging."""
+    r = simulate_half_step(omega_max=5.0, zmp_feedback=False, force_feedback=False)
+    assert not r.tipped
+    assert abs(r.dq[-1, Q15]) < 5e-3
+    assert 1e-3 < np.max(np.abs(r.dq[:, Q6])) < 0.03
+    assert np.max(np.abs(r.dq[:, Q4])) < 1e-3
+    slow = simulate_half_step(omega_max=3.0, zmp_feedback=False, force_feedback=False)
+    assert slow.dq[-1, Q15] > 0.3
+
+
 def test_seed_fig_27_24_zmp_feedback_through_the_ankle(runs):
     """Seed: with ZMP feedback through the ankle (k_ZMP = 0.5) the ZMP deviation is about 1 cm and
     the other joints are little affected. Here: the feedback reduces the ZMP deviation and keeps

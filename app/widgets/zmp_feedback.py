@@ -41,6 +41,8 @@ def controls(params: dict) -> list:
                unit="rad/s²", group="local control (eq. 27.37)"),
         slider("disturbance", "trunk disturbance $\\Delta q_{15}(0)$ (+ leans back)", -0.3, 0.3, 0.2,
                step=0.01, unit="rad", group="local control (eq. 27.37)"),
+        checkbox("force", "force feedback $k_4 \\Delta P$ (measured joint torque)", True,
+                 group="local control (eq. 27.37)"),
         slider("k_zmp", "ZMP gain $k_{ZMP}$", 0.0, 1.0, 0.5, step=0.05,
                group="ZMP feedback (eqs. 27.40-27.45)"),
         select("joint", "compensating joint", [("ankle", "stance ankle (q4)"), ("hip", "stance hip (q6)")],
@@ -53,24 +55,26 @@ def controls(params: dict) -> list:
 def presets(params: dict) -> list:
     return [
         ("seed", "the seed's example: 0.2 rad, Ω = 5, ankle, k = 0.5",
-         {"omega": 5.0, "disturbance": 0.2, "k_zmp": 0.5, "joint": "ankle"}),
+         {"omega": 5.0, "disturbance": 0.2, "k_zmp": 0.5, "joint": "ankle", "force": True}),
         ("gentle", "Ω = 3: the local law alone keeps the foot flat",
-         {"omega": 3.0, "disturbance": 0.2, "k_zmp": 0.5, "joint": "ankle"}),
-        ("hard", "Ω = 7: k = 0.5 is not enough", {"omega": 7.0, "disturbance": 0.2, "k_zmp": 0.5}),
-        ("strong", "Ω = 7 with k = 1", {"omega": 7.0, "disturbance": 0.2, "k_zmp": 1.0}),
-        ("hip", "compensating with the hip", {"omega": 5.0, "disturbance": 0.2, "joint": "hip"}),
-        ("forward", "the trunk leans forward", {"omega": 5.0, "disturbance": -0.2, "k_zmp": 0.5}),
+         {"omega": 3.0, "disturbance": 0.2, "k_zmp": 0.5, "joint": "ankle", "force": True}),
+        ("hard", "Ω = 7: k = 0.5 is not enough", {"joint": "ankle", "omega": 7.0, "disturbance": 0.2, "k_zmp": 0.5, "force": True}),
+        ("strong", "Ω = 7 with k = 1", {"joint": "ankle", "omega": 7.0, "disturbance": 0.2, "k_zmp": 1.0, "force": True}),
+        ("hip", "compensating with the hip", {"omega": 5.0, "disturbance": 0.2, "joint": "hip", "force": True}),
+        ("forward", "the trunk leans forward", {"joint": "ankle", "omega": 5.0, "disturbance": -0.2, "k_zmp": 0.5, "force": True}),
+        ("no_force", "without the force feedback k4: Ω = 5 (closest to the seed's Fig. 27.23)",
+         {"joint": "ankle", "omega": 5.0, "disturbance": 0.2, "k_zmp": 0.5, "force": False}),
     ]
 
 
 @functools.lru_cache(maxsize=24)
-def _run(omega: float, disturbance: float, fb: bool, k_zmp: float, joint: str):
+def _run(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, joint: str):
     return simulate_half_step(omega_max=omega, disturbance={"q15": disturbance}, zmp_feedback=fb,
-                              k_zmp=k_zmp, compensating_joint=joint)
+                              k_zmp=k_zmp, compensating_joint=joint, force_feedback=force)
 
 
 def _runs(values: dict, progress=None) -> dict:
-    key = (round(values["omega"], 4), round(values["disturbance"], 4))
+    key = (round(values["omega"], 4), round(values["disturbance"], 4), bool(values["force"]))
     out = {}
     for i, (name, fb) in enumerate((("local", False), ("zmpfb", True))):
         report(progress, 0.5 * i, f"simulating: {_NAMES[name]}")
