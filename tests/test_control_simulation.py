@@ -206,6 +206,16 @@ def test_other_models_are_refused():
         simulate_half_step(model="vukobratovic14")
 
 
+def test_the_other_joints_never_reach_their_bound_and_the_foot_need_not_slip(runs):
+    """Ω_max is the seed's knob for the ankle and the trunk; the bound of the other joints does
+    not matter here (they never saturate), and the contact needs little friction."""
+    a = simulate_half_step(omega_max=5.0, omega_other=2.0)
+    b = simulate_half_step(omega_max=5.0, omega_other=20.0)
+    np.testing.assert_allclose(a.dq, b.dq, atol=1e-6)
+    for r in runs.values():
+        assert np.max(r.friction_ratio) < 0.3
+
+
 def test_result_shapes(runs):
     r = runs[True, 3.0]
     N = len(r.t)

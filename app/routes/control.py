@@ -59,7 +59,9 @@ class SimulateIn(Strict):
         default_factory=lambda: {"q15": 0.2}, max_length=8,
         description="initial angle deviations of actuated joints (rad), e.g. the trunk q15 leaning "
                     "back 0.2 rad; joints: " + ", ".join(ACTUATED_JOINTS))
-    omega_max: Finite = Field(default=5.0, description="Ω_max of every actuated joint (rad/s²)")
+    omega_max: Finite = Field(default=5.0, description="Ω_max of the ankle q4 and trunk q15 (rad/s²)")
+    omega_other: Optional[Finite] = Field(default=None, description="Ω_max of the other actuated "
+                                          "joints (rad/s²); default: omega_max")
     zmp_feedback: bool = Field(default=True, description="global ZMP feedback (eqs. 27.40-27.45)")
     k_zmp: Finite = Field(default=0.5, description="the gain k_ZMP of eq. 27.45")
     compensating_joint: Literal["ankle", "hip"] = Field(default="ankle")
@@ -79,7 +81,7 @@ def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
     """Simulate the disturbed half-step of seed example 27.3.3 (see the module text)."""
     res = run_with_job(
         job, simulate_half_step, model=body.model, disturbance=body.disturbance,
-        omega_max=body.omega_max, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
+        omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
         compensating_joint=body.compensating_joint, T=body.T, law=body.law,
         force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
         stop_on_tip=body.stop_on_tip,

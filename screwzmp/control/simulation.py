@@ -94,7 +94,9 @@ class SimulationResult:
     (negative outside); ``currents``, ``inputs``, ``torques`` (N, 8) rotor current (A), motor
     voltage (V), joint torque (N·m) of :data:`ACTUATED_JOINTS`; ``d_currents``, ``d_inputs``
     their deviations; ``zmp_input`` (N,) Δu_ZMP (V); ``sensors`` (N, 3) R_A, R_B, R_C (N);
-    ``normal_force`` (N,); ``tipped``, ``tip_time``, ``tip_edge``; ``parameters`` (dict).
+    ``normal_force`` (N,); ``friction_ratio`` (N,) |f_xy|/f_z the contact must sustain (the
+    foot is assumed not to slip: compare with the friction coefficient); ``tipped``,
+    ``tip_time``, ``tip_edge``; ``parameters`` (dict).
     """
 
     t: np.ndarray
@@ -116,6 +118,7 @@ class SimulationResult:
     zmp_input: np.ndarray
     sensors: np.ndarray
     normal_force: np.ndarray
+    friction_ratio: np.ndarray
     tipped: bool
     tip_time: float | None
     tip_edge: str | None
@@ -138,13 +141,14 @@ class SimulationResult:
             "mean_zmp_deviation": float(np.mean(dev)),
             "max_abs_dx": float(np.max(np.abs(self.zmp_deviation[:, 0]))),
             "min_margin": float(np.min(self.margin)),
+            "max_friction_ratio": float(np.max(self.friction_ratio)),
         }
 
     def as_dict(self) -> dict:
         d = {k: getattr(self, k) for k in (
             "t", "q", "dq", "dq_dot", "v", "a", "zmp", "zmp_nominal", "zmp_deviation",
             "zmp_measured_deviation", "margin", "currents", "inputs", "torques", "d_currents",
-            "d_inputs", "zmp_input", "sensors", "normal_force", "tipped", "tip_time", "tip_edge",
+            "d_inputs", "zmp_input", "sensors", "normal_force", "friction_ratio", "tipped", "tip_time", "tip_edge",
             "parameters")}
         d["joints"] = list(self.joints)
         d["summary"] = self.summary()
@@ -211,6 +215,7 @@ def simulate_half_step(
     model: str = "vukobratovic20",
     disturbance: dict | None = None,
     omega_max: float = 5.0,
+    omega_other: float | None = None,
     zmp_feedback: bool = True,
     k_zmp: float = 0.5,
     compensating_joint: str = "ankle",
@@ -229,7 +234,8 @@ def simulate_half_step(
 
     ``disturbance``: initial angle deviations ``{"q15": 0.2}`` (rad, the default: the trunk
     leans back 0.2 rad; the nominal velocities and currents are kept). ``omega_max`` Ω_max
-    (rad/s²) of every actuated joint. ``zmp_feedback``/``k_zmp``/``compensating_joint``
+    (rad/s²) of the ankle q4 and the trunk q15 (the joints the seed varies), ``omega_other``
+    that of the other actuated joints (default: the same). ``zmp_feedback``/``k_zmp``/``compensating_joint``
     ("ankle" = q4 or "hip" = q6): the global control of eqs. 27.40-27.45. ``T`` the half-step
     (s), ``dt`` the sampling and integration step (s). ``law``: ``"proximate"`` (default: the
     time-optimal switching parabola realised without chattering) or ``"bang-bang"`` (eq. 27.33
@@ -245,6 +251,8 @@ def simulate_half_step(
         raise ModelError("the control example of seed 000 (27.3.3) uses the 20-link model "
                          "'vukobratovic20'", model=model)
     omega_max = _check("omega_max", omega_max, 0.1, 100.0, " rad/s²")
+    omega_other = omega_max if omega_other is None else _check("omega_other", omega_other, 0.1, 100.0,
+                                                                " rad/s²")
     k_zmp = _check("k_zmp", k_zmp, 0.0, 2.0)
     T = _check("T", T, 0.2, 3.0, " s")
     dt = _check("dt", dt, 1e-4, 5e-3, " s")
@@ -279,6 +287,9 @@ def simulate_half_step(
     dgain = np.array([g.d for g in gains])
     kc = ACTUATED_JOINTS.index(COMPENSATING_JOINTS[compensating_joint])
     bw = np.full(8, bandwidth)
+    # seed 27.3.3: Ω_max is varied "for i = 4 (ankle) and i = 15 (trunk)"; the others get omega_other
+    omega_vec = np.full(8, omega_other)
+    omega_vec[[ACTUATED_JOINTS.index("q4"), ACTUATED_JOINTS.index("q15")]] = omega_max
     if zmp_feedback and k_zmp > 0:
         bw[kc] = compensating_bandwidth
     act_c = acts[kc]
@@ -347,6 +358,7 @@ def simulate_half_step(
     uz_o = np.zeros(N + 1)
     sens_o = np.empty((N + 1, 3))
     fz_o = np.empty(N + 1)
+    mu_o = np.empty(N + 1)
     sole = b.sole
     x_lo, x_hi, y_hi = -sole["heel"], sole["toe"], 0.5 * sole["width"]
     qfull = pl.q_locked_pin.copy()
@@ -372,6 +384,7 @@ def simulate_half_step(
                                 p1[0] * force[1] - p1[1] * force[0])
         fz = force[2]
         fz_o[k] = fz
+        mu_o[k] = np.hypot(force[0], force[1]) / fz if fz > 0 else np.inf
         out_q[k, fs] = qr[ri]
         out_v[k, fs] = vr[ri]
         out_a[k, fs] = a[ri]
@@ -409,9 +422,9 @@ def simulate_half_step(
         di = cur - i_n[k]
         dP = P - Pn[k]
         if law == "proximate":
-            ustar = _proximate(dq, dqd, omega_max, bw)
+            ustar = _proximate(dq, dqd, omega_vec, bw)
         else:
-            ustar = time_optimal_control(dq, dqd, omega_max)
+            ustar = time_optimal_control(dq, dqd, omega_vec)
         du = k2 * dqd + k3 * di + k4 * dP + ustar / dgain
         if zmp_feedback and fz > 0 and k_zmp > 0:
             # the two-body model of Fig. 27.20 at the present state, O = nominal ZMP
@@ -464,9 +477,10 @@ def simulate_half_step(
         zmp_measured_deviation=zmp_meas[sl], margin=margin[sl], currents=cur_o[sl],
         inputs=u_o[sl], torques=tq_o[sl], d_currents=cur_o[sl] - i_n[sl],
         d_inputs=u_o[sl] - u_n[sl], zmp_input=uz_o[sl], sensors=sens_o[sl],
-        normal_force=fz_o[sl], tipped=tipped, tip_time=t_tip, tip_edge=edge,
+        normal_force=fz_o[sl], friction_ratio=mu_o[sl], tipped=tipped, tip_time=t_tip, tip_edge=edge,
         parameters={
             "model": model, "disturbance": disturbance, "omega_max": omega_max,
+            "omega_other": omega_other,
             "zmp_feedback": bool(zmp_feedback), "k_zmp": k_zmp,
             "compensating_joint": compensating_joint,
             "compensating_joint_name": COMPENSATING_JOINTS[compensating_joint], "T": T, "dt": dt,
