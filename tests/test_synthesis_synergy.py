@@ -99,3 +99,14 @@ def test_bad_parameters(biped):
         prescribed_synergy(biped, 0.6, float("nan"))
     with pytest.raises(InvalidInputError, match="14-link"):
         prescribed_synergy(load_biped("vukobratovic20"))
+
+
+def test_short_slow_step_gets_the_late_swing_lift(biped):
+    """S = 0.3 m over 1.5 s: the human curves alone would graze the ground before landing; the
+    swing thigh and knee are flexed together in late swing until every sole corner clears."""
+    s = prescribed_synergy(biped, 0.3, 1.5)
+    assert s.corrections["swing_knee_clearance"] > 0
+    assert s.clearance >= 0.002 - 1e-9
+    q, _, _ = s.full([1.5], biped.n)
+    st, sw = _feet(biped, q[0])
+    assert abs(sw.translation[0] - st.translation[0] - 0.3) < 1e-9 and abs(sw.translation[2]) < 1e-9

@@ -459,6 +459,11 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     acc = trunk.accelerations(pre_s, xs, zref)
     Q[:, 8:10], V[:, 8:10], A[:, 8:10] = xs[:, :2], xs[:, 2:], acc
     zb = biped.zmp_many(Q, V, A)
+    if np.any(zb.forces[:, 2] <= 0.0):
+        k = int(np.argmax(zb.forces[:, 2] <= 0.0))
+        raise SolverError("no walkable solution: the vertical reaction would vanish at "
+                          f"t = {samples[k]:.2f} s (the ground would have to pull the stance foot)",
+                          time=float(samples[k]), vertical_reaction=float(zb.forces[k, 2]))
     err = np.linalg.norm(zb.zmp[:, :2] - zref[:, :2], axis=1)
     err = np.where(np.isfinite(err), err, np.inf)
     if np.max(err) > ZMP_TOLERANCE:

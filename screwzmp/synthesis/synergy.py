@@ -41,9 +41,15 @@ human one over the human foot-flat interval).
 the ground, q1 = q2 = 0): its pitch is the human one blended in by ``w(s) = sin²(π s)``,
 ``ψ_sw = w(s) (ψ(c_sw) − ψ₀)`` with ψ₀ the human foot-flat pitch (the mean over 16-40 % of the
 cycle, an offset of the marker model), or kept parallel to the ground (``swing_foot="flat"``).
-It clears the ground because the human swing knee flexes (up to 64°); :class:`Synergy`
-reports the clearance of the sole's four corners (``clearance``) and refuses a step whose swing
-foot would touch the ground before landing.
+It clears the ground because the human swing knee flexes (up to 64°). Lift-off and landing
+happen at rest, so the foot's height grows like s² after lift-off and shrinks like (1 − s)²
+before landing only if its vertical acceleration there is upward: one-sided curvature bumps of
+the swing knee (right after c = 50 %, right before c = 100 %, swing leg only) make it at least
+:data:`LIFT_ACCELERATION`. Should a corner of the swing sole still come within
+:data:`MIN_CLEARANCE` of the ground over 10-90 % of the half-step, the swing thigh and knee are
+flexed together in late swing (a bump around c = 90 %, ending before the landing; the shank
+keeps its angle and the foot rises). :class:`Synergy` reports the clearance (``clearance``) and
+refuses a step whose swing foot would still touch the ground before landing.
 
 *Step length and exact exchange.* With the model's thigh 0.44 m and shank 0.42 m the human angles
 give a step of about 0.62 m. For a step ``S`` the thigh angle is scaled about the middle of its
@@ -55,6 +61,13 @@ cannot do) miss them by about a centimetre and by a hip velocity mismatch; they 
 smallest (minimum-norm, Newton) smooth correction of θ(c) and k(c) built from eight C² bumps
 (value and slope, at c = 0 and c = 50 %, support ±15 % of the cycle). The corrections are
 reported (``corrections``; typically a few degrees).
+
+*Options* (not used by the seed example): ``phase_offset`` starts the stance leg a little after
+heel strike (c = c0 instead of 0, both legs shifted alike, still exactly periodic), and
+``warp`` then lets the stance leg's clock run faster at the start of the half-step and slower at
+its end, ψ'(0) = φ'(1), so that the hip's forward speed relative to either foot agrees at the
+exchange before any correction (the ratio is clamped to [1/4, 6] and left at 1 when the two
+speeds have opposite signs — as at c0 = 0, where the human hip stalls on the heel rocker).
 
 Everything is evaluated analytically (Fourier series of the table, bumps, window), so the
 velocities and accelerations of the prescribed joints are exact derivatives.
@@ -77,6 +90,11 @@ BUMP_WIDTH = 0.15
 #: Least upward acceleration of the swing foot at lift-off and at landing [m/s²] (it lifts off
 #: and touches down at rest; with this it rises ~5 mm in the first 10 % of the half-step).
 LIFT_ACCELERATION = 2.0
+#: Where (cycle fraction, swing side) and how wide the late-swing knee bump that lifts the foot
+#: clear of the ground is; it ends before the landing, so the exchange is untouched.
+CLEAR_AT, CLEAR_WIDTH = 0.9, 0.095
+#: Least clearance of the swing sole's corners over 10-90 % of the half-step [m].
+MIN_CLEARANCE = 0.002
 #: Cycle fraction of the stance leg at the start of the half-step (just after heel strike,
 #: where the human hip already moves forward over the foot; at 0 % it stalls on the heel rocker).
 PHASE_OFFSET = 0.0
@@ -167,18 +185,26 @@ class _LegCurves:
         sw = (self.c0 + 1.0 - f[0], f[1], -f[2])
         return st, sw
 
-    def theta(self, c):
+    def theta(self, c, swing: bool = False):
+        """Thigh angle and its c-derivatives; ``swing=True`` adds the swing-only late-swing
+        lift (thigh and knee flexed together by the same bump: the shank keeps its angle and the
+        foot rises)."""
         g = self.gait
         th = [g.hip(c, o) - g.pelvis(c, o) for o in range(3)]
         th[0] = self.theta_mid + self.lam * (th[0] - self.theta_mid)
         th[1] = self.lam * th[1]
         th[2] = self.lam * th[2]
         corr = self._corr(c, 0)
-        return [th[i] + corr[i] for i in range(3)]
+        out = [th[i] + corr[i] for i in range(3)]
+        if swing and self.clear != 0.0:
+            b = _bump(c, self.c0 + CLEAR_AT, CLEAR_WIDTH, 0)
+            out = [out[i] + self.clear * b[i] for i in range(3)]
+        return out
 
     c0: float = 0.0  # cycle fraction of the stance leg at the start of the half-step
     m0: float = 1.0  # stance clock slope at lift-off of the other foot (dh/ds at s = 0)
     m1: float = 1.0  # stance clock slope at the end of the half-step
+    clear: float = 0.0  # extra swing hip + knee flexion in late swing (bump at c0 + CLEAR_AT), rad
     lift: float = 0.0  # extra swing-knee curvature at lift-off (c = 1/2⁺) [rad per cycle²]
     land: float = 0.0  # extra swing-knee curvature at landing (c = 1⁻) [rad per cycle²]
 
@@ -188,6 +214,9 @@ class _LegCurves:
         k = [self.gait.knee(c, o) for o in range(3)]
         corr = self._corr(c, 4)
         out = [k[i] + corr[i] for i in range(3)]
+        if swing and self.clear != 0.0:
+            b = _bump(c, self.c0 + CLEAR_AT, CLEAR_WIDTH, 0)
+            out = [out[i] + self.clear * b[i] for i in range(3)]
         if swing:
             for amp, c0, side in ((self.lift, self.c0 + 0.5, 1.0), (self.land, self.c0 + 1.0, -1.0)):
                 if amp != 0.0:
@@ -208,7 +237,7 @@ class Synergy:
     ``evaluate(t)`` → ``(q, v, a)``, each (N, 8) [rad, rad/s, rad/s²] in seed order q1…q8, for
     times ``t`` (N,) in [0, T/2]. Attributes: ``step_length`` S [m], ``half_step`` T/2 [s],
     ``swing_foot`` ("human" or "flat"), ``thigh_scale`` λ, ``corrections`` (dict of the eight
-    bump amplitudes [rad]), ``exchange_residual`` (the four exchange conditions after the
+    bump amplitudes and the late-swing lift ``swing_knee_clearance`` [rad]), ``exchange_residual`` (the four exchange conditions after the
     correction: step-length error [m], height mismatch [m], velocity mismatch [m per cycle]
     ×2), ``clearance`` (minimum height of the swing sole's corners over the open half-step [m]),
     ``segment_lengths`` (thigh, shank, ankle height) [m].
@@ -236,7 +265,7 @@ class Synergy:
         (c_st, c1_st, c2_st), (c_sw, c1_sw, c2_sw) = legs.clocks(s)
         th_st = _chain(legs.theta(c_st), c1_st / T2, c2_st / T2**2)
         k_st = _chain(legs.knee(c_st), c1_st / T2, c2_st / T2**2)
-        th_sw = _chain(legs.theta(c_sw), c1_sw / T2, c2_sw / T2**2)
+        th_sw = _chain(legs.theta(c_sw, swing=True), c1_sw / T2, c2_sw / T2**2)
         k_sw = _chain(legs.knee(c_sw, swing=True), c1_sw / T2, c2_sw / T2**2)
         sg_st = [th_st[i] - k_st[i] for i in range(3)]
         sg_sw = [th_sw[i] - k_sw[i] for i in range(3)]
@@ -262,7 +291,7 @@ class Synergy:
         s = t / T2
         legs, g = self._legs, self._legs.gait
         _, (c, c1, c2) = legs.clocks(s)
-        th = legs.theta(c)
+        th = legs.theta(c, swing=True)
         kn = legs.knee(c, swing=True)
         d = [g.ankle(c, o) for o in range(3)]
         p = [th[i] - kn[i] + d[i] for i in range(3)]  # ψ = d + σ, c-derivatives
@@ -319,7 +348,7 @@ def _swing_ankle_zdd(legs: _LegCurves, L1: float, L2: float, T2: float, at_end: 
         c_sw = c_sw - 1e-12  # the swing leg reaches c = 1 from below
     out = 0.0
     for c, c1, c2, swing, sign in ((c_st, c1_st, c2_st, False, 1.0), (c_sw, c1_sw, c2_sw, True, -1.0)):
-        th = _chain(legs.theta(c), c1 / T2, c2 / T2**2)
+        th = _chain(legs.theta(c, swing=swing), c1 / T2, c2 / T2**2)
         kn = _chain(legs.knee(c, swing=swing), c1 / T2, c2 / T2**2)
         t0, t1, t2 = th[0][0], th[1][0], th[2][0]
         s0, s1, s2 = t0 - kn[0][0], t1 - kn[1][0], t2 - kn[2][0]
@@ -400,7 +429,7 @@ def prescribed_synergy(biped, step_length: float = 0.6, half_step: float = 0.75,
         r = _exchange_conditions(legs, L1, L2, step_length)
         if np.max(np.abs(r)) < 1e-12:
             break
-        J = np.empty((4, 8))
+        J = np.empty((len(r), 8))
         h = 1e-7
         for j in range(8):
             cp = coef.copy()
@@ -433,6 +462,21 @@ def prescribed_synergy(biped, step_length: float = 0.6, half_step: float = 0.75,
                   exchange_residual=r, clearance=np.nan, clearance_time=np.nan,
                   segment_lengths=(L1, L2, h_ankle), _legs=legs, _psi0=psi0)
     clear, t_clear = swing_clearance(biped, syn)
+    if clear < MIN_CLEARANCE:
+        # 4) lift the swing foot in late swing by extra knee flexion (bisection on its amplitude)
+        lo, hi = 0.0, np.deg2rad(25.0)
+        legs.clear = hi
+        if swing_clearance(biped, syn)[0] >= MIN_CLEARANCE:
+            for _ in range(12):
+                legs.clear = 0.5 * (lo + hi)
+                if swing_clearance(biped, syn)[0] >= MIN_CLEARANCE:
+                    hi = legs.clear
+                else:
+                    lo = legs.clear
+            legs.clear = hi
+        else:
+            legs.clear = 0.0
+        clear, t_clear = swing_clearance(biped, syn)
     if clear < 0.0:
         raise InfeasibleError(
             f"with this step the swing foot would touch the ground {abs(clear) * 1000:.0f} mm "
@@ -440,6 +484,7 @@ def prescribed_synergy(biped, step_length: float = 0.6, half_step: float = 0.75,
             clearance=clear, time=t_clear, step_length=step_length)
     object.__setattr__(syn, "clearance", clear)
     object.__setattr__(syn, "clearance_time", t_clear)
+    syn.corrections["swing_knee_clearance"] = float(legs.clear)
     return syn
 
 
