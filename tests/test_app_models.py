@@ -73,6 +73,12 @@ def test_trajectory_dynamics_static(client):
     assert r.status_code == 200, r.text
     d = r.json()
     assert len(d["zmp"]) == 3 and d["valid"] == [True, True, True]
+    r = client.post("/api/models/vukobratovic20/zmp/trajectory",
+                    json={"q": Q.tolist(), "support": {"mode": "double", "swing_sole": [0.0, 0.27, 0.0]}})
+    assert r.status_code == 200 and r.json()["inside"] == [True, True, True]
+    assert r.json()["support"]["mode"] == "double"
+    r = client.post("/api/models/vukobratovic20/zmp/trajectory", json={"q": Q.tolist(), "support": {"mode": "double"}})
+    assert r.status_code == 422 and "swing sole" in r.json()["detail"]
     r = client.post("/api/models/vukobratovic20/dynamics", json={"q": [0.0] * 20})
     d = r.json()
     assert len(d["P"]) == 20 and len(d["H"]) == 20 and d["unpowered_torques"][0] == pytest.approx(93.4064055)

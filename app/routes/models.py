@@ -77,6 +77,8 @@ class TrajectoryIn(Strict):
     q: list[JointVector] = Field(min_length=1, max_length=20000, description="(N, n) joint angles (rad)")
     v: Optional[list[JointVector]] = Field(default=None, max_length=20000)
     a: Optional[list[JointVector]] = Field(default=None, max_length=20000)
+    support: SupportIn = Field(default_factory=SupportIn, description="single; or double with the "
+                               "swing sole placed explicitly (swing_sole), the same for every sample")
 
 
 class PostureIn(Strict):
@@ -141,11 +143,19 @@ def model_zmp(name: str, body: ZmpStateIn):
 
 @router.post("/api/models/{name}/zmp/trajectory")
 def model_zmp_trajectory(name: str, body: TrajectoryIn):
-    """ZMPs along a trajectory ((N, n) arrays), single support; samples without a ZMP (the
-    ground would pull) are null with valid = false."""
+    """ZMPs along a trajectory ((N, n) arrays) judged against one support polygon; samples
+    without a ZMP (the ground would pull) are null with valid = false."""
     b = load_biped(name)
     Q = _array(body.q, b, "q")
-    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"))
+    support = body.support.mode
+    if support == "double":
+        if body.support.swing_sole is None:
+            from screwzmp.errors import InvalidInputError
+
+            raise InvalidInputError("along a trajectory, double support needs the swing sole's place: "
+                                    "support.swing_sole = (x, y, yaw)")
+        support = b.support_polygon(mode="double", swing_sole=body.support.swing_sole)
+    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"), support=support)
     return NumpyJSONResponse({"model": name, "zmp": r.zmp, "valid": r.valid, "normal_force": r.normal_force,
             "forces": r.forces, "moments": r.moments, "margin": r.margin, "inside": r.inside,
             "cop": r.cop, "unbalanced_moment": r.unbalanced_moment,
