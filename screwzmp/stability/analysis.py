@@ -13,8 +13,10 @@ Pipeline (each step names its equation):
 3. **Local control** (27.63-27.64): powered joints use the limited-acceleration law of
    eqs. 27.35-27.38 (:func:`screwzmp.control.local.local_gains`) with the time-optimal command
    replaced, inside its linear zone, by ``u* = -ω² Δq - 2ζω Δq̇`` (so ``k5 = u*/d``); the
-   composite subsystem (whose pendulum is unstable alone) gets gains by pole placement on its
-   matrix A_z*. Any subsystem's gains can be given.
+   composite subsystem (whose pendulum is unstable alone) gets gains by pole placement on the
+   model the analysis uses for it (A_z* of 27.55, or its exact locked-rest linearisation for
+   the "loaded" decomposition: the closed loop is so non-normal that placing the poles on a
+   slightly different matrix moves them a lot). Any subsystem's gains can be given.
 4. **Global control** of the three laws of 27.4.3 (eqs. 27.79-27.80): law 1 = local + force
    feedback ``Δu^G = k4 ΔP`` at every powered joint (``k4 = -f2/(a23 b3 Δt)``, eq. 27.38) + ZMP
    feedback; law 2 = local + ZMP feedback; law 3 = local only. The ZMP feedback (27.40-27.45,
@@ -395,7 +397,14 @@ def analyse(
                 if composite_poles is None
                 else np.asarray(composite_poles, dtype=float)
             )
-            k = place_gains(sub.A, sub.B, poles)
+            design = sub.A
+            if decomposition == "loaded":
+                # place the poles on the exact locked-rest model the analysis uses for S8*
+                cols = xn + xc
+                design = sub.A.copy()
+                design[1] = J_locked[iN, cols]
+                design[3] = J_locked[ik, cols]
+            k = place_gains(design, sub.B, poles)
         else:
             k = powered_local_gains(act, dt, omega, zeta)
         K.append(k)

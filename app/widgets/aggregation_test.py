@@ -1,0 +1,177 @@
+"""The aggregation test G·V_o < 0 and what a gain or an allowed deviation does to it (lesson 9;
+seed 000, eqs. 27.73-27.77).
+
+Two sources for G and V_o:
+
+* ``seed``: Table 27.4 of the seed (G of the three control laws) with the levels V_io that the
+  table's own rows imply (the printed list has extraction errors, see
+  :mod:`screwzmp.stability.seed_example`). The learner scales one subsystem's diagonal entry
+  −G_ii (a stiffer or softer local loop: a larger or smaller Π_i) and its level V_io (a larger
+  or smaller allowed deviation: the region X̃_i grows or shrinks).
+* ``model``: the same analysis from first principles on the project's nine-DOF sagittal biped
+  (:func:`screwzmp.stability.analyse`, a few hundred exact states sampled in X̃): the factor
+  scales the chosen subsystem's local bandwidth ω (S8*: its five poles) and its allowed
+  deviation. The eigenvalues of the linearised closed loop say, independently, whether the
+  linearisation is stable.
+
+Plot: β_i = −(G·V_o)_i / V_io per subsystem (green: row < 0, red: the row fails), on a signed
+log scale; the matrix G (log₁₀|G_ij|). 3D: the biped with the analysed joints coloured by their
+row, and beside each subsystem an arrow up (β_i > 0) or down, of length ∝ log₁₀(1 + |β_i|). The verdict says "PROVEN" or "NOT PROVEN" — never "unstable".
+
+params: none.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from app.widgets import LegendItem, Number, Output, Plot, select, slider
+from screwzmp.stability import aggregation_test, largest_proven_levels
+from screwzmp.stability import seed_example as se
+
+TITLE = "The aggregation test: is the whole system stable?"
+
+_V_IMPLIED = (2.055, 0.6507, 0.4256, 0.1545, 0.7517, 0.7395, 0.1814, 0.3552)
+_SUBS = [("1", "S1 stance knee"), ("2", "S2 stance hip"), ("3", "S3 swing hip"),
+         ("4", "S4 swing knee"), ("5", "S5 swing ankle"), ("6", "S6 trunk frontal"),
+         ("7", "S7 trunk sagittal"), ("8", "S8* foot edge + ankle")]
+_JOINTS = ("q5", "q6", "q11", "q12", "q13", "q16", "q15", ("q2", "q4"))
+_OK = "#2ca02c"
+_BAD = "#d62728"
+
+
+def controls(params: dict) -> list:
+    return [
+        select("source", "G and $V_o$ from", [("seed", "the seed's Table 27.4"),
+                                                  ("model", "our 9-DOF model (first principles)")],
+               "seed", group="source"),
+        select("law", "control law", [("1", "1: local + force + ZMP feedback"),
+                                       ("2", "2: local + ZMP feedback"), ("3", "3: local only")],
+               "3", group="source"),
+        select("sub", "change subsystem", _SUBS, "8", group="change one subsystem"),
+        slider("gain", "its local loop: stability factor", 0.25, 4.0, 1.0, step=0.05,
+               unit="×", group="change one subsystem",
+               help="seed: scales −G_ii; model: scales the bandwidth ω (S8*: its poles)"),
+        slider("region", "its allowed deviation", 0.25, 4.0, 1.0, step=0.05, unit="×",
+               group="change one subsystem", help="seed: scales V_io; model: scales Δq_max"),
+    ]
+
+
+def presets(params: dict) -> list:
+    return [
+        ("seed3", "the seed, law 3: proven", {"source": "seed", "law": "3", "gain": 1.0, "region": 1.0}),
+        ("shrink", "the seed, law 3, composite region × 0.6: not proven",
+         {"source": "seed", "law": "3", "sub": "8", "gain": 1.0, "region": 0.6}),
+        ("model1", "our model, law 1", {"source": "model", "law": "1", "gain": 1.0, "region": 1.0}),
+    ]
+
+
+@lru_cache(maxsize=32)
+def _model(law: int, sub: int, gain: float, region: float):
+    from screwzmp.control.actuators import actuator_for_joint
+    from screwzmp.stability import analyse, powered_local_gains
+
+    devs = list(se.DEVIATIONS_PRINTED)
+    kw = {}
+    omega = 10.0
+    if sub == 8:
+        devs[7] = (devs[7][0] * region, devs[7][1] * region)
+        kw["composite_poles"] = list(np.array([-0.3, -0.4, -0.5, -0.6, 0.0]) * omega * gain + [0, 0, 0, 0, -200.0])
+    else:
+        devs[sub - 1] = devs[sub - 1] * region
+        act = actuator_for_joint(_JOINTS[sub - 1])
+        kw["gains"] = {sub: powered_local_gains(act, 0.005, omega * gain)}
+    r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, **kw)
+    return r.law(law)
+
+
+def _signed_log(x):
+    x = np.asarray(x, dtype=float)
+    return np.sign(x) * np.log10(1.0 + np.abs(x))
+
+
+def update(values: dict, params: dict) -> Output:
+    from screwzmp import scenes
+    from screwzmp.models import load_biped
+
+    law, sub = int(values["law"]), int(values["sub"])
+    gain, region = float(values["gain"]), float(values["region"])
+    numbers = []
+    extra = ""
+    if values["source"] == "seed":
+        G = se.G_TABLE_27_4[law - 1].copy()
+        G[sub - 1, sub - 1] *= gain
+        V0 = np.array(_V_IMPLIED)
+        V0[sub - 1] *= region
+        res = aggregation_test(G, V0)
+        src = "the seed's Table 27.4"
+    else:
+        lr = _model(law, sub, gain, region)
+        numbers.append(Number("eig", "largest Re λ of the linearised closed loop",
+                              lr.closed_loop_max_real, "1/s", 3))
+        extra = (" The linearised closed loop is " +
+                 ("stable" if lr.closed_loop_max_real < 0 else "UNSTABLE") +
+                 f" (largest Re λ = {lr.closed_loop_max_real:.3g} 1/s).")
+        if lr.test is None:
+            from screwzmp.errors import InvalidInputError
+
+            raise InvalidInputError(lr.verdict + extra)
+        res = lr.test
+        G, V0 = res.G, res.V0
+        src = "our 9-DOF model"
+
+    colours = [_OK if g < 0 else _BAD for g in res.GV0]
+    labels = [lab for _, lab in _SUBS]
+    bars = Plot("beta", [
+        {"x": labels, "y": _signed_log(res.beta), "type": "bar", "marker": {"color": colours},
+         "customdata": res.beta, "hovertemplate": "β_i = %{customdata:.4g} 1/s<extra></extra>",
+         "name": "β_i"},
+    ], {
+        "title": {"text": f"β_i = −(G·V_o)_i / V_io — {src}, law {law} (positive = row passes)"},
+        "yaxis": {"title": {"text": "sign(β)·log₁₀(1+|β|)"}, "zeroline": True},
+        "height": 360, "showlegend": False,
+    })
+    short = [lab.split()[0] for lab in labels]
+    with np.errstate(divide="ignore"):
+        z = np.where(G != 0, np.log10(np.abs(G)), np.nan)
+    heat = Plot("G", [
+        {"z": z, "x": short, "y": short, "type": "heatmap", "colorscale": "Viridis",
+         "colorbar": {"title": {"text": "log₁₀|G_ij|"}}, "customdata": G.tolist(),
+         "hovertemplate": "G[%{y}, %{x}] = %{customdata:.4g}<extra></extra>"},
+    ], {"title": {"text": "The aggregation matrix G: row i = what drives V_i (blank: 0)"},
+        "yaxis": {"autorange": "reversed"}, "height": 380})
+
+    numbers += [
+        Number("GV0", "$G\\cdot V_o$", res.GV0, "", 3),
+        Number("rate", "shrinkage rate $\\beta = \\min_i \\beta_i$ (27.77)", res.shrinkage_rate, "1/s", 3),
+        Number("proven", "proven", "yes" if res.stable else "not proven", ""),
+    ]
+    if not res.stable:
+        smaller = largest_proven_levels(G, V0)
+        numbers.append(Number("smaller", "smaller regions that would pass",
+                              "none (G is not Hurwitz)" if smaller is None else smaller, "", 3))
+
+    biped = load_biped("vukobratovic20")
+    q = biped.neutral()
+    pos = biped.joint_positions(q)
+    cmds = list(scenes.biped("biped", biped, q, opacity=0.55))
+    lengths = 0.15 * _signed_log(res.beta)
+    for i, js in enumerate(_JOINTS):
+        colour = 0x2CA02C if res.GV0[i] < 0 else 0xD62728
+        for j in (js if isinstance(js, tuple) else (js,)):
+            cmds += scenes.point_marker(f"rows/{j}", pos[biped.index(j)], radius=0.03, color=colour)
+        # an arrow beside the subsystem's (last) joint: up = β_i > 0 (row passes), length ~ log β
+        j = js[-1] if isinstance(js, tuple) else js
+        tail = pos[biped.index(j)] + np.array([0.0, -0.12 if i % 2 else -0.2, 0.0])
+        cmds += scenes.arrow_glyph(f"rows/beta{i + 1}", tail, [0.0, 0.0, float(lengths[i])],
+                                   width=0.035, color=colour)
+        cmds += scenes.label(f"rows/label{i + 1}", _SUBS[i][1].split()[0], tail + [0, -0.03, -0.03])
+    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
+        np.vstack([scenes.biped_points(biped, q), pos - [0, 0.25, 0]]), direction=(0.35, -1.0, 0.3),
+        margin=1.35)
+    legend = [LegendItem(_OK, "row i of $G V_o$ < 0 (arrow up, length ∝ log(1+β_i))"),
+              LegendItem(_BAD, "row i of $G V_o$ ≥ 0 (arrow down)")]
+    return Output(scene=cmds, camera=camera, numbers=numbers, plots=[bars, heat], legend=legend,
+                  message=res.verdict + extra)

@@ -1,0 +1,185 @@
+"""One decoupled subsystem, its Lyapunov function and its region (lesson 9; seed 000, eqs.
+27.62-27.71, 27.82-27.85).
+
+The learner picks a subsystem of the nine-DOF sagittal biped (S1..S7 powered joints, S8* the
+composite of the unpowered foot-edge joint q2 and the stance ankle q4), the bandwidth ω of the
+local law, the allowed deviation of its joint and the acceleration bound Ω_max. The library
+(:func:`screwzmp.stability.analyse`, law 3 = local control, no sampling) gives the decoupled
+closed loop Ã_i, its poles and stability degree Π_i (27.82), H_i from the Lyapunov equation
+(27.70), the certified decay rate of V_i and the level V_io of the largest region
+X̃_i = {V_i ≤ V_io} inside the limits (27.71).
+
+Plots: the shadow of the level sets V_i = ¼, ½, ¾, 1 × V_io on the plane (Δq, Δq̇) of the joint
+(for S8*: of the unpowered joint), the allowed-deviation lines, and the decoupled trajectory from
+the point of X̃_i with the largest angle; V_i(t)/V_io with its bound e^{-Π t}. 3D: the biped,
+the subsystem's joints marked, its posture deflected by the trajectory at the time slider
+(×10, so that a few hundredths of a radian can be seen).
+
+params: none.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.linalg import expm
+
+from app.widgets import LegendItem, Number, Output, Plot, select, slider
+from screwzmp.stability import seed_example as se
+
+TITLE = "A decoupled subsystem and its Lyapunov region"
+
+_NAMES = [
+    ("1", "S1 stance knee q5 (M1)"),
+    ("2", "S2 stance hip q6 (M2)"),
+    ("3", "S3 swing hip q11 (M2)"),
+    ("4", "S4 swing knee q12 (M1)"),
+    ("5", "S5 swing ankle q13 (M1)"),
+    ("6", "S6 trunk frontal q16 (M2)"),
+    ("7", "S7 trunk sagittal q15 (M2)"),
+    ("8", "S8* unpowered q2 + stance ankle q4 (M1)"),
+]
+_MAGNIFY = 10.0
+_SUB = "#1f77b4"
+_LIMIT = "#d62728"
+
+
+def controls(params: dict) -> list:
+    return [
+        select("sub", "subsystem", _NAMES, "1", group="subsystem"),
+        slider("omega", "bandwidth $\\omega$ of the local law", 2.0, 30.0, 10.0, step=0.5,
+               unit="rad/s", group="local control"),
+        slider("dev", "allowed deviation $\\Delta q_{max}$ (S8*: of $q_2$)", 0.002, 0.1, 0.03,
+               step=0.001, unit="rad", group="region"),
+        slider("omega_max", "acceleration bound $\\Omega_{max}$", 0.5, 10.0, 5.0, step=0.5,
+               unit="rad/s²", group="region"),
+        slider("time", "time $t$", 0.0, 1.0, 0.0, step=0.01, unit="× horizon", group="scrub"),
+    ]
+
+
+def presets(params: dict) -> list:
+    return [
+        ("knee", "the stance knee with the seed's limit ±0.044 rad",
+         {"sub": "1", "dev": 0.044, "omega": 10.0, "omega_max": 5.0}),
+        ("hip", "the stance hip (M2): a softer motor", {"sub": "2", "dev": 0.0422, "omega": 10.0}),
+        ("composite", "the composite subsystem, pendulum limit ±0.01 rad",
+         {"sub": "8", "dev": 0.01, "omega": 10.0, "omega_max": 5.0}),
+    ]
+
+
+@lru_cache(maxsize=64)
+def _analysis(sub: int, omega: float, dev: float, omega_max: float):
+    from screwzmp.stability import analyse
+
+    devs = list(se.DEVIATIONS_PRINTED)
+    if sub == 8:
+        devs[7] = (dev, devs[7][1])
+    else:
+        devs[sub - 1] = dev
+    r = analyse(laws=[3], omega=omega, deviations=devs, omega_max=omega_max, samples=0)
+    return r.law(3).subsystems[sub - 1]
+
+
+def _shadow(H, V0, idx):
+    """Boundary (2, 200) of the projection of {xᵀHx ≤ V0²} on the coordinates idx."""
+    S = np.linalg.inv(H)[np.ix_(idx, idx)]
+    L = np.linalg.cholesky(S)
+    th = np.linspace(0, 2 * np.pi, 200)
+    return V0 * (L @ np.vstack([np.cos(th), np.sin(th)]))
+
+
+def update(values: dict, params: dict) -> Output:
+    from screwzmp import scenes
+    from screwzmp.models import load_biped
+
+    sub = int(values["sub"])
+    rep = _analysis(sub, float(values["omega"]), float(values["dev"]), float(values["omega_max"]))
+    s = rep.subsystem
+    if rep.H is None:
+        from screwzmp.errors import InvalidInputError
+
+        raise InvalidInputError(f"{s.name} is not stable with these gains: no Lyapunov function")
+    H, V0, A = rep.H, rep.V0, rep.A_cl
+    a = s.angle_index[0]
+    idx = [a, a + 1]
+    # the point of X̃_i with the largest angle: x0 = V0 H⁻¹e / sqrt(eᵀH⁻¹e)
+    Hi = np.linalg.inv(H)
+    e = np.zeros(s.order)
+    e[a] = 1.0
+    x0 = V0 * Hi @ e / np.sqrt(e @ Hi @ e)
+    horizon = 5.0 / max(rep.rate, 1e-3)
+    t = np.linspace(0.0, horizon, 400)
+    X = np.array([expm(A * tk) @ x0 for tk in t])
+    V = np.sqrt(np.einsum("ki,ij,kj->k", X, H, X))
+    k_now = int(np.clip(round(values["time"] * (len(t) - 1)), 0, len(t) - 1))
+
+    data = []
+    for f, w in ((0.25, 1), (0.5, 1), (0.75, 1), (1.0, 3)):
+        b = _shadow(H, V0 * f, idx)
+        data.append({"x": b[0], "y": b[1], "type": "scatter", "mode": "lines",
+                     "name": f"V = {f:g}·V_o" if f < 1 else "V = V_o (edge of X̃)",
+                     "line": {"color": _SUB, "width": w, "dash": "solid" if f == 1 else "dot"}})
+    dev = float(values["dev"])
+    vmax = float(np.max(np.abs(_shadow(H, V0, idx)[1]))) * 1.3
+    qmax = max(float(np.max(np.abs(_shadow(H, V0, idx)[0]))), dev) * 1.3
+    for sgn in (-1, 1):
+        data.append({"x": [sgn * dev, sgn * dev], "y": [-vmax, vmax], "type": "scatter",
+                     "mode": "lines", "name": "allowed deviation" if sgn > 0 else None,
+                     "showlegend": sgn > 0, "line": {"color": _LIMIT, "dash": "dash"}})
+    data.append({"x": X[:, a], "y": X[:, a + 1], "type": "scatter", "mode": "lines",
+                 "name": "decoupled trajectory", "line": {"color": "#2ca02c", "width": 2}})
+    data.append({"x": [X[k_now, a]], "y": [X[k_now, a + 1]], "type": "scatter", "mode": "markers",
+                 "name": "state at t", "marker": {"color": "#2ca02c", "size": 11}})
+    joint = s.joints[0]
+    phase = Plot("levels", data, {
+        "title": {"text": f"Level sets of V on the plane of {joint} (shadow of the {s.order}-D ellipsoids)"},
+        "xaxis": {"title": {"text": f"Δ{joint} [rad]"}, "range": [-qmax, qmax]},
+        "yaxis": {"title": {"text": f"Δ{joint}' [rad/s]"}, "range": [-vmax, vmax]},
+        "legend": {"orientation": "h", "y": -0.22}, "height": 420,
+    })
+    decay = Plot("decay", [
+        {"x": t, "y": V / V0, "type": "scatter", "mode": "lines", "name": "V(t)/V_o",
+         "line": {"color": _SUB, "width": 3}},
+        {"x": t, "y": np.exp(-rep.rate * t), "type": "scatter", "mode": "lines",
+         "name": "bound e^(−Π t)", "line": {"color": "#444", "dash": "dash"}},
+        {"x": [t[k_now]] * 2, "y": [0, 1], "type": "scatter", "mode": "lines", "showlegend": False,
+         "line": {"color": "#aaa", "dash": "dot"}},
+    ], {
+        "title": {"text": "V decays at least as fast as e^(−Π t) (eq. 27.68)"},
+        "xaxis": {"title": {"text": "t [s]"}}, "yaxis": {"title": {"text": "V/V_o"}, "range": [0, 1.05]},
+        "legend": {"orientation": "h", "y": -0.25}, "height": 320,
+    })
+
+    biped = load_biped("vukobratovic20")
+    q = biped.neutral()
+    for j, ai in zip(s.joints, s.angle_index):
+        q[biped.index(j)] += _MAGNIFY * X[k_now, ai]
+    cmds = list(scenes.biped("biped", biped, q, opacity=0.9))
+    cmds += scenes.biped("ghost", biped, biped.neutral(), opacity=0.15, color=0x999999)
+    pos = biped.joint_positions(q)
+    for j in s.joints:
+        cmds += scenes.point_marker(f"joints/{j}", pos[biped.index(j)], radius=0.035, color=0x1F77B4)
+    cmds += scenes.label("joints/label", f"S{sub}{'*' if s.composite else ''}", pos[biped.index(s.joints[-1])] + [0, -0.15, 0.05])
+    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
+        scenes.biped_points(biped, biped.neutral()), direction=(0.35, -1.0, 0.3), margin=1.35)
+
+    poles = rep.poles
+    numbers = [
+        Number("poles", "closed-loop poles, real parts", np.sort(poles.real), "1/s", 2),
+        Number("Pi", "stability degree $\\Pi_i = \\min|\\mathrm{Re}\\,\\sigma|$ (27.82)", rep.pole_degree, "1/s", 3),
+        Number("rate", "certified rate of $V_i$: $\\dot V \\le -\\Pi_V V$", rep.rate, "1/s", 3),
+        Number("V0", "level $V_{io}$ of $\\tilde X_i$", V0, "", 4),
+        Number("reach", f"largest |Δ{joint}| in $\\tilde X_i$", float(np.sqrt(e @ Hi @ e) * V0), "rad", 4),
+        Number("cond", "condition number of $H_i$", float(np.linalg.cond(H)), "", 2),
+    ]
+    msg = (f"{s.name}: X̃ is limited by {rep.limited_by}. Every trajectory of the decoupled loop "
+           f"that starts in X̃ stays in it and V shrinks at least as e^(−{rep.rate:.2f} t).")
+    legend = [
+        LegendItem(_SUB, "level sets of $V_i$; thick: $V_i = V_{io}$"),
+        LegendItem(_LIMIT, "allowed deviation"),
+        LegendItem("#2ca02c", "decoupled trajectory from the edge of $\\tilde X_i$"),
+        LegendItem("#1f77b4", "the subsystem's joints (3D; deflection ×10)"),
+    ]
+    return Output(scene=cmds, camera=camera, numbers=numbers, plots=[phase, decay],
+                  legend=legend, message=msg)

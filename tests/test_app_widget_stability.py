@@ -1,0 +1,58 @@
+"""Lesson 9 widgets: lyapunov_region and aggregation_test (update() and the route)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.widgets import get_widget
+from screwzmp.stability import seed_example as se
+
+
+def _numbers(out):
+    return {n.id: n.value for n in out.numbers}
+
+
+def test_lyapunov_region_states():
+    w = get_widget("lyapunov_region")
+    out = w.update(w.validate({"sub": "1", "dev": 0.044}, {}), {})
+    n = _numbers(out)
+    assert n["Pi"] > 0 and 0 < n["rate"] <= n["Pi"] + 1e-9
+    assert n["reach"] <= 0.044 + 1e-9
+    # the decoupled trajectory stays inside the edge V = V_o and under e^{-Π t}
+    decay = next(p for p in out.plots if p.id == "decay")
+    v, bound = np.asarray(decay.data[0]["y"]), np.asarray(decay.data[1]["y"])
+    assert np.all(v <= bound + 1e-9) and v[0] == pytest.approx(1.0)
+    assert out.scene and "limited by" in out.message
+    comp = _numbers(w.update(w.validate({"sub": "8", "dev": 0.01}, {}), {}))
+    assert comp["reach"] <= 0.01 + 1e-9 and comp["cond"] > 1e6  # the needle-shaped composite
+
+
+def test_aggregation_widget_seed_pass_and_fail():
+    w = get_widget("aggregation_test")
+    ok = w.update(w.validate({"source": "seed", "law": "3"}, {}), {})
+    n = _numbers(ok)
+    assert n["proven"] == "yes" and n["rate"] > 0
+    np.testing.assert_allclose(n["GV0"][7], se.GV0_TABLE_27_4[2][7], rtol=0.05)
+    # shrink the composite's region: its own restoring term shrinks, the coupling stays
+    bad = w.update(w.validate({"source": "seed", "law": "3", "sub": "8", "region": 0.6}, {}), {})
+    nb = _numbers(bad)
+    assert nb["proven"] == "not proven" and "NOT PROVEN" in bad.message
+    assert nb["GV0"][7] > 0 and np.all(np.asarray(nb["GV0"][:7]) < 0)
+    assert nb["smaller"] is not None  # G is Hurwitz: smaller regions would pass
+    # a softer local loop of S8* fails too
+    soft = _numbers(w.update(w.validate({"source": "seed", "law": "3", "gain": 0.5}, {}), {}))
+    assert soft["proven"] == "not proven"
+
+
+def test_aggregation_widget_model_and_route(client):
+    w = get_widget("aggregation_test")
+    out = w.update(w.validate({"source": "model", "law": "1"}, {}), {})
+    n = _numbers(out)
+    assert n["eig"] < 0 and n["proven"] == "not proven" and "stable" in out.message
+    r = client.post("/api/widgets/aggregation_test", json={"values": {"law": "2"}, "params": {}})
+    assert r.status_code == 200 and r.json()["plots"]
+    r = client.post("/api/widgets/aggregation_test", json={"values": {"gain": 9.0}, "params": {}})
+    assert r.status_code == 422
+    r = client.post("/api/widgets/lyapunov_region", json={"values": {"sub": "9"}, "params": {}})
+    assert r.status_code == 422
