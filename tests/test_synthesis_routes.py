@@ -55,3 +55,14 @@ def test_double_support(client):
     assert r.status_code == 422 and "enveloping polygon" in r.json()["detail"]
     r = client.post("/api/double-support", json={"zmp": [0.36, 0.135], "force": [600, 0, 700], "mu": 0.5})
     assert r.status_code == 422 and "friction" in r.json()["detail"]
+
+
+def test_both_methods_compared_the_same_way(client):
+    r = client.post("/api/synthesis", json={"zmp_law": "IV", "method": "both", "swing_foot": "flat"})
+    assert r.status_code == 200, r.text
+    d = r.json()
+    assert d["synergy"]["swing_foot"] == "flat"
+    assert np.asarray(d["preview"]["q"]).shape == (76, 14)
+    c = d["comparison"]
+    assert c["semi_inverse"]["samples"] == c["preview_control"]["samples"]
+    assert c["semi_inverse"]["max"] < 1e-3 < c["preview_control"]["max"]

@@ -19,8 +19,6 @@ them.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
@@ -53,18 +51,23 @@ def presets(params: dict) -> list:
     ]
 
 
-@functools.lru_cache(maxsize=16)
-def _semi(law: str, S: float, T2: float):
+_CACHE: dict = {}
+
+
+def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float = 0.0, hi: float = 1.0):
+    """The synthesis of (law, S, T/2) by ``kind`` ("semi" or "prev"), computed once (the library
+    reports its progress into [lo, hi] of the page's bar) and kept for the time slider."""
     from screwzmp.synthesis import synthesize
-
-    return synthesize(None, law, step_length=S, half_step=T2)
-
-
-@functools.lru_cache(maxsize=16)
-def _prev(law: str, S: float, T2: float):
     from screwzmp.synthesis.preview import preview_synthesize
 
-    return preview_synthesize(None, law, step_length=S, half_step=T2)
+    key = (kind, law, S, T2)
+    if key not in _CACHE:
+        cb = None if progress is None else (lambda f, m: progress(lo + (hi - lo) * f, m))
+        fn = synthesize if kind == "semi" else preview_synthesize
+        if len(_CACHE) > 32:
+            _CACHE.clear()
+        _CACHE[key] = fn(None, law, step_length=S, half_step=T2, progress=cb)
+    return _CACHE[key]
 
 
 def _figure(root: str, r, k: int, biped, offset: float, color: str) -> list:
@@ -137,12 +140,12 @@ def update(values: dict, params: dict, progress=None) -> Output:
     from screwzmp.synthesis.preview import compare
 
     law, S, T2 = values["law"], round(values["step"], 4), round(values["half"], 4)
-    report(progress, 0.05, "semi-inverse synthesis (multiple shooting)")
-    semi = _semi(law, S, T2)
+    report(progress, 0.0, "semi-inverse synthesis (multiple shooting)")
+    semi = _cached("semi", law, S, T2, progress, 0.0, 0.75)
     prev = None
     if values["preview"]:
-        report(progress, 0.7, "preview control of the same law")
-        prev = _prev(law, S, T2)
+        report(progress, 0.75, "preview control of the same law")
+        prev = _cached("prev", law, S, T2, progress, 0.75, 0.95)
     report(progress, 0.95, "drawing")
     b = load_biped("vukobratovic14")
     t = min(values["time"], T2)
