@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+import pinocchio as pin
 
 from screwzmp.control.actuators import DcActuator, actuator_for_joint
 from screwzmp.errors import InvalidInputError, ModelError
@@ -116,6 +117,16 @@ class SagittalMechanism:
         aa = a0[self._a[self._p]]
         self.i0 = np.array([act.current_for(aa[r], va[r], self.P0[r]) for r, act in enumerate(acts)])
         self.x0 = self.state_from(self.q0[self._a], self.v0[self._a], self.i0)
+        # fast paths: pinocchio indices and positions in the 26-state vector
+        L = self.layout
+        self._pa = biped._iq[self._a]
+        self._pf = biped._iq[self._f]
+        self._q0p = biped.to_pin(self.q0)
+        self._v0p = biped.to_pin(self.v0)
+        self._af0 = self.a0[self._f]
+        self._xq = np.array([L.q_idx[j] for j in self.active])
+        self._xv = np.array([L.v_idx[j] for j in self.active])
+        self._xi = np.array([L.i_idx[j] for j in self.powered])
 
     # -- state bookkeeping ----------------------------------------------------------------
     def state_from(self, q_active, v_active, i_powered) -> np.ndarray:
@@ -146,41 +157,50 @@ class SagittalMechanism:
         infinitely stiff, the seed's "all other joints frozen" of eq. 27.40); their torques
         are whatever that takes."""
         x = np.asarray(x, dtype=float)
-        if x.shape != (26,) or not np.all(np.isfinite(x)):
-            raise InvalidInputError("the mechanism state has 26 finite numbers", shape=list(x.shape))
-        qa, va, ia = self._split(x)
-        q, v = self.q0.copy(), self.v0.copy()
-        q[self._a], v[self._a] = qa, va
-        b = self.biped
-        H = b.mass_matrix(q)
-        h = b.bias(q, v)
-        Haa = H[np.ix_(self._a, self._a)]
-        base = H[np.ix_(self._a, self._f)] @ self.a0[self._f] + h[self._a]
-        M = np.array(Haa)
-        rhs = -base.copy()
-        rhs[self._N] += self.PN0
+        if x.shape != (26,):
+            raise InvalidInputError("the mechanism state has 26 numbers", shape=list(x.shape))
+        acc, P = self.accelerations_many(x[None], locked)
+        return acc[0], P[0]
+
+    def accelerations_many(self, X, locked: Sequence[str] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Batch form of :meth:`accelerations`: (N, 26) → (N, 9), (N, 8). Pinocchio's crba and
+        nle run once per state (they are not batched); everything else is vectorised."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        if X.ndim != 2 or X.shape[1] != 26 or not np.all(np.isfinite(X)):
+            raise InvalidInputError("mechanism states are (N, 26) finite numbers", shape=list(X.shape))
+        n = X.shape[0]
+        qp = np.tile(self._q0p, (n, 1))
+        vp = np.tile(self._v0p, (n, 1))
+        qp[:, self._pa] = X[:, self._xq]
+        vp[:, self._pa] = X[:, self._xv]
+        model, data = self.biped.model, self.biped.data
+        Hp = np.empty((n, model.nv, model.nv))
+        hp = np.empty((n, model.nv))
+        for k in range(n):
+            Hp[k] = pin.crba(model, data, qp[k])
+            hp[k] = pin.nle(model, data, qp[k], vp[k])
+        Hp = np.triu(Hp) + np.swapaxes(np.triu(Hp, 1), 1, 2)
+        Haa = Hp[:, self._pa][:, :, self._pa]
+        base = Hp[:, self._pa][:, :, self._pf] @ self._af0 + hp[:, self._pa]
         p = self._p
-        vp = va[p]
+        M = Haa.copy()
+        rhs = -base
+        rhs[:, self._N] += self.PN0
         # powered rows: q̈_j - f2_j (Haa q̈)_j = a22 v + a23 i + f2 base_j
-        M[p] = np.eye(9)[p] - self._f2[:, None] * Haa[p]
-        rhs[p] = self._a22 * vp + self._a23 * ia + self._f2 * base[p]
+        M[:, p] = np.eye(9)[p] - self._f2[:, None] * Haa[:, p]
+        rhs[:, p] = (self._a22 * X[:, self._xv[p]] + self._a23 * X[:, self._xi]
+                     + self._f2 * base[:, p])
         if locked:
             lk = np.array([self.active.index(j) for j in locked])
             fr = np.setdiff1d(np.arange(9), lk)
-            acc = np.empty(9)
-            acc[lk] = self.a0[self._a[lk]]
-            acc[fr] = np.linalg.solve(M[np.ix_(fr, fr)], rhs[fr] - M[np.ix_(fr, lk)] @ acc[lk])
+            acc = np.empty((n, 9))
+            acc[:, lk] = self.a0[self._a[lk]]
+            r = rhs[:, fr] - M[:, fr][:, :, lk] @ self.a0[self._a[lk]]
+            acc[:, fr] = np.linalg.solve(M[:, fr][:, :, fr], r[..., None])[..., 0]
         else:
-            acc = np.linalg.solve(M, rhs)
-        P = Haa[p] @ acc + base[p]
+            acc = np.linalg.solve(M, rhs[..., None])[..., 0]
+        P = np.einsum("nij,nj->ni", Haa[:, p], acc) + base[:, p]
         return acc, P
-
-    def accelerations_many(self, X) -> tuple[np.ndarray, np.ndarray]:
-        """Batch form of :meth:`accelerations`: (N, 26) → (N, 9), (N, 8). One pinocchio call
-        pair (crba, nle) per sample: the rigid-body algorithms are not batched."""
-        X = np.atleast_2d(np.asarray(X, dtype=float))
-        out = [self.accelerations(x) for x in X]
-        return np.array([o[0] for o in out]), np.array([o[1] for o in out])
 
     def nominal(self) -> tuple[np.ndarray, np.ndarray]:
         """Accelerations (9,) and torques (8,) at the nominal state."""
