@@ -5,7 +5,6 @@ import pytest
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
-from screwzmp.synthesis.gait_data import normal_gait
 from screwzmp.synthesis.synergy import human_likeness, prescribed_synergy
 
 

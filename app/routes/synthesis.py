@@ -26,7 +26,6 @@ from pydantic import Field
 from app.jobs import run_with_job
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict, Vec2, Vec3
-from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
 from screwzmp.progress import report
 from screwzmp.synthesis import synthesize
@@ -108,8 +107,6 @@ def _run(body: SynthesisIn, progress=None) -> dict:
 @router.post("/api/synthesis")
 def synthesis(body: SynthesisIn, job: Optional[str] = None):
     """Semi-inverse synthesis of a half-step (and/or preview control), with progress."""
-    if body.method == "both" and body.zmp_law is None:  # pragma: no cover - schema forbids
-        raise InvalidInputError("a ZMP law is required")
     return NumpyJSONResponse(run_with_job(job, _run, body))
 
 

@@ -101,7 +101,7 @@ def _inside_hull(poly: np.ndarray, x: np.ndarray, tol: float = 1e-9) -> tuple[np
     e = np.roll(poly, -1, axis=0) - poly
     n = np.stack([e[:, 1], -e[:, 0]], axis=1)
     n /= np.linalg.norm(n, axis=1, keepdims=True)
-    d = (np.asarray(x)[..., None, :] - poly) @ np.ones(1) if False else np.einsum("...mk,mk->...m", np.asarray(x)[..., None, :] - poly, n)
+    d = np.einsum("...mk,mk->...m", np.asarray(x)[..., None, :] - poly, n)
     dist = d.max(axis=-1)
     return dist <= tol, dist
 
