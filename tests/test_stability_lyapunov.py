@@ -67,3 +67,14 @@ def test_level_constant_is_the_largest_admissible_ellipsoid():
     assert label in ("Δq", "input")
     with pytest.raises(InvalidInputError):
         level_constant(H, [Constraint(np.array([1.0, 0, 0]), -1.0, "bad")])
+
+
+def test_balanced_solve_gives_the_same_h():
+    s = composite_subsystem(0.882, 0.01387, [-80, -10, 0], [300, 100], M1)
+    Acl = closed_loop(s.A, s.B, np.zeros(5))  # the seed's A_z^8* is Hurwitz by itself
+    sc = np.array([0.01, 0.1, 0.077, 0.77, 60.0])
+    G0 = np.diag(1 / sc**2)
+    V1 = lyapunov_function(Acl, G0=G0)
+    V2 = lyapunov_function(Acl, G0=G0, scales=sc)
+    np.testing.assert_allclose(V2.H, V1.H, rtol=1e-6, atol=1e-9 * np.abs(V1.H).max())
+    assert V2.rate == pytest.approx(V1.rate, rel=1e-6)

@@ -107,7 +107,9 @@ DEFAULT_DEVIATIONS = se.DEVIATIONS_PRINTED
 @dataclass(frozen=True)
 class SubsystemReport:
     """One decoupled closed-loop subsystem: model, gains, Ã, poles, Π of eq. 27.82, the
-    certified rate of V (used in G), H (eq. 27.70), V_io (eq. 27.71) and what limits it."""
+    certified rate of V (used in G), H (eq. 27.70), V_io (eq. 27.71) and what limits it, and the
+    condition number of H with every state scaled to its allowed range (a large one makes the
+    coupling bounds of the test very conservative)."""
 
     subsystem: Subsystem
     gains: np.ndarray
@@ -118,6 +120,7 @@ class SubsystemReport:
     H: np.ndarray | None
     V0: float
     limited_by: str
+    balanced_condition: float = float("nan")
 
     def as_dict(self) -> dict:
         s = self.subsystem
@@ -138,6 +141,7 @@ class SubsystemReport:
             "H": self.H,
             "V0": self.V0,
             "limited_by": self.limited_by,
+            "balanced_condition": self.balanced_condition,
         }
 
 
@@ -480,8 +484,8 @@ def analyse(
                 bad = bad or f"the decoupled subsystem {sub.name} is not exponentially stable (max Re σ = {-Pi:.3g})"
                 reports.append(SubsystemReport(sub, K[r], A_cl, poles, Pi, Pi, None, float("nan"), "unstable"))
                 continue
-            G0 = np.diag(1.0 / _scales(sub, devs[r], omega, act.a23) ** 2)
-            V = lyapunov_function(A_cl, G0=G0)
+            sc = _scales(sub, devs[r], omega, act.a23)
+            V = lyapunov_function(A_cl, G0=np.diag(1.0 / sc**2), scales=sc)
             cons = []
             for a_idx, dv in zip(sub.angle_index, np.atleast_1d(devs[r])):
                 j = sub.joints[list(sub.angle_index).index(a_idx)]
@@ -493,7 +497,8 @@ def analyse(
             if input_limit is not None:
                 cons.append(Constraint(K[r], input_limit, f"|Δu| ≤ {input_limit:g} V"))
             V0, lim = level_constant(V.H, cons)
-            reports.append(SubsystemReport(sub, K[r], A_cl, poles, Pi, V.rate, V.H, V0, lim))
+            cond = float(np.linalg.cond(V.H * sc[:, None] * sc[None, :]))
+            reports.append(SubsystemReport(sub, K[r], A_cl, poles, Pi, V.rate, V.H, V0, lim, cond))
         if bad:
             results.append(LawResult(law, LAWS[law], reports, None, None, None, max_re, False, bad))
             report(progress, frac0 + 0.8 / n_laws, f"law {law}: not applicable")
@@ -544,6 +549,14 @@ def analyse(
         f"(pendulum formula: {c0:.3f})",
         "the test is sufficient, not necessary: 'not proven' is not 'unstable'",
     ]
+    for res in results:
+        conds = [s.balanced_condition for s in res.subsystems]
+        worst = int(np.nanargmax(conds)) if np.any(np.isfinite(conds)) else None
+        if worst is not None and conds[worst] > 1e8:
+            notes.append(
+                f"law {res.law}: H of {res.subsystems[worst].subsystem.name} has condition number "
+                f"{conds[worst]:.1e} even in balanced units: its region is a needle and every "
+                "coupling into it is strongly amplified in the bounds ξ")
     return StabilityAnalysis(
         results,
         dict(pend, c0=c0, f_n=f_n),

@@ -131,12 +131,14 @@ class LyapunovFunction:
         return num / self(dx) ** 2
 
 
-def lyapunov_function(A_cl, G0=None, margin: float = 0.05) -> LyapunovFunction:
+def lyapunov_function(A_cl, G0=None, margin: float = 0.05, scales=None) -> LyapunovFunction:
     """V_i of eq. 27.69 with H_i from eq. 27.70 (see the module text for the choice of G).
 
-    ``A_cl`` (n, n) Hurwitz closed-loop matrix; ``G0`` (n, n) positive definite (default: the
-    identity scaled to H's conditioning, i.e. ``I``); ``margin`` in (0, 1): the shift is
-    ``γ = (1 - margin) Π`` so that ``Ã + γI`` stays Hurwitz.
+    ``A_cl`` (n, n) Hurwitz closed-loop matrix; ``G0`` (n, n) positive definite (default
+    ``I``); ``margin`` in (0, 1): the shift is ``γ = (1 - margin) Π`` so that ``Ã + γI`` stays
+    Hurwitz; ``scales`` (n,) optional state scales s (rad, rad/s, A): the equation is solved in
+    the balanced coordinates z = x/s (same H, better-conditioned arithmetic when the states
+    have very different units).
     """
     A_cl = np.asarray(A_cl, dtype=float)
     n = A_cl.shape[0]
@@ -153,14 +155,19 @@ def lyapunov_function(A_cl, G0=None, margin: float = 0.05) -> LyapunovFunction:
     if G0.shape != (n, n) or np.any(np.linalg.eigvalsh(0.5 * (G0 + G0.T)) <= 0):
         raise InvalidInputError("G of eq. 27.70 must be symmetric positive definite")
     gamma = (1.0 - margin) * Pi
-    As = A_cl + gamma * np.eye(n)
-    H = solve_continuous_lyapunov(As.T, -G0)
-    H = 0.5 * (H + H.T)
-    lam = np.linalg.eigvalsh(H)
-    if lam.min() <= 0 or not np.all(np.isfinite(H)):
+    d = np.ones(n) if scales is None else np.asarray(scales, dtype=float)
+    if d.shape != (n,) or np.any(~np.isfinite(d)) or np.any(d <= 0):
+        raise InvalidInputError("the state scales must be n positive numbers", scales=np.asarray(d).tolist())
+    Az = A_cl * d[None, :] / d[:, None]            # D⁻¹ Ã D
+    Gz = G0 * d[:, None] * d[None, :]              # D G0 D
+    Hz = solve_continuous_lyapunov((Az + gamma * np.eye(n)).T, -Gz)
+    Hz = 0.5 * (Hz + Hz.T)
+    lam = np.linalg.eigvalsh(Hz)
+    if lam.min() <= 0 or not np.all(np.isfinite(Hz)):
         raise SolverError("the Lyapunov equation gave no positive definite H", eig_min=float(lam.min()))
-    Q = -(A_cl.T @ H + H @ A_cl)
-    rate = float(eigh(0.5 * (Q + Q.T), H, eigvals_only=True).min() / 2.0)
+    Qz = -(Az.T @ Hz + Hz @ Az)
+    rate = float(eigh(0.5 * (Qz + Qz.T), Hz, eigvals_only=True).min() / 2.0)
+    H = Hz / d[:, None] / d[None, :]               # D⁻¹ H_z D⁻¹
     return LyapunovFunction(H, A_cl, Pi, rate, G0)
 
 
