@@ -127,3 +127,8 @@ def test_progress_and_cancel(biped):
     with pytest.raises(Cancelled):
         synthesize(biped, "II", progress=cb)
     assert seen == sorted(seen) and seen[0] == 0.0
+
+
+def test_sample_count_is_bounded(biped):
+    with pytest.raises(InvalidInputError, match="samples"):
+        synthesize(biped, "I", half_step=3.0, rate=1000)

@@ -61,6 +61,8 @@ __all__ = ["SynthesisResult", "TrunkModel", "synthesize", "REPEAT_SIGNS", "ZMP_T
 REPEAT_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
 #: The synthesised motion's multibody ZMP must follow the law within this distance [m].
 ZMP_TOLERANCE = 1e-3
+#: Largest number of output samples of one half-step (keeps a request's cost bounded).
+MAX_SAMPLES = 1500
 _MAX_PIECE = 0.15
 _MAX_STEP = 0.0025
 _MAX_TRUNK = np.deg2rad(80.0)
@@ -77,6 +79,14 @@ def _rot(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
 
 def _mv(R, x):
     return np.einsum("...ij,...j->...i", R, x)
+
+
+def _cross(a, b):
+    """a × b over the last axis (3,), broadcasting; np.cross's axis handling costs more than
+    the arithmetic for these small batches."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 @dataclass
@@ -182,23 +192,23 @@ class TrunkModel:
         o10 = o9 + _mv(R9, self.t_910)
         om9 = wP + w9[..., None] * e9
         om10 = om9 + w10[..., None] * e10
-        al9_0 = aP + np.cross(wP, w9[..., None] * e9)
-        al10_0 = al9_0 + np.cross(om9, w10[..., None] * e10)
+        al9_0 = aP + _cross(wP, w9[..., None] * e9)
+        al10_0 = al9_0 + _cross(om9, w10[..., None] * e10)
         r9 = o9 - pP
-        acc9 = accP + np.cross(aP, r9) + np.cross(wP, np.cross(wP, r9))
+        acc9 = accP + _cross(aP, r9) + _cross(wP, _cross(wP, r9))
         d910 = o10 - o9
-        acc10_0 = acc9 + np.cross(al9_0, d910) + np.cross(om9, np.cross(om9, d910))
+        acc10_0 = acc9 + _cross(al9_0, d910) + _cross(om9, _cross(om9, d910))
         c = o10 + _mv(R10, self.com_local)
         rc = c - o10
-        accc_0 = acc10_0 + np.cross(al10_0, rc) + np.cross(om10, np.cross(om10, rc))
+        accc_0 = acc10_0 + _cross(al10_0, rc) + _cross(om10, _cross(om10, rc))
         Iw = R10 @ self.inertia_local @ np.swapaxes(R10, -1, -2)
         mU = self.mass
         fU = mU * (accc_0 - g)
         arm = c - zmp
-        m_p0 = (np.cross(arm, fU) + _mv(Iw, al10_0) + np.cross(om10, _mv(Iw, om10))
-                + pre["mL"] - np.cross(zmp, pre["fL"]))
-        col9 = np.cross(arm, mU * np.cross(e9, c - o9)) + _mv(Iw, e9)
-        col10 = np.cross(arm, mU * np.cross(e10, rc)) + _mv(Iw, e10)
+        m_p0 = (_cross(arm, fU) + _mv(Iw, al10_0) + _cross(om10, _mv(Iw, om10))
+                + pre["mL"] - _cross(zmp, pre["fL"]))
+        col9 = _cross(arm, mU * _cross(e9, c - o9)) + _mv(Iw, e9)
+        col10 = _cross(arm, mU * _cross(e10, rc)) + _mv(Iw, e10)
         A = np.stack([col9[..., :2], col10[..., :2]], axis=-1)
         return A, m_p0[..., :2]
 
@@ -321,6 +331,9 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     if abs(arms[0] - arms[2]) > 1e-12 or abs(arms[1] - arms[3]) > 1e-12:
         raise InvalidInputError("the fixed arm posture must be mirror-symmetric (q11 = q13, q12 = q14) "
                                 "for the gait to repeat after the legs swap", arms=arms.tolist())
+    if np.isfinite(half_step) and half_step * rate > MAX_SAMPLES:
+        raise InvalidInputError(f"at most {MAX_SAMPLES} samples per half-step: lower the rate",
+                                rate=rate, half_step=half_step)
     report(progress, 0.0, "prescribing the leg synergy")
     syn = prescribed_synergy(biped, step_length, half_step, swing_foot)
     T2 = syn.half_step
