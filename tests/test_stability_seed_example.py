@@ -76,3 +76,39 @@ def test_printed_level_list_disagrees_where_documented():
     rows_ok = np.isclose(res.GV0, se.GV0_TABLE_27_4[0], rtol=3e-3, atol=0.02)
     assert rows_ok.tolist() == [False, False, False, True, True, False, False, False]
     assert res.stable  # even with the printed list, every row stays negative
+
+
+def test_practical_stability_with_the_seeds_own_numbers():
+    """Eq. 27.78 on the seed's printed H^i, the implied V_o and law 3 of Table 27.4: start with
+    every joint at 1 % of its allowed deviation (at rest), stay within the allowed deviations,
+    and be inside 10 % of them within the half-step T = 0.75 s.
+
+    Finding: the seed's X̃_8 (H^8, V_80) reaches |Δq_N| = 0.036 rad, beyond the ±0.01 rad printed
+    for the unpowered joint, while its ankle reach is only 0.0038 rad of ±0.077: the numbers fit
+    if the two composite limits are swapped (unpowered ±0.077, ankle ±0.01)."""
+    from screwzmp.stability.aggregation import practical_stability
+
+    res = aggregation_test(se.G_TABLE_27_4[2], V_IMPLIED)
+    H = [se.H_M1_PRINTED if a == "M1" else se.H_M2_PRINTED for a in se.ACTUATOR_OF_SUBSYSTEM[:7]]
+    H.append(se.H8_PRINTED)
+    reach8 = V_IMPLIED[7] * np.sqrt(np.diag(np.linalg.inv(se.H8_PRINTED)))
+    assert reach8[0] == pytest.approx(0.0359, abs=5e-4) and reach8[2] == pytest.approx(0.00376, abs=5e-5)
+
+    def boxes(dn, dc):
+        inf = np.inf
+        initial, allowed, final = [], [], []
+        for i, d in enumerate(se.DEVIATIONS_PRINTED[:7]):
+            initial.append([0.01 * d, 0, 0])
+            allowed.append([d, inf, inf])
+            final.append([0.1 * d, inf, inf])
+        initial.append([0.01 * dn, 0, 0.01 * dc, 0, 0])
+        allowed.append([dn, inf, dc, inf, inf])
+        final.append([0.1 * dn, inf, 0.1 * dc, inf, inf])
+        return initial, allowed, final
+
+    dn, dc = se.DEVIATIONS_PRINTED[7]
+    as_printed = practical_stability(res, H, *boxes(dn, dc), tau_s=0.75)
+    assert as_printed.initial_inside and not as_printed.allowed_inside
+    swapped = practical_stability(res, H, *boxes(dc, dn), tau_s=0.75)
+    assert swapped.initial_inside and swapped.allowed_inside
+    assert swapped.time_to_final < 0.75 and swapped.practically_stable

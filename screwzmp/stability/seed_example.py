@@ -35,7 +35,14 @@ Known extraction errors of the printed text (what the numbers themselves show):
   row, and ``V_80`` is 0.355 rather than the printed 0.3291 (see
   :func:`screwzmp.stability.aggregation.implied_level_constants`).
 * The trailing "2", "3", "1" after the ``G·V_o`` rows are stray characters, not entries.
-"""
+* With the printed ``H^8`` and ``V_80`` (either value), the region X̃_8 reaches
+  |Δq_N| ≈ 0.036 rad, beyond the ±0.01 rad printed for the unpowered joint, and only
+  0.0038 rad of the ankle's ±0.077 rad: the two composite limits fit if they are swapped
+  (``Δq_z^1`` = ±0.077 for the unpowered joint, ``Δq_z^2`` = ±0.01 for the ankle). The other
+  seven regions lie inside their printed limits.
+* Law 3's printed G rows 2 and 7 lack entries that law 2 has (0.172, 0.003; 0.198) while its
+  G·V_o and η are law 2's; row 7 recomputes to -4.10 instead of the printed -3.95.
+
 
 from __future__ import annotations
 
