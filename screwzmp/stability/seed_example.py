@@ -42,7 +42,7 @@ Known extraction errors of the printed text (what the numbers themselves show):
   seven regions lie inside their printed limits.
 * Law 3's printed G rows 2 and 7 lack entries that law 2 has (0.172, 0.003; 0.198) while its
   G·V_o and η are law 2's; row 7 recomputes to -4.10 instead of the printed -3.95.
-
+"""
 
 from __future__ import annotations
 
