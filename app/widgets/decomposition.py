@@ -163,6 +163,12 @@ def update(values: dict, params: dict) -> Output:
     cmds += scenes.wrench_glyph("W", w, scale, color=COLORS["wrench"]) if not w.is_zero else [scenes.show("W", False)]
     cmds += scenes.screw_glyph("S1", s1, scale, near=s1.r, length=1.2, color=_C1)
     cmds += scenes.screw_glyph("S2", s2, scale, near=s2.r, length=1.2, color=_C2)
+    from screwzmp.scenes.labels import label
+
+    cmds += label("labels/W", "W", np.asarray(w.screw().r if not w.is_zero else np.zeros(3)) + [0.03, 0, -0.05])
+    cmds += label("labels/S1", "S′1", s1.r + np.array([-0.05, 0, -0.05]))
+    cmds += label("labels/S2", "S′2", s2.r + np.array([0.05, 0, -0.05]))
+    cmds += scenes.reference_scale("reference", scale, origin=[-0.45, 0.0, -0.35], along=_facing((0.3, -1.0, 0.3)), up=[0, 0, 1], length=0.12)
     numbers = [
         Number("W_kind", "$W$ is a", w.kind, digits=0),
         Number("W_pitch", "pitch $\\lambda$ of $W$", _fmt_pitch(w.pitch) if not w.is_zero else "—", digits=0),
@@ -173,6 +179,7 @@ def update(values: dict, params: dict) -> Output:
         LegendItem(css(COLORS["wrench"]), "the wrench $W$ (arrow: force, discs: moment)"),
         LegendItem(css(_C1), "target screw $S'_1$ and component $W'_1$ (ticks: pitch)"),
         LegendItem(css(_C2), "target screw $S'_2$ and component $W'_2$"),
+        LegendItem(css(COLORS["scale"]), "reference scale (seed 001, Fig. 2)"),
     ]
     label, fn = RULES[rule]
     error = ""
@@ -223,3 +230,10 @@ def update(values: dict, params: dict) -> Output:
         pts, direction=(0.3, -1.0, 0.3), margin=0.95)
     return Output(scene=cmds, numbers=numbers, legend=legend, message=message, error=error,
                   camera=camera)
+
+
+def _facing(direction) -> np.ndarray:
+    """Screen-right for a camera looking from ``direction`` (world): the reference scale's axis."""
+    d = -np.asarray(direction, dtype=float)
+    right = np.cross(d, [0.0, 0.0, 1.0])
+    return right / np.linalg.norm(right)

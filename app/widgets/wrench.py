@@ -82,6 +82,7 @@ def _scene(w: Wrench, vals: dict, params: dict, o_b: np.ndarray) -> list:
     show_b = bool(params.get("frame_b", True))
     cmds += _frame("frames/B", o_b, 0.15, visible=show_b)
     cmds += scenes.wrench_glyph("wrench", w, scale)
+    cmds += scenes.reference_scale("reference", scale, origin=[-0.45, -0.35, 0.0], along=_facing((1.0, -1.4, 0.6)), up=[0, 0, 1], length=0.15)  # seed 001 Fig. 2
     lever = np.zeros(3)
     if w.kind in ("general", "pure force") and vals["show_origin_lever"]:
         lever = np.asarray(w.screw().r, float)
@@ -148,6 +149,7 @@ def update(values: dict, params: dict) -> Output:
         LegendItem(css(COLORS["axis"]), "screw axis $(\\Delta)$"),
         LegendItem(css(COLORS["lever"]), "$r$: origin → nearest axis point"),
         LegendItem("#e8453c", "frame axes x (red), y (green), z (blue); small: frame B"),
+        LegendItem(css(COLORS["scale"]), "reference scale (seed 001, Fig. 2): metre bar, newton arrow, newton-metre discs"),
     ]
     if math.isfinite(params.get("scale_newton", 0.01)):
         n = float(params.get("scale_newton", 0.01))
@@ -159,3 +161,10 @@ def update(values: dict, params: dict) -> Output:
         [[-0.3, -0.3, 0.0], [0.3, 0.3, 0.0], [0.0, 0.0, 0.35]], direction=(1.0, -1.4, 0.6), margin=1.0)
     return Output(scene=_scene(w, values, params, o_b), numbers=numbers, legend=legend,
                   message=message, camera=camera)
+
+
+def _facing(direction) -> np.ndarray:
+    """Screen-right for a camera looking from ``direction`` (world): the reference scale's axis."""
+    d = -np.asarray(direction, dtype=float)
+    right = np.cross(d, [0.0, 0.0, 1.0])
+    return right / np.linalg.norm(right)

@@ -127,10 +127,12 @@ def update(values: dict, params: dict) -> Output:
     scale = scenes.Scale(**SCALE)
 
     cmds = ground_plane("ground", ground, size=0.8, grid=0.1, normal_arrow=0.12)
+    cmds += scenes.reference_scale("reference", scale, origin=[-0.4, -0.55, 0.0], along=_facing((1.0, -1.3, 0.8)), up=[0, 0, 1], length=0.15)  # seed 001 Fig. 2
     legend = [
         LegendItem(css(COLORS["ground"]), "ground plane (arrow: normal $n$)"),
         LegendItem(css(COLORS["wrench"]), "$W^{grf}$: force arrow, moment discs, axis $(\\Delta)$"),
         LegendItem(css(COLORS["point"]), "$P$: $(\\Delta)$ meets the ground"),
+        LegendItem(css(COLORS["scale"]), "reference scale (seed 001, Fig. 2)"),
     ]
     camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
         [[-0.35, -0.35, 0.0], [0.35, 0.35, 0.0], [0.0, 0.0, 0.35]], direction=(1.0, -1.3, 0.8))
@@ -230,3 +232,10 @@ def _ring(path: str, point: np.ndarray, normal: np.ndarray, radius: float, color
     else:
         cmds.append(show(node, False))
     return cmds
+
+
+def _facing(direction) -> np.ndarray:
+    """Screen-right for a camera looking from ``direction`` (world): the reference scale's axis."""
+    d = -np.asarray(direction, dtype=float)
+    right = np.cross(d, [0.0, 0.0, 1.0])
+    return right / np.linalg.norm(right)
