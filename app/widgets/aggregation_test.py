@@ -16,7 +16,8 @@ Two sources for G and V_o:
 
 Plot: β_i = −(G·V_o)_i / V_io per subsystem (green: row < 0, red: the row fails), on a signed
 log scale; the matrix G (log₁₀|G_ij|). 3D: the biped with the analysed joints coloured by their
-row, and beside each subsystem an arrow up (β_i > 0) or down, of length ∝ log₁₀(1 + |β_i|). The verdict says "PROVEN" or "NOT PROVEN" — never "unstable".
+row, and in front of it one arrow per subsystem at its height, up (β_i > 0) or down, of length
+∝ β_i (0.12 m per 50 1/s, capped at ±400 1/s). The verdict says "PROVEN" or "NOT PROVEN" — never "unstable".
 
 params: none.
 """
@@ -157,21 +158,25 @@ def update(values: dict, params: dict) -> Output:
     q = biped.neutral()
     pos = biped.joint_positions(q)
     cmds = list(scenes.biped("biped", biped, q, opacity=0.55))
-    lengths = 0.15 * _signed_log(res.beta)
+    lengths = 0.12 * np.clip(res.beta / 50.0, -8.0, 8.0)  # 0.12 m per 50 1/s, capped at 400 1/s
+    columns = (0, 0, 1, 1, 1, 2, 3, 0)  # stance leg, swing leg, trunk frontal, trunk sagittal
+    tails = []
     for i, js in enumerate(_JOINTS):
         colour = 0x2CA02C if res.GV0[i] < 0 else 0xD62728
         for j in (js if isinstance(js, tuple) else (js,)):
             cmds += scenes.point_marker(f"rows/{j}", pos[biped.index(j)], radius=0.03, color=colour)
-        # an arrow beside the subsystem's (last) joint: up = β_i > 0 (row passes), length ~ log β
+        # an arrow in front of the figure at the subsystem's height: up = β_i > 0 (the row
+        # passes), length ∝ β_i (0.12 m per 50 1/s, capped at ±400 1/s)
         j = js[-1] if isinstance(js, tuple) else js
-        tail = pos[biped.index(j)] + np.array([0.0, -0.12 if i % 2 else -0.2, 0.0])
+        tail = np.array([0.35 + 0.22 * columns[i], 0.0, pos[biped.index(j)][2]])
+        tails.append(tail)
         cmds += scenes.arrow_glyph(f"rows/beta{i + 1}", tail, [0.0, 0.0, float(lengths[i])],
-                                   width=0.035, color=colour)
-        cmds += scenes.label(f"rows/label{i + 1}", _SUBS[i][1].split()[0], tail + [0, -0.03, -0.03])
+                                   width=0.05, color=colour)
+        cmds += scenes.label(f"rows/label{i + 1}", _SUBS[i][1].split()[0], tail + [0.06, 0.0, -0.04])
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
-        np.vstack([scenes.biped_points(biped, q), pos - [0, 0.25, 0]]), direction=(0.35, -1.0, 0.3),
-        margin=1.35)
-    legend = [LegendItem(_OK, "row i of $G V_o$ < 0 (arrow up, length ∝ log(1+β_i))"),
+        np.vstack([scenes.biped_points(biped, q), np.array(tails) + [0.1, 0, 1.0],
+                   np.array(tails) - [0, 0, 0.3]]), direction=(0.15, -1.0, 0.25), margin=1.05)
+    legend = [LegendItem(_OK, "row i of $G V_o$ < 0 (arrow up, 0.12 m per 50 1/s of $\\beta_i$, capped)"),
               LegendItem(_BAD, "row i of $G V_o$ ≥ 0 (arrow down)")]
     return Output(scene=cmds, camera=camera, numbers=numbers, plots=[bars, heat], legend=legend,
                   message=res.verdict + extra)
