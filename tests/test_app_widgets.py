@@ -135,3 +135,20 @@ def test_long_widget_reports_progress_through_jobs(client, monkeypatch):
     client.delete("/api/jobs/slow-2")
     r = client.post("/api/widgets/slow_demo?job=slow-2", json={"values": {"n": 2}})
     assert r.status_code == 422 and "cancel" in r.json()["detail"]
+
+
+def test_params_from_the_lesson_or_refused_cleanly(client):
+    """The page names its lesson and widget instance: the server uses the lesson file's params.
+    Params sent by a client that do not suit the widget are a 422, never a 500."""
+    r = client.post("/api/widgets/wrench", json={"lesson": "01-wrenches-and-screws", "instance": "explorer"})
+    assert r.status_code == 200
+    r = client.post("/api/widgets/wrench", json={"lesson": "01-wrenches-and-screws", "instance": "nope"})
+    assert r.status_code == 422 and "no 'wrench' widget" in r.json()["detail"]
+    r = client.post("/api/widgets/decomposition", json={"lesson": "01-wrenches-and-screws", "instance": "explorer"})
+    assert r.status_code == 422
+    r = client.post("/api/widgets/wrench", json={"lesson": "99-nope", "instance": "x"})
+    assert r.status_code == 422
+    for name in NAMES:
+        for params in ({"fmax": "abc", "rules": 5, "steps": "x", "n": None}, {"values": 3}):
+            r = client.post(f"/api/widgets/{name}", json={"params": params})
+            assert r.status_code in (200, 422), (name, params, r.text[:300])

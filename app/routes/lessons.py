@@ -130,7 +130,13 @@ class WidgetIn(Strict):
     values: dict[str, Union[bool, Finite, str]] = Field(
         default_factory=dict, description="control id → value (number, option, or true/false)"
     )
-    params: dict[str, Any] = Field(default_factory=dict, description="the lesson's settings")
+    params: dict[str, Any] = Field(
+        default_factory=dict,
+        description="the widget's settings; ignored when `lesson` and `instance` are given (then "
+        "the lesson file's settings are used)",
+    )
+    lesson: Optional[str] = Field(default=None, max_length=100, description="lesson slug")
+    instance: Optional[str] = Field(default=None, max_length=100, description="widget id in the lesson")
     page: Optional[str] = Field(
         default=None,
         max_length=100,
@@ -138,6 +144,16 @@ class WidgetIn(Strict):
         description="the scene id the page attached (ScrewzmpScene.attach); omit for numbers only",
     )
     seq: Optional[int] = Field(default=None, description="echoed back: lets a page drop stale answers")
+
+
+def _refusal(exc: ScrewZmpError):
+    """The library says this state has no answer: an empty output (with the exception's partial
+    scene, if it carries one) and the message for the widget's status line."""
+    out = Output()
+    partial = getattr(exc, "scene", None)
+    if partial:
+        out.scene = partial
+    return out, exc.message, exc.kind
 
 
 def _number_json(n) -> dict:
@@ -155,16 +171,46 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
     """
     t0 = time.perf_counter()
     widget = get_widget(name)
-    values = widget.validate(body.values, body.params)
+    params, trusted = body.params, not body.params
+    if body.lesson is not None or body.instance is not None:
+        lesson = get_lesson(body.lesson or "")
+        use = lesson.widgets.get(body.instance or "")
+        if use is None or use.type != name:
+            raise InvalidInputError(
+                f"lesson {lesson.slug!r} has no {name!r} widget called {body.instance!r}",
+                known=sorted(lesson.widgets),
+            )
+        params, trusted = use.params, True
+    bad_params = (TypeError, ValueError, KeyError, AttributeError, IndexError)
+
+    def unsuitable(exc: Exception) -> InvalidInputError:
+        return InvalidInputError(
+            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
+            params=sorted(params),
+        )
+
+    try:
+        values = widget.validate(body.values, params)  # a bad value: 422 with the control's name
+    except ScrewZmpError:
+        raise
+    except bad_params as exc:
+        if trusted:
+            raise  # the lesson's own settings fail: a bug (500, logged)
+        raise unsuitable(exc) from None
     error = kind = None
     try:
         if widget.long:
-            out: Output = run_with_job(job, widget.update, values, body.params)
+            out: Output = run_with_job(job, widget.update, values, params)
         else:
-            out = widget.update(values, body.params)
+            out = widget.update(values, params)
     except Cancelled:
         raise
-    except ScrewZmpError as exc:
+    except ScrewZmpError as exc:  # "no answer here" (the ZMP does not exist, ...): not a failure
+        out, error, kind = _refusal(exc)
+    except bad_params as exc:
+        if trusted:
+            raise
+        raise unsuitable(exc) from None
         out, error, kind = Output(), exc.message, exc.kind
         partial = getattr(exc, "scene", None)
         if partial:

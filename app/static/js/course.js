@@ -187,7 +187,10 @@
       pending = false;
       const mySeq = ++seq;
       const t0 = performance.now();
-      const body = { values: controlValues(form), params, page: pageId, seq: mySeq };
+      const lessonSlug = (document.querySelector("article.lesson") || {}).dataset;
+      const body = { values: controlValues(form), page: pageId, seq: mySeq };
+      if (lessonSlug && lessonSlug.lesson) { body.lesson = lessonSlug.lesson; body.instance = inst; }
+      else body.params = params;
       let url = `/api/widgets/${encodeURIComponent(name)}`;
       let es = null;
       if (el.dataset.long === "true") {
