@@ -91,3 +91,24 @@ def test_seed_example_route(client):
     out = client.get("/api/stability/seed-example").json()
     assert out["A_z8"] == se.A_Z8_PRINTED.tolist()
     np.testing.assert_allclose(out["laws"][0]["V0_implied"][:2], [2.055, 0.6507], rtol=2e-3)
+
+
+@pytest.mark.parametrize(
+    "body,word",
+    [
+        ({"composite_poles": [1, -1, -2, -3, -4]}, "negative real parts"),
+        ({"composite_poles": [-1, -1, -1, -1, -1]}, "pole placement"),
+        ({"d1": [1, 0, 0]}, "seed"),
+        ({"deviations": [[0.1, 0.2]] + [0.1] * 6 + [[0.01, 0.07]]}, "first seven"),
+        ({"deviations": [0.1] * 8}, "eighth"),
+    ],
+)
+def test_analyse_refuses_with_a_sentence(client, body, word):
+    r = client.post("/api/stability/analyse", json={"samples": 0, **body})
+    assert r.status_code == 422 and word in r.json()["detail"]
+
+
+def test_aggregation_overflow_is_422(client):
+    r = client.post("/api/stability/aggregation",
+                    json={"G": [[-1e308, 1e308], [1e308, -1e308]], "V0": [1e308, 1e308]})
+    assert r.status_code == 422 and "overflow" in r.json()["detail"]

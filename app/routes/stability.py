@@ -108,8 +108,8 @@ class AnalyseIn(Strict):
         description="allowed deviations (rad): seven numbers, then [q2, q4] for the composite")
     input_limit: Optional[Finite] = Field(default=None, description="|Δu| bound (V), eq. 27.83")
     k_zmp: Finite = Field(default=0.5)
-    d1: Optional[Vec3] = None
-    d2: Optional[Vec2] = None
+    d1: Optional[Vec3] = Field(default=None, description="D1 of the composite (decomposition 'seed' only)")
+    d2: Optional[Vec2] = Field(default=None, description="D2 of the composite (decomposition 'seed' only)")
     decomposition: Literal["loaded", "seed"] = "loaded"
     samples: int = Field(default=200, ge=0, le=5000)
     seed: int = Field(default=0, ge=0)

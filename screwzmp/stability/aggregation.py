@@ -150,7 +150,10 @@ def aggregation_test(G, V0) -> AggregationResult:
             i=int(i),
             j=int(j),
         )
-    GV0 = G @ V0
+    with np.errstate(over="ignore", invalid="ignore"):
+        GV0 = G @ V0
+    if not np.all(np.isfinite(GV0)):
+        raise InvalidInputError("G·V_o overflows: the numbers of G and V_o are too large")
     beta = -GV0 / V0
     rate = float(beta.min())
     failing = tuple(int(i) + 1 for i in np.flatnonzero(GV0 >= 0))

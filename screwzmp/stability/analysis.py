@@ -267,7 +267,13 @@ def _check_deviations(deviations):
             got=len(devs),
         )
     try:
-        out = [float(d) for d in devs[:7]] + [tuple(float(x) for x in devs[7])]
+        out = [float(d) for d in devs[:7]]
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            "the first seven allowed deviations (S1..S7) are single angles in radians"
+        ) from None
+    try:
+        out.append(tuple(float(x) for x in devs[7]))
     except (TypeError, ValueError):
         raise InvalidInputError(
             "the eighth allowed deviation is a pair (unpowered q2, ankle q4) in radians"
@@ -310,7 +316,8 @@ def analyse(
     (``Δu = -kᵀΔx``); ``deviations`` the allowed angle deviations (seven numbers, then a pair for
     the composite; default the seed's list); ``input_limit`` an optional |Δu| bound (V) for every
     actuator (eq. 27.83); ``k_zmp`` the ZMP feedback gain (eq. 27.45); ``d1``, ``d2`` the
-    composite's coupling vectors (default: locked-rest linearisation); ``decomposition``
+    composite's coupling vectors for the ``"seed"`` decomposition (default: the locked-rest
+    linearisation); ``decomposition``
     ``"loaded"`` or ``"seed"`` (module text, step 5); ``samples`` states sampled in X̃ for the
     nonlinear part of ξ; ``progress(fraction, message)``.
 
@@ -340,6 +347,10 @@ def analyse(
     if input_limit is not None:
         input_limit = _positive("input_limit", input_limit)
     devs = _check_deviations(deviations)
+    if decomposition == "loaded" and (d1 is not None or d2 is not None):
+        raise InvalidInputError(
+            "D1 and D2 shape the composite model of the 'seed' decomposition; the 'loaded' one "
+            "uses the exact locked-rest linearisation: pass decomposition='seed' with them")
 
     report(progress, 0.0, "building the mechanism")
     if biped is None:

@@ -73,12 +73,13 @@ def place_gains(A, b, poles) -> np.ndarray:
     poles = np.asarray(poles)
     if poles.shape != (A.shape[0],):
         raise InvalidInputError(
-            f"give one pole per state ({A.shape[0]})", poles=np.asarray(poles).tolist()
+            f"give one pole per state ({A.shape[0]})", count=int(poles.size)
         )
     if np.any(np.real(poles) >= 0):
         raise InvalidInputError(
             "the poles must have negative real parts for an exponentially stable loop",
-            poles=[complex(p) for p in poles.tolist()],
+            poles_real=np.real(poles).tolist(),
+            poles_imag=np.imag(poles).tolist(),
         )
     try:
         res = place_poles(A, np.asarray(b, dtype=float).reshape(-1, 1), poles)
