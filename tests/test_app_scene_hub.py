@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import threading
 import time
 import uuid
@@ -199,7 +200,10 @@ def test_slow_connection_is_closed_for_a_fresh_replay():
         items = [conn.queue.get_nowait() for _ in range(conn.queue.qsize())]
         return conn.closed, items
 
-    closed, items = asyncio.run(run())
+    # Run the coroutine in its own thread: Playwright's sync API (session-scoped browser
+    # fixture) may already own a running event loop in the main thread.
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        closed, items = pool.submit(asyncio.run, run()).result(timeout=30)
     assert closed and items == [b"a", b"b", None]
 
 
