@@ -22,6 +22,7 @@ symbolically (``simplify(a - b) == 0``), and :func:`diagnose` recognises the usu
 from __future__ import annotations
 
 import ast
+import cmath
 import math
 import random
 import re
@@ -38,6 +39,7 @@ MAX_LENGTH = 400
 MAX_NODES = 200
 MAX_EXPONENT = 12
 MAX_NUMBER = 1e12
+MAX_SIMPLIFY_OPS = 60  # larger differences are judged by the numeric test alone
 
 _FUNCTIONS = {
     "sin": sp.sin,
@@ -95,7 +97,12 @@ def parse_formula(text: str, variables: Iterable[str]) -> sp.Expr:
         hint = ""
         if re.search(r"\d[A-Za-z(]|\)[A-Za-z0-9(]", src):
             hint = " (write products with *, e.g. 2*x rather than 2x)"
-        raise FormulaError(f"could not read the formula near column {exc.offset}{hint}") from None
+        where = ""
+        if exc.offset and 0 < exc.offset <= len(src):
+            where = f" near “{src[max(0, exc.offset - 6):exc.offset + 4]}”"
+        elif src.rstrip()[-1:] in "+-*/^(":
+            where = ": it ends in the middle of an operation"
+        raise FormulaError(f"could not read the formula{where}{hint}") from None
     if sum(1 for _ in ast.walk(tree)) > MAX_NODES:
         raise FormulaError("the formula is too long")
     return _Builder(syms).build(tree.body)
@@ -193,10 +200,55 @@ def _sample_points(
     return pts
 
 
+_CMATH = {
+    sp.sin: cmath.sin, sp.cos: cmath.cos, sp.tan: cmath.tan, sp.asin: cmath.asin,
+    sp.acos: cmath.acos, sp.atan: cmath.atan, sp.sinh: cmath.sinh, sp.cosh: cmath.cosh,
+    sp.tanh: cmath.tanh, sp.exp: cmath.exp, sp.log: cmath.log,
+}
+
+
+def _fnum(expr: sp.Basic, pt: dict) -> complex:
+    """Evaluate ``expr`` at ``pt`` in double precision (complex), walking the sympy tree.
+
+    Deliberately not ``evalf``: arbitrary precision would happily try ``exp(exp(exp(exp(exp(x)))))``
+    for minutes; doubles overflow at once (OverflowError), which makes the point unusable.
+    """
+    if expr.is_Symbol:
+        return complex(pt[expr])
+    if expr.is_Number or expr in (sp.pi, sp.E):
+        return complex(float(expr))
+    args = expr.args
+    if expr.is_Add:
+        return sum((_fnum(a, pt) for a in args), 0j)
+    if expr.is_Mul:
+        out = 1 + 0j
+        for a in args:
+            out *= _fnum(a, pt)
+        return out
+    if expr.is_Pow:
+        base, ex = _fnum(args[0], pt), _fnum(args[1], pt)
+        if base == 0 and ex.real < 0:
+            raise ZeroDivisionError
+        if ex.imag == 0 and ex.real == int(ex.real) and abs(ex.real) <= 64:
+            return base ** int(ex.real)
+        return base**ex
+    if isinstance(expr, sp.Abs):
+        return complex(abs(_fnum(args[0], pt)))
+    if isinstance(expr, sp.atan2):
+        y, x = _fnum(args[0], pt), _fnum(args[1], pt)
+        if abs(y.imag) > 1e-12 or abs(x.imag) > 1e-12:
+            raise ValueError("atan2 of complex numbers")
+        return complex(math.atan2(y.real, x.real))
+    fn = _CMATH.get(expr.func)
+    if fn is not None and len(args) == 1:
+        return fn(_fnum(args[0], pt))
+    raise TypeError(f"cannot evaluate {expr.func}")
+
+
 def _value(expr: sp.Expr, pt: dict) -> complex | None:
     try:
-        v = complex(expr.evalf(subs=pt, n=30))
-    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+        v = _fnum(expr, pt)
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError, KeyError):
         return None
     if not (math.isfinite(v.real) and math.isfinite(v.imag)):
         return None
@@ -226,15 +278,17 @@ def equivalent(
     """Are two expressions equal as functions of the variables?
 
     Decided at 12 random points (each variable uniform in ±[0.4, 2.5], or in its ``domain``
-    interval) with relative tolerance 1e-7; at least 4 points must be comparable (both real and
-    finite). The symbolic test ``simplify(given - expected) == 0`` is reported alongside.
+    interval), evaluated in double precision, with relative tolerance 1e-7; at least 4 points
+    must be comparable (both real and finite). The symbolic test ``simplify(given - expected)
+    == 0`` is reported alongside (skipped for differences of more than ``MAX_SIMPLIFY_OPS``
+    operations, which could take simplify a long time).
     """
     domain = dict(domain or {})
     symbols = sorted(given.free_symbols | expected.free_symbols, key=lambda s: s.name)
     pairs = _numeric_pairs(given, expected, symbols, domain)
     numeric_equal = len(pairs) >= 4 and all(_close(x, y) for x, y in pairs)
     symbolic = False
-    if numeric_equal:
+    if numeric_equal and sp.count_ops(given - expected) <= MAX_SIMPLIFY_OPS:
         try:
             symbolic = sp.simplify(given - expected) == 0
         except Exception:  # pragma: no cover - simplify can fail on odd input

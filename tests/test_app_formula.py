@@ -149,3 +149,19 @@ def test_algebraic_identities_hold(a, b):
     assert equivalent((A + B) ** 2, A**2 + 2 * A * B + B**2).equal
     if not equivalent(A, sp.Integer(0)).equal:
         assert not equivalent(A + B, B + A + 1).equal
+
+
+def test_hostile_but_valid_formulas_are_answered_fast():
+    """Numbers are compared in double precision: an exponential tower overflows at once instead
+    of keeping the server busy (arbitrary precision would take minutes)."""
+    import time
+
+    from app.exercises import exercise_from_spec
+
+    e = exercise_from_spec("e", dict(kind="formula", prompt="p", answer="m_x/f_z", variables=V[:6]), "t")
+    for text in ["exp(exp(exp(exp(exp(f_x)))))", "exp(exp(exp(exp(exp(f_x)))))*0 + m_x/f_z",
+                 "(f_x+f_y+f_z+m_x+m_y+m_z)^12 - (f_x+f_y+f_z+m_x+m_y+m_z)^12 + m_x/f_z",
+                 "m_x/f_z*" + "*".join(["(sin(f_y)^2+cos(f_y)^2)"] * 8), "m_x/f_z*"]:
+        t0 = time.perf_counter()
+        e.check(text)
+        assert time.perf_counter() - t0 < 3.0, text
