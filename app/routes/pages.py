@@ -48,7 +48,8 @@ def index() -> str:
 formula to memorise but a point you can <em>construct</em>. Every lesson has 3D views you can
 move, plots, exercises that check your answers, and the same computation in Python and over the
 REST API.</p>
-<p class="progress-note">Your progress is kept in this browser only.</p>
+<p class="progress-note">Your progress is kept in this browser only.<button type="button"
+id="reset-progress" hidden>forget my progress</button></p>
 </section>
 <ol class="lesson-list">{''.join(items)}</ol>"""
     return page("Lessons", body, scripts=("/static/js/course.js",), body_class="index")

@@ -399,6 +399,15 @@
 
   function initIndex() {
     const progress = loadProgress();
+    const reset = document.getElementById("reset-progress");
+    if (reset) {
+      reset.hidden = Object.keys(progress).length === 0;
+      reset.addEventListener("click", () => {
+        if (!confirm("Forget which exercises you have done?")) return;
+        localStorage.removeItem(STORE);
+        location.reload();
+      });
+    }
     document.querySelectorAll(".lesson-card").forEach((card) => {
       const total = Number(card.dataset.exercises || 0);
       const done = Object.keys(progress[card.dataset.lesson] || {}).length;
