@@ -26,6 +26,10 @@ def test_widget_is_long_and_agrees_with_the_library():
     assert np.allclose(nums["trunk_now"], np.rad2deg(r.q[k, 8:10]))
     assert nums["zmp_err_semi"] < 1.0  # mm
     assert nums["cmp_prev"][1] > nums["cmp_semi"][1]
+    assert nums["cmp_prev"][1] < 20 < nums["cmp_plain"][1]  # mm: one correction, then none
+    assert "correction" in out.message
+    plain = _numbers(W.update(W.validate({"law": "II", "time": 0.4, "passes": "0"}, {}), {}))
+    assert np.allclose(plain["cmp_prev"], plain["cmp_plain"]) and plain["cmp_prev"][1] > 50
     assert len(out.plots) == 3 and out.scene and out.legend
 
 

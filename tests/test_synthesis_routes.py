@@ -65,4 +65,14 @@ def test_both_methods_compared_the_same_way(client):
     assert np.asarray(d["preview"]["q"]).shape == (76, 14)
     c = d["comparison"]
     assert c["semi_inverse"]["samples"] == c["preview_control"]["samples"]
-    assert c["semi_inverse"]["max"] < 1e-3 < c["preview_control"]["max"]
+    assert c["semi_inverse"]["max"] < 1e-3 < c["preview_control"]["max"] < 0.04
+    assert c["preview_control"]["rms"] < 0.02 and len(d["preview"]["passes"]) == 2
+
+
+def test_preview_corrections(client):
+    r = client.post("/api/synthesis", json={"zmp_law": "I", "method": "preview", "preview_corrections": 0})
+    assert r.status_code == 200, r.text
+    d = r.json()
+    assert d["corrections"] == 0 and d["realise"] == "legs" and d["passes"][0]["rms"] > 0.05
+    r = client.post("/api/synthesis", json={"zmp_law": "I", "method": "preview", "preview_corrections": 9})
+    assert r.status_code == 422 and "corrections" in r.json()["detail"]

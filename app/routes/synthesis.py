@@ -6,7 +6,8 @@
   ``{"t" [N], "q", "v", "a" [N][n], "zmp_reference" [N][3], "zmp" [N][3] (full multibody),
   "torques" [N][n], "vertical_reaction", "friction_demand", "repeatability", ...}`` in the seed's
   joint numbering, radians. ``method="both"`` adds ``"preview"`` (Kajita's preview control on
-  the same model, step and law) and ``"comparison"`` (both measured the same way). Progress and
+  the same model, step and law, realised by the legs; ``"preview_corrections"`` 0-5 passes of
+  the two-stage correction, default 1) and ``"comparison"`` (both measured the same way). Progress and
   cancellation: ``?job=ID`` with ``/api/jobs/ID/events`` and ``DELETE /api/jobs/ID``.
 * ``POST /api/double-support`` — ``{"zmp": [x, y], "force": [Tx, Ty, Rz], "foot_a": {...},
   "foot_b": {...}, "mu"}`` → R_a, R_b, T_a, T_b, the feet's pressure centres (eqs. 27.20-27.26);
@@ -51,6 +52,9 @@ class SynthesisIn(Strict):
     rate: Finite = Field(default=100.0, description="output samples per second")
     swing_foot: Literal["human", "flat"] = "human"
     method: Literal["semi-inverse", "preview", "both"] = "semi-inverse"
+    preview_corrections: int = Field(
+        default=1, description="preview control: passes of Kajita's two-stage correction by the "
+        "multibody ZMP error (0 = the plain cart-table plan; 0-5)")
 
 
 class FootIn(Strict):
@@ -85,8 +89,9 @@ def _run(body: SynthesisIn, progress=None) -> dict:
     law = _law(body.zmp_law)
     kw = dict(step_length=body.step_length, half_step=body.half_step_duration, rate=body.rate,
               swing_foot=body.swing_foot)
+    pkw = dict(kw, corrections=body.preview_corrections)
     if body.method == "preview":
-        return preview_synthesize(biped, law, progress=progress, **kw).to_dict()
+        return preview_synthesize(biped, law, progress=progress, **pkw).to_dict()
     if body.method == "semi-inverse":
         return synthesize(biped, law, progress=progress, **kw).to_dict()
 
@@ -96,7 +101,7 @@ def _run(body: SynthesisIn, progress=None) -> dict:
         return lambda f, m: progress(lo + (hi - lo) * f, m)
 
     semi = synthesize(biped, law, progress=part(0.0, 0.7), **kw)
-    prev = preview_synthesize(biped, law, progress=part(0.7, 0.99), **kw)
+    prev = preview_synthesize(biped, law, progress=part(0.7, 0.99), **pkw)
     out = semi.to_dict()
     out["preview"] = prev.to_dict()
     out["comparison"] = compare(semi, prev)

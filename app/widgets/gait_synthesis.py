@@ -5,13 +5,16 @@ The learner picks a ZMP law of Fig. 27.16, the step length S and the half-step d
 :func:`screwzmp.synthesis.synthesize` walks the legs along the human synergy and solves the
 trunk joints q9, q10 so that the ZMP follows the law, with the repeatability conditions (27.19);
 :func:`screwzmp.synthesis.preview.preview_synthesize` plans the centre of mass by Kajita's
-preview control for the same law and places it with the same trunk.
+preview control for the same law and realises it by the legs (whole-body inverse kinematics:
+the same feet, pelvis and trunk upright, bent knees, the CoM at the cart height; the trunk's
+frontal joint q10 carries the CoM sideways), with 0, 1 or 3 passes of the two-stage correction.
 
 3D view: the semi-inverse figure (left) and the preview-control figure (right, 1.6 m further
 along x when shown), each over its stance sole (green), at time t; the prescribed ZMP (grey), the
 ZMP each motion really produces (blue inside the sole, pink outside; full multibody dynamics)
 and its trace over the half-step. Plots: q9 and q10 (degrees) for both methods; the ZMP's x
-against the law; its y. Numbers: both ZMP errors measured the same way (away from the jumps).
+against the law; its y. Numbers: both ZMP errors measured the same way (away from the jumps),
+for preview control also that of the plain cart-table plan (no correction).
 
 params: none. A new law / S / T/2 computes both (≈ 1 s, with progress); the time slider reuses
 them.
@@ -39,7 +42,14 @@ def controls(params: dict) -> list:
         select("law", "ZMP law (Fig. 27.16)", laws, "I", group="the gait"),
         slider("step", "step length $S$", 0.4, 0.7, 0.6, step=0.05, unit="m", group="the gait"),
         slider("half", "half-step $T/2$", 0.6, 0.9, 0.75, step=0.05, unit="s", group="the gait"),
+        select("passes", "preview control: two-stage corrections", _PASSES, "1", group="the gait",
+               help="passes that subtract the ZMP error of the full multibody dynamics from the "
+                    "previewed reference and plan again (Kajita et al. 2003: one)"),
     ]
+
+
+_PASSES = [("0", "none: the plain cart-table plan"), ("1", "one (Kajita et al. 2003)"),
+           ("3", "three")]
 
 
 def presets(params: dict) -> list:
@@ -54,19 +64,22 @@ def presets(params: dict) -> list:
 _CACHE: dict = {}
 
 
-def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float = 0.0, hi: float = 1.0):
-    """The synthesis of (law, S, T/2) by ``kind`` ("semi" or "prev"), computed once (the library
-    reports its progress into [lo, hi] of the page's bar) and kept for the time slider."""
+def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float = 0.0, hi: float = 1.0,
+            passes: int = 1):
+    """The synthesis of (law, S, T/2) by ``kind`` ("semi" or "prev", the latter with ``passes``
+    two-stage corrections), computed once (the library reports its progress into [lo, hi] of
+    the page's bar) and kept for the time slider."""
     from screwzmp.synthesis import synthesize
     from screwzmp.synthesis.preview import preview_synthesize
 
-    key = (kind, law, S, T2)
+    key = (kind, law, S, T2, passes if kind == "prev" else None)
     if key not in _CACHE:
         cb = None if progress is None else (lambda f, m: progress(lo + (hi - lo) * f, m))
+        kw = {} if kind == "semi" else {"corrections": passes}
         fn = synthesize if kind == "semi" else preview_synthesize
         if len(_CACHE) > 32:
             _CACHE.clear()
-        _CACHE[key] = fn(None, law, step_length=S, half_step=T2, progress=cb)
+        _CACHE[key] = fn(None, law, step_length=S, half_step=T2, progress=cb, **kw)
     return _CACHE[key]
 
 
@@ -145,7 +158,7 @@ def update(values: dict, params: dict, progress=None) -> Output:
     prev = None
     if values["preview"]:
         report(progress, 0.75, "preview control of the same law")
-        prev = _cached("prev", law, S, T2, progress, 0.75, 0.95)
+        prev = _cached("prev", law, S, T2, progress, 0.75, 0.95, passes=int(values.get("passes", "1")))
     report(progress, 0.95, "drawing")
     b = load_biped("vukobratovic14")
     t = min(values["time"], T2)
@@ -182,9 +195,17 @@ def update(values: dict, params: dict, progress=None) -> Output:
                    [1000 * c["semi_inverse"]["max"], 1000 * c["semi_inverse"]["rms"]], "mm", 4),
             Number("cmp_prev", "preview control: ZMP error away from jumps, max / RMS",
                    [1000 * c["preview_control"]["max"], 1000 * c["preview_control"]["rms"]], "mm", 0),
+            Number("cmp_plain", "preview control, plain cart-table plan (no correction): max / RMS",
+                   [1000 * prev.passes[0]["max"], 1000 * prev.passes[0]["rms"]], "mm", 0),
+            Number("prev_q10", "preview control: q10 from / to (q9 stays 0)",
+                   np.rad2deg([prev.q[:, 9].min(), prev.q[:, 9].max()]), "deg", 1),
         ]
-        msg += (f" Preview control (cart-table model) misses it by {100 * c['preview_control']['rms']:.0f} cm "
-                "RMS: it ignores the legs' and trunk's angular momentum and the vertical motion.")
+        n = prev.corrections
+        msg += (f" Preview control, realised by the legs (trunk upright, knees bent, CoM at "
+                f"{prev.zc:.2f} m), misses it by {1000 * c['preview_control']['rms']:.0f} mm RMS "
+                f"after {n} correction{'' if n == 1 else 's'}; the plain cart-table plan by "
+                f"{100 * prev.passes[0]['rms']:.0f} cm: the cart has no angular momentum, the "
+                "swinging leg and the leaning trunk do.")
     legend = [
         LegendItem(css(COLORS["support"]), "the stance sole"),
         LegendItem("#777777", "the prescribed ZMP (the law)"),
