@@ -49,5 +49,6 @@ def main() -> list[dict]:
          "note": f"seconds; = {t_syn / t_rnea:.0f} bare pin.rnea calls of the 14-link model "
                  f"({t_rnea * 1e6:.1f} µs each, same run)"},
         {"name": "preview-control half-step (law V, 100 samples/s)", "value": round(t_prev, 3),
-         "target": None, "ok": True, "note": "seconds, informative (8 half-steps previewed, one realised)"},
+         "target": None, "ok": True, "note": "seconds, informative (8 half-steps previewed twice: plain and one two-stage "
+                 "correction; each plan realised by whole-body IK and checked by the multibody ZMP)"},
     ]
