@@ -19,7 +19,8 @@ Baseline in the same run: ``GET /api/health`` under the same paced load; the rat
 p95(zmp)/p95(health) says what the ZMP route costs beyond the framework.
 
 Environment: ``SCREWZMP_BENCH_SECONDS`` (30), ``SCREWZMP_BENCH_RATE`` (10 per client),
-``SCREWZMP_BENCH_CLIENTS`` (50). The notes record the machine's load average before and after,
+``SCREWZMP_BENCH_CLIENTS`` (50), ``SCREWZMP_BENCH_HTTP=h11`` (force uvicorn's pure-Python
+HTTP parser and asyncio loop, for comparison). The notes record the machine's load average before and after,
 and which HTTP parser / event loop uvicorn used (httptools and uvloop when installed).
 """
 
@@ -152,15 +153,20 @@ def main() -> list[dict]:
     clients = int(os.environ.get("SCREWZMP_BENCH_CLIENTS", "50"))
     port = _free_port()
     load_before = os.getloadavg()[0]
-    try:
-        import httptools  # noqa: F401
-        import uvloop  # noqa: F401
-        stack = "uvicorn with httptools + uvloop"
-    except ImportError:
-        stack = "uvicorn with h11 + asyncio"
+    extra = []
+    if os.environ.get("SCREWZMP_BENCH_HTTP") == "h11":  # compare with the pure-Python stack
+        extra = ["--http", "h11", "--loop", "asyncio"]
+        stack = "uvicorn with h11 + asyncio (forced)"
+    else:
+        try:
+            import httptools  # noqa: F401
+            import uvloop  # noqa: F401
+            stack = "uvicorn with httptools + uvloop"
+        except ImportError:
+            stack = "uvicorn with h11 + asyncio"
     server = subprocess.Popen(
         [sys.executable, "-m", "uvicorn", "app.main:app", "--host", "127.0.0.1", "--port", str(port),
-         "--log-level", "warning", "--no-access-log"],
+         "--log-level", "warning", "--no-access-log", *extra],
         cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
     )
     try:
