@@ -60,7 +60,7 @@ def presets(params: dict) -> list:
         ("pure_force", "a pure force (m ⟂ f, λ = 0)", dict(base, mz=0.0)),
         ("pure_moment", "a pure moment (f = 0, λ = ∞)", dict(base, fz=0.0, mx=0.0, mz=2.0)),
         ("limit_parallel", "limit s → 0 with m ∥ f: the axis stays", dict(base, mx=0.0, mz=1.2, s=0.2)),
-        ("limit_skew", "limit s → 0 with m ⟂ f: the axis runs away", dict(base, mx=1.0, mz=1.2, s=0.5)),
+        ("limit_skew", "limit s → 0 with m not ∥ f: the axis runs away", dict(base, mx=1.0, mz=1.2, s=0.5)),
     ]
 
 
