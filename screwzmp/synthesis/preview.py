@@ -350,11 +350,13 @@ def _realise_legs(biped, Qs, Vs, As, com, zc):
     drift (pinocchio, zero joint acceleration) — no numerical differentiation, so the multibody
     ZMP sees exactly the planned CoM acceleration."""
     m, d = biped.model, biped.data
-    fs = biped._frame_ids["swing_sole"]
-    cols = np.arange(2, 10)
+    fs = m.getFrameId("swing_sole")
+    cols = np.array([biped.index(r) for r in ("stance_ankle", "stance_knee", "stance_hip", "swing_hip",
+                                               "swing_knee", "swing_ankle", "trunk_sagittal",
+                                               "trunk_frontal")])
     i_knees = [biped.index("stance_knee"), biped.index("swing_knee")]
     lin = np.zeros((2, biped.n))
-    lin[0, [2, 3, 4]] = 1.0  # pelvis pitch (upright: q3 + q4 + q5 = 0)
+    lin[0, cols[:3]] = 1.0  # pelvis pitch (upright: q3 + q4 + q5 = 0)
     lin[1, biped.index("trunk_sagittal")] = 1.0  # trunk upright on the pelvis
     N = Qs.shape[0]
     # the swing sole's target placement, velocity and classical acceleration (world axes)
