@@ -206,3 +206,32 @@ def test_index_in_browser(page):
         assert card.locator(".goals li").count() == len(lesson.goals)
     screenshot(page, "index")
     assert page.console_errors == []
+
+
+def test_two_lesson_pages_keep_separate_scenes(browser, live_server):
+    """The same lesson in two tabs: moving a control in one changes only that tab's scene."""
+    ctx = browser.new_context(viewport={"width": 1280, "height": 900}, base_url=live_server)
+    try:
+        a, b = ctx.new_page(), ctx.new_page()
+        slug = IDS[0]
+        lesson = _lesson(slug)
+        wid = next(iter(lesson.widgets))
+        for pg in (a, b):
+            pg.goto(f"/lessons/{slug}")
+            _wait_updated(pg, wid, 1)
+            pg.wait_for_function(
+                "(id) => { const v = document.getElementById('widget-' + id)._view; return v && v.applied > 0; }",
+                arg=wid, timeout=20000)
+        ids = [pg.evaluate("(id) => document.getElementById('widget-' + id).dataset.page", wid) for pg in (a, b)]
+        assert ids[0] != ids[1]
+        b.wait_for_timeout(500)
+        applied_b = b.evaluate("(id) => document.getElementById('widget-' + id)._view.applied", wid)
+        before_b = _pixels(b.locator(f"#widget-{wid} .scene canvas").first.screenshot())
+        _move_first_slider(a, wid)
+        _wait_updated(a, wid, 2)
+        a.wait_for_timeout(800)
+        assert b.evaluate("(id) => document.getElementById('widget-' + id)._view.applied", wid) == applied_b
+        after_b = _pixels(b.locator(f"#widget-{wid} .scene canvas").first.screenshot())
+        assert float(np.mean(np.abs(after_b - before_b).sum(axis=2) > 30)) < 0.0005
+    finally:
+        ctx.close()
