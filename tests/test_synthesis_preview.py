@@ -5,7 +5,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from screwzmp.errors import InvalidInputError
+from screwzmp.errors import InvalidInputError, SolverError
 from screwzmp.models import load_biped
 from screwzmp.synthesis import synthesize
 from screwzmp.synthesis.preview import compare, preview_controller, preview_synthesize, zmp_tracking_error
@@ -153,3 +153,10 @@ def test_bad_inputs():
             preview_synthesize(None, "I", corrections=bad)
     with pytest.raises(InvalidInputError, match="com_height"):
         preview_synthesize(None, "I", com_height=1.2)
+
+
+def test_refuses_a_plan_the_legs_cannot_reach():
+    """A long, slow step: the CoM lingers over the stance foot while the rear foot is still down
+    far behind; the leg would have to stretch, and the library says so instead of answering."""
+    with pytest.raises(SolverError, match="legs cannot carry"):
+        preview_synthesize(None, "I", step_length=0.7, half_step=2.0, corrections=0)

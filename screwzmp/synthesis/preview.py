@@ -393,7 +393,8 @@ def _realise_legs(biped, Qs, Vs, As, com, zc):
             q[i_knees] = np.abs(q[i_knees])
         raise SolverError("the legs cannot carry the planned centre of mass here (inverse "
                           "kinematics did not converge: a leg would have to stretch beyond its "
-                          "length)", time_index=where, residual=float(np.max(np.abs(e))))
+                          "length); try a shorter step or a lower com_height",
+                          time_index=where, residual=float(np.max(np.abs(e))))
 
     Q, V, A = Qs.copy(), Vs.copy(), As.copy()
     Q[:, 8:] = V[:, 8:] = A[:, 8:] = 0.0
@@ -408,6 +409,9 @@ def _realise_legs(biped, Qs, Vs, As, com, zc):
         q = solve(q, np.array([com[k, 0, 0], com[k, 1, 0], zc]), S_pose[k], k)
         qp = biped.to_pin(q)
         _, J = jac(qp)
+        if np.linalg.cond(J) > 1e8:
+            raise SolverError("the legs cannot carry the planned centre of mass here (a leg is "
+                              "stretched straight: its Jacobian is singular)", time_index=k)
         v = np.zeros(biped.n)
         v[cols] = np.linalg.solve(J, np.concatenate([S_vel[k][rows], com[k, :, 1], [0.0, 0.0, 0.0]]))
         vp = biped.to_pin(v)
