@@ -1,8 +1,10 @@
 """JSON responses that understand numpy and never emit NaN.
 
-Routes may return numpy arrays and scalars; they become lists and numbers. A non-finite float
-(NaN, ±inf) has no JSON spelling: it becomes ``null``, so that a response never fails to
-serialise (which would be a 500).
+FastAPI runs a route's plain return value through ``jsonable_encoder``, which does not know
+numpy: a route that computes with numpy returns ``NumpyJSONResponse(content)`` (or
+``to_jsonable(...)``). Arrays and numpy scalars become lists and numbers; a non-finite float
+(NaN, ±inf) has no JSON spelling and becomes ``null``, so a response never fails to serialise
+(which would be a 500). The app also uses this class for its error answers.
 """
 
 from __future__ import annotations
