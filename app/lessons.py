@@ -245,14 +245,18 @@ def _slider_text(value: float, step: float | None) -> str:
     return f"{round(value, dec):g}"
 
 
+_LONG_LABEL = 12  # characters of label text (math counted as written) beyond which it gets its own line
+
+
 def _render_control(c) -> str:
     label = render_inline(c.label)
     cid = escape(c.id)
+    long = " long" if len(re.sub(r"[$\\{}_^]", "", c.label)) > _LONG_LABEL else ""
     help_html = f'<span class="control-help">{render_inline(c.help)}</span>' if c.help else ""
     if c.kind == "slider":
         unit = f'<span class="unit">{escape(c.unit)}</span>' if c.unit else ""
         return (
-            f'<label class="control slider" data-control="{cid}"><span class="control-label">{label}</span>'
+            f'<label class="control slider{long}" data-control="{cid}"><span class="control-label">{label}</span>'
             f'<input type="range" name="{cid}" min="{c.min}" max="{c.max}" step="{c.step}" value="{c.value}">'
             f'<output>{_slider_text(c.value, c.step)}</output>{unit}{help_html}</label>'
         )
@@ -262,7 +266,7 @@ def _render_control(c) -> str:
             for v, l in c.options
         )
         return (
-            f'<label class="control select" data-control="{cid}"><span class="control-label">{label}</span>'
+            f'<label class="control select{long}" data-control="{cid}"><span class="control-label">{label}</span>'
             f'<select name="{cid}">{opts}</select>{help_html}</label>'
         )
     if c.kind == "steps":
