@@ -59,7 +59,8 @@ def test_three_sensors_are_the_cop_of_their_forces(ra, rb, rc):
         return
     z = three_sensor_zmp(ra, rb, rc)
     assert rel_close(z, center_of_pressure(HUMAN_LAYOUT.positions(), [ra, rb, rc]), 1e-12)
-    assert SOLE["x_min"] <= z[0] <= SOLE["x_max"] and SOLE["y_min"] <= z[1] <= SOLE["y_max"]
+    eps = 1e-12  # the heel sensor sits on the heel edge: allow rounding
+    assert SOLE["x_min"] - eps <= z[0] <= SOLE["x_max"] + eps and SOLE["y_min"] - eps <= z[1] <= SOLE["y_max"] + eps
 
 
 @S

@@ -55,7 +55,7 @@ def update(values: dict, params: dict) -> Output:
     cmds = ground_plane("ground", Plane.horizontal(), size=0.45, grid=0.05)
     cmds += support_polygon("sole", _sole())
     camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
-        [[-0.09, -0.06, 0.0], [0.17, 0.06, 0.0], [0.0, 0.0, 0.14]], direction=(0.9, -1.2, 0.9), margin=1.0)
+        [[-0.09, -0.06, 0.0], [0.2, 0.06, 0.0], [0.0, 0.0, 0.14]], direction=(0.9, -1.2, 0.9), margin=1.0)
     legend = [LegendItem(css(COLORS["support"]), "sole (0.24 m × 0.10 m)"),
               LegendItem(css(COLORS["zmp"]), "ZMP")]
     L = HUMAN_LAYOUT

@@ -25,7 +25,9 @@ seed; :data:`HUMAN_LAYOUT` is this library's one stated, human-like choice.
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import dataclass
+from importlib import resources
 from typing import Any
 
 import numpy as np
@@ -42,9 +44,19 @@ __all__ = [
     "three_sensor_deviation",
 ]
 
+def _sole() -> dict:
+    """The one stated sole (``screwzmp/data/models/sole.toml``, shared with the biped models)."""
+    with resources.files("screwzmp.data").joinpath("models/sole.toml").open("rb") as fh:
+        d = tomllib.load(fh)
+    length, width, heel = float(d["length"]), float(d["width"]), float(d["heel"])
+    return {"length": length, "width": width, "x_min": -heel, "x_max": length - heel,
+            "y_min": -width / 2, "y_max": width / 2}
+
+
 #: The sole this library assumes for a human-sized foot (metres, sole frame with origin at the
-#: nominal ZMP "0" below the ankle, x forward, y to the left): 0.24 m × 0.10 m.
-SOLE = {"length": 0.24, "width": 0.10, "x_min": -0.08, "x_max": 0.16, "y_min": -0.05, "y_max": 0.05}
+#: nominal ZMP "0" below the ankle, x forward, y to the left): 0.24 m × 0.10 m, the heel edge
+#: 0.06 m behind the origin — read from the same file as the bipeds' soles.
+SOLE = _sole()
 
 
 @dataclass(frozen=True)
@@ -61,8 +73,8 @@ class SensorLayout:
 
 
 #: The one human-like sensor layout used by default (seed 000 gives none): heel sensor 6 cm
-#: behind the ankle, two sensors under the metatarsal heads 12 cm in front of it, 4 cm either
-#: side of the foot's axis — inside :data:`SOLE`.
+#: behind the ankle (under the heel edge of :data:`SOLE`), two sensors under the metatarsal
+#: heads 12 cm in front of it, 4 cm either side of the foot's axis.
 HUMAN_LAYOUT = SensorLayout(d1=0.12, d2=0.06, s=0.04)
 
 
