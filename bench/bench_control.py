@@ -15,20 +15,16 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 
 from screwzmp.control import simulate_half_step
 from screwzmp.control import nominal as _nominal
 from screwzmp.control import simulation as _simulation
 
+from bench.timing import best_of
+
 
 def _best(fn, repeat: int = 5) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_of(fn, repeat)
 
 
 def main() -> list[dict]:

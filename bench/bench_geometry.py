@@ -10,24 +10,20 @@
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import construct_zmp_many, explicit_zmp, zmp_many
 
+from bench.timing import best_of
+
 N = 1_000_000
 N_LOOP = 3_000
 
 
 def _best(fn, repeat: int = 5) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_of(fn, repeat)
 
 
 def _data(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:

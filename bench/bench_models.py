@@ -10,7 +10,6 @@
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 import pinocchio as pin
@@ -18,16 +17,13 @@ import pinocchio as pin
 from screwzmp.models import load_biped
 from screwzmp.models.link_sum import gravito_inertial_wrench
 
+from bench.timing import best_of
+
 N = 1000
 
 
 def _best(fn, repeat: int = 7) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_of(fn, repeat)
 
 
 def trajectory(b, n: int = N, T: float = 0.75):

@@ -11,7 +11,6 @@
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 import pinocchio as pin
@@ -21,16 +20,13 @@ from screwzmp.stability import aggregation_test, analyse
 from screwzmp.stability import seed_example as se
 from screwzmp.stability.mechanism import SagittalMechanism
 
+from bench.timing import best_of
+
 N = 400
 
 
 def _best(fn, repeat: int = 5) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_of(fn, repeat)
 
 
 def main() -> list[dict]:

@@ -10,7 +10,6 @@
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 import pinocchio as pin
@@ -19,14 +18,11 @@ from screwzmp.models import load_biped
 from screwzmp.synthesis import synthesize
 from screwzmp.synthesis.preview import preview_synthesize
 
+from bench.timing import best_of
+
 
 def _best(fn, repeat: int = 3) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_of(fn, repeat)
 
 
 def main() -> list[dict]:
