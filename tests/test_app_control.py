@@ -62,3 +62,11 @@ def test_simulate_bad_parameters_answer_422_with_a_message(client, body):
     r = client.post("/api/control/simulate", json=body)
     assert r.status_code == 422
     assert isinstance(r.json()["detail"], str) and len(r.json()["detail"]) > 5
+
+
+def test_delete_stops_a_running_simulation(client, monkeypatch):
+    from tests.job_helpers import cancel_while_running
+
+    r, after, first = cancel_while_running(client, monkeypatch, "/api/control/simulate", {}, "ctl-del-1")
+    assert r.status_code == 422 and r.json()["error"] == "cancelled", r.text
+    assert after == [] and first < 0.1  # stopped at its first progress report

@@ -112,3 +112,12 @@ def test_aggregation_overflow_is_422(client):
     r = client.post("/api/stability/aggregation",
                     json={"G": [[-1e308, 1e308], [1e308, -1e308]], "V0": [1e308, 1e308]})
     assert r.status_code == 422 and "overflow" in r.json()["detail"]
+
+
+def test_delete_stops_a_running_analysis(client, monkeypatch):
+    from tests.job_helpers import cancel_while_running
+
+    r, after, first = cancel_while_running(client, monkeypatch, "/api/stability/analyse",
+                                           {"laws": [1, 2, 3], "samples": 20}, "stab-del-1")
+    assert r.status_code == 422 and r.json()["error"] == "cancelled", r.text
+    assert after == [] and first < 0.2

@@ -76,3 +76,12 @@ def test_preview_corrections(client):
     assert d["corrections"] == 0 and d["realise"] == "legs" and d["passes"][0]["rms"] > 0.05
     r = client.post("/api/synthesis", json={"zmp_law": "I", "method": "preview", "preview_corrections": 9})
     assert r.status_code == 422 and "corrections" in r.json()["detail"]
+
+
+def test_delete_stops_a_running_synthesis(client, monkeypatch):
+    from tests.job_helpers import cancel_while_running
+
+    r, after, first = cancel_while_running(client, monkeypatch, "/api/synthesis",
+                                           {"model": "vukobratovic14", "zmp_law": "II"}, "synth-del-1")
+    assert r.status_code == 422 and r.json()["error"] == "cancelled", r.text
+    assert after == [] and first < 1.0  # no further step ran after the DELETE
