@@ -22,6 +22,8 @@ def test_time_optimal_from_rest(client):
     ({"dq": 0.2, "omega": -1.0}, "Ω"),
     ({"dq": "x"}, "dq"),
     ({"dq": 0.1, "extra": 1}, "extra"),
+    ({"dq": 1e308, "dq_dot": 0.0, "omega": 1.0}, "overflows"),
+    ({"dq": 1.0, "dq_dot": 1e200, "omega": 1e-200}, "overflows"),
 ])
 def test_time_optimal_bad_input(client, body, word):
     r = client.post("/api/control/time-optimal", json=body)

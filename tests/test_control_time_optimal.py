@@ -137,3 +137,9 @@ def test_bad_input_is_refused_with_a_message():
         time_optimal_trajectory(np.nan, 0.0, 1.0)
     with pytest.raises(InvalidInputError):
         time_optimal_trajectory(0.1, 0.0, 1.0, n=1)
+
+
+@pytest.mark.parametrize("alpha, beta, omega", [(1.0, 1e200, 1e-200), (1e160, 0.0, 1e-160)])
+def test_overflowing_magnitudes_are_refused_not_returned_as_inf(alpha, beta, omega):
+    with pytest.raises(InvalidInputError, match="overflows"):
+        time_optimal_trajectory(alpha, beta, omega)

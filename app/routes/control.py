@@ -23,6 +23,7 @@ from pydantic import Field
 from app.jobs import run_with_job
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict
+from screwzmp.errors import InvalidInputError
 from screwzmp.control import (
     ACTUATED_JOINTS,
     simulate_half_step,
@@ -44,8 +45,14 @@ class TimeOptimalIn(Strict):
 def time_optimal(body: TimeOptimalIn):
     """The time-optimal return of the double integrator Δq̈ = u, |u| ≤ Ω (seed eqs. 27.32-27.33)."""
     tr = time_optimal_trajectory(body.dq, body.dq_dot, body.omega, n=body.n)
-    vmax = max(abs(body.dq_dot), float(np.sqrt(2 * body.omega * abs(body.dq))), 1e-3) * 1.2
-    v = np.linspace(-vmax, vmax, 101)
+    with np.errstate(over="ignore", invalid="ignore"):
+        vmax = max(abs(body.dq_dot), float(np.sqrt(2 * body.omega * abs(body.dq))), 1e-3) * 1.2
+        v = np.linspace(-vmax, vmax, 101)
+        curve = -v * np.abs(v) / (2.0 * body.omega)
+    if not (np.all(np.isfinite(v)) and np.all(np.isfinite(curve))):
+        raise InvalidInputError("the switching curve through (α, β) overflows floating point: "
+                                "use physical magnitudes", dq=body.dq, dq_dot=body.dq_dot,
+                                omega=body.omega)
     out = tr.as_dict()
     out["curve"] = {"dq": switching_curve(v, body.omega), "dq_dot": v}
     out["law"] = ("u = +Ω below the switching curve Δq = -Δq̇|Δq̇|/(2Ω) (and on its branch "

@@ -166,8 +166,13 @@ def time_optimal_trajectory(alpha: float, beta: float, omega: float, n: int = 20
     if not (isinstance(n, (int, np.integer)) and 2 <= n <= 100_000):
         raise InvalidInputError("the number of samples n must be an integer from 2 to 100000", n=n)
     sig = float(_side(a, b, om))
-    T = float(minimal_time(a, b, om))
-    ts = float(switch_time(a, b, om))
+    with np.errstate(over="ignore", invalid="ignore"):
+        T = float(minimal_time(a, b, om))
+        ts = float(switch_time(a, b, om))
+    if not (np.isfinite(T) and np.isfinite(ts)):
+        raise InvalidInputError(
+            "the return time T* overflows: (α, β) is too far from the origin for this Ω "
+            "(α/Ω or β²/Ω² exceeds floating point)", dq=a, dq_dot=b, omega=om)
     if t_end is None:
         t_end = T
     t_end = float(_finite("t_end", t_end))
@@ -177,17 +182,22 @@ def time_optimal_trajectory(alpha: float, beta: float, omega: float, n: int = 20
     u1, u2 = -sig * om, sig * om
     if bool(_on_curve(a, b, om)):
         u2 = u1  # already on the curve: one braking arc, no switch
-    # state at the switch
-    q_s = a + b * ts + 0.5 * u1 * ts**2
-    v_s = b + u1 * ts
-    t1 = np.minimum(t, ts)
-    t2 = np.clip(t - ts, 0.0, T - ts)
-    dq = np.where(t <= ts, a + b * t1 + 0.5 * u1 * t1**2, q_s + v_s * t2 + 0.5 * u2 * t2**2)
-    dq_dot = np.where(t <= ts, b + u1 * t1, v_s + u2 * t2)
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused just below
+        # state at the switch
+        q_s = a + b * ts + 0.5 * u1 * ts**2
+        v_s = b + u1 * ts
+        t1 = np.minimum(t, ts)
+        t2 = np.clip(t - ts, 0.0, T - ts)
+        dq = np.where(t <= ts, a + b * t1 + 0.5 * u1 * t1**2, q_s + v_s * t2 + 0.5 * u2 * t2**2)
+        dq_dot = np.where(t <= ts, b + u1 * t1, v_s + u2 * t2)
     u = np.where(t < ts, u1, np.where(t < T, u2, 0.0))
     done = t >= T
     dq = np.where(done, 0.0, dq)
     dq_dot = np.where(done, 0.0, dq_dot)
+    if not (np.all(np.isfinite(dq)) and np.all(np.isfinite(dq_dot))):
+        raise InvalidInputError(
+            "the trajectory from (α, β) overflows floating point: use physical magnitudes",
+            dq=a, dq_dot=b, omega=om)
     return TimeOptimalTrajectory(t, dq, dq_dot, u, ts, T, om)
 
 
