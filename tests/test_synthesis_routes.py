@@ -22,7 +22,7 @@ def test_synthesis_default_is_the_seed_example(client):
 def test_custom_law_and_progress_job(client):
     job = "synth-test-1"
     r = client.post(f"/api/synthesis?job={job}",
-                    json={"zmp_law": {"times": [0, 0.4], "dx": [0.0, 0.02]}, "rate": 50})
+                    json={"model": "vukobratovic14", "zmp_law": {"times": [0, 0.4], "dx": [0.0, 0.02]}, "rate": 50})
     assert r.status_code == 200, r.text
     assert len(r.json()["t"]) == 39  # 0, 0.02, …, 0.74 and the end T/2 = 0.75
     snap = client.get(f"/api/jobs/{job}").json()
@@ -32,16 +32,20 @@ def test_custom_law_and_progress_job(client):
 def test_cancel(client):
     job = "synth-cancel-1"
     registry.cancel(job)
-    r = client.post(f"/api/synthesis?job={job}", json={})
+    r = client.post(f"/api/synthesis?job={job}", json={"model": "vukobratovic14", "zmp_law": "I"})
     assert r.status_code == 422 and r.json()["error"] == "cancelled"
 
 
 def test_bad_parameters_422(client):
+    base = {"model": "vukobratovic14", "zmp_law": "I"}
     for body, word in (({"zmp_law": "VI"}, "zmp_law"), ({"step_length": 3}, "step_length"),
                        ({"zmp_law": {"times": [0, 0.2], "dx": [0]}}, "same length"),
                        ({"zmp_law": {"times": [0], "dx": [0.4]}}, "stance sole"),
-                       ({"rate": 1}, "rate"), ({"model": "vukobratovic20"}, "model")):
-        r = client.post("/api/synthesis", json=body)
+                       ({"rate": 1}, "rate"), ({"model": "vukobratovic20"}, "model"),
+                       ({"step_length": 5.0}, "step_length"),
+                       ({"half_step_duration": 0.01}, "half_step"),
+                       ({"half_step_duration": 1e9}, "half_step must be")):
+        r = client.post("/api/synthesis", json={**base, **body})
         assert r.status_code == 422, body
         assert word in r.json()["detail"], r.json()
 
@@ -58,7 +62,7 @@ def test_double_support(client):
 
 
 def test_both_methods_compared_the_same_way(client):
-    r = client.post("/api/synthesis", json={"zmp_law": "IV", "method": "both", "swing_foot": "flat"})
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "IV", "method": "both", "swing_foot": "flat"})
     assert r.status_code == 200, r.text
     d = r.json()
     assert d["synergy"]["swing_foot"] == "flat"
@@ -70,11 +74,11 @@ def test_both_methods_compared_the_same_way(client):
 
 
 def test_preview_corrections(client):
-    r = client.post("/api/synthesis", json={"zmp_law": "I", "method": "preview", "preview_corrections": 0})
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "preview_corrections": 0})
     assert r.status_code == 200, r.text
     d = r.json()
     assert d["corrections"] == 0 and d["realise"] == "legs" and d["passes"][0]["rms"] > 0.05
-    r = client.post("/api/synthesis", json={"zmp_law": "I", "method": "preview", "preview_corrections": 9})
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "preview_corrections": 9})
     assert r.status_code == 422 and "corrections" in r.json()["detail"]
 
 
@@ -85,3 +89,9 @@ def test_delete_stops_a_running_synthesis(client, monkeypatch):
                                            {"model": "vukobratovic14", "zmp_law": "II"}, "synth-del-1")
     assert r.status_code == 422 and r.json()["error"] == "cancelled", r.text
     assert after == [] and first < 1.0  # no further step ran after the DELETE
+
+
+def test_model_and_zmp_law_are_required(client):
+    for body, word in (({}, "model"), ({"model": "vukobratovic14"}, "zmp_law"), ({"zmp_law": "I"}, "model")):
+        r = client.post("/api/synthesis", json=body)
+        assert r.status_code == 422 and word in r.json()["detail"], r.json()

@@ -14,7 +14,8 @@
   a ZMP outside the enveloping polygon or a friction demand outside the cone → 422 with the
   reason.
 
-Defaults are the seed's example: S = 0.6 m, T = 1.5 s (half-step 0.75 s), law I, 100 samples/s.
+``model`` and ``zmp_law`` are required; the other fields default to the seed's example:
+S = 0.6 m, T = 1.5 s (half-step 0.75 s), 100 samples/s.
 """
 
 from __future__ import annotations
@@ -43,10 +44,9 @@ class CustomLaw(Strict):
 
 
 class SynthesisIn(Strict):
-    model: Literal["vukobratovic14"] = Field(default="vukobratovic14",
-                                             description="the 14-link biped of Table 27.1")
+    model: Literal["vukobratovic14"] = Field(description="the 14-link biped of Table 27.1 (required)")
     zmp_law: Union[Literal["I", "II", "III", "IV", "V"], CustomLaw] = Field(
-        default="I", description="a law of Fig. 27.16 or a piecewise-constant law")
+        description="a law of Fig. 27.16 or a piecewise-constant law (required)")
     step_length: Finite = Field(default=0.6, description="S [m], distance between the feet at the exchange")
     half_step_duration: Finite = Field(default=0.75, description="T/2 [s] (seed: T = 1.5 s)")
     rate: Finite = Field(default=100.0, description="output samples per second")

@@ -331,7 +331,8 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     if abs(arms[0] - arms[2]) > 1e-12 or abs(arms[1] - arms[3]) > 1e-12:
         raise InvalidInputError("the fixed arm posture must be mirror-symmetric (q11 = q13, q12 = q14) "
                                 "for the gait to repeat after the legs swap", arms=arms.tolist())
-    if np.isfinite(half_step) and half_step * rate > MAX_SAMPLES:
+    # (a half-step outside its own range is refused by prescribed_synergy with that reason)
+    if np.isfinite(half_step) and 0.3 <= half_step <= 3.0 and half_step * rate > MAX_SAMPLES:
         raise InvalidInputError(f"at most {MAX_SAMPLES} samples per half-step: lower the rate",
                                 rate=rate, half_step=half_step)
     report(progress, 0.0, "prescribing the leg synergy")
