@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from screwzmp.errors import InfeasibleError
+from screwzmp.errors import InfeasibleError, InvalidInputError
 from screwzmp.synthesis.double_support import Foot, distribute, distribute_many, enveloping_polygon
 
 FA, FB = Foot((0.06, 0.0)), Foot((0.66, 0.27))
@@ -72,3 +72,12 @@ def test_batch_matches_single():
             assert np.isclose(out["R_a"][k], r.R_a) and np.allclose(out["T_b"][k], r.T_b)
         else:
             assert out["reason"][k]
+
+
+def test_a_zmp_off_the_ground_is_refused_not_projected():
+    r = distribute((0.3, 0.1, 0.0), (0, 0, 700), FA, FB)
+    assert np.allclose(r.zmp, (0.3, 0.1))
+    with pytest.raises(InvalidInputError, match="on the ground"):
+        distribute((0.3, 0.1, 0.5), (0, 0, 700), FA, FB)
+    with pytest.raises(InvalidInputError, match="on the ground"):
+        distribute_many([[0.3, 0.1, 0.0], [0.3, 0.1, 0.2]], [[0, 0, 700]] * 2, FA, FB)

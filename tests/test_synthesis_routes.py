@@ -95,3 +95,10 @@ def test_model_and_zmp_law_are_required(client):
     for body, word in (({}, "model"), ({"model": "vukobratovic14"}, "zmp_law"), ({"zmp_law": "I"}, "model")):
         r = client.post("/api/synthesis", json=body)
         assert r.status_code == 422 and word in r.json()["detail"], r.json()
+
+
+def test_double_support_zmp_must_be_on_the_ground(client):
+    r = client.post("/api/double-support", json={"zmp": [0.36, 0.135, 5.0], "force": [0, 0, 700]})
+    assert r.status_code == 422 and "on the ground" in r.json()["detail"]
+    r = client.post("/api/double-support", json={"zmp": [1e300, 0.0], "force": [0, 0, 700]})
+    assert r.status_code == 422 and len(r.json()["detail"]) < 300  # no 300-digit number

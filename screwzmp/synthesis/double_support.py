@@ -194,6 +194,9 @@ def distribute(zmp, force, foot_a: Foot, foot_b: Foot, mu: float = 0.6) -> Doubl
     """
     z = np.asarray(zmp, dtype=float)
     if z.shape == (3,):
+        if not np.isfinite(z[2]) or abs(z[2]) > 1e-9:
+            raise InvalidInputError("the ZMP lies on the ground: its third coordinate must be 0 "
+                                    "(or give only x, y)", zmp=z.tolist())
         z = z[:2]
     p = _vec(z, 2, "the ZMP (x, y)")
     f = _vec(force, 3, "the total ground reaction force")
@@ -203,7 +206,7 @@ def distribute(zmp, force, foot_a: Foot, foot_b: Foot, mu: float = 0.6) -> Doubl
     inside, dist = _inside_hull(poly, p)
     if not inside:
         raise InfeasibleError(
-            f"the ZMP ({p[0]:.3f}, {p[1]:.3f}) m lies {dist * 1000:.0f} mm outside the enveloping "
+            f"the ZMP ({p[0]:.4g}, {p[1]:.4g}) m lies {dist * 1000:.4g} mm outside the enveloping "
             "polygon of the two feet: no distribution of pressure under them can produce it, "
             "the mechanism would tip over that edge", zmp=p.tolist(), distance=float(dist))
     Rz = float(f[2])
@@ -235,6 +238,9 @@ def distribute_many(zmp, force, foot_a: Foot, foot_b: Foot, mu: float = 0.6) -> 
                                 zmp=list(Z.shape), force=list(F.shape))
     if not (np.all(np.isfinite(Z)) and np.all(np.isfinite(F))):
         raise InvalidInputError("zmp and force must be finite numbers")
+    if Z.shape[1] == 3 and np.any(np.abs(Z[:, 2]) > 1e-9):
+        raise InvalidInputError("the ZMP lies on the ground: its third coordinate must be 0 "
+                                "(or give only x, y)", rows=np.flatnonzero(np.abs(Z[:, 2]) > 1e-9)[:10].tolist())
     P = Z[:, :2]
     N = P.shape[0]
     A, B = foot_a.center, foot_b.center
