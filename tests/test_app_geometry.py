@@ -133,7 +133,17 @@ def test_recordings(client):
 
 @pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning")
 def test_overflowing_input_is_422_not_null(client):
+    # huge but representable: the right answer (the ZMP does not change when a wrench is scaled;
+    # eq. 15 gives (−m_y/f_z, m_x/f_z) = (−1, 1)), never "parallel to the ground"
     r = client.post("/api/zmp", json={"force": [1e300, 0, 1e300], "moment": [1e300, 1e300, 0]})
-    assert r.status_code == 422 and ("overflow" in r.json()["detail"] or "parallel" in r.json()["detail"])
+    assert r.status_code == 200, r.text
+    assert np.allclose(r.json()["zmp"], [-1, 1, 0]) and np.allclose(r.json()["explicit_zmp"], [-1, 1, 0])
+    r = client.post("/api/screw", json={"force": [1e200, 1e200, 1e200], "moment": [1e200, -1e200, 1e200]})
+    assert r.status_code == 200 and r.json()["pitch"] == pytest.approx(1 / 3)
+    # intermediates beyond 1.8e308: a 422 that says so
+    r = client.post("/api/zmp", json={"force": [1e308, 1e308, 1e308], "moment": [1, -1, 1]})
+    assert r.status_code == 422 and "overflow" in r.json()["detail"]
+    r = client.post("/api/zmp", json={"force": [0, 0, 1], "moment": [1e308, 1e308, 0]})
+    assert r.status_code in (200, 422)
     r = client.post("/api/zmp/sensor", json={"force": [1e308, 0, 1], "moment": [0, 1e308, 0], "dz": 10})
     assert r.status_code == 422 and "overflow" in r.json()["detail"]

@@ -141,3 +141,23 @@ def test_frame_tagged_points(w, A, B, p):
     assert P.expressed_in(B).isclose(P)
     with pytest.raises(FrameMismatchError):
         _ = P - Point(p)
+
+
+@S
+@given(wrenches(), st.floats(0, 290))
+def test_screw_of_a_scaled_wrench_does_not_overflow(w, k):
+    """The axis and pitch do not change when the wrench is scaled, even by 1e290 (where |f|²
+    overflows); a force at or below FORCE_ATOL is no force at all."""
+    s = 10.0**k
+    big = Wrench(s * w.force, s * w.moment)
+    assert big.screw() == w.screw()
+    assert math.isclose(big.pitch, w.pitch, rel_tol=1e-9, abs_tol=1e-12)
+    assert math.isclose(big.intensity, s * w.intensity, rel_tol=1e-12)
+    assert big.kind == w.kind
+
+
+def test_a_negligible_force_alone_is_the_zero_wrench():
+    w = Wrench([0, 0, 1e-13])
+    assert w.kind == "zero" and w.intensity == 0.0
+    with pytest.raises(DegenerateGeometryError, match="zero wrench"):
+        w.screw()

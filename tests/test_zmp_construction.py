@@ -112,3 +112,23 @@ def test_remark_1_and_pulling_ground():
     out = zmp_many(F, np.zeros((3, 3)), invalid="nan")
     assert np.isfinite(out[0]).all() and np.isnan(out[1:]).all()
     assert np.isnan(construct_zmp_many(F, np.zeros((3, 3)), invalid="nan").zmp[1:]).all()
+
+
+@S
+@given(ground_wrenches(), st.floats(0, 290))
+def test_scaled_wrench_has_the_same_zmp_without_overflow(wg, k):
+    """The ZMP does not change when the ground wrench is scaled — also by 1e290, where |f|²
+    overflows (it used to be refused as "parallel to the ground")."""
+    w, g = wg
+    s = 10.0**k
+    big = Wrench(s * w.force, s * w.moment)
+    z = explicit_zmp(w, g)
+    scale = max(1.0, float(np.linalg.norm(z)))
+    assert rel_close(explicit_zmp(big, g), z, 1e-9, scale)
+    assert rel_close(construct_zmp(big, g).zmp, z, 1e-9, scale)
+    assert rel_close(zmp_many(big.force[None], big.moment[None], ground=g)[0], z, 1e-9, scale)
+
+
+def test_a_negligible_force_has_no_zmp():
+    with pytest.raises(ZmpUndefinedError, match="no force"):
+        construct_zmp(Wrench([0, 0, 1e-13]))

@@ -7,13 +7,14 @@ instead of a silent NaN three functions later.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
 
-__all__ = ["as_vec3", "as_batch3", "unit", "finite_scalar", "cross3", "TOL"]
+__all__ = ["as_vec3", "as_batch3", "unit", "finite_scalar", "cross3", "norm3", "TOL"]
 
 #: Default relative tolerance of the geometric predicates (parallel, meets, lies on, ...).
 TOL = 1e-9
@@ -44,6 +45,28 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a0, a1, a2 = a[0], a[1], a[2]
     b0, b1, b2 = b[0], b[1], b[2]
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], dtype=float)
+
+
+def norm3(v: np.ndarray) -> float:
+    """Euclidean norm of a vector that does not overflow for huge finite components.
+
+    ``np.linalg.norm`` squares the components, so ``|(1e200, 0, 0)|`` comes out as ``inf``;
+    here the vector is first divided by its largest component (the norm is exact up to
+    rounding for every finite vector whose norm is itself below 1.8e308).
+    """
+    v = np.asarray(v, dtype=float)
+    if v.shape == (3,):
+        a, b, c = v.tolist()
+        q = a * a + b * b + c * c  # Python floats: an overflow is inf, silently
+    else:
+        with np.errstate(over="ignore", under="ignore"):
+            q = float(np.sum(v * v))
+    if 1e-280 < q < 1e300:  # the plain formula is exact here (the usual case, fast)
+        return math.sqrt(q)
+    s = float(np.max(np.abs(v)))
+    if s == 0.0 or not math.isfinite(s):
+        return s
+    return s * math.sqrt(float(np.sum((v / s) ** 2)))
 
 
 def as_batch3(x: Any, name: str, n: int | None = None, allow_single: bool = True) -> np.ndarray:
@@ -89,7 +112,7 @@ def finite_scalar(x: Any, name: str) -> float:
 
 def unit(v: np.ndarray, name: str) -> np.ndarray:
     """Return ``v / |v|``; a zero vector raises DegenerateGeometryError naming ``name``."""
-    nrm = float(np.linalg.norm(v))
+    nrm = norm3(v)
     if nrm == 0.0 or not np.isfinite(nrm):
         raise DegenerateGeometryError(f"the {name} must not be the zero vector", **{name: v.tolist()})
     return v / nrm

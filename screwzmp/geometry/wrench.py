@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, finite_scalar, cross3
+from screwzmp.geometry._checks import TOL, as_vec3, finite_scalar, cross3, norm3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame, same_frame
 from screwzmp.geometry.screw import Screw
 
@@ -147,23 +147,45 @@ class Wrench:
         return bool(np.allclose(a, b, rtol=rtol, atol=atol * max(1.0, float(np.abs(b).max()))))
 
     # -- screw view (seed 001 eq. 2-4) --------------------------------------------------
+    def _scaled(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """``(f/s_f, m/s_m, s_m/s_f)`` with ``s_f``, ``s_m`` the largest |component| of f and m.
+
+        The axis point and the pitch are ``(f × m)/|f|²`` and ``f·m/|f|²``: computed from the
+        scaled parts times ``s_m/s_f``, neither |f|² nor f × m can overflow or underflow for
+        huge or tiny finite inputs. Needs f ≠ 0.
+        """
+        sf = float(np.max(np.abs(self.force)))
+        sm = float(np.max(np.abs(self.moment))) or 1.0
+        with np.errstate(over="ignore"):
+            ratio = sm / sf
+        return self.force / sf, self.moment / sm, ratio
+
+    def _pitch_and_point(self) -> tuple[float, np.ndarray]:
+        """``(λ, r)`` of a wrench with a force (r = the axis point closest to the origin)."""
+        f, m, k = self._scaled()
+        nf2 = float(f @ f)
+        with np.errstate(over="ignore", invalid="ignore"):
+            return float(f @ m) / nf2 * k, cross3(f, m) * (k / nf2)
+
     @property
     def is_zero(self) -> bool:
-        return not np.any(self.force) and not np.any(self.moment)
+        """No moment and no force above ``FORCE_ATOL`` (the wrench has no screw)."""
+        return norm3(self.force) <= FORCE_ATOL and not np.any(self.moment)
 
     @property
     def is_pure_moment(self) -> bool:
         """No force (|f| ≤ FORCE_ATOL) and a non-zero moment: λ = ∞ (seed 001 eq. 4)."""
-        return float(np.linalg.norm(self.force)) <= FORCE_ATOL and bool(np.any(self.moment))
+        return norm3(self.force) <= FORCE_ATOL and bool(np.any(self.moment))
 
     @property
     def is_pure_force(self) -> bool:
         """Non-zero force with zero pitch, f·m = 0 (to ``TOL``), seed 001 eq. 3."""
-        nf = float(np.linalg.norm(self.force))
-        if nf <= FORCE_ATOL:
+        if norm3(self.force) <= FORCE_ATOL:
             return False
-        # |λ| ≤ TOL·max(1 m, |m|/|f|): relative to the wrench's own lever, at least 1 m
-        return abs(float(self.force @ self.moment)) <= TOL * nf * max(nf, float(np.linalg.norm(self.moment)))
+        lam, _ = self._pitch_and_point()
+        # |λ| ≤ TOL·max(1 m, |m|/|f|), i.e. |f·m| ≤ TOL |f| max(|f|, |m|): relative to the
+        # wrench's own lever, at least 1 m
+        return abs(lam) <= TOL * max(1.0, norm3(self.moment) / norm3(self.force))
 
     @property
     def kind(self) -> str:
@@ -179,39 +201,52 @@ class Wrench:
     @property
     def pitch(self) -> float:
         """λ = f·m / |f|² (metres); ``math.inf`` for a pure moment. Frame-invariant."""
-        nf2 = float(self.force @ self.force)
-        if math.sqrt(nf2) <= FORCE_ATOL:
+        if norm3(self.force) <= FORCE_ATOL:
             if not np.any(self.moment):
-                raise DegenerateGeometryError("the zero wrench has no pitch")
+                raise DegenerateGeometryError(
+                    "the zero wrench (no force, no moment) has no pitch", force=self.force.tolist()
+                )
             return math.inf
-        return float(self.force @ self.moment) / nf2
+        return self._pitch_and_point()[0]
 
     @property
     def intensity(self) -> float:
         """v = |f| (N), the intensity on :meth:`screw` (whose ω is f/|f|); 0 for a pure moment."""
-        nf = float(np.linalg.norm(self.force))
+        nf = norm3(self.force)
         return 0.0 if nf <= FORCE_ATOL else nf
 
     @property
     def pseudo_intensity(self) -> float | None:
         """v* = |m| (N·m) for a pure moment (seed 001 eq. 4); None for any other wrench."""
-        return float(np.linalg.norm(self.moment)) if self.is_pure_moment else None
+        return norm3(self.moment) if self.is_pure_moment else None
 
     def screw(self) -> Screw:
         """The screw ``S = (ω, r, λ)`` of this wrench, in the wrench's frame.
 
         ``f ≠ 0``: ``ω = f/|f|``, ``r = f × m / |f|²`` (the axis point closest to the frame
         origin), ``λ = f·m/|f|²``. Pure moment: ``ω = m/|m|``, λ = ∞, ``r`` = the frame origin.
-        The zero wrench has no screw (DegenerateGeometryError).
+        A force of at most ``FORCE_ATOL`` counts as none. The zero wrench has no screw
+        (DegenerateGeometryError). Computed from the wrench divided by its largest component,
+        so huge finite inputs give the right axis; an axis point beyond the float range raises
+        InvalidInputError.
         """
-        f, m = self.force, self.moment
-        nf = float(np.linalg.norm(f))
-        if nf <= FORCE_ATOL:
-            nm = float(np.linalg.norm(m))
+        if norm3(self.force) <= FORCE_ATOL:
+            nm = norm3(self.moment)
             if nm == 0.0:
-                raise DegenerateGeometryError("the zero wrench has no screw axis")
-            return Screw(m / nm, np.zeros(3), math.inf, self.frame)
-        return Screw(f / nf, cross3(f, m) / nf**2, float(f @ m) / nf**2, self.frame)
+                raise DegenerateGeometryError(
+                    "the zero wrench (no force, no moment) has no screw axis",
+                    force=self.force.tolist(),
+                )
+            return Screw(self.moment / nm, np.zeros(3), math.inf, self.frame)
+        lam, r = self._pitch_and_point()
+        f = self.force
+        if not (np.isfinite(r).all() and math.isfinite(lam)):
+            raise InvalidInputError(
+                "the wrench's axis lies beyond the range of floating-point numbers: the moment "
+                "is too large for the force; use SI values of a realistic size",
+                force=self.force.tolist(), moment=self.moment.tolist(),
+            )
+        return Screw(f / norm3(f), r, lam, self.frame)
 
     def axis(self):
         """The screw axis (Δ) as a :class:`~screwzmp.geometry.line.Line`, directed along f."""

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import TOL, as_batch3, cross3
+from screwzmp.geometry._checks import TOL, as_batch3, cross3, norm3
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench
@@ -100,27 +100,30 @@ def construct_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL)
     w = wrench.in_world()
     g = (Plane.horizontal() if ground is None else ground).in_world()
     f = w.force
-    nf = float(np.linalg.norm(f))
+    nf = w.intensity  # |f| without overflow; 0 for a pure moment or the zero wrench
     fn = float(f @ g.normal) if nf > 0 else 0.0
-    check_normal_force(fn, nf if not w.is_pure_moment else 0.0, tol)
+    check_normal_force(fn, nf, tol)
 
     s = w.screw()  # (ω = f/|f|, r, λ)
     lam = s.pitch
     P = s.axis.intersect_plane(g, tol=tol)  # step 1
 
     n = g.normal  # step 2 (Theorem 2 at P, pitch λ)
-    f_n = (nf**2 / fn) * n
-    f_perp = f - f_n
-    m_n = lam * f_n
-    m_perp = lam * f_perp
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused just below
+        f_n = (nf * (nf / fn)) * n  # |f|²/(f·n), ordered so that |f|² cannot overflow
+        f_perp = f - f_n
+        m_n = lam * f_n
+        m_perp = lam * f_perp
+        l = cross3(f / nf, m_perp / nf)  # step 3: f × m'_⊥ / |f|²
+        z = P + l  # step 4
+        parts = (z, f_n, m_n, m_perp, cross3(P, f_n), cross3(P, f_perp))
+    if not all(np.isfinite(x).all() for x in parts):
+        raise InvalidInputError(
+            "the construction overflows: the input values are too large for floating-point "
+            "numbers; use SI values of a realistic size", zmp=z.tolist())
     W_n = Wrench(f_n, cross3(P, f_n) + m_n)
     W_perp = Wrench(f_perp, cross3(P, f_perp) + m_perp)
-
-    l = cross3(f, m_perp) / nf**2  # step 3
-    z = P + l  # step 4
-    if not (np.isfinite(z).all() and np.isfinite(f_n).all()):
-        raise InvalidInputError("the construction overflows: the input values are too large", zmp=z.tolist())
-    theta = float(np.arctan2(np.linalg.norm(cross3(f, n)), fn))
+    theta = float(np.arctan2(np.linalg.norm(cross3(f / nf, n)), fn / nf))
     return ZmpConstruction(
         wrench=w,
         ground=g,

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import TOL, as_batch3
+from screwzmp.geometry._checks import TOL, as_batch3, norm3
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.wrench import Wrench
 
@@ -36,7 +36,16 @@ _Z = np.array([0.0, 0.0, 1.0])
 
 
 def check_normal_force(fn: float, f_norm: float, tol: float = TOL) -> None:
-    """Raise unless the normal force ``fn = f·n`` supports the foot (relative tolerance)."""
+    """Raise unless the normal force ``fn = f·n`` supports the foot (relative tolerance).
+
+    A non-finite ``fn`` or ``f_norm`` means the inputs overflowed: InvalidInputError.
+    """
+    if not (np.isfinite(fn) and np.isfinite(f_norm)):
+        raise InvalidInputError(
+            "the force is too large: its size overflows the range of floating-point numbers; "
+            "use SI values of a realistic size",
+            normal_force=float(fn), force_norm=float(f_norm),
+        )
     if f_norm == 0.0:
         raise ZmpUndefinedError(
             "the ground wrench has no force (it is a pure moment or zero), so there is no "
@@ -70,7 +79,7 @@ def explicit_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL) 
     psi0 = g.ground_frame()
     w0 = wrench.expressed_in(psi0)
     f, m = w0.force, w0.moment
-    check_normal_force(float(f[2]), float(np.linalg.norm(f)), tol)
+    check_normal_force(float(f[2]), norm3(f), tol)
     z0 = np.array([-m[1] / f[2], m[0] / f[2], 0.0])  # eq. 15
     z = np.asarray(psi0.act(z0), dtype=float)
     if not np.isfinite(z).all():
@@ -123,7 +132,13 @@ def zmp_many(
             fn = f @ nrm
             out = np.cross(nrm, m) / fn[:, None] + o
 
-    ok = fn > tol * np.sqrt(fx * fx + fy * fy + fz * fz)
+    with np.errstate(over="ignore", invalid="ignore"):
+        nf2 = fx * fx + fy * fy + fz * fz
+        ok = fn > tol * np.sqrt(nf2)
+    if not ok.all():
+        # |f|² overflows for huge finite forces: redo the test for those rows with a scaled norm
+        for i in np.flatnonzero(~ok & np.isfinite(fn) & (fn > 0) & ~np.isfinite(nf2)):
+            ok[i] = fn[i] > tol * norm3(f[i]) and np.isfinite(out[i]).all()
     if not ok.all():
         bad = np.flatnonzero(~ok)
         if invalid == "nan":
@@ -131,7 +146,7 @@ def zmp_many(
         else:
             i = int(bad[0])
             try:
-                check_normal_force(float(fn[i]), float(np.linalg.norm(f[i])), tol)
+                check_normal_force(float(fn[i]), norm3(f[i]), tol)
             except ZmpUndefinedError as e:
                 e.values.update(sample=i, count=int(bad.size))
                 e.message = f"sample {i} (and {bad.size - 1} more): " + e.message
