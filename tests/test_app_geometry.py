@@ -147,3 +147,15 @@ def test_overflowing_input_is_422_not_null(client):
     assert r.status_code in (200, 422)
     r = client.post("/api/zmp/sensor", json={"force": [1e308, 0, 1], "moment": [0, 1e308, 0], "dz": 10})
     assert r.status_code == 422 and "overflow" in r.json()["detail"]
+
+
+def test_routes_are_plain_def_so_they_run_in_the_thread_pool():
+    """A numpy route declared ``async def`` would run on the event loop and stall every other
+    request (and the scene websockets) while it computes."""
+    import inspect
+
+    from app.routes import geometry, models
+
+    for router in (geometry.router, models.router):
+        for route in router.routes:
+            assert not inspect.iscoroutinefunction(route.endpoint), route.path

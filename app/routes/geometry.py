@@ -177,7 +177,7 @@ def screw(body: WrenchIn):
 
 
 @router.post("/api/zmp")
-async def zmp(body: ZmpIn):
+def zmp(body: ZmpIn):
     """The ZMP of a ground reaction wrench on a ground plane of any orientation: seed 001's
     graphical construction (every step) and eq. 15, which must agree; ``moment_at_zmp`` is the
     wrench's moment about the ZMP (normal to the ground)."""
