@@ -81,3 +81,10 @@ def test_a_zmp_off_the_ground_is_refused_not_projected():
         distribute((0.3, 0.1, 0.5), (0, 0, 700), FA, FB)
     with pytest.raises(InvalidInputError, match="on the ground"):
         distribute_many([[0.3, 0.1, 0.0], [0.3, 0.1, 0.2]], [[0, 0, 700]] * 2, FA, FB)
+
+
+@pytest.mark.parametrize("kw", [dict(center=(1e308, 0.0)), dict(center=(0.0, -2e3)),
+                                dict(center=(0.5, 0.0), length=1e308), dict(center=(0.5, 0.0), width=50.0)])
+def test_absurd_feet_are_refused_with_a_reason(kw):
+    with pytest.raises(InvalidInputError, match="foot|sole"):
+        Foot(**kw)

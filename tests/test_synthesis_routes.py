@@ -102,3 +102,11 @@ def test_double_support_zmp_must_be_on_the_ground(client):
     assert r.status_code == 422 and "on the ground" in r.json()["detail"]
     r = client.post("/api/double-support", json={"zmp": [1e300, 0.0], "force": [0, 0, 700]})
     assert r.status_code == 422 and len(r.json()["detail"]) < 300  # no 300-digit number
+
+
+def test_double_support_absurd_feet_are_422_not_500(client):
+    for foot in ({"center": [1e308, 0.0]}, {"center": [0.6, 0.2], "length": 1e308},
+                 {"center": [0.6, -1e308]}, {"center": [0.6, 0.2], "width": 1e308}):
+        r = client.post("/api/double-support", json={"zmp": [0.36, 0.135], "force": [0, 0, 700], "foot_b": foot})
+        assert r.status_code == 422, r.text
+        assert "foot" in r.json()["detail"] or "sole" in r.json()["detail"], r.text

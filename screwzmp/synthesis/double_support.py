@@ -35,11 +35,16 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linprog
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
-from screwzmp.errors import InfeasibleError, InvalidInputError
+from screwzmp.errors import DegenerateGeometryError, InfeasibleError, InvalidInputError
 
 __all__ = ["Foot", "DoubleSupport", "distribute", "distribute_many", "enveloping_polygon"]
+
+
+#: |x|, |y| bound of a foot's centre [m] and bound of a sole's length and width [m]
+MAX_REACH = 1000.0
+MAX_SOLE = 10.0
 
 
 @dataclass(frozen=True)
@@ -63,6 +68,13 @@ class Foot:
             if not np.isfinite(v) or (name != "yaw" and v <= 0):
                 raise InvalidInputError(f"a foot's {name} must be a finite{' positive' if name != 'yaw' else ''} number",
                                         **{name: v})
+        # physical bounds (the convex hull and the linear programme need sane magnitudes)
+        if np.max(np.abs(c)) > MAX_REACH:
+            raise InvalidInputError(f"a foot's centre must lie within {MAX_REACH:.0f} m of the origin",
+                                    center=c.tolist())
+        if max(float(self.length), float(self.width)) > MAX_SOLE:
+            raise InvalidInputError(f"a sole longer or wider than {MAX_SOLE:.0f} m is not a foot",
+                                    length=float(self.length), width=float(self.width))
         object.__setattr__(self, "center", c)
 
     @property
@@ -92,7 +104,12 @@ class Foot:
 def enveloping_polygon(foot_a: Foot, foot_b: Foot) -> np.ndarray:
     """The convex hull of both soles, (M, 2) vertices counter-clockwise (seed 27.1.3)."""
     pts = np.vstack([foot_a.corners(), foot_b.corners()])
-    hull = ConvexHull(pts)
+    try:
+        hull = ConvexHull(pts)
+    except QhullError as exc:  # two soles always span an area; this is a numerical failure
+        raise DegenerateGeometryError("the enveloping polygon of the two soles cannot be computed "
+                                      "(sizes or positions out of any physical range)",
+                                      corners=pts.tolist()) from exc
     return pts[hull.vertices]
 
 
