@@ -119,3 +119,19 @@ def test_refusals():
         double_support_zmp([0, 0, 0], [0, 0, 1], [1, 0, 0.1], [0, 0, 1])
     with pytest.raises(InvalidInputError):
         pressure_cop(lambda x, y: 1 + 0 * x, (0.1, 0.0, 0, 1))
+
+
+def test_a_negative_pressure_is_refused():
+    """A pressure that pulls somewhere is no pressure: with 1 + 20 x on x in [-0.08, 0.16] the
+    "CoP" would be ∫x(1+20x)/∫(1+20x) = 0.0933 m, while the part that can push (x >= -0.05)
+    alone gives 0.0900 m: the function must not silently answer the first."""
+    sole = (-0.08, 0.16, -0.05, 0.05)
+    with pytest.raises(GroundPullsError, match="negative") as e:
+        pressure_cop(lambda x, y: 1e4 * (1 + 20 * x) + 0 * y, sole)
+    assert e.value.values["pressure"] < 0 and e.value.values["x"] < -0.05
+    xg, yg = np.linspace(*sole[:2], 9), np.linspace(*sole[2:], 5)
+    with pytest.raises(GroundPullsError, match="negative"):
+        pressure_cop_grid(xg, yg, 1e4 * (1 + 20 * xg)[:, None] * np.ones((1, yg.size)))
+    # zero pressure on part of the sole is fine
+    r = pressure_cop(lambda x, y: np.maximum(0.0, 1e4 * (1 + 20 * x)) + 0 * y, sole, rtol=1e-8)
+    assert r.cop[0] == pytest.approx(0.09, abs=1e-6)

@@ -173,9 +173,11 @@ def pressure_cop(
 ) -> PressureCop:
     """``p = (∫ξρ dS, ∫ηρ dS) / ∫ρ dS`` over the sole rectangle ``(x_min, x_max, y_min, y_max)``.
 
-    ``pressure(xi, eta)`` must accept arrays (vectorised, returns Pa = N/m²). Integrated with
-    ``scipy.integrate.cubature`` (adaptive Genz-Malik) to relative accuracy ``rtol``: for smooth
-    pressures the CoP is exact to ~1e-10 of the sole size; the returned ``error`` bounds it.
+    ``pressure(xi, eta)`` must accept arrays (vectorised, returns Pa = N/m²) and be ≥ 0: a sole
+    can only push, so a negative value at any evaluated point raises GroundPullsError (otherwise
+    the "CoP" could leave the sole). Integrated with ``scipy.integrate.cubature`` (adaptive
+    Genz-Malik) to relative accuracy ``rtol``: for smooth pressures the CoP is exact to ~1e-10
+    of the sole size; the returned ``error`` bounds it.
     """
     from scipy.integrate import cubature
 
@@ -186,6 +188,14 @@ def pressure_cop(
     def integrand(x: np.ndarray) -> np.ndarray:
         xi, eta = x[:, 0], x[:, 1]
         rho = np.asarray(pressure(xi, eta), dtype=float) * np.ones_like(xi)
+        neg = rho < 0
+        if np.any(neg):
+            i = int(np.argmax(neg))
+            raise GroundPullsError(
+                f"the pressure is negative ({rho[i]:.3g} Pa) at x = {xi[i]:.4g} m, y = {eta[i]:.4g} m: "
+                "a sole can only push on the ground, so a pressure must be >= 0 everywhere",
+                x=float(xi[i]), y=float(eta[i]), pressure=float(rho[i]),
+            )
         return np.stack([rho, xi * rho, eta * rho], axis=-1)
 
     res = cubature(integrand, [x0, y0], [x1, y1], rtol=rtol, atol=atol)
@@ -205,7 +215,8 @@ def pressure_cop_grid(xs: Any, ys: Any, pressure: Any, height: float = 0.0) -> n
     """CoP of pressures sampled on a grid (batch): ``pressure`` (..., len(xs), len(ys)) → (..., 3).
 
     Composite Simpson rule (``scipy.integrate.simpson``) on each axis: error O(h⁴) for smooth
-    pressures (h the grid step); exact for pressures polynomial of degree ≤ 2 in each variable (the moment integrands are then cubic).
+    pressures (h the grid step); exact for pressures polynomial of degree ≤ 2 in each variable
+    (the moment integrands are then cubic). Pressures must be ≥ 0 (GroundPullsError otherwise).
     """
     from scipy.integrate import simpson
 
@@ -216,6 +227,11 @@ def pressure_cop_grid(xs: Any, ys: Any, pressure: Any, height: float = 0.0) -> n
         raise InvalidInputError("pressure must have shape (..., len(xs), len(ys))")
     if not (np.all(np.isfinite(rho)) and np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
         raise InvalidInputError("pressures and grid coordinates must be finite")
+    if np.any(rho < 0):
+        raise GroundPullsError(
+            f"a sampled pressure is negative ({float(rho.min()):.3g} Pa): a sole can only push on "
+            "the ground, so every pressure must be >= 0", pressure=float(rho.min()),
+        )
     F = simpson(simpson(rho, x=y, axis=-1), x=x, axis=-1)
     Mx = simpson(simpson(rho * x[:, None], x=y, axis=-1), x=x, axis=-1)
     My = simpson(simpson(rho * y[None, :], x=y, axis=-1), x=x, axis=-1)
