@@ -121,3 +121,9 @@ def test_delete_stops_a_running_analysis(client, monkeypatch):
                                            {"laws": [1, 2, 3], "samples": 20}, "stab-del-1")
     assert r.status_code == 422 and r.json()["error"] == "cancelled", r.text
     assert after == [] and first < 0.2
+
+
+@pytest.mark.parametrize("field", ["dt", "omega", "zeta", "k_zmp"])
+def test_analyse_huge_parameters_are_422_not_500(client, field):
+    r = client.post("/api/stability/analyse", json={"laws": [1], "samples": 5, field: 1e308})
+    assert r.status_code == 422 and "at most" in r.json()["detail"], r.text

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from screwzmp.errors import Cancelled, InvalidInputError
+from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError, SolverError
 from screwzmp.stability import analyse
 from screwzmp.stability import seed_example as se
 
@@ -96,3 +96,19 @@ def test_progress_and_cancel():
 def test_bad_input(kw):
     with pytest.raises(InvalidInputError):
         analyse(**{"samples": 0, **kw})
+
+
+@pytest.mark.parametrize("kw, word", [(dict(dt=1e308), "dt"), (dict(omega=1e308), "omega"),
+                                      (dict(zeta=1e308), "zeta"), (dict(k_zmp=1e308), "k_zmp")])
+def test_parameters_that_overflow_are_refused_with_their_range(kw, word):
+    with pytest.raises(InvalidInputError, match=f"{word} must be at most"):
+        analyse(laws=[1], samples=5, **kw)
+
+
+def test_extreme_but_allowed_gains_fail_as_solver_errors_not_crashes():
+    """ω = 10⁴ rad/s: H of law 1 is positive definite only to round-off (Cholesky fails)."""
+    for law in (1, 2, 3):
+        try:
+            analyse(laws=[law], samples=5, dt=1.0, omega=1e4, zeta=1e3, k_zmp=1e3)
+        except ScrewZmpError as exc:
+            assert isinstance(exc, (SolverError, InvalidInputError)) and exc.message

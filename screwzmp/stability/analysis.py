@@ -51,7 +51,7 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from screwzmp.control.local import local_gains
-from screwzmp.errors import InvalidInputError
+from screwzmp.errors import InvalidInputError, SolverError
 from screwzmp.progress import report
 from screwzmp.stability import seed_example as se
 from screwzmp.stability.aggregation import (
@@ -230,6 +230,11 @@ class StabilityAnalysis:
         }
 
 
+#: upper bounds of the analysis parameters: sampling period Δt (s), bandwidth ω (rad/s),
+#: damping ζ and the ZMP gain k_ZMP (far beyond any sensible design; they keep the numbers finite)
+MAX_DT, MAX_OMEGA, MAX_ZETA, MAX_K_ZMP = 1.0, 1e4, 1e3, 1e3
+
+
 def _positive(name, v):
     try:
         v = float(v)
@@ -341,6 +346,11 @@ def analyse(
     k_zmp = float(k_zmp)
     if not np.isfinite(k_zmp) or k_zmp < 0:
         raise InvalidInputError("k_zmp must be a non-negative number", k_zmp=k_zmp)
+    # beyond these the gains (ω²/d, k_ZMP/d ...) overflow floating point: refuse with the range
+    for name, v, hi, unit in (("dt", dt, MAX_DT, "s"), ("omega", omega, MAX_OMEGA, "rad/s"),
+                              ("zeta", zeta, MAX_ZETA, ""), ("k_zmp", k_zmp, MAX_K_ZMP, "")):
+        if v > hi:
+            raise InvalidInputError(f"{name} must be at most {hi:g} {unit}".rstrip(), **{name: v})
     samples = int(samples)
     if not 0 <= samples <= 20000:
         raise InvalidInputError("samples must be between 0 and 20000", samples=samples)
@@ -477,6 +487,9 @@ def analyse(
     for li, law in enumerate(laws):
         frac0 = 0.2 + 0.8 * li / n_laws
         A_full = [derivative(Ja.T, JP.T, eye, law).T for Ja, JP in jac]  # (26, 26) each
+        if not all(np.all(np.isfinite(A)) for A in A_full):
+            raise SolverError("the linearised closed loop is not finite: the gains overflow "
+                              "(lower ω, ζ, k_ZMP or raise Δt)", law=law)
         max_re = float(max(np.linalg.eigvals(A).real.max() for A in A_full))
         # decoupled closed loops
         reports: list[SubsystemReport] = []

@@ -167,7 +167,12 @@ def lyapunov_function(A_cl, G0=None, margin: float = 0.05, scales=None) -> Lyapu
     if lam.min() <= 0 or not np.all(np.isfinite(Hz)):
         raise SolverError("the Lyapunov equation gave no positive definite H", eig_min=float(lam.min()))
     Qz = -(Az.T @ Hz + Hz @ Az)
-    rate = float(eigh(0.5 * (Qz + Qz.T), Hz, eigvals_only=True).min() / 2.0)
+    try:
+        rate = float(eigh(0.5 * (Qz + Qz.T), Hz, eigvals_only=True).min() / 2.0)
+    except np.linalg.LinAlgError as exc:  # H positive definite only to round-off
+        raise SolverError("the Lyapunov matrix H is too ill-conditioned to use (its smallest "
+                          "eigenvalue is lost in round-off): choose less extreme gains",
+                          eig_min=float(lam.min()), eig_max=float(lam.max())) from exc
     H = Hz / d[:, None] / d[None, :]               # D⁻¹ H_z D⁻¹
     return LyapunovFunction(H, A_cl, Pi, rate, G0)
 
