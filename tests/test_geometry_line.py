@@ -110,3 +110,11 @@ def test_plane_bad_normal():
     with pytest.raises(DegenerateGeometryError, match="ground normal must not be the zero vector"):
         Plane([0, 0, 0], [0, 0, 0])
     assert Plane.horizontal(0.5).signed_distance([0, 0, 1.0]) == pytest.approx(0.5)
+
+
+def test_plucker_text_is_refused_with_a_sentence():
+    from screwzmp.geometry import Twist, Wrench
+
+    for make in (Line.from_plucker, Wrench.from_plucker, Twist.from_plucker):
+        with pytest.raises(InvalidInputError, match="Plücker"):
+            make("0 0 1 0 0 0")

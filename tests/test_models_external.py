@@ -68,3 +68,12 @@ def test_reharob_style_wires_carry_weight_and_move_the_zmp():
         wire("link10", [0, 0, 1], [0, 0, 2], -5.0)
     with pytest.raises(InvalidInputError, match="anchor"):
         wire("link10", [0, 0, 1], [0, 0, 1], 5.0)
+
+
+def test_a_wire_tension_must_be_a_number():
+    from screwzmp.models import wire
+
+    with pytest.raises(InvalidInputError, match="tension"):
+        wire(3, [0, 0, 1], [0, 0, 2], "tight")
+    with pytest.raises(InvalidInputError, match="only pull"):
+        wire(3, [0, 0, 1], [0, 0, 2], -1.0)

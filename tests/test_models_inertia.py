@@ -47,3 +47,13 @@ def test_biped_reduced_to_point_masses_matches_ccrba():
         OC = link_terms(b, q)["OC"]
         I = point_mass_inertia(masses, OC)
         assert np.allclose(I, data.Ig.inertia, rtol=1e-10, atol=1e-12)
+
+
+def test_point_mass_arguments_are_checked():
+    from screwzmp.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="about"):
+        point_mass_inertia([1.0], [[0, 0, 1]], about=[1, 2])
+    with pytest.raises(InvalidInputError, match="masses"):
+        point_mass_inertia("one kilo", [[0, 0, 1]])
+    assert np.allclose(point_mass_inertia([2.0], [[0, 0, 1]], about=[0, 0, 0]), np.diag([2.0, 2.0, 0.0]))

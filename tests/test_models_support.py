@@ -125,3 +125,12 @@ def test_static_equilibrium_of_postures():
     q[b.index("edge_frontal")] = q1
     s = b.static_equilibrium(q, mode="single")
     assert s.inside and abs(s.projection[1]) < 1e-12
+
+
+def test_nonsense_points_get_a_sentence():
+    with pytest.raises(InvalidInputError, match="support points"):
+        convex_polygon("abc")
+    with pytest.raises(InvalidInputError, match="points"):
+        SupportPolygon.from_points([[0, 0], [1, 0], [0, 1]]).signed_distance([[0, 0], [1]])
+    with pytest.raises(InvalidInputError, match="swing_sole"):
+        support_polygon(load_biped("vukobratovic14"), mode="double", swing_sole="left")

@@ -135,3 +135,32 @@ def test_a_negative_pressure_is_refused():
     # zero pressure on part of the sole is fine
     r = pressure_cop(lambda x, y: np.maximum(0.0, 1e4 * (1 + 20 * x)) + 0 * y, sole, rtol=1e-8)
     assert r.cop[0] == pytest.approx(0.09, abs=1e-6)
+
+
+NONSENSE = ["abc", {"a": 1}, [[1, 2], [3]], None]
+
+
+@pytest.mark.parametrize("bad", NONSENSE)
+def test_nonsense_arguments_get_a_sentence_not_a_numpy_error(bad):
+    """Text, dicts, ragged lists: InvalidInputError with the argument's name, never a
+    ValueError/AxisError from numpy's innards."""
+    P, F = [[0, 0, 0], [0.1, 0, 0]], [[0, 0, 5], [0, 0, 5]]
+    for call in (
+        lambda: zmp_from_contacts(bad, F),
+        lambda: zmp_from_contacts(P, bad),
+        lambda: zmp_from_contacts_many(P, F, height=bad),
+        lambda: center_of_pressure(P, bad),
+        lambda: pressure_cop(lambda x, y: 1 + 0 * x, bad),
+        lambda: pressure_cop_grid(bad, [0, 1], np.ones((2, 2))),
+    ):
+        with pytest.raises(InvalidInputError):
+            call()
+
+
+def test_batch_contacts_shapes_are_checked():
+    with pytest.raises(InvalidInputError, match=r"\(N, 3\)"):
+        zmp_from_contacts_many([0, 0, 0], [0, 0, 1])  # one contact must still be a (1, 3) row
+    with pytest.raises(InvalidInputError, match="one per instant"):
+        zmp_from_contacts_many(np.zeros((2, 1, 3)), [[[0, 0, 1]], [[0, 0, 1]]], height=[0, 0, 0])
+    z = zmp_from_contacts_many(np.zeros((2, 1, 3)), [[[0, 0, 1]], [[0, 0, 1]]], height=[0.1, 0.2])
+    assert np.allclose(z[:, 2], [0.1, 0.2])

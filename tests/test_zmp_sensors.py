@@ -82,3 +82,14 @@ def test_batch_shapes():
     ra = np.array([100.0, 200.0, 300.0])
     assert three_sensor_zmp(ra, ra, ra).shape == (3, 3)
     assert sensor_cop(np.tile([0, 0, 100.0], (5, 1)), np.zeros((5, 3))).shape == (5, 3)
+
+
+def test_sensor_arguments_are_checked():
+    from screwzmp.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match='"raise" or "nan"'):
+        sensor_cop([0, 0, 0], [0, 0, 0], invalid="skip")  # a typo must not silently raise later
+    with pytest.raises(InvalidInputError, match="min_fz"):
+        sensor_cop([0, 0, 1], [0, 0, 0], min_fz="a lot")
+    with pytest.raises(InvalidInputError, match="R_A"):
+        three_sensor_zmp("heavy", 1.0, 1.0)

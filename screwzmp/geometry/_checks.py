@@ -14,10 +14,20 @@ import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
 
-__all__ = ["as_vec3", "as_batch3", "unit", "finite_scalar", "cross3", "norm3", "TOL"]
+__all__ = ["as_array", "as_vec3", "as_batch3", "unit", "finite_scalar", "cross3", "norm3", "TOL"]
 
 #: Default relative tolerance of the geometric predicates (parallel, meets, lies on, ...).
 TOL = 1e-9
+
+
+def as_array(x: Any, name: str) -> np.ndarray:
+    """``np.asarray(x, float)``; text, dicts, ragged lists → InvalidInputError naming ``name``.
+
+    Finiteness and shape are the caller's to check."""
+    try:
+        return np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be numbers (an array of floats)", **{name: repr(x)[:200]}) from None
 
 
 def as_vec3(x: Any, name: str) -> np.ndarray:

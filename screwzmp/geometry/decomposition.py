@@ -442,6 +442,8 @@ def decompose(wrench: Wrench, screw1: Screw, screw2: Screw, tol: float = 1e-9) -
     linearly independent. Refuses (``condition="span"``) when no intensities reproduce W.
     """
     w = wrench
+    if not (isinstance(screw1, Screw) and isinstance(screw2, Screw)):
+        raise InvalidInputError("decompose takes two Screws (axes with pitches)")
     s1, s2 = _in_frame(screw1, w), _in_frame(screw2, w)
     A = np.column_stack([s1.unit_plucker(), s2.unit_plucker()])
     x = w.plucker()

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, unit, cross3
+from screwzmp.geometry._checks import TOL, as_array, as_vec3, unit, cross3
 from screwzmp.geometry.frames import (
     Frame,
     as_frame,
@@ -75,7 +75,7 @@ class Line:
     @classmethod
     def from_plucker(cls, x6: Any, frame: Frame = None) -> "Line":
         """From Plücker coordinates ``(m; d)`` (6,), ``d ≠ 0``, ``d·m = 0``."""
-        x = np.asarray(x6, dtype=float)
+        x = as_array(x6, "Plücker line coordinates")
         if x.shape != (6,) or not np.all(np.isfinite(x)):
             raise InvalidInputError("Plücker line coordinates must be 6 finite numbers (m; d)")
         m, d = x[:3], x[3:]

@@ -32,7 +32,7 @@ def tangent_basis(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ``e1`` is the world x axis projected on the plane when that is well defined (|n_x| < 0.9),
     else the projected world y axis; so a horizontal ground gets ``e1 = x``, ``e2 = y``.
     """
-    n = unit(np.asarray(normal, dtype=float), "normal")
+    n = unit(as_vec3(normal, "normal"), "normal")
     ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     e1 = ref - (ref @ n) * n
     e1 /= np.linalg.norm(e1)

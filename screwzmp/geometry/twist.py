@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import as_vec3, finite_scalar, cross3
+from screwzmp.geometry._checks import as_array, as_vec3, finite_scalar, cross3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame
 
 __all__ = ["Twist"]
@@ -38,7 +38,7 @@ class Twist:
 
     @classmethod
     def from_plucker(cls, x6: Any, frame: Frame = None) -> "Twist":
-        x = np.asarray(x6, dtype=float)
+        x = as_array(x6, "Plücker coordinates")
         if x.shape != (6,):
             raise InvalidInputError("Plücker coordinates of a twist are 6 numbers (ω; v)")
         return cls(x[:3], x[3:], frame)

@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, finite_scalar, cross3, norm3
+from screwzmp.geometry._checks import TOL, as_array, as_vec3, finite_scalar, cross3, norm3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame, same_frame
 from screwzmp.geometry.screw import Screw
 
@@ -53,7 +53,7 @@ class Wrench:
     @classmethod
     def from_plucker(cls, x6: Any, frame: Frame = None) -> "Wrench":
         """From seed 001 Plücker coordinates ``(m; f)`` (6,), moment first."""
-        x = np.asarray(x6, dtype=float)
+        x = as_array(x6, "Plücker coordinates")
         if x.shape != (6,):
             raise InvalidInputError(
                 "Plücker coordinates of a wrench are 6 numbers (m; f)", shape=list(x.shape)

@@ -20,6 +20,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Wrench
+from screwzmp.geometry._checks import finite_scalar
 
 __all__ = ["ExternalWrench", "push", "wire", "total_external"]
 
@@ -59,8 +60,8 @@ def wire(link: str | int, attachment: Any, anchor: Any, tension: float) -> Exter
     ``tension · (anchor − attachment)/|anchor − attachment|`` through ``attachment``."""
     p = _vec3(attachment, "the wire's attachment point")
     o = _vec3(anchor, "the wire's anchor point")
-    t = float(tension)
-    if not np.isfinite(t) or t < 0:
+    t = finite_scalar(tension, "tension")
+    if t < 0:
         raise InvalidInputError("a wire can only pull: its tension must be a finite number >= 0 N",
                                 tension=t)
     d = o - p

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
+from screwzmp.geometry._checks import as_array, as_vec3
 
 __all__ = ["skew", "point_mass_inertia", "point_mass_angular_momentum"]
 
@@ -33,8 +34,8 @@ def skew(p: Any) -> np.ndarray:
 def point_mass_inertia(masses: Any, points: Any, about: Any = None) -> np.ndarray:
     """``Σ m_i p̂_i p̂_iᵀ`` (3, 3) [kg m²] of masses (N,) [kg] at points (N, 3) [m], the ``p_i``
     taken from ``about`` (default: the masses' own centre of mass, as in seed 002)."""
-    m = np.asarray(masses, dtype=float)
-    p = np.asarray(points, dtype=float)
+    m = as_array(masses, "masses")
+    p = as_array(points, "points")
     if m.ndim != 1 or p.shape != (m.shape[0], 3) or not (np.all(np.isfinite(m)) and np.all(np.isfinite(p))):
         raise InvalidInputError("point masses need masses (N,) and points (N, 3), all finite",
                                 masses=list(m.shape), points=list(p.shape))
@@ -44,7 +45,7 @@ def point_mass_inertia(masses: Any, points: Any, about: Any = None) -> np.ndarra
         if m.sum() <= 0:
             raise InvalidInputError("the masses sum to zero: they have no centre of mass")
         about = (m @ p) / m.sum()
-    r = p - np.asarray(about, dtype=float)
+    r = p - as_vec3(about, "about")
     S = skew(r)
     return np.einsum("n,nij,nkj->ik", m, S, S)
 

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
+from screwzmp.geometry._checks import as_array
 
 __all__ = [
     "SupportPolygon",
@@ -50,7 +51,7 @@ __all__ = [
 def convex_polygon(points: Any) -> np.ndarray:
     """Convex hull of ground points ((k, 2) or (k, 3), z ignored) as (m, 2) vertices,
     counter-clockwise seen from above (+z), starting anywhere."""
-    p = np.asarray(points, dtype=float)
+    p = as_array(points, "support points")
     if p.ndim != 2 or p.shape[1] not in (2, 3) or p.shape[0] < 3 or not np.all(np.isfinite(p)):
         raise InvalidInputError("a support polygon needs at least 3 finite ground points (x, y)",
                                 shape=list(p.shape))
@@ -93,7 +94,7 @@ class SupportPolygon:
     def _closest(self, points: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """For (N, 2|3) points: (inside (N,), distance to boundary (N,), nearest boundary point
         (N, 2), index of the nearest edge (N,))."""
-        p = np.asarray(points, dtype=float)
+        p = as_array(points, "points")
         p = p[None, :] if p.ndim == 1 else p
         if p.ndim != 2 or p.shape[1] not in (2, 3):
             raise InvalidInputError("points must have shape (N, 2) or (N, 3)", shape=list(p.shape))
@@ -146,7 +147,7 @@ def swing_sole_corners(biped, q: Any = None, swing_sole: Any = None, tol: float 
     configuration ``q`` (then every corner must be within ``tol`` [m] of the ground)."""
     sole = biped.table.sole
     if swing_sole is not None:
-        s = np.asarray(swing_sole, dtype=float)
+        s = as_array(swing_sole, "swing_sole")
         if s.shape != (3,) or not np.all(np.isfinite(s)):
             raise InvalidInputError("swing_sole must be (x, y, yaw): 3 finite numbers [m, m, rad]",
                                     swing_sole=np.asarray(swing_sole).tolist())

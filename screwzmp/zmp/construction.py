@@ -97,6 +97,8 @@ def construct_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL)
     """Seed 001 section V, steps 1-4, for one wrench (any frame) on ``ground`` (any plane)."""
     if not isinstance(wrench, Wrench):
         raise InvalidInputError("construct_zmp expects a Wrench")
+    if ground is not None and not isinstance(ground, Plane):
+        raise InvalidInputError("the ground must be a Plane(point, normal)", ground=repr(ground)[:200])
     w = wrench.in_world()
     g = (Plane.horizontal() if ground is None else ground).in_world()
     f = w.force
@@ -192,7 +194,7 @@ def construct_zmp_many(
     the closed forms of the module docstring and ``l = −(λ / f·n) f × n`` (= f × m'_⊥ / |f|²).
     Internally works on contiguous (3, N) arrays; the results are (N, 3) views of them.
     """
-    if invalid not in ("raise", "nan"):
+    if not (isinstance(invalid, str) and invalid in ("raise", "nan")):
         raise InvalidInputError('invalid must be "raise" or "nan"', invalid=invalid)
     f = as_batch3(forces, "forces", allow_single=False)
     N = f.shape[0]

@@ -23,7 +23,7 @@ from typing import Any, Callable
 import numpy as np
 
 from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import finite_scalar
+from screwzmp.geometry._checks import as_array, finite_scalar
 
 __all__ = [
     "zmp_from_contacts",
@@ -37,10 +37,7 @@ __all__ = [
 
 
 def _arr(x: Any, name: str, shape_tail: tuple[int, ...]) -> np.ndarray:
-    try:
-        a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an array of numbers") from None
+    a = as_array(x, name)
     if a.shape[a.ndim - len(shape_tail):] != shape_tail or a.ndim < len(shape_tail):
         raise InvalidInputError(
             f"{name} must have shape (..., {', '.join(map(str, shape_tail))}), got {a.shape}",
@@ -75,11 +72,18 @@ def zmp_from_contacts_many(points: Any, forces: Any, moments: Any = None, height
     """
     p = _arr(points, "points", (3,))
     f = _arr(forces, "forces", (3,))
+    for a, what in ((p, "points"), (f, "forces")):
+        if a.ndim not in (2, 3):
+            raise InvalidInputError(
+                f"{what} must have shape (N, 3) for one instant or (T, N, 3) for T instants",
+                **{what: list(a.shape)})
     if p.ndim == 2:
         p = p[None]
     if f.ndim == 2:
         f = f[None]
     tau = np.zeros_like(f) if moments is None else _arr(moments, "moments", (3,))
+    if tau.ndim not in (2, 3):
+        raise InvalidInputError("moments must have the shape of the forces", moments=list(tau.shape))
     if tau.ndim == 2:
         tau = tau[None]
     try:
@@ -89,10 +93,14 @@ def zmp_from_contacts_many(points: Any, forces: Any, moments: Any = None, height
             "points, forces and moments must have matching shapes (one row per contact)",
             points=list(np.shape(points)), forces=list(np.shape(forces)),
         ) from None
-    pz = np.asarray(height, dtype=float)
+    pz = as_array(height, "height")
     if not np.all(np.isfinite(pz)):
         raise InvalidInputError("the ZMP height p_z must be finite")
-    pz = np.broadcast_to(pz, p.shape[:1]) if pz.ndim <= 1 else pz
+    if pz.shape not in ((), (p.shape[0],)):
+        raise InvalidInputError(
+            f"the ZMP height p_z must be one number or one per instant ({p.shape[0]})",
+            height=list(pz.shape))
+    pz = np.broadcast_to(pz, p.shape[:1])
     fz = f[..., 2].sum(axis=-1)
     _check_total(fz, np.abs(f).sum(axis=(-1, -2)), "contacts")
     dz = p[..., 2] - pz[:, None]
@@ -106,8 +114,9 @@ def zmp_from_contacts(points: Any, forces: Any, moments: Any = None, height: flo
     p = _arr(points, "points", (3,))
     if p.ndim != 2:
         raise InvalidInputError("points must have shape (N, 3) (one row per contact)")
-    return zmp_from_contacts_many(p[None], np.asarray(forces, float)[None],
-                                  None if moments is None else np.asarray(moments, float)[None],
+    f = _arr(forces, "forces", (3,))
+    tau = None if moments is None else _arr(moments, "moments", (3,))
+    return zmp_from_contacts_many(p[None], f[None], None if tau is None else tau[None],
                                   finite_scalar(height, "height"))[0]
 
 
@@ -139,7 +148,7 @@ def center_of_pressure(points: Any, normal_forces: Any) -> np.ndarray:
     points (N, 3) with normal forces (N,) → (3,); batch: (T, N, 3) and (T, N) → (T, 3).
     """
     p = _arr(points, "points", (3,))
-    fz = np.asarray(normal_forces, dtype=float)
+    fz = as_array(normal_forces, "normal_forces")
     if fz.shape != p.shape[:-1]:
         raise InvalidInputError(
             "normal_forces must have one value per point", points=list(p.shape), forces=list(fz.shape)
@@ -181,7 +190,11 @@ def pressure_cop(
     """
     from scipy.integrate import cubature
 
-    x0, x1, y0, y1 = (finite_scalar(v, "sole bound") for v in sole)
+    sb = as_array(sole, "sole")
+    if sb.shape != (4,):
+        raise InvalidInputError("the sole must be 4 numbers (x_min, x_max, y_min, y_max) in m",
+                                sole=repr(sole)[:200])
+    x0, x1, y0, y1 = (finite_scalar(v, "sole bound") for v in sb)
     if not (x1 > x0 and y1 > y0):
         raise InvalidInputError("the sole rectangle needs x_min < x_max and y_min < y_max", sole=list(sole))
 
@@ -220,9 +233,9 @@ def pressure_cop_grid(xs: Any, ys: Any, pressure: Any, height: float = 0.0) -> n
     """
     from scipy.integrate import simpson
 
-    x = np.asarray(xs, dtype=float)
-    y = np.asarray(ys, dtype=float)
-    rho = np.asarray(pressure, dtype=float)
+    x = as_array(xs, "xs")
+    y = as_array(ys, "ys")
+    rho = as_array(pressure, "pressure")
     if x.ndim != 1 or y.ndim != 1 or rho.shape[-2:] != (x.size, y.size):
         raise InvalidInputError("pressure must have shape (..., len(xs), len(ys))")
     if not (np.all(np.isfinite(rho)) and np.all(np.isfinite(x)) and np.all(np.isfinite(y))):

@@ -75,6 +75,8 @@ def explicit_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL) 
     """
     if not isinstance(wrench, Wrench):
         raise InvalidInputError("explicit_zmp expects a Wrench")
+    if ground is not None and not isinstance(ground, Plane):
+        raise InvalidInputError("the ground must be a Plane(point, normal)", ground=repr(ground)[:200])
     g = (Plane.horizontal() if ground is None else ground).in_world()
     psi0 = g.ground_frame()
     w0 = wrench.expressed_in(psi0)
@@ -103,7 +105,7 @@ def zmp_many(
     ``"raise"`` (default; the error names the first such sample) or ``"nan"`` (those rows are
     NaN). Vectorised numpy, no Python loop per sample.
     """
-    if invalid not in ("raise", "nan"):
+    if not (isinstance(invalid, str) and invalid in ("raise", "nan")):
         raise InvalidInputError('invalid must be "raise" or "nan"', invalid=invalid)
     f = as_batch3(forces, "forces", allow_single=False)
     n_samples = f.shape[0]

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import as_batch3, finite_scalar
+from screwzmp.geometry._checks import as_array, as_batch3, finite_scalar
 
 __all__ = [
     "SensorLayout",
@@ -85,12 +85,14 @@ def sensor_cop(forces: Any, moments: Any, dz: float = 0.0, min_fz: float = 0.0, 
     Samples with ``|F_z| ≤ min_fz`` have no CoP: ``invalid="raise"`` (ZmpUndefinedError naming
     the first one) or ``"nan"``.
     """
-    single = np.ndim(forces) == 1
+    if not (isinstance(invalid, str) and invalid in ("raise", "nan")):
+        raise InvalidInputError('invalid must be "raise" or "nan"', invalid=repr(invalid))
     F = as_batch3(forces, "forces")
+    single = F.shape[0] == 1 and np.ndim(forces) == 1
     M = as_batch3(moments, "moments", n=F.shape[0])
     d = finite_scalar(dz, "dz")
     fz = F[:, 2]
-    bad = ~(np.abs(fz) > max(float(min_fz), 0.0))
+    bad = ~(np.abs(fz) > max(finite_scalar(min_fz, "min_fz"), 0.0))
     out = np.empty((max(F.shape[0], M.shape[0]), 3))
     with np.errstate(divide="ignore", invalid="ignore"):
         out[:, 0] = (-M[:, 1] - F[:, 0] * d) / fz
@@ -110,7 +112,7 @@ def sensor_cop(forces: Any, moments: Any, dz: float = 0.0, min_fz: float = 0.0, 
 
 
 def _forces(x: Any, name: str) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
+    a = as_array(x, name)
     if not np.all(np.isfinite(a)):
         raise InvalidInputError(f"{name} must be finite numbers")
     return a
