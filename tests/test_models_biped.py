@@ -202,6 +202,23 @@ def test_bad_states_are_refused_with_a_message(bad, message):
         b.ground_wrench(np.zeros(14), bad if np.ndim(bad) == 1 else np.zeros(3))
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_finite_but_absurd_states_say_that_they_overflow():
+    """v = 1e200 rad/s is finite, so it passes the input checks, but v² overflows inside RNEA:
+    the answer must say so (it said "force must contain finite numbers only")."""
+    b = load_biped("vukobratovic14")
+    q, v = b.neutral(), np.full(14, 1e200)
+    for call in (lambda: b.inverse_dynamics(q, v), lambda: b.ground_wrench(q, v), lambda: b.zmp(q, v)):
+        with pytest.raises(InvalidInputError, match="overflows"):
+            call()
+    V = np.zeros((3, 14))
+    V[2] = 1e200
+    with pytest.raises(InvalidInputError, match="sample 2: .*overflows"):
+        b.ground_wrench_many(np.zeros((3, 14)), V)
+    with pytest.raises(InvalidInputError, match="sample 2: .*overflows"):
+        b.inverse_dynamics(np.zeros((3, 14)), V)
+
+
 def test_bad_external_link():
     b = load_biped("vukobratovic14")
     with pytest.raises(ModelError, match="no link 'tail'"):

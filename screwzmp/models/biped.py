@@ -102,6 +102,14 @@ __all__ = ["Biped", "load_biped", "BIPED_NAMES", "GRAVITY"]
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
+def _overflow(what: str, sample: int | None = None) -> InvalidInputError:
+    where = "" if sample is None else f"sample {sample}: "
+    return InvalidInputError(
+        f"{where}the {what} overflows the range of floating-point numbers: the joint velocities, "
+        "accelerations or external wrenches are far too large; use SI values of a realistic size "
+        "(rad/s, rad/s², N)", **({} if sample is None else {"sample": sample}))
+
+
 def _axis_words(v: np.ndarray) -> str:
     names = ["x", "y", "z"]
     k = int(np.argmax(np.abs(v)))
@@ -372,9 +380,12 @@ class Biped:
         if q.ndim == 1:
             qp = self.to_pin(q)
             if external:
-                return self.from_pin(pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a),
-                                              self._fext(qp, external)))
-            return self.from_pin(pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a)))
+                P = pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a), self._fext(qp, external))
+            else:
+                P = pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a))
+            if not np.all(np.isfinite(P)):
+                raise _overflow("joint torque P")
+            return self.from_pin(P)
         Q, V, A = self.to_pin(q), self.to_pin(v), self.to_pin(a)
         out = np.empty_like(Q)
         for k in range(Q.shape[0]):
@@ -382,6 +393,8 @@ class Biped:
                 out[k] = pin.rnea(m, d, Q[k], V[k], A[k], self._fext(Q[k], external))
             else:
                 out[k] = pin.rnea(m, d, Q[k], V[k], A[k])
+        if not np.all(np.isfinite(out)):
+            raise _overflow("joint torque P", int(np.argmax(~np.all(np.isfinite(out), axis=1))))
         return self.from_pin(out)
 
     # -- the ground wrench -----------------------------------------------------------------
@@ -426,6 +439,9 @@ class Biped:
             ef, em = self._external_arrays(external, N)
             force -= ef
             moment -= em
+        ok = np.all(np.isfinite(force), axis=1) & np.all(np.isfinite(moment), axis=1)
+        if not ok.all():
+            raise _overflow("ground wrench", int(np.argmax(~ok)))
         return force, moment
 
     def _external_arrays(self, external: Any, N: int) -> tuple[np.ndarray, np.ndarray]:
@@ -462,6 +478,8 @@ class Biped:
         f6 = d.f[self._j1].vector  # [f; τ] in joint q1's frame, moment about joint q1
         force = R @ f6[:3]
         moment = R @ f6[3:] + np.cross(self._M1.translation, force)
+        if not (np.all(np.isfinite(force)) and np.all(np.isfinite(moment))):
+            raise _overflow("ground wrench")
         return Wrench(force, moment)
 
     # -- ZMP, support -----------------------------------------------------------------------
