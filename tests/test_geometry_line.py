@@ -93,6 +93,10 @@ def test_degenerate_and_bad_input():
 def test_frames(p, d, F):
     L = Line(p, d)
     assert L.expressed_in(F).in_world() == L
+    # == compares the lines in space, so one line in two frames is equal to itself
+    assert L.expressed_in(F) == L and L == L.expressed_in(F) and L.reversed().expressed_in(F) == L
+    e = np.cross(d, [1.0, 0, 0]) if abs(d[0]) < 0.9 else np.cross(d, [0, 1.0, 0])
+    assert Line(p + 0.1 * e / np.linalg.norm(e), d).expressed_in(F) != L  # a parallel line 0.1 m away
     with pytest.raises(FrameMismatchError):
         L.distance(L.expressed_in(F))
 

@@ -138,12 +138,11 @@ class Line:
         return self.is_parallel(other, tol) and self.contains(other.point, tol)
 
     def __eq__(self, other: object) -> bool:
+        """The same undirected axis in space, whatever frames the two are expressed in
+        (compared in world coordinates; :meth:`same_axis` itself requires one frame)."""
         if not isinstance(other, Line):
             return NotImplemented
-        try:
-            return self.same_axis(other)
-        except Exception:
-            return False
+        return self.in_world().same_axis(other.in_world())
 
     __hash__ = None  # type: ignore[assignment]
 
