@@ -147,6 +147,13 @@ def test_overflowing_input_is_422_not_null(client):
     assert r.status_code in (200, 422)
     r = client.post("/api/zmp/sensor", json={"force": [1e308, 0, 1], "moment": [0, 1e308, 0], "dz": 10})
     assert r.status_code == 422 and "overflow" in r.json()["detail"]
+    # in the batch, null means "nobody on the sensor" (|Fz| <= 1 N), never an overflow
+    r = client.post("/api/zmp/sensor/batch", json={"forces": [[0, 0, 500], [0, 0, 0.5], [1e308, 0, 2]],
+                                                   "moments": [[10, 0, 0], [0, 0, 0], [0, 0, 0]], "dz": 10})
+    assert r.status_code == 422 and "sample 2" in r.json()["detail"] and "overflow" in r.json()["detail"]
+    r = client.post("/api/zmp/sensor/batch", json={"forces": [[0, 0, 500], [0, 0, 0.5]],
+                                                   "moments": [[10, 0, 0], [0, 0, 0]]})
+    assert r.status_code == 200 and r.json()["cop"] == [[0.0, 0.02, 0.0], [None, None, None]]
 
 
 def test_routes_are_plain_def_so_they_run_in_the_thread_pool():

@@ -218,7 +218,15 @@ def zmp_sensor_batch(body: SensorBatchIn):
     """Batch form of ``/api/zmp/sensor``; samples with |Fz| ≤ 1 N are ``null``."""
     if len(body.forces) != len(body.moments):
         raise InvalidInputError("forces and moments must have the same number of rows")
-    return NumpyJSONResponse({"cop": sensor_cop(body.forces, body.moments, dz=body.dz, min_fz=1.0, invalid="nan")})
+    cop = sensor_cop(body.forces, body.moments, dz=body.dz, min_fz=1.0, invalid="nan")
+    loaded = np.abs(np.asarray(body.forces)[:, 2]) > 1.0
+    bad = loaded & ~np.all(np.isfinite(cop), axis=1)
+    if bad.any():  # null must mean "nobody on the sensor", never an overflow
+        i = int(np.argmax(bad))
+        raise InvalidInputError(
+            f"sample {i}: the centre of pressure overflows (the values are too large for "
+            "floating-point numbers); use SI values of a realistic size", sample=i)
+    return NumpyJSONResponse({"cop": cop})
 
 
 @router.post("/api/zmp/three-sensors")
