@@ -166,3 +166,8 @@ def test_routes_are_plain_def_so_they_run_in_the_thread_pool():
     for router in (geometry.router, models.router):
         for route in router.routes:
             assert not inspect.iscoroutinefunction(route.endpoint), route.path
+
+
+def test_bundled_recording_names_its_file_not_a_server_path(client):
+    r = client.get("/api/recordings/bundled/BDS00001?step=1000")
+    assert r.status_code == 200 and r.json()["source"] == "BDS00001.txt"

@@ -7,6 +7,7 @@ Units SI. Every wrench in a request is ``force`` (N) and ``moment`` (N·m) about
 from __future__ import annotations
 
 import math
+import pathlib
 from typing import Literal, Optional, Union
 
 import numpy as np
@@ -260,7 +261,8 @@ def _cop_answer(rec, dz: float, step: int):
     out = {
         "n": len(rec),
         "rate_hz": rec.rate_hz,
-        "source": rec.source if rec.source not in ("upload", "text") else rec.source,
+        # a file name, never a path on the server
+        "source": rec.source if rec.source in ("upload", "text") else pathlib.PurePath(rec.source).name,
         "time": None if rec.time is None else rec.time[::step],
         "cop": cop[::step, :2],
         "dz": dz,
