@@ -88,9 +88,12 @@ def test_dec1_coinciding_axes_is_not_unique_and_refuses_non_pure_force():
     res = dec1(w, Line([1, 0, 3], [0, 0, 1]), Line([1, 0, -2], [0, 0, -1]))
     _check(res, w)
     assert not res.unique and "any split" in res.why
-    with pytest.raises(DecompositionError) as e:
+    with pytest.raises(DecompositionError, match="is a general wrench .*pitch") as e:
         dec1(Wrench([0, 0, 1], [0, 0, 1]), Line([0, 0, 0], [0, 0, 1]), Line([0, 0, 0], [1, 0, 0]))
     assert e.value.condition == "pure_force"
+    with pytest.raises(DecompositionError, match="is a pure force") as e:
+        dec2(Wrench([0, 0, 1]), [1, 0, 0], [0, 1, 0])
+    assert e.value.condition == "pure_moment"
 
 
 @S

@@ -147,6 +147,19 @@ def _as_direction_screw(x: Any, w: Wrench, name: str) -> Screw:
     return Screw.pure_moment(d, frame=w.frame)
 
 
+_KIND_WORDS = {
+    "zero": "the zero wrench (no force, no moment)",
+    "pure force": "a pure force (pitch 0)",
+    "pure moment": "a pure moment (pitch ∞, no force)",
+    "general": "a general wrench (a force with a moment along its axis, pitch λ ≠ 0)",
+}
+
+
+def _what(w: Wrench) -> str:
+    """The wrench's kind in words, for error messages."""
+    return _KIND_WORDS[w.kind]
+
+
 def _scale(*pts: np.ndarray) -> float:
     return max([1.0] + [float(np.linalg.norm(p)) for p in pts])
 
@@ -241,7 +254,7 @@ def dec1(wrench: Wrench, axis1: AxisLike, axis2: AxisLike, tol: float = TOL) -> 
     """DEC1: a pure force along (Δ) into pure forces along (Δ)'_1, (Δ)'_2 (seed 001 §IV)."""
     w = wrench
     if w.kind != "pure force":
-        raise _fail(f"DEC1 decomposes a pure force, but this wrench is a {w.kind}", "pure_force")
+        raise _fail(f"DEC1 decomposes a pure force, but this wrench is {_what(w)}", "pure_force")
     l1, s1 = _as_line(axis1, w, "axis 1", 0.0)
     l2, s2 = _as_line(axis2, w, "axis 2", 0.0)
     case, unique, why = _dec1_axes(w.axis(), l1, l2, tol)
@@ -257,7 +270,7 @@ def dec2(wrench: Wrench, axis1: Any, axis2: Any, tol: float = TOL) -> Decomposit
     """DEC2: a pure moment into pure moments along two axes (only directions matter)."""
     w = wrench
     if w.kind != "pure moment":
-        raise _fail(f"DEC2 decomposes a pure moment, but this wrench is a {w.kind}", "pure_moment")
+        raise _fail(f"DEC2 decomposes a pure moment, but this wrench is {_what(w)}", "pure_moment")
     s1 = _as_direction_screw(axis1, w, "axis 1")
     s2 = _as_direction_screw(axis2, w, "axis 2")
     m = w.moment
@@ -295,7 +308,7 @@ def dec3(wrench: Wrench, force_axis: AxisLike, moment_axis: Any, tol: float = TO
     """
     w = wrench
     if w.kind != "pure force":
-        raise _fail(f"DEC3 decomposes a pure force, but this wrench is a {w.kind}", "pure_force")
+        raise _fail(f"DEC3 decomposes a pure force, but this wrench is {_what(w)}", "pure_force")
     lf, sf = _as_line(force_axis, w, "force axis", 0.0)
     sm = _as_direction_screw(moment_axis, w, "moment axis")
     ax = w.axis()
@@ -362,7 +375,7 @@ def theorem2(wrench: Wrench, screw1: Screw, screw2: Screw, tol: float = TOL) -> 
         raise InvalidInputError("Theorem 2 takes two Screws (axes with pitches)")
     if w.is_zero or w.is_pure_moment:
         raise _fail(
-            f"Theorem 2 needs a wrench of finite pitch; this one is a {w.kind} "
+            f"Theorem 2 needs a wrench of finite pitch; this one is {_what(w)} "
             "(for a pure moment use DEC2)",
             "finite_pitch",
         )
