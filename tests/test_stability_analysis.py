@@ -112,3 +112,13 @@ def test_extreme_but_allowed_gains_fail_as_solver_errors_not_crashes():
             analyse(laws=[law], samples=5, dt=1.0, omega=1e4, zeta=1e3, k_zmp=1e3)
         except ScrewZmpError as exc:
             assert isinstance(exc, (SolverError, InvalidInputError)) and exc.message
+
+
+@pytest.mark.parametrize("kw, word", [
+    (dict(deviations=[1e-300] + [0.1] * 6 + [[0.1, 0.1]]), "between"),
+    (dict(deviations=[0.1] * 7 + [[1e9, 0.1]]), "between"),
+    (dict(omega=1e-300), "at least"),
+])
+def test_deviations_and_bandwidth_out_of_range_are_refused(kw, word):
+    with pytest.raises(InvalidInputError, match=word):
+        analyse(laws=[2], samples=0, **kw)

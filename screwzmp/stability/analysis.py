@@ -233,6 +233,9 @@ class StabilityAnalysis:
 #: upper bounds of the analysis parameters: sampling period Δt (s), bandwidth ω (rad/s),
 #: damping ζ and the ZMP gain k_ZMP (far beyond any sensible design; they keep the numbers finite)
 MAX_DT, MAX_OMEGA, MAX_ZETA, MAX_K_ZMP = 1.0, 1e4, 1e3, 1e3
+#: lower bounds: ω (rad/s) and the allowed joint deviations (rad) (below, the regions' scales
+#: 1/s² overflow)
+MIN_OMEGA, MIN_DEVIATION = 1e-3, 1e-6
 
 
 def _positive(name, v):
@@ -286,6 +289,9 @@ def _check_deviations(deviations):
     flat = out[:7] + list(out[7])
     if len(out[7]) != 2 or any(not np.isfinite(d) or d <= 0 for d in flat):
         raise InvalidInputError("every allowed deviation must be a positive angle (rad)", deviations=flat)
+    if any(not MIN_DEVIATION <= d <= np.pi for d in flat):
+        raise InvalidInputError(f"every allowed deviation must lie between {MIN_DEVIATION:g} rad and π",
+                                deviations=flat)
     return out
 
 
@@ -351,6 +357,8 @@ def analyse(
                               ("zeta", zeta, MAX_ZETA, ""), ("k_zmp", k_zmp, MAX_K_ZMP, "")):
         if v > hi:
             raise InvalidInputError(f"{name} must be at most {hi:g} {unit}".rstrip(), **{name: v})
+    if omega < MIN_OMEGA:
+        raise InvalidInputError(f"omega must be at least {MIN_OMEGA:g} rad/s", omega=omega)
     samples = int(samples)
     if not 0 <= samples <= 20000:
         raise InvalidInputError("samples must be between 0 and 20000", samples=samples)

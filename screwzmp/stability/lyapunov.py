@@ -153,7 +153,7 @@ def lyapunov_function(A_cl, G0=None, margin: float = 0.05, scales=None) -> Lyapu
     if not (0.0 < margin < 1.0):
         raise InvalidInputError("the margin must lie in (0, 1)", margin=margin)
     G0 = np.eye(n) if G0 is None else np.asarray(G0, dtype=float)
-    if G0.shape != (n, n) or np.any(np.linalg.eigvalsh(0.5 * (G0 + G0.T)) <= 0):
+    if G0.shape != (n, n) or not np.all(np.isfinite(G0)) or np.any(np.linalg.eigvalsh(0.5 * (G0 + G0.T)) <= 0):
         raise InvalidInputError("G of eq. 27.70 must be symmetric positive definite")
     gamma = (1.0 - margin) * Pi
     d = np.ones(n) if scales is None else np.asarray(scales, dtype=float)
