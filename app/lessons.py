@@ -248,6 +248,24 @@ def _slider_text(value: float, step: float | None) -> str:
 _LONG_LABEL = 12  # characters of label text (math counted as written) beyond which it gets its own line
 
 
+def _range_max(lo: float, hi: float, step: float) -> str:
+    """The ``max`` attribute of a range input. Chromium snaps a value to ``min + k·step`` in
+    decimal arithmetic on the attribute strings and steps *down* when that lands above ``max``:
+    with ``min = -π/2``, ``step = π/200`` the top grid point ``min + 200·step`` is a few 1e-16
+    above the float ``π/2``, so a preset of exactly π/2 became ``π/2 − step``. Emit the top grid
+    point itself when it is that close above ``max``."""
+    from decimal import Decimal
+
+    if not step or step <= 0:
+        return repr(hi)
+    d_lo, d_hi, d_step = Decimal(repr(lo)), Decimal(repr(hi)), Decimal(repr(step))
+    k = ((d_hi - d_lo) / d_step).to_integral_value()
+    top = d_lo + k * d_step
+    if d_hi < top <= d_hi + d_step * Decimal("1e-9"):
+        return str(top)
+    return repr(hi)
+
+
 def _render_control(c) -> str:
     label = render_inline(c.label)
     cid = escape(c.id)
@@ -257,7 +275,7 @@ def _render_control(c) -> str:
         unit = f'<span class="unit">{escape(c.unit)}</span>' if c.unit else ""
         return (
             f'<label class="control slider{long}" data-control="{cid}"><span class="control-label">{label}</span>'
-            f'<input type="range" name="{cid}" min="{c.min}" max="{c.max}" step="{c.step}" value="{c.value}">'
+            f'<input type="range" name="{cid}" min="{c.min}" max="{_range_max(c.min, c.max, c.step)}" step="{c.step}" value="{c.value}">'
             f'<output>{_slider_text(c.value, c.step)}</output>{unit}{help_html}</label>'
         )
     if c.kind == "select":

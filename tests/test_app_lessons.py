@@ -157,3 +157,24 @@ def test_readme_widget_example_runs():
     assert w.preset_list({})[0]["values"]["load"] == 800.0
     out = w.update(w.validate({}, {}), {})
     assert out.scene and out.numbers and out.plots and out.camera
+
+
+def test_range_max_keeps_the_top_grid_point_reachable():
+    """Chromium snaps a range value to min + k·step in decimal on the attribute strings and
+    steps down when that lands above max: the rendered max must not be below the top grid
+    point, or a preset of exactly max (ψ = π/2 in lesson 2) arrives one step short."""
+    import math
+    from decimal import Decimal
+
+    from app.lessons import _range_max
+
+    lo, hi, step = -math.pi / 2, math.pi / 2, math.pi / 200
+    top = Decimal(repr(lo)) + 200 * Decimal(repr(step))
+    assert Decimal(_range_max(lo, hi, step)) >= top
+    assert float(_range_max(lo, hi, step)) - hi < 1e-12       # and the server still accepts it
+    assert _range_max(0.0, 40.0, 1.0) == "40.0" and _range_max(-0.4, 0.4, 0.01) == "0.4"
+    assert _range_max(0, 600, 10) == "600"
+
+
+def test_client_font_is_served(client):
+    assert client.get("/static/fonts/NotoSansMath-Regular.woff2").status_code == 200
