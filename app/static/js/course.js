@@ -32,9 +32,11 @@
   function fmt(v, digits) {
     if (v === null || v === undefined) return "—";
     if (Array.isArray(v)) {
-      // rounding noise (1e-17 next to 0.1) reads as zero in a vector
+      // rounding noise (1e-17 next to 0.1, or a point at the origin computed as 7e-17) reads
+      // as zero in a vector
       const big = Math.max(0, ...v.map((x) => (typeof x === "number" && isFinite(x) ? Math.abs(x) : 0)));
-      return "(" + v.map((x) => fmt(typeof x === "number" && Math.abs(x) < 1e-12 * big ? 0 : x, digits)).join(", ") + ")";
+      const noise = (x) => typeof x === "number" && (Math.abs(x) < 1e-12 * big || Math.abs(x) < 1e-15);
+      return "(" + v.map((x) => fmt(noise(x) ? 0 : x, digits)).join(", ") + ")";
     }
     if (typeof v !== "number") return String(v);
     if (!isFinite(v)) return "—";
