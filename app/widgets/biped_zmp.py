@@ -119,7 +119,7 @@ def _top_view(r, com) -> Plot:
     pts = np.vstack([v, [z[:2]], [com[:2]]])
     lo, hi = pts.min(axis=0) - 0.08, pts.max(axis=0) + 0.08
     return Plot("top", data, {
-        "title": {"text": "Top view (x forward is up, y to the left is to the left)"},
+        "title": {"text": "Top view (x forward points up the page, y points left)"},
         "xaxis": {"title": {"text": "y [m]"}, "range": [float(hi[1]), float(lo[1])]},
         "yaxis": {"title": {"text": "x [m]"}, "range": [float(lo[0]), float(hi[0])],
                   "scaleanchor": "x", "scaleratio": 1},
@@ -144,7 +144,7 @@ def _sweep(b, q, a, ext, support, current: float) -> Plot:
     ], {
         "title": {"text": "Balance margin over the trunk's sagittal acceleration (negative: IZMP)"},
         "xaxis": {"title": {"text": "trunk acceleration q̈9 [rad/s²]"}},
-        "yaxis": {"title": {"text": "[m]"}, "zeroline": True},
+        "yaxis": {"title": {"text": "margin, ZMP x [m]"}, "zeroline": True},
         "legend": {"orientation": "h", "y": -0.25}, "height": 360,
     })
 

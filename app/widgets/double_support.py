@@ -102,7 +102,7 @@ def _top(fa, fb, poly, p, r) -> Plot:
     lo = np.minimum(poly.min(axis=0), p) - 0.08
     hi = np.maximum(poly.max(axis=0), p) + 0.08
     return Plot("top", data, {
-        "title": {"text": "Top view (x forward is up, y to the left is to the left)"},
+        "title": {"text": "Top view (x forward points up the page, y points left)"},
         "xaxis": {"title": {"text": "y [m]"}, "range": [float(hi[1]), float(lo[1])]},
         "yaxis": {"title": {"text": "x [m]"}, "range": [float(lo[0]), float(hi[0])], "scaleanchor": "x"},
         "legend": {"orientation": "h", "y": -0.2}, "height": 420})
@@ -123,7 +123,7 @@ def _sweep(values, fa, fb, f) -> Plot:
          "name": "now", "line": {"color": "#888", "dash": "dot"}},
     ], {"title": {"text": "Vertical forces as the ZMP moves from foot a to foot b (gaps: refused)"},
         "xaxis": {"title": {"text": "ZMP position along the feet, s"}},
-        "yaxis": {"title": {"text": "[N]"}}, "legend": {"orientation": "h", "y": -0.25}, "height": 340})
+        "yaxis": {"title": {"text": "vertical force [N]"}}, "legend": {"orientation": "h", "y": -0.25}, "height": 340})
 
 
 def update(values: dict, params: dict) -> Output:

@@ -57,7 +57,7 @@ def presets(params: dict) -> list:
         ("seed", "the seed's example: law I, S = 0.6 m, T = 1.5 s", {"law": "I", "step": 0.6, "half": 0.75}),
         ("law5", "law V: the ZMP moves heel → centre → toe", {"law": "V", "step": 0.6, "half": 0.75}),
         ("short", "a short step, S = 0.4 m", {"law": "I", "step": 0.4, "half": 0.75}),
-        ("fast", "faster: T/2 = 0.6 s", {"law": "II", "step": 0.6, "half": 0.6}),
+        ("fast", "faster: law I with T/2 = 0.6 s", {"law": "I", "step": 0.6, "half": 0.6}),
     ]
 
 

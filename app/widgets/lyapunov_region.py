@@ -54,7 +54,7 @@ def controls(params: dict) -> list:
                step=0.001, unit="rad", group="region"),
         slider("omega_max", "acceleration bound $\\Omega_{max}$", 0.5, 10.0, 5.0, step=0.5,
                unit="rad/s²", group="region"),
-        slider("time", "time $t$", 0.0, 1.0, 0.0, step=0.01, unit="× horizon", group="scrub"),
+        slider("time", "time $t$, as a fraction of the plotted horizon", 0.0, 1.0, 0.0, step=0.01, group="scrub"),
     ]
 
 
@@ -162,7 +162,9 @@ def update(values: dict, params: dict) -> Output:
         cmds += scenes.point_marker(f"joints/{j}", pos[biped.index(j)], radius=0.035, color=0x1F77B4)
     cmds += scenes.label("joints/label", f"S{sub}{'*' if s.composite else ''}", pos[biped.index(s.joints[-1])] + [0, -0.15, 0.05])
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
-        scenes.biped_points(biped, biped.neutral()), direction=(0.35, -1.0, 0.3), margin=1.35)
+        # biped_points are the joints: add the top of the head so that it is not cut off
+        np.vstack([scenes.biped_points(biped, biped.neutral()), [[0.0, 0.135, 1.8]]]),
+        direction=(0.35, -1.0, 0.3), margin=1.2)
 
     poles = rep.poles
     numbers = [
@@ -173,8 +175,9 @@ def update(values: dict, params: dict) -> Output:
         Number("reach", f"largest |Δ{joint}| in $\\tilde X_i$", float(np.sqrt(e @ Hi @ e) * V0), "rad", 4),
         Number("cond", "condition number of $H_i$", float(np.linalg.cond(H)), "", 2),
     ]
-    msg = (f"{s.name}: X̃ is limited by {rep.limited_by}. Every trajectory of the decoupled loop "
-           f"that starts in X̃ stays in it and V shrinks at least as e^(−{rep.rate:.2f} t).")
+    msg = (f"{s.name}: $\\tilde X_i$ is limited by {rep.limited_by}. Every trajectory of the decoupled "
+           f"loop that starts in $\\tilde X_i$ stays in it and $V_i$ shrinks at least as "
+           f"$e^{{-{rep.rate:.2f}\\,t}}$.")
     legend = [
         LegendItem(_SUB, "level sets of $V_i$; thick: $V_i = V_{io}$"),
         LegendItem(_LIMIT, "allowed deviation"),

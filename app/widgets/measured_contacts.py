@@ -37,9 +37,9 @@ def controls(params: dict) -> list:
     g = "contact forces (ground on foot)"
     return [
         select("mode", "situation", [("contacts", "one foot, three contacts"), ("double", "double support")], "contacts"),
-        slider("f1", "$f_{1z}$ heel (R foot)", 0, 600, 300, step=10, unit="N", group=g),
-        slider("f2", "$f_{2z}$ left toe (L foot)", 0, 600, 150, step=10, unit="N", group=g),
-        slider("f3", "$f_{3z}$ right toe", 0, 600, 150, step=10, unit="N", group=g),
+        slider("f1", "$f_{1z}$: heel (double support: right foot)", 0, 600, 300, step=10, unit="N", group=g),
+        slider("f2", "$f_{2z}$: left toe (double support: left foot)", 0, 600, 150, step=10, unit="N", group=g),
+        slider("f3", "$f_{3z}$: right toe (one foot only)", 0, 600, 150, step=10, unit="N", group=g),
         slider("fx", "each $f_{jx}$", -100, 100, 40, step=5, unit="N", group=g),
         slider("h", "height $p_{jz}$", 0, 0.1, 0.04, step=0.005, unit="m",
                group="where the forces are measured"),

@@ -78,6 +78,9 @@ def _phase_plot(tr, omega: float, now: tuple[float, float]) -> Plot:
 
 def _time_plot(tr, t_now: float) -> Plot:
     T = max(tr.final_time, 1e-6)
+    om = float(np.max(np.abs(tr.u))) if len(tr.u) and np.max(np.abs(tr.u)) > 0 else 1.0
+    # both axes symmetric about 0, so that u = 0 lies on the line Δq = Δq̇ = 0
+    big = 1.1 * max(float(np.max(np.abs(tr.dq))), float(np.max(np.abs(tr.dq_dot))), 1e-6)
     return Plot("time", [
         {"x": tr.t, "y": tr.dq, "type": "scatter", "mode": "lines", "name": "Δq [rad]",
          "line": {"color": "#1f77b4", "width": 3}},
@@ -90,8 +93,10 @@ def _time_plot(tr, t_now: float) -> Plot:
     ], {
         "title": {"text": "Over time: the acceleration is always ±Ω, one switch"},
         "xaxis": {"title": {"text": "t [s]"}, "range": [0, T * 1.05]},
-        "yaxis": {"title": {"text": "Δq, Δq̇"}},
-        "yaxis2": {"title": {"text": "u [rad/s²]"}, "overlaying": "y", "side": "right"},
+        "yaxis": {"title": {"text": "Δq [rad], Δq̇ [rad/s]"}, "range": [-big, big]},
+        "yaxis2": {"title": {"text": "u [rad/s²]"}, "overlaying": "y", "side": "right",
+                   "range": [-1.2 * om, 1.2 * om], "tickvals": [-om, 0.0, om], "showgrid": False,
+                   "zeroline": False, "automargin": True},
         "yaxis3": {"overlaying": "y", "range": [-1, 1], "visible": False},
         "legend": {"orientation": "h", "y": -0.25}, "height": 360,
     })
@@ -116,7 +121,9 @@ def update(values: dict, params: dict) -> Output:
     cmds = list(scenes.biped("biped", biped, q, opacity=0.95))
     cmds += scenes.biped("ghost", biped, biped.neutral(), opacity=0.18, color=0x999999)
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
-        scenes.biped_points(biped, biped.neutral()), direction=(0.35, -1.0, 0.3))
+        # biped_points are the joints: add the top of the head and the floor under the feet
+        np.vstack([scenes.biped_points(biped, biped.neutral()), [[0.0, 0.135, 1.8], [0.25, 0.135, 0.0]]]),
+        direction=(0.35, -1.0, 0.3))
 
     numbers = [
         Number("final_time", "minimal time $T^*$", T, "s", 3),

@@ -112,7 +112,9 @@ def _figure(name: str, r, t: float, trace: bool, biped) -> list:
         cmds.append(scenes.show(f"{root}/trace", False))
     short = {"local": "local only", "zmpfb": "ZMP feedback"}[name]
     label = short + (f": tipped at {r.tip_time:.3f} s" if r.tipped else "")
-    cmds += scenes.label(f"{root}/label", label, [-0.25, 0.0, 1.95],
+    # the left label (the longer one when it tipped) sits a little further left, the right
+    # one a little further right, so that the two do not run into each other
+    cmds += scenes.label(f"{root}/label", label, [-0.45 if name == "local" else 0.0, 0.0, 1.95],
                          color="#c0392b" if r.tipped else "#222222")
     return cmds
 
@@ -172,7 +174,9 @@ def update(values: dict, params: dict, progress=None) -> Output:
     for name in _RUNS:
         cmds += _figure(name, runs[name], t, values["trace"], biped)
     pts = np.vstack([scenes.biped_points(biped, runs["local"].q[0]) + [-_OFFSET, 0, 0],
-                     scenes.biped_points(biped, runs["local"].q[0]) + [_OFFSET, 0, 0]])
+                     scenes.biped_points(biped, runs["local"].q[0]) + [_OFFSET, 0, 0],
+                     # the joints leave out the heads and the labels above them
+                     [[-_OFFSET - 0.45, 0.0, 2.0], [_OFFSET, 0.0, 2.0]]])
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
         pts, direction=(0.25, -1.0, 0.35))
     numbers = []
