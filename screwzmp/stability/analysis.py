@@ -330,7 +330,8 @@ def analyse(
     composite's coupling vectors for the ``"seed"`` decomposition (default: the locked-rest
     linearisation); ``decomposition``
     ``"loaded"`` or ``"seed"`` (module text, step 5); ``samples`` states sampled in X̃ for the
-    nonlinear part of ξ; ``progress(fraction, message)``.
+    nonlinear part of ξ; ``progress(fraction, message)``. Ranges (InvalidInputError outside):
+    0 < Δt ≤ 1 s, 1e-3 ≤ ω ≤ 1e4 rad/s, 0 < ζ ≤ 1e3, 0 ≤ k_ZMP ≤ 1e3, deviations 1e-6 rad..π.
 
     Each law's ``test.stable`` is True when G·V_o < 0 proves asymptotic stability in X̃(0); False
     means NOT PROVEN, which is not "unstable" — ``closed_loop_max_real`` (the largest real part
