@@ -17,7 +17,7 @@ def test_the_seed_example_local_tips_feedback_holds():
     calls = []
     out = w.update(w.validate({}, {}), {}, progress=lambda f, m: calls.append(f))
     n = _numbers(out)
-    assert n["tipped_local"] > 0 and n["tipped_fb"] == 0.0
+    assert n["tipped_local"] > 0 and n["tipped_fb"] is None  # never tipped
     assert n["mean_dev_fb"] < n["mean_dev_local"]
     assert "tips over the heel" in out.message and "keeps its foot flat" in out.message
     assert calls and calls[-1] == 1.0
@@ -36,6 +36,6 @@ def test_route(client):
     r = client.post("/api/widgets/zmp_feedback", json={"values": {"omega": 7.0, "k_zmp": 1.0}, "params": {}})
     assert r.status_code == 200
     n = {x["id"]: x["value"] for x in r.json()["numbers"]}
-    assert n["tipped_fb"] == 0.0 and n["mean_dev_fb"] < 1.0  # cm
+    assert n["tipped_fb"] is None and n["mean_dev_fb"] < 1.0  # cm
     r = client.post("/api/widgets/zmp_feedback", json={"values": {"joint": "knee"}, "params": {}})
     assert r.status_code == 422

@@ -185,8 +185,10 @@ def update(values: dict, params: dict, progress=None) -> Output:
         s = r.summary()
         tag = "local" if name == "local" else "fb"
         numbers += [
-            Number(f"tipped_{tag}", f"{_NAMES[name]}: tipped at (s; 0 = never)",
-                   r.tip_time if r.tipped else 0.0, "s", 3),
+            # None (shown "—", null over REST) when the foot never tipped: "0.000 s" read as
+            # "it tipped at once"
+            Number(f"tipped_{tag}", f"{_NAMES[name]}: tipped at (— = never)",
+                   r.tip_time if r.tipped else None, "s" if r.tipped else "", 3),
             Number(f"mean_dev_{tag}", f"{_NAMES[name]}: mean $|\\Delta ZMP|$", s["mean_zmp_deviation"] * 100,
                    "cm", 2),
             Number(f"max_dev_{tag}", f"{_NAMES[name]}: max $|\\Delta ZMP|$", s["max_zmp_deviation"] * 100,
