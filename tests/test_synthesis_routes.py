@@ -110,3 +110,9 @@ def test_double_support_absurd_feet_are_422_not_500(client):
         r = client.post("/api/double-support", json={"zmp": [0.36, 0.135], "force": [0, 0, 700], "foot_b": foot})
         assert r.status_code == 422, r.text
         assert "foot" in r.json()["detail"] or "sole" in r.json()["detail"], r.text
+
+
+def test_a_custom_law_of_thousands_of_pieces_is_422_at_once(client):
+    t = [i * 1e-4 for i in range(5000)]
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": {"times": t, "dx": [0.0] * 5000}})
+    assert r.status_code == 422 and "at most" in r.json()["detail"]

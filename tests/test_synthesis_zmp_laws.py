@@ -47,3 +47,12 @@ def test_custom_law_validated():
 def test_off_the_sole_refused():
     with pytest.raises(InvalidInputError, match="stance sole"):
         zmp_law({"times": [0], "dx": [0.3]}, 0.75).check_inside({"heel": 0.06, "toe": 0.18, "width": 0.1})
+
+
+def test_a_law_with_too_many_pieces_is_refused():
+    from screwzmp.synthesis.zmp_laws import MAX_PIECES
+
+    t = np.linspace(0.0, 0.7, MAX_PIECES + 1)
+    with pytest.raises(InvalidInputError, match="at most"):
+        zmp_law({"times": t, "dx": np.zeros_like(t)}, 0.75)
+    assert len(zmp_law({"times": t[:-1], "dx": np.zeros(MAX_PIECES)}, 0.75).times) == MAX_PIECES

@@ -37,6 +37,9 @@ __all__ = ["ZmpLaw", "SEED_LAWS", "SEED_HALF_STEP", "seed_law", "zmp_law"]
 #: The half-step duration T/2 the seed's breakpoints refer to [s].
 SEED_HALF_STEP = 0.75
 
+#: the most pieces a user's law may have (a synthesis with 700 pieces takes ~2.5 s, 5000 minutes)
+MAX_PIECES = 100
+
 #: Fig. 27.16: law → (breakpoints after 0 [s], Δx per piece [m]).
 SEED_LAWS = {
     "I": ((), (0.0,)),
@@ -70,6 +73,9 @@ class ZmpLaw:
         nom = np.asarray(self.nominal, dtype=float)
         if t.ndim != 1 or len(t) == 0:
             raise InvalidInputError("a ZMP law needs at least one piece: times = [0, ...]", times=t.tolist())
+        if len(t) > MAX_PIECES:
+            raise InvalidInputError(f"a ZMP law has at most {MAX_PIECES} pieces (each adds a "
+                                    "node to the boundary-value problem)", pieces=len(t))
         if dx.shape != t.shape or dy.shape != t.shape:
             raise InvalidInputError("times, dx and dy of a ZMP law must have the same length",
                                     times=len(t), dx=int(dx.size), dy=int(dy.size))
