@@ -132,7 +132,8 @@ def update(values: dict, params: dict) -> Output:
     ], {
         "title": {"text": f"β_i = −(G·V_o)_i / V_io — {src}, law {law} (positive = row passes)"},
         "yaxis": {"title": {"text": "sign(β)·log₁₀(1+|β|)"}, "zeroline": True},
-        "height": 360, "showlegend": False,
+        "xaxis": {"title": {"text": "subsystem"}, "automargin": True},  # room for the slanted names
+        "height": 400, "showlegend": False,
     })
     short = [lab.split()[0] for lab in labels]
     with np.errstate(divide="ignore"):
@@ -142,7 +143,8 @@ def update(values: dict, params: dict) -> Output:
          "colorbar": {"title": {"text": "log₁₀|G_ij|"}}, "customdata": G.tolist(),
          "hovertemplate": "G[%{y}, %{x}] = %{customdata:.4g}<extra></extra>"},
     ], {"title": {"text": "The aggregation matrix G: row i = what drives V_i (blank: 0)"},
-        "yaxis": {"autorange": "reversed"}, "height": 380})
+        "xaxis": {"title": {"text": "column j: the subsystem that disturbs"}},
+        "yaxis": {"title": {"text": "row i: the disturbed subsystem"}, "autorange": "reversed"}, "height": 400})
 
     numbers += [
         Number("GV0", "$G\\cdot V_o$", res.GV0, "", 3),
