@@ -122,7 +122,7 @@ def _sweep(values, fa, fb, f) -> Plot:
         {"x": [values["s"], values["s"]], "y": [0, max(float(f[2]), 1.0)], "type": "scatter", "mode": "lines",
          "name": "now", "line": {"color": "#888", "dash": "dot"}},
     ], {"title": {"text": "Vertical forces as the ZMP moves from foot a to foot b (gaps: refused)"},
-        "xaxis": {"title": {"text": "ZMP position along the feet, s"}},
+        "xaxis": {"title": {"text": "ZMP position along the feet, s (0: centre A, 1: centre B)"}},
         "yaxis": {"title": {"text": "vertical force [N]"}}, "legend": {"orientation": "h", "y": -0.25}, "height": 340})
 
 
