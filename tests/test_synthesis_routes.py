@@ -116,3 +116,15 @@ def test_a_custom_law_of_thousands_of_pieces_is_422_at_once(client):
     t = [i * 1e-4 for i in range(5000)]
     r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": {"times": t, "dx": [0.0] * 5000}})
     assert r.status_code == 422 and "at most" in r.json()["detail"]
+
+
+def test_preview_com_height_lets_a_slow_step_be_planned(client):
+    body = {"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "half_step_duration": 1.5}
+    r = client.post("/api/synthesis", json=body)
+    assert r.status_code == 422 and "com_height" in r.json()["detail"]  # the hint names the knob
+    r = client.post("/api/synthesis", json={**body, "preview_com_height": 0.7})
+    assert r.status_code == 200, r.text
+    d = r.json()
+    assert len(d["t"]) == 151 and d["passes"][-1]["max"] < 0.04
+    r = client.post("/api/synthesis", json={**body, "preview_com_height": 0.1})
+    assert r.status_code == 422 and "com_height" in r.json()["detail"]

@@ -7,7 +7,8 @@
   "torques" [N][n], "vertical_reaction", "friction_demand", "repeatability", ...}`` in the seed's
   joint numbering, radians. ``method="both"`` adds ``"preview"`` (Kajita's preview control on
   the same model, step and law, realised by the legs; ``"preview_corrections"`` 0-5 passes of
-  the two-stage correction, default 1) and ``"comparison"`` (both measured the same way). Progress and
+  the two-stage correction, default 1; ``"preview_com_height"`` z_c in m, optional) and
+  ``"comparison"`` (both measured the same way). Progress and
   cancellation: ``?job=ID`` with ``/api/jobs/ID/events`` and ``DELETE /api/jobs/ID``.
 * ``POST /api/double-support`` — ``{"zmp": [x, y], "force": [Tx, Ty, Rz], "foot_a": {...},
   "foot_b": {...}, "mu"}`` → R_a, R_b, T_a, T_b, the feet's pressure centres (eqs. 27.20-27.26);
@@ -55,6 +56,10 @@ class SynthesisIn(Strict):
     preview_corrections: int = Field(
         default=1, description="preview control: passes of Kajita's two-stage correction by the "
         "multibody ZMP error (0 = the plain cart-table plan; 0-5)")
+    preview_com_height: Optional[Finite] = Field(
+        default=None, description="preview control: height z_c of the cart-table CoM [m] (default: "
+        "the synergy's CoM height at the exchange minus 6 cm; lower it when the legs cannot reach, "
+        "e.g. for slow steps)")
 
 
 class FootIn(Strict):
@@ -89,7 +94,7 @@ def _run(body: SynthesisIn, progress=None) -> dict:
     law = _law(body.zmp_law)
     kw = dict(step_length=body.step_length, half_step=body.half_step_duration, rate=body.rate,
               swing_foot=body.swing_foot)
-    pkw = dict(kw, corrections=body.preview_corrections)
+    pkw = dict(kw, corrections=body.preview_corrections, com_height=body.preview_com_height)
     if body.method == "preview":
         return preview_synthesize(biped, law, progress=progress, **pkw).to_dict()
     if body.method == "semi-inverse":
