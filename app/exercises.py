@@ -25,13 +25,14 @@ lesson content, run once on the server at load) that assigns ``answer`` and any 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from app.formula import FormulaError, diagnose, equivalent, parse_formula
-from app.mathtext import render_inline, tex
+from app.mathtext import escape, render_inline, tex
 
 __all__ = ["Exercise", "CheckResult", "KINDS", "exercise_from_spec"]
 
@@ -213,7 +214,11 @@ class Exercise:
         try:
             expr = self._parse(given)
         except FormulaError as exc:
-            return CheckResult(False, "I could not read that formula.", render_inline(exc.message))
+            # the parser says "could not read the formula near …": say it once
+            detail = re.sub(r"^could not read the formula[:\s]*", "", exc.message).strip()
+            detail = (detail[:1].upper() + detail[1:]).rstrip(".") + "." if detail else ""
+            # plain text, not Markdown: "2*x" and "m_x" must come through as written
+            return CheckResult(False, "I could not read that formula.", escape(detail) if detail else None)
         import sympy as sp
 
         echo = tex(sp.latex(expr))
