@@ -122,3 +122,15 @@ def test_extreme_but_allowed_gains_fail_as_solver_errors_not_crashes():
 def test_deviations_and_bandwidth_out_of_range_are_refused(kw, word):
     with pytest.raises(InvalidInputError, match=word):
         analyse(laws=[2], samples=0, **kw)
+
+
+def test_progress_is_reported_per_nominal_while_sampling_so_cancel_is_prompt():
+    from screwzmp.control.nominal import nominal_half_step
+
+    nom = nominal_half_step()
+    q, v, a = nom(np.linspace(0.0, nom.T, 3))
+    seen = []
+    analyse(laws=[2], samples=20, nominal=list(zip(q, v, a)), progress=lambda f, m: seen.append((f, m)))
+    fr = [f for f, _ in seen]
+    assert fr == sorted(fr) and fr[-1] == 1.0
+    assert sum("sampled states, nominal" in m for _, m in seen) == 3

@@ -549,7 +549,9 @@ def analyse(
         viol = 0
         if samples:
             Xs = sample_region(blocks, H_list, V0, samples, rng)
-            for mk in mechs:
+            for km, mk in enumerate(mechs):
+                report(progress, frac0 + 0.7 / n_laws * km / len(mechs),
+                       f"law {law}: exact coupling at {samples} sampled states, nominal {km + 1}/{len(mechs)}")
                 acc0, P0 = mk.nominal()
                 acc, P = mk.accelerations_many(mk.x0 + Xs)
                 cs = derivative(acc - acc0, P - P0, Xs, law) - Xs @ A_dec.T
