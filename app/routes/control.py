@@ -35,6 +35,8 @@ router = APIRouter(tags=["control"])
 
 
 class TimeOptimalIn(Strict):
+    """Body of POST /api/control/time-optimal: initial (α, β) and the bound Ω (eqs. 27.32-27.33)."""
+
     dq: Finite = Field(description="initial deviation α (rad)")
     dq_dot: Finite = Field(default=0.0, description="initial deviation rate β (rad/s)")
     omega: Finite = Field(default=5.0, description="acceleration bound Ω > 0 (rad/s²)")
@@ -61,6 +63,8 @@ def time_optimal(body: TimeOptimalIn):
 
 
 class SimulateIn(Strict):
+    """Body of POST /api/control/simulate; every field defaults to the seed example 27.3.3."""
+
     model: Literal["vukobratovic20"] = Field(default="vukobratovic20")
     disturbance: dict[str, Finite] = Field(
         default_factory=lambda: {"q15": 0.2}, max_length=8,

@@ -41,6 +41,9 @@ router = APIRouter(tags=["stability"])
 
 
 class ActuatorIn(Strict):
+    """The DC-motor terms of eq. 27.34: a22 (1/s), a23 (rad/(s²·A)), a32 (A/rad), a33 (1/s),
+    b (A/(V·s)), f (1/(kg·m²))."""
+
     a22: Finite
     a23: Finite
     a32: Finite
@@ -50,6 +53,8 @@ class ActuatorIn(Strict):
 
 
 class CompositeIn(Strict):
+    """Body of POST /api/stability/composite (eqs. 27.50-27.55)."""
+
     c0: Finite = Field(description="c_o* of the pendulum, eq. 27.50 (1/s²)")
     f_n: Finite = Field(description="f̄_N of the pendulum, eq. 27.50 (1/(kg·m²))")
     d1: Vec3 = Field(description="D1: influence of the powered joint on the unpowered one")
@@ -74,6 +79,8 @@ def composite(body: CompositeIn):
 
 
 class AggregationIn(Strict):
+    """Body of POST /api/stability/aggregation: G (m × m, eq. 27.75) and the levels V_o (m,)."""
+
     G: Matrix = Field(description="aggregation matrix G (m × m), eq. 27.75", max_length=64)
     V0: Vector = Field(description="levels V_io > 0 of the regions X̃_i (m)", max_length=64)
 
@@ -92,6 +99,8 @@ def aggregation(body: AggregationIn):
 
 
 class AnalyseIn(Strict):
+    """Body of POST /api/stability/analyse; every field has the example's default."""
+
     laws: list[Literal[1, 2, 3]] = Field(default=[1, 2, 3], min_length=1, max_length=3)
     nominal: Literal["upright", "half-step"] = Field(
         default="upright", description="upright posture at rest, or the control example's "

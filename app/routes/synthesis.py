@@ -39,12 +39,16 @@ router = APIRouter(tags=["synthesis"])
 
 
 class CustomLaw(Strict):
+    """A piecewise-constant ZMP law: piece k holds (dx_k, dy_k) [m] from times[k] [s] on (1-100 pieces)."""
+
     times: list[Finite] = Field(description="start of each piece [s], the first 0")
     dx: list[Finite] = Field(description="forward displacement of the ZMP per piece [m]")
     dy: Optional[list[Finite]] = Field(default=None, description="lateral displacement per piece [m]")
 
 
 class SynthesisIn(Strict):
+    """Body of POST /api/synthesis: ``model`` and ``zmp_law`` required, the rest default to the seed example."""
+
     model: Literal["vukobratovic14"] = Field(description="the 14-link biped of Table 27.1 (required)")
     zmp_law: Union[Literal["I", "II", "III", "IV", "V"], CustomLaw] = Field(
         description="a law of Fig. 27.16 or a piecewise-constant law (required)")
@@ -63,6 +67,8 @@ class SynthesisIn(Strict):
 
 
 class FootIn(Strict):
+    """A rectangular sole on the ground: centre (x, y) [m], yaw [rad], length and width [m]."""
+
     center: Vec2 = Field(description="centre of the sole [m], world x, y")
     yaw: Finite = 0.0
     length: Finite = 0.24
@@ -73,6 +79,8 @@ class FootIn(Strict):
 
 
 class DoubleSupportIn(Strict):
+    """Body of POST /api/double-support (eqs. 27.20-27.26): ZMP, total reaction, the two feet, μ."""
+
     zmp: list[Finite] = Field(description="ZMP [m], (x, y) or (x, y, 0)", min_length=2, max_length=3)
     force: Vec3 = Field(description="total ground reaction [N]: friction Tx, Ty and vertical Rz")
     foot_a: FootIn = Field(default_factory=lambda: FootIn(center=[0.06, 0.0]))
