@@ -74,6 +74,13 @@ class JobRegistry:
                 setattr(job, k, v)
             job.updated = time.monotonic()
 
+    def restart(self, job_id: str) -> Job:
+        """A fresh job under a finished job's id (state pending, no cancel request)."""
+        self.check_id(job_id)
+        with self._lock:
+            job = self._jobs[job_id] = Job(job_id)
+            return job
+
     def cancel(self, job_id: str) -> Job:
         job = self.get(job_id)
         with self._lock:
@@ -96,6 +103,8 @@ def progress_callback(job_id: Optional[str]) -> Optional[ProgressCallback]:
     if job_id is None:
         return None
     job = registry.get(job_id)
+    if job.state in ("done", "failed", "cancelled"):
+        job = registry.restart(job_id)  # a finished id may be reused: its old cancel is spent
     if job.cancel_requested:
         raise Cancelled("the computation was cancelled before it started", job=job_id)
     registry.update(job_id, state="running", message="started")

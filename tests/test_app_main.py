@@ -53,3 +53,23 @@ def test_job_progress_and_cancel(client):
     registry.update("t-1", state="done")
     events = client.get("/api/jobs/t-1/events").text
     assert events.startswith("data: ") and '"state": "done"' in events
+
+
+def test_a_finished_job_id_can_be_reused():
+    from app.jobs import progress_callback, registry, run_with_job
+    from screwzmp.errors import Cancelled
+
+    def work(progress=None):
+        progress(0.5, "half")
+        return 42
+
+    cb = progress_callback("reuse-1")
+    registry.cancel("reuse-1")
+    with pytest.raises(Cancelled):
+        cb(0.1, "x")
+    registry.update("reuse-1", state="cancelled")
+    assert run_with_job("reuse-1", work) == 42  # the old cancel does not leak into a new run
+    assert registry.get("reuse-1").state == "done"
+    registry.cancel("fresh-1")  # cancelled before it ever started: the run is refused
+    with pytest.raises(Cancelled):
+        run_with_job("fresh-1", work)
