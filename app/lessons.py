@@ -246,6 +246,7 @@ def _slider_text(value: float, step: float | None) -> str:
 
 
 _LONG_LABEL = 12  # characters of label text (math counted as written) beyond which it gets its own line
+_LONG_OPTION = 26  # characters of a menu's longest option beyond which the menu gets its own line
 
 
 def _range_max(lo: float, hi: float, step: float) -> str:
@@ -279,6 +280,8 @@ def _render_control(c) -> str:
             f'<output>{_slider_text(c.value, c.step)}</output>{unit}{help_html}</label>'
         )
     if c.kind == "select":
+        if max((len(l) for _, l in c.options), default=0) > _LONG_OPTION:
+            long = " long"  # the menu gets the column's whole width, under its label
         opts = "".join(
             f'<option value="{escape(v)}"{" selected" if v == c.value else ""}>{escape(l)}</option>'
             for v, l in c.options
