@@ -180,8 +180,9 @@ def screw(body: WrenchIn):
 @router.post("/api/zmp")
 async def zmp(body: ZmpIn):
     # ``async def`` on purpose: the work is ~0.1 ms of numpy with no I/O, cheaper on the event
-    # loop than a hop to the thread pool, which under 50 concurrent clients on 2 cores costs
-    # p95 ~100 ms against ~3 ms here (bench/bench_app.py measured both).
+    # loop than a hop to the thread pool. bench/bench_app.py on a quiet machine: p95 3.1 ms
+    # either way under the paced 50-client load, but 1215 req/s at saturation against 821 req/s
+    # as a plain ``def`` route.
     """The ZMP of a ground reaction wrench on a ground plane of any orientation: seed 001's
     graphical construction (every step) and eq. 15, which must agree; ``moment_at_zmp`` is the
     wrench's moment about the ZMP (normal to the ground)."""
