@@ -235,3 +235,23 @@ def test_two_lesson_pages_keep_separate_scenes(browser, live_server):
         assert float(np.mean(np.abs(after_b - before_b).sum(axis=2) > 30)) < 0.0005
     finally:
         ctx.close()
+
+
+def test_lesson_redraws_a_scene_the_server_forgot(page):
+    """After a long outage the server has freed the page's scene (here: reset by hand) and a
+    reconnect replays nothing; the lesson sends its controls again and the view is drawn again."""
+    from app.scene_hub import hub
+
+    page.goto("/lessons/01-wrenches-and-screws")
+    page.wait_for_load_state("networkidle")
+    wid = page.locator("section.widget").first.get_attribute("data-instance")
+    _wait_updated(page, wid, 1)
+    page_id = page.locator(f"#widget-{wid}").get_attribute("data-page")
+    assert hub.commands(page_id), "the first update drew a scene"
+    hub.reset(page_id)
+    assert not hub.commands(page_id)
+    page.evaluate(f"() => document.getElementById('widget-{wid}')._view.socket.close()")
+    _wait_updated(page, wid, 2)  # the reconnect triggered a fresh update
+    page.wait_for_function(f"() => document.getElementById('widget-{wid}')._view.connected", timeout=15000)
+    assert hub.commands(page_id), "the redraw reached the server's scene again"
+    assert page.console_errors == []

@@ -178,6 +178,14 @@
     } else if (sceneEl) {
       sceneEl.classList.add("no-scene");
     }
+    // After a long outage (laptop asleep) the server has freed this page's scene and replays
+    // nothing: redraw by sending the controls again (quick widgets only; a long computation
+    // waits for the learner's next move).
+    if (sceneEl) {
+      sceneEl.addEventListener("screwzmp-scene-connected", (ev) => {
+        if (ev.detail && ev.detail.reconnect && el.dataset.long !== "true") schedule();
+      });
+    }
 
     let seq = 0;
     let inflight = false;
