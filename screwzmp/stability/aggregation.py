@@ -71,6 +71,17 @@ def _as_levels(V0, m: int) -> np.ndarray:
     return V0
 
 
+def _check_off_diagonal(M: np.ndarray, message: str) -> None:
+    """Refuse a negative off-diagonal entry (coupling numbers bound |coupling|, eq. 27.73);
+    ``message`` is formatted with the 1-based ``i``, ``j`` and the ``value``."""
+    off = M - np.diag(np.diag(M))
+    if np.any(off < 0):
+        i, j = np.argwhere(off < 0)[0]
+        raise InvalidInputError(
+            message.format(i=i + 1, j=j + 1, value=off[i, j]), i=int(i), j=int(j)
+        )
+
+
 def aggregation_matrix(stability_degrees, xi) -> np.ndarray:
     """``G = -diag(Π) + ξ`` (seed 000, eq. 27.75).
 
@@ -86,15 +97,9 @@ def aggregation_matrix(stability_degrees, xi) -> np.ndarray:
             shape=list(Pi.shape),
             m=xi.shape[0],
         )
-    off = xi - np.diag(np.diag(xi))
-    if np.any(off < 0):
-        i, j = np.argwhere(off < 0)[0]
-        raise InvalidInputError(
-            f"the coupling numbers ξ_ij (i ≠ j) bound |coupling| and must be ≥ 0 (eq. 27.73); "
-            f"ξ_{i + 1}{j + 1} = {off[i, j]:g}",
-            i=int(i),
-            j=int(j),
-        )
+    _check_off_diagonal(
+        xi, "the coupling numbers ξ_ij (i ≠ j) bound |coupling| and must be ≥ 0 (eq. 27.73); "
+        "ξ_{i}{j} = {value:g}")
     return -np.diag(Pi) + xi
 
 
@@ -141,15 +146,9 @@ def aggregation_test(G, V0) -> AggregationResult:
     G = _as_matrix(G)
     m = G.shape[0]
     V0 = _as_levels(V0, m)
-    off = G - np.diag(np.diag(G))
-    if np.any(off < 0):
-        i, j = np.argwhere(off < 0)[0]
-        raise InvalidInputError(
-            f"the off-diagonal entries of G are coupling numbers ξ_ij ≥ 0 (eqs. 27.73, 27.75); "
-            f"G_{i + 1}{j + 1} = {off[i, j]:g} is negative",
-            i=int(i),
-            j=int(j),
-        )
+    _check_off_diagonal(
+        G, "the off-diagonal entries of G are coupling numbers ξ_ij ≥ 0 (eqs. 27.73, 27.75); "
+        "G_{i}{j} = {value:g} is negative")
     with np.errstate(over="ignore", invalid="ignore"):
         GV0 = G @ V0
     if not np.all(np.isfinite(GV0)):
