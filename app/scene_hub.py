@@ -3,47 +3,86 @@
 How it works
     Every browser page that shows a 3D view makes up a *page id* (``[A-Za-z0-9_-]{1,64}``, e.g.
     a random hex string) and opens ``GET /ws/scene/{page_id}`` (done by
-    ``ScrewzmpScene.attach(element, pageId)`` in ``/static/js/scene.js``). Server code (a route,
-    a widget) draws into that page's scene with::
+    ``ScrewzmpScene.attach(element, pageId)`` in ``/static/js/scene.js``). Server code draws
+    into that page's scene in one of two ways::
 
         from app.scene_hub import hub
         from screwzmp import scenes
-        hub.send(page_id, scenes.wrench_glyph("wrench", w, scale))
+        hub.render(page_id, scenes.wrench_glyph("wrench", w, scale))   # declarative (widgets)
+        hub.send(page_id, scenes.camera_frame(points))                  # incremental
 
     The commands are meshcat's own command objects (:mod:`meshcat.commands`, as built by
     :mod:`screwzmp.scenes`); each is sent as one binary websocket message holding
     ``umsgpack.packb(cmd.lower())``, exactly what meshcat's own server sends, and the served
     meshcat viewer applies it.
 
+Declarative scenes (:meth:`SceneHub.render`)
+    ``render(page, commands)`` says: *the scene under* ``/meshcat`` *is exactly what these
+    commands draw in an empty view*. The hub folds the commands into the wanted state (one
+    ``set_object``, ``set_transform`` per path, one value per ``(path, property)``, one
+    ``set_animation``; a ``delete`` inside the list drops what came before it at and under its
+    path) and sends the page only the difference from what it has:
+
+    * an object the page has and the wanted state lacks: ``delete <path>/<object>`` (meshcat
+      puts a path's object on its ``<object>`` child, so the node's transform, visibility and
+      children stay);
+    * a transform it lacks: ``set_transform`` to the identity (the default);
+    * a ``visible`` it lacks: ``visible = true``; a ``label`` / ``label_color``: ``""`` (the
+      label disappears, see scene.js); any other property: the node is deleted and everything
+      wanted at and under it is sent again (so the page ends exactly as a fresh view);
+    * an animation it lacks: an empty ``set_animation`` (stops the player);
+    * a new or changed command: that command.
+
+    So the same values give the same scene whatever came before (a group hidden by one state is
+    visible again in the next state unless that state hides it too), a page that reconnects
+    replays exactly the wanted state, and a slider move costs only the commands that changed
+    (usually a few ``set_transform``; the scene functions use deterministic UUIDs, so a redrawn
+    object is equal to the one the page has). A widget's ``update`` returns the whole scene for
+    its values (:class:`app.widgets.Output`): it never needs to hide what an earlier state drew.
+
+    Paths outside ``/meshcat`` (``/Cameras``, ``/Grid``, ``/Axes``, ``/Background``: the
+    viewer's settings) are never part of a declarative scene: commands for them, in ``render``
+    or ``send``, are applied incrementally (the camera is always forwarded: the user may have
+    orbited since).
+
+Incremental commands (:meth:`SceneHub.send`)
+    ``send(page, commands)`` applies the commands on top of the page's state (last command per
+    key, ``delete`` drops everything at and under its path); a command equal to the stored one
+    for its key is neither stored again nor forwarded. The drawing routes (``/api/scene/...``)
+    and the camera use this.
+
 State and replay
-    The hub keeps, per page, the current scene: the last ``set_object`` and ``set_transform`` of
-    each path, the last value of each ``(path, property)``, the last ``set_animation``, with
-    ``delete`` applied (it drops everything at and under the path). A page that reloads or
-    reconnects gets ``delete /meshcat`` and then that state replayed, in the order the surviving
-    commands were sent. A command byte-identical to the stored one for its key (the scene
-    functions use deterministic UUIDs) is neither stored again nor forwarded, so redrawing a glyph
-    after a slider move costs only its new placements (camera commands are always forwarded:
-    the user may have orbited since).
+    A page that reloads or reconnects gets ``delete /meshcat`` and then its state: the viewer
+    settings in the order they were sent, then the scene (for a declarative scene, in the order
+    of the last ``render``'s commands, i.e. a fresh render of it).
 
 Isolation and freeing
     Pages never see each other's scenes: commands go only to the connections of their page id.
     When the last connection of a page closes, its scene is kept for ``grace`` seconds (30; a
     reload or a dropped connection reconnects in that time) and then freed; a view that comes
     back later gets an empty scene, and ``scene.js`` tells its page with the DOM event
-    ``screwzmp-scene-connected`` (``detail.reconnect``) so that it can redraw. A scene that was drawn into but never connected is
-    freed ``idle`` seconds after its last command. At most ``max_pages`` scenes are kept (the
-    least recently used unconnected one goes first).
+    ``screwzmp-scene-connected`` (``detail.reconnect``) so that it can redraw. A scene that was
+    drawn into but never connected is freed ``idle`` seconds after its last command. At most
+    ``max_pages`` scenes are kept (the least recently used unconnected one goes first).
+
+Slow readers: a byte budget per connection
+    Each connection queues the messages for its browser. When the queued bytes would exceed
+    ``max_bytes`` (4 MiB), the queue is dropped and replaced by one *resync* marker: when the
+    sender gets to it, it sends ``delete /meshcat`` and the page's state *at that moment*
+    (the latest wanted scene; every superseded intermediate state is skipped). A websocket that
+    never reads thus holds at most the budget plus one marker in this process, however much is
+    drawn into its page (the transport's own buffer aside); ``dropped_bytes`` counts what was
+    skipped.
 
 Origin
     A browser connection whose ``Origin`` is not this app's own host is refused (code 1008), so
     another site open in the same browser cannot read a page's scene.
 
 Threads
-    :meth:`SceneHub.send` and :meth:`SceneHub.reset` are thread-safe and may be called from plain
-    ``def`` routes (which run in worker threads) as well as from the event loop; they never
-    block on the network. Each connection has its own queue, written with
-    ``loop.call_soon_threadsafe``; a connection that falls more than ``max_queue`` messages behind
-    is closed (code 1013) and, when the browser reconnects, gets the compacted state instead.
+    :meth:`SceneHub.send`, :meth:`SceneHub.render` and :meth:`SceneHub.reset` are thread-safe
+    and may be called from plain ``def`` routes (which run in worker threads) as well as from
+    the event loop; they never block on the network (queues are written with
+    ``loop.call_soon_threadsafe``).
 """
 
 from __future__ import annotations
@@ -53,25 +92,33 @@ import logging
 import re
 import threading
 import time
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 from urllib.parse import urlsplit
 
 import umsgpack
-from meshcat.commands import Delete
+from meshcat.animation import Animation
+from meshcat.commands import Delete, SetAnimation
 from meshcat.path import Path
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["SceneHub", "hub", "PAGE_ID_PATTERN", "check_page_id"]
+__all__ = ["SceneHub", "hub", "PAGE_ID_PATTERN", "check_page_id", "wanted_state", "scene_diff",
+           "SCENE_ROOT"]
 
 log = logging.getLogger("screwzmp.app.scenes")
 
 PAGE_ID_PATTERN = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 
-_STORED = ("set_object", "set_transform", "set_property", "set_animation")
+#: The subtree a declarative scene owns (meshcat's own root; ``reset`` clears it).
+SCENE_ROOT = "/meshcat"
+
+#: Default values a property returns to when a declarative scene stops setting it.
+PROPERTY_DEFAULTS = {"visible": True, "label": "", "label_color": ""}
+
+_IDENTITY = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
 
 
 def check_page_id(page_id: str) -> str:
@@ -91,6 +138,12 @@ def _lower(cmd: Any) -> dict:
     return data
 
 
+def _lower_all(commands) -> list[dict]:
+    if hasattr(commands, "lower") or isinstance(commands, dict):
+        commands = [commands]
+    return [_lower(c) for c in commands]
+
+
 def _key(data: dict) -> tuple | None:
     kind = data["type"]
     if kind == "set_object":
@@ -100,7 +153,7 @@ def _key(data: dict) -> tuple | None:
     if kind == "set_property":
         return ("p", data["path"], data["property"])
     if kind == "set_animation":
-        return ("a", "")
+        return ("a", SCENE_ROOT)
     return None
 
 
@@ -109,37 +162,146 @@ def _under(path: str, prefix: str) -> bool:
     return prefix == "" or path == prefix or path.startswith(prefix + "/")
 
 
+def _in_scene(path: str) -> bool:
+    return _under(path, SCENE_ROOT)
+
+
+def _same(a: dict, b: dict) -> bool:
+    if a is b:
+        return True
+    try:
+        return bool(a == b)
+    except ValueError:  # an array compared: treat as changed
+        return False
+
+
+def _pack(data: dict) -> bytes:
+    try:
+        return umsgpack.packb(data)
+    except umsgpack.UnsupportedTypeException as exc:
+        raise InvalidInputError(
+            "a scene command holds a value that cannot be sent (use plain numbers, lists, strings)",
+            error=str(exc)[:200],
+        ) from None
+
+
 _RESET = umsgpack.packb(Delete(Path(("meshcat",))).lower())
+_STOP_ANIMATION = SetAnimation(Animation(), play=False).lower()
 
 
-@dataclass
+def wanted_state(commands) -> "OrderedDict[tuple, dict]":
+    """The declarative scene that ``commands`` draw under ``/meshcat`` in an empty view: key ->
+    lowered command, in drawing order (commands outside ``/meshcat`` and transient ones, such
+    as ``capture_image``, are left out; see :func:`split_viewer`)."""
+    wanted: "OrderedDict[tuple, dict]" = OrderedDict()
+    for d in _lower_all(commands):
+        _fold(wanted, d)
+    return wanted
+
+
+def _fold(wanted: "OrderedDict[tuple, dict]", d: dict) -> bool:
+    """Fold one lowered command into a declarative state; False if it does not belong to one."""
+    kind = d["type"]
+    if kind == "delete":
+        prefix = d.get("path", "")
+        if not _in_scene(prefix) and not _under(SCENE_ROOT, prefix):
+            return False
+        for k in [k for k in wanted if _under(k[1], prefix)]:
+            del wanted[k]
+        return True
+    key = _key(d)
+    if key is None or not _in_scene(key[1]):
+        return False
+    wanted.pop(key, None)  # re-inserted last: the order of a fresh render
+    wanted[key] = d
+    return True
+
+
+def scene_diff(have: "dict[tuple, dict]", want: "OrderedDict[tuple, dict]") -> list[dict]:
+    """The lowered commands that take a view showing the declarative state ``have`` to one
+    showing ``want`` (see the module docstring): removals first, then new or changed commands in
+    ``want``'s order."""
+    removed = [k for k in have if k not in want]
+    # nodes that need a rebuild: a property without a known default was dropped
+    rebuild = sorted({k[1] for k in removed if k[0] == "p" and k[2] not in PROPERTY_DEFAULTS})
+    roots: list[str] = []
+    for p in rebuild:
+        if not any(_under(p, r) for r in roots):
+            roots.append(p)
+    out: list[dict] = [Delete(Path(tuple(x for x in r.split("/") if x))).lower() for r in roots]
+    gone = (lambda path: any(_under(path, r) for r in roots)) if roots else (lambda path: False)
+    for k in removed:
+        if gone(k[1]):
+            continue
+        if k[0] == "o":
+            out.append({"type": "delete", "path": k[1].rstrip("/") + "/<object>"})
+        elif k[0] == "t":
+            out.append({"type": "set_transform", "path": k[1], "matrix": list(_IDENTITY)})
+        elif k[0] == "p":
+            out.append({"type": "set_property", "path": k[1], "property": k[2],
+                        "value": PROPERTY_DEFAULTS[k[2]]})
+        elif k[0] == "a":
+            out.append(_STOP_ANIMATION)
+    for k, d in want.items():
+        old = None if gone(k[1]) else have.get(k)
+        if old is None or not _same(old, d):
+            out.append(d)
+    return out
+
+
+_RESYNC = object()  # queue marker: send the page's whole current state
+
+
 class _Connection:
-    loop: asyncio.AbstractEventLoop
-    queue: asyncio.Queue
-    closed: bool = False
+    """One websocket's outgoing queue, bounded in bytes (see "Slow readers")."""
 
-    def push(self, messages: list[bytes], max_queue: int) -> None:
+    def __init__(self, loop: asyncio.AbstractEventLoop, max_bytes: int = 4 << 20) -> None:
+        self.loop = loop
+        self.items: deque = deque()
+        self.nbytes = 0
+        self.max_bytes = int(max_bytes)
+        self.event = asyncio.Event()
+        self.closed = False
+        self.dropped_bytes = 0
+        self.resyncs = 0
+
+    def put(self, messages: list) -> None:
+        """On the connection's loop: queue ``messages`` (bytes or the resync marker)."""
+        if self.closed:
+            return
+        size = sum(len(m) for m in messages if m is not _RESYNC)
+        if any(m is _RESYNC for m in messages) or self.nbytes + size > self.max_bytes:
+            # superseded: whatever is queued is replaced by the latest state, sent when read
+            self.dropped_bytes += self.nbytes + (size if self.nbytes + size > self.max_bytes else 0)
+            self.items.clear()
+            self.items.append(_RESYNC)
+            self.nbytes = 0
+            self.resyncs += 1
+        else:
+            self.items.extend(messages)
+            self.nbytes += size
+        self.event.set()
+
+    def push(self, messages: list, max_queue: int | None = None) -> None:
         """Called with the hub lock held, from any thread."""
         if self.closed:
             return
-
-        def put() -> None:
-            if self.closed:
-                return
-            if self.queue.qsize() + len(messages) > max_queue:
-                self.closed = True
-                self.queue.put_nowait(None)  # the sender closes; the browser reconnects
-                return
-            for m in messages:
-                self.queue.put_nowait(m)
-
         try:
             if _running_loop() is self.loop:
-                put()
+                self.put(messages)
             else:
-                self.loop.call_soon_threadsafe(put)
+                self.loop.call_soon_threadsafe(self.put, messages)
         except RuntimeError:  # the loop is closed: the connection is gone
             self.closed = True
+
+    async def get(self):
+        while not self.items:
+            self.event.clear()
+            await self.event.wait()
+        m = self.items.popleft()
+        if m is not _RESYNC:
+            self.nbytes -= len(m)
+        return m
 
 
 def _running_loop():
@@ -149,14 +311,34 @@ def _running_loop():
         return None
 
 
+class _Entry:
+    """One stored command: its lowered form and, once needed, its packed bytes."""
+
+    __slots__ = ("data", "packed")
+
+    def __init__(self, data: dict, packed: bytes | None = None) -> None:
+        self.data = data
+        self.packed = packed
+
+    def bytes(self) -> bytes:
+        if self.packed is None:
+            self.packed = _pack(self.data)
+        return self.packed
+
+
 @dataclass
 class _Page:
-    state: "OrderedDict[tuple, bytes]" = field(default_factory=OrderedDict)  # key -> packed
-    lowered: dict = field(default_factory=dict)  # key -> lowered command (to spot no-ops)
+    viewer: "OrderedDict[tuple, _Entry]" = field(default_factory=OrderedDict)  # outside /meshcat
+    scene: "OrderedDict[tuple, _Entry]" = field(default_factory=OrderedDict)   # under /meshcat
     connections: list = field(default_factory=list)
     touched: float = field(default_factory=time.monotonic)
     disconnected: float | None = None
-    sent: int = 0  # messages forwarded (counts replays too)
+    sent: int = 0  # messages forwarded (replays not counted)
+    sent_bytes: int = 0
+
+    def replay(self) -> list[bytes]:
+        return [_RESET] + [e.bytes() for e in self.viewer.values()] + \
+            [e.bytes() for e in self.scene.values()]
 
 
 class SceneHub:
@@ -164,27 +346,58 @@ class SceneHub:
 
     ``grace``: seconds a closed page's scene is kept for a reload; ``idle``: seconds a scene
     that no page ever connected to is kept after its last command; ``max_pages``: bound on the
-    number of scenes; ``max_queue``: messages a slow connection may fall behind.
+    number of scenes; ``max_bytes``: bytes a slow connection may have queued before its queue
+    is replaced by the latest state (``max_queue`` is accepted for compatibility and ignored).
     """
 
     def __init__(self, grace: float = 30.0, idle: float = 120.0, max_pages: int = 2000,
-                 max_queue: int = 20000) -> None:
+                 max_queue: int | None = None, max_bytes: int = 4 << 20) -> None:
         self.grace = float(grace)
         self.idle = float(idle)
         self.max_pages = int(max_pages)
-        self.max_queue = int(max_queue)
+        self.max_bytes = int(max_bytes)
         self._pages: "OrderedDict[str, _Page]" = OrderedDict()
         self._lock = threading.RLock()
 
     # -- drawing (thread-safe) ----------------------------------------------------------------
-    def send(self, page_id: str, commands: Iterable[Any] | Any) -> int:
-        """Apply ``commands`` (meshcat command objects, or one) to the scene of ``page_id`` and
-        push them to its open connections. Returns the number of messages forwarded (commands
-        that change nothing are skipped)."""
+    def render(self, page_id: str, commands: Iterable[Any] | Any) -> int:
+        """Make the scene under ``/meshcat`` of ``page_id`` exactly what ``commands`` draw in an
+        empty view, sending its views only the difference (see the module docstring); commands
+        for paths outside ``/meshcat`` are applied as :meth:`send` does. Returns the number of
+        messages forwarded."""
         check_page_id(page_id)
-        if hasattr(commands, "lower") and not isinstance(commands, (list, tuple)):
-            commands = [commands]
-        lowered = [_lower(c) for c in commands]
+        want: "OrderedDict[tuple, dict]" = OrderedDict()
+        other: list[dict] = []
+        for d in _lower_all(commands):
+            if not _fold(want, d):
+                other.append(d)
+        with self._lock:
+            self._sweep_locked()
+            page = self._page_locked(page_id)
+            have = {k: e.data for k, e in page.scene.items()}
+            out = [self._apply_viewer_locked(page, d) for d in other]
+            out = [m for m in out if m is not None]
+            diff = scene_diff(have, want)
+            sent = {id(d): _pack(d) for d in diff}
+            out += [sent[id(d)] for d in diff]
+            old = page.scene
+            page.scene = OrderedDict()
+            for k, d in want.items():
+                e = old.get(k)
+                if e is not None and e.data is d:
+                    page.scene[k] = e
+                elif e is not None and id(d) not in sent and e.packed is not None:
+                    page.scene[k] = _Entry(d, e.packed)  # unchanged: keep its packed bytes
+                else:
+                    page.scene[k] = _Entry(d, sent.get(id(d)))
+            return self._forward_locked(page, out)
+
+    def send(self, page_id: str, commands: Iterable[Any] | Any) -> int:
+        """Apply ``commands`` (meshcat command objects, or one) on top of the scene of
+        ``page_id`` and push them to its open connections. Returns the number of messages
+        forwarded (commands that change nothing are skipped)."""
+        check_page_id(page_id)
+        lowered = _lower_all(commands)
         with self._lock:
             self._sweep_locked()
             page = self._page_locked(page_id)
@@ -193,12 +406,7 @@ class SceneHub:
                 msg = self._apply_locked(page, data)
                 if msg is not None:
                     out.append(msg)
-            page.touched = time.monotonic()
-            if out:
-                page.sent += len(out)
-                for conn in page.connections:
-                    conn.push(out, self.max_queue)
-            return len(out)
+            return self._forward_locked(page, out)
 
     def reset(self, page_id: str) -> None:
         """Empty the scene of ``page_id``: everything under ``/meshcat`` is deleted in the open
@@ -208,18 +416,37 @@ class SceneHub:
             page = self._pages.get(page_id)
             if page is None:
                 return
-            page.state.clear()
-            page.lowered.clear()
+            page.scene.clear()
+            page.viewer.clear()
             for conn in page.connections:
-                conn.push([_RESET], self.max_queue)
+                conn.push([_RESET])
 
     # -- inspection -----------------------------------------------------------------------------
     def commands(self, page_id: str) -> list[dict]:
-        """The stored scene of ``page_id`` as lowered commands, in replay order (empty if none)."""
+        """The stored scene of ``page_id`` as lowered commands, in replay order (empty if none):
+        the viewer settings, then the scene under ``/meshcat``."""
         with self._lock:
             page = self._pages.get(page_id)
-            msgs = list(page.state.values()) if page else []
-        return [umsgpack.unpackb(m) for m in msgs]
+            if page is None:
+                return []
+            return [e.data for e in page.viewer.values()] + [e.data for e in page.scene.values()]
+
+    def scene_state(self, page_id: str) -> "OrderedDict[tuple, dict]":
+        """The page's scene under ``/meshcat``: key -> lowered command (a copy)."""
+        with self._lock:
+            page = self._pages.get(page_id)
+            return OrderedDict((k, e.data) for k, e in page.scene.items()) if page else OrderedDict()
+
+    def stats(self, page_id: str) -> dict:
+        """``{"sent", "sent_bytes", "connections", "dropped_bytes", "resyncs"}`` of a page."""
+        with self._lock:
+            page = self._pages.get(page_id)
+            if page is None:
+                return {"sent": 0, "sent_bytes": 0, "connections": 0, "dropped_bytes": 0, "resyncs": 0}
+            return {"sent": page.sent, "sent_bytes": page.sent_bytes,
+                    "connections": len(page.connections),
+                    "dropped_bytes": sum(c.dropped_bytes for c in page.connections),
+                    "resyncs": sum(c.resyncs for c in page.connections)}
 
     def pages(self) -> list[str]:
         """Page ids that currently have a scene."""
@@ -245,25 +472,25 @@ class SceneHub:
             await websocket.close(code=1008, reason="cross-origin scene connections are refused")
             return
         await websocket.accept()
-        conn = _Connection(asyncio.get_running_loop(), asyncio.Queue())
+        conn = _Connection(asyncio.get_running_loop(), self.max_bytes)
         with self._lock:
             self._sweep_locked()
             page = self._page_locked(page_id)
             page.connections.append(conn)
             page.disconnected = None
-            # replay under the lock: nothing sent meanwhile is lost or doubled
-            conn.queue.put_nowait(_RESET)
-            for msg in page.state.values():
-                conn.queue.put_nowait(msg)
-            page.sent += 1 + len(page.state)
+            conn.put([_RESYNC])  # the replay: the state as it is when the sender gets to it
 
         async def pump() -> None:
             while True:
-                msg = await conn.queue.get()
-                if msg is None:
-                    await websocket.close(code=1013, reason="fell behind; reconnect for the scene")
-                    return
-                await websocket.send_bytes(msg)
+                msg = await conn.get()
+                if msg is _RESYNC:
+                    with self._lock:
+                        p = self._pages.get(page_id)
+                        msgs = p.replay() if p is not None else [_RESET]
+                    for m in msgs:
+                        await websocket.send_bytes(m)
+                else:
+                    await websocket.send_bytes(msg)
 
         async def drain() -> None:  # the client sends nothing we need; this sees the close
             while True:
@@ -330,6 +557,20 @@ class SceneHub:
         self._pages.move_to_end(page_id)
         return page
 
+    def _forward_locked(self, page: _Page, out: list[bytes]) -> int:
+        page.touched = time.monotonic()
+        if out:
+            page.sent += len(out)
+            page.sent_bytes += sum(len(m) for m in out)
+            for conn in page.connections:
+                conn.push(out)
+        return len(out)
+
+    @staticmethod
+    def _apply_viewer_locked(page: _Page, data: dict) -> bytes | None:
+        """A command outside ``/meshcat`` inside a declarative render: applied incrementally."""
+        return SceneHub._apply_locked(page, data)
+
     @staticmethod
     def _apply_locked(page: _Page, data: dict) -> bytes | None:
         """Apply one lowered command to the page's state; the message to forward, or None when
@@ -338,37 +579,22 @@ class SceneHub:
         kind = data["type"]
         if kind == "delete":
             prefix = data.get("path", "")
-            for k in [k for k, d in page.lowered.items() if _under(d.get("path", ""), prefix)]:
-                page.state.pop(k, None)
-                page.lowered.pop(k, None)
+            for store in (page.viewer, page.scene):
+                for k in [k for k in store if _under(k[1], prefix)]:
+                    del store[k]
             return _pack(data)
         key = _key(data)
         if key is None:  # capture_image, controls: forwarded, not part of the state
             return _pack(data)
-        old = page.lowered.get(key)
-        if old is not None and not data.get("path", "").startswith("/Cameras"):
-            try:
-                if old == data:
-                    return None  # no change (the camera is always re-sent: the user may orbit)
-            except ValueError:  # an array compared: treat as changed
-                pass
+        store = page.scene if _in_scene(key[1]) else page.viewer
+        old = store.get(key)
+        if old is not None and not key[1].startswith("/Cameras") and _same(old.data, data):
+            return None  # no change (the camera is always re-sent: the user may orbit)
         msg = _pack(data)
-        page.state.pop(key, None)  # re-inserted last: replay keeps the order of sending
-        page.state[key] = msg
-        page.lowered[key] = data
+        store.pop(key, None)  # re-inserted last: replay keeps the order of sending
+        store[key] = _Entry(data, msg)
         return msg
-
-
-def _pack(data: dict) -> bytes:
-    try:
-        return umsgpack.packb(data)
-    except umsgpack.UnsupportedTypeException as exc:
-        raise InvalidInputError(
-            "a scene command holds a value that cannot be sent (use plain numbers, lists, strings)",
-            error=str(exc)[:200],
-        ) from None
 
 
 #: The app's hub (one per process).
 hub = SceneHub()
-

@@ -13,7 +13,7 @@ import pytest
 import umsgpack
 from starlette.websockets import WebSocketDisconnect
 
-from app.scene_hub import SceneHub, _Connection, hub
+from app.scene_hub import _RESYNC, SceneHub, _Connection, hub
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Wrench
@@ -192,19 +192,52 @@ def test_cross_origin_connection_is_refused(client):
         assert umsgpack.unpackb(ws.receive_bytes())["type"] == "delete"
 
 
-def test_slow_connection_is_closed_for_a_fresh_replay():
+def test_slow_connection_keeps_only_the_latest_state_within_its_byte_budget():
+    """A reader that falls behind by more than its budget holds one resync marker, not the
+    backlog: when it reads again it gets the page's latest state (scene_hub "Slow readers")."""
     async def run():
-        conn = _Connection(asyncio.get_running_loop(), asyncio.Queue())
-        conn.push([b"a", b"b"], max_queue=3)
-        conn.push([b"c", b"d"], max_queue=3)
-        items = [conn.queue.get_nowait() for _ in range(conn.queue.qsize())]
-        return conn.closed, items
+        conn = _Connection(asyncio.get_running_loop(), max_bytes=10)
+        conn.push([b"aaaa", b"bbbb"])
+        first = (list(conn.items), conn.nbytes)
+        conn.push([b"cccc"])  # 12 bytes > 10: the backlog is superseded
+        second = (list(conn.items), conn.nbytes, conn.dropped_bytes)
+        conn.push([b"dd"])
+        got = [await conn.get() for _ in range(2)]
+        return first, second, got
 
-    # Run the coroutine in its own thread: Playwright's sync API (session-scoped browser
-    # fixture) may already own a running event loop in the main thread.
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
-        closed, items = pool.submit(asyncio.run, run()).result(timeout=30)
-    assert closed and items == [b"a", b"b", None]
+        first, second, got = pool.submit(asyncio.run, run()).result(timeout=30)
+    assert first == ([b"aaaa", b"bbbb"], 8)
+    assert second[0] == [_RESYNC] and second[1] == 0 and second[2] == 12
+    assert got == [_RESYNC, b"dd"]
+
+
+def test_a_connection_that_never_reads_stays_within_its_budget():
+    """Hundreds of redraws (20 kB each) into a page whose sender is stuck (a browser that reads
+    nothing): the connection holds at most the budget; what it sends when it reads again is
+    the page's latest scene."""
+    h = SceneHub(max_bytes=64 << 10)
+    p = pid()
+
+    async def run():
+        conn = _Connection(asyncio.get_running_loop(), h.max_bytes)
+        with h._lock:
+            h._page_locked(p).connections.append(conn)
+        peak = 0
+        for i in range(300):
+            pts = np.column_stack([np.linspace(0, 1, 2000), np.full(2000, float(i)), np.zeros(2000)])
+            h.render(p, scenes.polyline("trace", pts))
+            peak = max(peak, conn.nbytes)
+        return conn, peak
+
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        conn, peak = pool.submit(asyncio.run, run()).result(timeout=30)
+    assert peak <= h.max_bytes
+    assert conn.dropped_bytes > 250 * 20000, conn.dropped_bytes
+    assert list(conn.items)[0] is _RESYNC
+    last = scenes.polyline("trace", np.column_stack([np.linspace(0, 1, 2000), np.full(2000, 299.0),
+                                                     np.zeros(2000)]))
+    assert h.commands(p) == [c.lower() for c in last]
 
 
 def test_rest_routes(client):

@@ -217,12 +217,18 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
             out.scene = partial
     if out.error and error is None:
         error, kind = out.error, "no_answer"
-    commands = (out.camera if body.seq is None or body.seq <= 1 else []) + out.scene
+    camera = out.camera if body.seq is None or body.seq <= 1 else []
+    commands = camera + out.scene
     pushed = 0
-    if body.page and commands:
+    if body.page:
         hub = _hub()
         if hub is not None:
-            pushed = hub.send(body.page, commands)
+            # the camera incrementally (first update only: a learner who orbits keeps the view);
+            # the scene declaratively: it is the whole scene for these values, and the hub sends
+            # the page only the difference from what it shows (app/scene_hub.py)
+            if camera:
+                pushed += hub.send(body.page, camera)
+            pushed += hub.render(body.page, out.scene)
     return NumpyJSONResponse({
         "widget": name,
         "seq": body.seq,

@@ -3,8 +3,9 @@
 A widget is an interactive block of a lesson page: controls (sliders, selects, checkboxes, step
 buttons) on one side, a 3D scene (meshcat, one per widget on the page) on the other, numbers
 and plots below. The page sends the control values to ``POST /api/widgets/{name}``; the
-server validates them against the widget's controls, calls the module's ``update``, pushes the
-scene commands to that page's scene (``app.scene_hub.hub.send(page_id, commands)``) and answers
+server validates them against the widget's controls, calls the module's ``update``, makes that
+page's scene the one ``update`` describes (``app.scene_hub.hub.render(page_id, out.scene)``:
+only the difference travels) and answers
 the numbers, plots, legend and a status message as JSON.
 
 A widget module ``app/widgets/<name>.py`` defines (see ``lessons/README.md`` for a worked
@@ -21,7 +22,9 @@ from a menu above the controls: the page sets those control values and updates),
 ``params`` are the lesson's settings for this widget instance (from the lesson file), so one
 widget can serve several lessons. A :class:`screwzmp.errors.ScrewZmpError` raised by
 ``update`` (e.g. "the ZMP does not exist") is not a failure of the page: the framework answers
-200 with ``{"error": message}`` and the page shows it in the widget's status line.
+200 with ``{"error": message}`` and the page shows it in the widget's status line; the scene
+shown then is ``exc.scene`` (set it to the whole scene that still makes sense, e.g. the wrench
+without its ZMP), or an empty view if the exception carries none.
 
 An optional client part ``app/static/js/widgets/<name>.js`` is loaded when present; it may
 register ``ScrewzmpCourse.widgetHooks[name] = {afterUpdate(el, response) {...}}``.
@@ -152,9 +155,18 @@ class LegendItem:
 class Output:
     """What ``update`` returns.
 
-    ``scene``: meshcat commands for the page's scene (from :mod:`screwzmp.scenes`), sent on
-    every update; ``camera``: commands sent only on a page's first update (the camera, the
-    viewer's grid/background), so that a learner who orbits the view keeps it; ``message``:
+    ``scene``: the WHOLE scene (under ``/meshcat``) the widget wants for these control values,
+    as meshcat commands from :mod:`screwzmp.scenes` — a declarative description, not a list of
+    changes: draw every object the values call for, and simply leave out what they do not (no
+    ``show(parent, False)`` to undo an earlier state, no ``delete``). The hub
+    (:meth:`app.scene_hub.SceneHub.render`) compares it with what the page shows and sends only
+    the difference (new or changed commands; deletions; visibility, transforms and labels
+    back to their defaults where the new scene does not set them), so the same values always
+    give the same view whatever came before, and a slider move costs only what moved.
+    ``visible=False`` parts are fine (a glyph hides the parts a case does not use) as long as
+    they depend on the values only. ``camera``: commands sent only on a page's first update
+    (the camera, the viewer's grid/background: paths outside ``/meshcat``), so that a learner
+    who orbits the view keeps it; ``message``:
     one sentence of status (may contain $math$); ``error``: a sentence shown in red when the
     situation has no answer although the drawing is still meaningful (e.g. "DEC1 does not
     apply: the axes do not meet").

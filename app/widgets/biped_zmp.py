@@ -163,9 +163,6 @@ def update(values: dict, params: dict) -> Output:
     if ext:
         v = 0.35 * f_push / np.linalg.norm(f_push)  # direction only: 0.35 m long, ending at the point
         cmds += scenes.arrow_glyph("push", p_push - v, v, width=0.03, color=_PUSH_COLOR)
-        cmds.append(scenes.show("push", True))
-    else:
-        cmds.append(scenes.show("push", False))
     camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
         np.vstack([scenes.biped_points(b, q), [[0.35, 0.4, 0.0], [-0.15, -0.1, 0.0], [0.0, 0.135, 1.85]]]),
         direction=(0.55, -1.4, 0.6), margin=0.9)
@@ -182,20 +179,14 @@ def update(values: dict, params: dict) -> Output:
     try:
         r = b.zmp(q, None, a, external=ext, support=values["support"])
     except ScrewZmpError as exc:
-        for p in ("support", "zmp", "izmp", "cop", "grf", "gap"):
-            cmds.append(scenes.show(p, False))
-        exc.scene = cmds
+        exc.scene = cmds  # the figure without support, ZMP, CoP, force
         raise
-    # parents hidden after a refused state (see the except above) are shown again
-    cmds += [scenes.show(p, True) for p in ("support", "zmp", "izmp", "cop", "grf", "gap")]
     cmds += scenes.support_polygon("support", r.support)
     cmds += scenes.zmp_marker("zmp", r.zmp, radius=0.022, visible=bool(r.inside))
     cmds += scenes.izmp_marker("izmp", r.zmp, radius=0.022, visible=not r.inside)
     cmds += scenes.cop_marker("cop", r.cop, radius=0.045)
     cmds += scenes.pure_force_glyph("grf", r.ground_wrench.force, r.zmp, scale)
-    if r.inside:
-        cmds.append(scenes.show("gap", False))
-    else:  # the distance d from the CoP on the edge to the IZMP
+    if not r.inside:  # the distance d from the CoP on the edge to the IZMP
         cmds += scenes.arrow_glyph("gap", r.cop + [0, 0, 0.01], r.zmp - r.cop, width=0.012,
                                    color=COLORS["izmp"])
     Rz = r.normal_force

@@ -160,7 +160,7 @@ def update(values: dict, params: dict) -> Output:
     w, s1, s2 = build(values)
     scale = scenes.Scale(newton=0.01, newton_metre=0.05, width=0.01)
     cmds = []
-    cmds += scenes.wrench_glyph("W", w, scale, color=COLORS["wrench"]) if not w.is_zero else [scenes.show("W", False)]
+    cmds += scenes.wrench_glyph("W", w, scale, color=COLORS["wrench"]) if not w.is_zero else []
     cmds += scenes.screw_glyph("S1", s1, scale, near=s1.r, length=1.2, color=_C1)
     cmds += scenes.screw_glyph("S2", s2, scale, near=s2.r, length=1.2, color=_C2)
     from screwzmp.scenes.labels import label
@@ -208,9 +208,9 @@ def update(values: dict, params: dict) -> Output:
     if result is not None:
         c1, c2 = result.components
         cmds += scenes.wrench_glyph("W1", c1, comp_scale, near=s1.r, color=_C1, show_axis=False) \
-            if not c1.is_zero else [scenes.show("W1", False)]
+            if not c1.is_zero else []
         cmds += scenes.wrench_glyph("W2", c2, comp_scale, near=s2.r, color=_C2, show_axis=False) \
-            if not c2.is_zero else [scenes.show("W2", False)]
+            if not c2.is_zero else []
         residual = float(np.linalg.norm((result.total() - w).plucker()))
         u1 = "N·m" if result.pseudo[0] else "N"
         u2 = "N·m" if result.pseudo[1] else "N"
@@ -223,8 +223,6 @@ def update(values: dict, params: dict) -> Output:
             Number("unique", "unique?", "yes" if result.unique else "no", digits=0),
         ]
         message = f"{result.rule} applies ({result.case}): {result.why}."
-    else:
-        cmds += [scenes.show("W1", False), scenes.show("W2", False)]
     pts = [np.array([0, 0, 0.45]), np.array([0, 0, -0.3]), np.array([0.35, 0, 0]), np.array([-0.35, 0, 0])]
     camera = scenes.viewer_style(grid=False, axes=True, background="light") + scenes.camera_frame(
         pts, direction=(0.3, -1.0, 0.3), margin=0.95)

@@ -68,18 +68,9 @@ def _zmp(values, fa, fb):
 
 
 def _cone(path: str, apex, mu: float, visible: bool) -> list:
-    import meshcat.geometry as g
-
     from screwzmp import scenes
-    from screwzmp.scenes.primitives import frame_matrix, material, mesh, place
 
-    r = mu * _CONE_H
-    geom = g.Cylinder(_CONE_H, radius=r, radiusTop=r, radiusBottom=0.0)
-    R = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])  # cylinder's y axis → world z
-    cmds = [mesh(path, geom, material(0x2CA02C, 0.22)),
-            place(path, frame_matrix(np.asarray(apex, float) + [0, 0, _CONE_H / 2], R))]
-    cmds.append(scenes.show(path, visible))
-    return cmds
+    return scenes.friction_cone(path, apex, mu, height=_CONE_H) if visible else []
 
 
 def _top(fa, fb, poly, p, r) -> Plot:
@@ -156,18 +147,14 @@ def update(values: dict, params: dict) -> Output:
     try:
         r = distribute(p, f, fa, fb, values["mu"])
     except ScrewZmpError as exc:
-        cmds += scenes.zmp_marker("zmp", pz, radius=0.02, visible=False)
         cmds += scenes.izmp_marker("izmp", pz, radius=0.02, visible=True)
-        cmds += [scenes.show("fa", False), scenes.show("fb", False)]
         cmds += _cone("cone_a", [*fa.center, 0.0], values["mu"], cone_on)
         cmds += _cone("cone_b", [*fb.center, 0.0], values["mu"], cone_on)
         exc.scene = cmds
         raise
     cmds += scenes.zmp_marker("zmp", pz, radius=0.02, visible=True)
-    cmds += scenes.izmp_marker("izmp", pz, radius=0.02, visible=False)
     Fa, Fb = r.forces()
     for name, F, pc in (("fa", Fa, r.p_a), ("fb", Fb, r.p_b)):
-        cmds.append(scenes.show(name, True))
         cmds += scenes.pure_force_glyph(name, F, [pc[0], pc[1], 0.0], scale)
     cmds += _cone("cone_a", [*r.p_a, 0.0], values["mu"], cone_on)
     cmds += _cone("cone_b", [*r.p_b, 0.0], values["mu"], cone_on)

@@ -66,10 +66,7 @@ def update(values: dict, params: dict) -> Output:
             cmds += point_marker(f"sensors/{name}", pos[i], radius=0.007, color=COLORS["point"])
             if R[i] > 0:
                 cmds += scenes.pure_force_glyph(f"forces/{name}", [0, 0, R[i]], pos[i], scale)
-            else:
-                cmds.append(scenes.show(f"forces/{name}", False))
             cmds += scenes.label(f"labels/{name}", name, pos[i] + [0, 0.012, 0.012])
-        cmds += [scenes.show("six", False), scenes.show("cop_naive", False)]
         z = three_sensor_zmp(*R, layout=L)
         Rz = float(R.sum())
         nominal = Rz * np.array([L.d1, L.d2 / 2, L.d2 / 2]) / (L.d1 + L.d2)  # CoP at 0
@@ -94,9 +91,6 @@ def update(values: dict, params: dict) -> Output:
     cop = sensor_cop(F, M, dz=dz) + origin  # sensor axes = world axes, origin dz above the sole
     naive = np.array([-M[1] / F[2], M[0] / F[2], 0.0])
     z15 = explicit_zmp(Wrench(F, M + np.cross(origin, F)), Plane.horizontal())
-    for name in "ABC":
-        cmds += [scenes.show(f"sensors/{name}", False), scenes.show(f"forces/{name}", False),
-                 scenes.show(f"labels/{name}", False)]
     cmds += point_marker("six/origin", origin, radius=0.01, color=COLORS["point"])
     cmds += scenes.wrench_glyph("six/wrench", Wrench(F, M + np.cross(origin, F)), scale, near=origin)
     cmds += scenes.label("six/label", "sensor", origin + [0, 0.02, 0.02])

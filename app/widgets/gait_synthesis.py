@@ -165,9 +165,7 @@ def update(values: dict, params: dict, progress=None) -> Output:
     k = int(np.argmin(np.abs(semi.t - t)))
     cmds = _figure("semi", semi, k, b, 0.0, _COL["semi"])
     if prev is not None:
-        cmds += [scenes.show("prev", True)] + _figure("prev", prev, k, b, _DX, _COL["prev"])
-    else:
-        cmds.append(scenes.show("prev", False))
+        cmds += _figure("prev", prev, k, b, _DX, _COL["prev"])
     pts = np.array([[-0.7, -0.1, 0.0], [0.7 + _DX, 0.4, 0.0], [-0.7, 0.1, 1.8], [0.7 + _DX, 0.1, 1.8]])
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
         pts, direction=(0.25, -1.0, 0.3), margin=0.85)

@@ -85,17 +85,13 @@ def update(values: dict, params: dict) -> Output:
 
     cmds = ground_plane("ground", Plane.horizontal(), size=0.6, grid=0.05)
     cmds += support_polygon("sole_a", soles[0])
-    cmds += support_polygon("sole_b", soles[-1]) if len(soles) > 1 else [scenes.show("sole_b", False)]
+    cmds += support_polygon("sole_b", soles[-1]) if len(soles) > 1 else []
     for i in range(3):
         if i < len(P) and fz[i] > 0:
             cmds += point_marker(f"contacts/p{i}", P[i], radius=0.006, color=COLORS["point"])
             cmds += scenes.pure_force_glyph(f"contacts/f{i}", F[i], P[i], scale)
-        else:
-            cmds += [scenes.show(f"contacts/p{i}", False), scenes.show(f"contacts/f{i}", False)]
     if mode == "contacts" and tau != 0:
         cmds += scenes.pure_moment_glyph("contacts/tau", T[0], P[0] + [0, 0, 0.03], scale)
-    else:
-        cmds.append(scenes.show("contacts/tau", False))
     legend = [
         LegendItem(css(COLORS["support"]), "sole(s)"),
         LegendItem(css(COLORS["force"]), "measured contact forces $f_j$ at $p_j$"),
@@ -111,8 +107,7 @@ def update(values: dict, params: dict) -> Output:
         z = zmp_from_contacts(P, F, T, height=0.0)
         cop = center_of_pressure(P * [1, 1, 0], fz)
     except ScrewZmpError as exc:  # no load at all: the library says why
-        cmds += [scenes.show("zmp", False), scenes.show("cop", False)]
-        exc.scene = cmds
+        exc.scene = cmds  # the soles and forces; no ZMP, no CoP
         raise
     total = Wrench.total([Wrench(f, t + np.cross(p, f)) for p, f, t in zip(P, F, T)])
     z15 = explicit_zmp(total, Plane.horizontal())

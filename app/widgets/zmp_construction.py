@@ -141,18 +141,13 @@ def update(values: dict, params: dict) -> Output:
         c = construct_zmp(w, ground)
         z_eq = explicit_zmp(w, ground)
     except ScrewZmpError as exc:
-        cmds += scenes.wrench_glyph("W", w, scale)
-        for p in ("P", "Wn", "Wperp", "l", "zmp", "zmp_eq15", "at_zmp_f", "at_zmp_m", "labels"):
-            cmds.append(scenes.show(p, False))
+        cmds += scenes.wrench_glyph("W", w, scale)  # the whole scene of this state: no P, no ZMP
         exc.scene = cmds
         raise
 
     cmds += scenes.wrench_glyph("W", w, scale, near=c.P)
     cmds += point_marker("P", c.P, radius=0.012, color=COLORS["point"])
-    cmds.append(scenes.show("labels", True))
     cmds += label("labels/P", "P", c.P - 0.04 * n)
-    cmds += label("labels/zmp", "ZMP", c.zmp + 0.05 * n)
-    cmds.append(scenes.show("labels/zmp", step >= 4))
     cmds += label("labels/n", "n", 0.14 * n)
     numbers = [
         Number("pitch", "pitch $\\lambda$ of $W^{grf}$", c.pitch, "m", 4),
@@ -171,8 +166,6 @@ def update(values: dict, params: dict) -> Output:
             Number("m_perp", "2. $m'_\\perp = \\lambda f'_\\perp$", c.m_perp, "N·m", 2),
             Number("perp_check", "2. $f'_\\perp \\cdot f$ (zero)", float(c.f_perp @ f), "N²", 3),
         ]
-    else:
-        cmds += [scenes.show("Wn", False), scenes.show("Wperp", False)]
     if show3:
         cmds += scenes.arrow_glyph("l", c.P, c.l, width=0.006, color=COLORS["lever"])
         legend.append(LegendItem(css(COLORS["lever"]), "$l$: from $P$ to the ZMP"))
@@ -184,14 +177,12 @@ def update(values: dict, params: dict) -> Output:
             Number("theta", "angle $\\theta$ between $f'_n$ and $f$", c.theta, "rad", 3),
             Number("l_small", "Remark 2: $|\\lambda|\\theta$", c.l_small_angle, "m", 4),
         ]
-    else:
-        cmds.append(scenes.show("l", False))
     if show4:
         cmds += zmp_marker("zmp", c.zmp, n, radius=0.014)
         # the explicit answer: an orange ring around the same point
         cmds += scenes.pure_force_glyph("at_zmp_f", f, c.zmp, scale, color=0xF2A0A1)
         cmds += scenes.pure_moment_glyph("at_zmp_m", c.m_bar_n, c.zmp + 0.02 * n, scale, color=COLORS["moment"]) \
-            if np.linalg.norm(c.m_bar_n) > 1e-12 else [scenes.show("at_zmp_m", False)]
+            if np.linalg.norm(c.m_bar_n) > 1e-12 else []
         legend += [LegendItem(css(COLORS["zmp"]), "ZMP (construction)"),
                    LegendItem(css(_EXPLICIT), "ZMP by eq. 15 (ring)"),
                    LegendItem("#f2a0a1", "$f$ moved to the ZMP (pure force)"),
@@ -205,9 +196,8 @@ def update(values: dict, params: dict) -> Output:
             Number("m_bar_n", "$\\bar m_n$ = moment about the ZMP", moment_zmp, "N·m", 3),
             Number("tangential", "its part along the ground (zero)", float(np.linalg.norm(tangential)), "N·m", 2),
         ]
-    else:
-        cmds += [scenes.show("zmp", False), scenes.show("at_zmp_f", False), scenes.show("at_zmp_m", False)]
-    cmds += _ring("zmp_eq15", z_eq, n, 0.022, _EXPLICIT, visible=show4)
+        cmds += scenes.ring_marker("zmp_eq15", z_eq, n, 0.022, color=_EXPLICIT)
+        cmds += label("labels/zmp", "ZMP", c.zmp + 0.05 * n)
     msgs = {
         1: "Step 1: follow the screw axis $(\\Delta)$ of $W^{grf}$ down to the ground; it meets it at $P$.",
         2: "Step 2: at $P$, split $W^{grf}$ into $W'_n$ (normal to the ground) and $W'_\\perp$ (perpendicular to $W^{grf}$), both of pitch $\\lambda$ (Theorem 2).",
@@ -216,22 +206,6 @@ def update(values: dict, params: dict) -> Output:
     }
     return Output(scene=cmds, numbers=numbers, plots=plots, legend=legend, message=msgs[step],
                   camera=camera)
-
-
-def _ring(path: str, point: np.ndarray, normal: np.ndarray, radius: float, color: int, visible: bool) -> list:
-    """A flat ring (torus) on the ground around ``point``: the explicit formula's answer."""
-    import meshcat.geometry as g
-
-    from screwzmp.scenes.primitives import child, frame_matrix, material, mesh, place, rotation_y_to, show
-
-    node = child(path, "ring")
-    # meshcat has no torus: a thin open cylinder (a tube wall) standing on the ground
-    cmds = [mesh(node, g.Cylinder(0.004, radius, radius), material(color, 0.9))]
-    if visible:
-        cmds += [place(node, frame_matrix(point + 0.002 * normal, rotation_y_to(normal))), show(node, True)]
-    else:
-        cmds.append(show(node, False))
-    return cmds
 
 
 def _facing(direction) -> np.ndarray:

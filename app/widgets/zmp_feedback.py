@@ -107,9 +107,6 @@ def _figure(name: str, r, t: float, trace: bool, biped) -> list:
         pts = r.zmp[: k + 1]
         pts = pts[np.all(np.isfinite(pts), axis=1)]
         cmds += scenes.polyline(f"{root}/trace", pts + [0, 0, 0.002], color=0x1F77B4)
-        cmds.append(scenes.show(f"{root}/trace", True))
-    else:
-        cmds.append(scenes.show(f"{root}/trace", False))
     short = {"local": "local only", "zmpfb": "ZMP feedback"}[name]
     label = short + (f": tipped at {r.tip_time:.3f} s" if r.tipped else "")
     # the left label (the longer one when it tipped) sits a little further left, the right

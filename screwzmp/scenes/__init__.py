@@ -23,7 +23,15 @@ Paths and updates
     ``/`` is absolute). Drawing a glyph again at the same path replaces it; unchanged parts are
     byte-identical (deterministic UUIDs), and the hub forwards only what changed, so redrawing
     on every slider move is cheap (typically a few ``set_transform``). Parts a case does not use
-    are hidden, not deleted. ``delete(path)`` removes a glyph; ``show(path, False)`` hides it.
+    are hidden, not deleted. A widget returns the *whole* scene for its values
+    (``app.scene_hub.SceneHub.render`` sends the page the difference): what a state does not
+    show is simply left out of its list. ``delete(path)`` and ``show(path, False)`` remain for
+    incremental drawing (``hub.send``).
+
+Shared parts (``screwzmp.scenes.primitives``)
+    ``cylinder(height, radius, top=, bottom=)``, ``arrow_parts(path, tail, tip, width, color)``,
+    ``disc_parts(path, names, centers, radii, normal, thickness, color)``, ``mesh``, ``place``,
+    ``segment_matrix``, ``frame_matrix``, ``material``: build new glyphs from these.
 
 Units and frames
     World coordinates, metres, newtons, radians. Wrenches are ``screwzmp.geometry.Wrench`` (any
@@ -49,6 +57,8 @@ Ground, support, ZMP
     ``support_polygon(path, polygon, plane=)``  a ``SupportPolygon`` or (m, 2)/(m, 3) vertices.
     ``zmp_marker``, ``cop_marker``, ``izmp_marker``, ``point_marker(path, point, ...)``.
     ``polyline(path, points (N, 3))``  e.g. a CoP trajectory.
+    ``ring_marker(path, point, normal, radius)``  a flat ring around a point (a second answer).
+    ``friction_cone(path, apex, mu)``  a Coulomb cone of half-angle atan μ on the ground.
     ``zmp_construction(path, result, scale, step=0..4)``  seed 001 Fig. 6 from
         ``construct_zmp(w, ground)``: P, W'_n, W'_⊥, l and the ZMP, shown step by step.
 
@@ -101,16 +111,18 @@ from screwzmp.scenes.construction import CONSTRUCTION_PARTS, zmp_construction
 from screwzmp.scenes.figures import FIGURES, seed_figure
 from screwzmp.scenes.ground import (
     cop_marker,
+    friction_cone,
     ground_plane,
     izmp_marker,
     plane_rotation,
     point_marker,
     polyline,
+    ring_marker,
     support_polygon,
     zmp_marker,
 )
 from screwzmp.scenes.labels import LEGEND_TEXT, label, legend
-from screwzmp.scenes.primitives import delete, node, show
+from screwzmp.scenes.primitives import arrow_parts, cylinder, delete, disc_parts, node, show
 from screwzmp.scenes.reference import reference_scale, reference_values
 from screwzmp.scenes.style import COLORS, Scale, css, nice_number
 from screwzmp.scenes.wrench import (
@@ -132,6 +144,7 @@ __all__ = [
     "Scale",
     "WrenchLayout",
     "arrow_glyph",
+    "arrow_parts",
     "biped",
     "biped_animation",
     "biped_points",
@@ -142,7 +155,10 @@ __all__ = [
     "com_marker",
     "cop_marker",
     "css",
+    "cylinder",
     "delete",
+    "disc_parts",
+    "friction_cone",
     "ground_plane",
     "izmp_marker",
     "label",
@@ -156,6 +172,7 @@ __all__ = [
     "pure_moment_glyph",
     "reference_scale",
     "reference_values",
+    "ring_marker",
     "screw_glyph",
     "seed_figure",
     "show",

@@ -26,7 +26,7 @@ from meshcat.animation import Animation, AnimationClip, js_position, js_quaterni
 from meshcat.commands import SetAnimation
 
 from screwzmp.errors import InvalidInputError, ModelError
-from screwzmp.scenes.primitives import child, material, mesh, node, place, segment_matrix, vec3
+from screwzmp.scenes.primitives import child, cylinder, material, mesh, node, place, segment_matrix, vec3
 from screwzmp.scenes.style import COLORS
 from screwzmp.scenes.ground import point_marker
 
@@ -214,9 +214,7 @@ def com_marker(path: str, com, ground_height: float = 0.0, radius: float = 0.025
     c = vec3(com, "centre of mass")
     cmds = point_marker(path, c, radius=radius, color=COLORS["com"])
     line = child(path, "plumb")
-    from screwzmp.scenes.wrench import _cyl
-
     foot = np.array([c[0], c[1], ground_height])
-    cmds += [mesh(line, _cyl(1.0, 0.12 * radius), material(COLORS["com"], 0.6)),
+    cmds += [mesh(line, cylinder(1.0, 0.12 * radius), material(COLORS["com"], 0.6)),
              place(line, segment_matrix(foot, c))]
     return cmds

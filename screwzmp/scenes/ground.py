@@ -21,6 +21,9 @@ import numpy as np
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry.plane import Plane
 from screwzmp.scenes.primitives import (
+    arrow_parts,
+    cylinder,
+    disc_parts,
     child,
     frame_matrix,
     material,
@@ -32,7 +35,6 @@ from screwzmp.scenes.primitives import (
     vec3,
 )
 from screwzmp.scenes.style import COLORS
-from screwzmp.scenes.wrench import _arrow_parts, _cyl
 
 __all__ = [
     "ground_plane",
@@ -43,6 +45,8 @@ __all__ = [
     "cop_marker",
     "izmp_marker",
     "polyline",
+    "ring_marker",
+    "friction_cone",
 ]
 
 _LIFT = 1e-3  # metres: polygons and markers sit this far above the ground plane
@@ -98,7 +102,7 @@ def ground_plane(path: str, plane=None, size: float = 1.0, center=None, grid: fl
         ]
     else:
         cmds.append(show(lines, False))
-    cmds += _arrow_parts(child(path, "normal"), c, c + normal_arrow * n, 0.06 * max(normal_arrow, 1e-9),
+    cmds += arrow_parts(child(path, "normal"), c, c + normal_arrow * n, 0.06 * max(normal_arrow, 1e-9),
                          COLORS["ground_grid"], normal_arrow > 0)
     return cmds
 
@@ -189,7 +193,7 @@ def _ground_marker(path, point, normal, radius, color, disc, visible):
     n = vec3(normal, "normal")
     cmds = point_marker(path, p + (radius + _LIFT) * n / np.linalg.norm(n), radius, color, visible)
     d = child(path, "disc")
-    cmds.append(mesh(d, _cyl(0.15 * radius, disc), material(color, 0.9)))
+    cmds.append(mesh(d, cylinder(0.15 * radius, disc), material(color, 0.9)))
     if visible and disc > 0:
         cmds += [place(d, frame_matrix(p + 3 * _LIFT * n / np.linalg.norm(n), rotation_y_to(n))),
                  show(d, True)]
@@ -228,3 +232,31 @@ def polyline(path: str, points, color: int = COLORS["cop"], opacity: float = 1.0
              object_type=g.Line),
         place(ln, np.eye(4)),
     ]
+
+
+def ring_marker(path: str, point, normal=(0.0, 0.0, 1.0), radius: float = 0.022,
+                color: int = 0xFF7F0E, height: float = 0.004, opacity: float = 0.9) -> list:
+    """A flat ring lying on the plane of unit ``normal`` around ``point`` (m): a second answer
+    drawn around a first one (lesson 3: the ZMP of eq. 15 around the constructed ZMP). meshcat
+    has no torus: a short open tube wall (``path/ring``) of ``radius``, ``height`` tall."""
+    p = vec3(point, "point")
+    n = vec3(normal, "normal")
+    n = n / np.linalg.norm(n)
+    ring = child(path, "ring")
+    return [mesh(ring, g.Cylinder(height, radius, radius, radius), material(color, opacity)),
+            place(ring, frame_matrix(p + 0.5 * height * n, rotation_y_to(n)))]
+
+
+def friction_cone(path: str, apex, mu: float, height: float = 0.25, color: int = 0x2CA02C,
+                  opacity: float = 0.22) -> list:
+    """The Coulomb friction cone at a contact point ``apex`` (m) on horizontal ground:
+    half-angle ``atan(mu)``, opening upwards, ``height`` tall (its top radius is ``mu * height``).
+    The force on the foot must lie inside it (seed 000, 27.3)."""
+    a = vec3(apex, "apex")
+    if not (mu >= 0.0 and np.isfinite(mu)):
+        raise InvalidInputError("the friction coefficient mu must be a finite number >= 0", mu=mu)
+    r = float(mu) * float(height)
+    # meshcat's cylinder axis is its local y: radiusBottom 0 at -h/2 (the apex), r at +h/2
+    rot = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])  # local y -> world z
+    return [mesh(path, cylinder(height, r, top=r, bottom=0.0), material(color, opacity)),
+            place(path, frame_matrix(a + [0.0, 0.0, 0.5 * height], rot))]

@@ -44,7 +44,12 @@ __all__ = [
     "frame_matrix",
     "segment_matrix",
     "material",
+    "cylinder",
+    "arrow_parts",
+    "disc_parts",
 ]
+
+_RADIAL = 32  # radial segments of cylinders and discs
 
 _NAMESPACE = uuid.UUID("6f1f7e5e-6c3a-4f43-9c1a-2b7d3c5e9a10")
 
@@ -163,3 +168,55 @@ def segment_matrix(a, b, min_length: float = 1e-9) -> np.ndarray:
     if length < min_length:
         return frame_matrix((a + b) / 2, np.eye(3), (1.0, min_length, 1.0))
     return frame_matrix((a + b) / 2, rotation_y_to(d), (1.0, length, 1.0))
+
+
+def cylinder(height: float, radius: float, top: float | None = None, bottom: float | None = None) -> g.Cylinder:
+    """meshcat's cylinder (axis along local y, centred) of ``height`` and ``radius`` (m), with
+    optional different ``top`` / ``bottom`` radii (``top=0``: a cone), 32 radial segments."""
+    c = g.Cylinder(height, radius, radiusTop=top, radiusBottom=bottom)
+    c.radialSegments = _RADIAL
+    return c
+
+
+def arrow_parts(path, tail, tip, width: float, color: int, visible: bool = True,
+                head_ratio=(3.0, 1.2)) -> list:
+    """``path/shaft`` and ``path/head`` of an arrow from ``tail`` to ``tip`` (m, world), ``width``
+    the shaft's diameter: a shaft (unit cylinder scaled to length) and a cone head; the head shrinks for short
+    arrows so that the tip is always at ``tip``."""
+    tail, tip = np.asarray(tail, float), np.asarray(tip, float)
+    v = tip - tail
+    length = float(np.linalg.norm(v))
+    shaft, head = child(path, "shaft"), child(path, "head")
+    head_len = head_ratio[0] * width
+    cmds = [
+        mesh(shaft, cylinder(1.0, 0.5 * width), material(color)),
+        mesh(head, cylinder(1.0, 1.0, top=0.0, bottom=head_ratio[1] * width), material(color)),
+    ]
+    if length <= 0.0 or not visible:
+        return cmds + [show(shaft, False), show(head, False)]
+    u = v / length
+    h = min(head_len, 0.5 * length)
+    base = tip - h * u
+    cmds += [
+        place(shaft, segment_matrix(tail, base)),
+        place(head, frame_matrix((base + tip) / 2, rotation_y_to(u), (1.0, h, 1.0))),
+        show(shaft, True),
+        show(head, True),
+    ]
+    return cmds
+
+
+def disc_parts(path, names, centers, radii, normal, thickness: float, color: int, visible: bool = True,
+               opacity: float = 0.9) -> list:
+    """Flat discs ``path/<name>`` centred at ``centers`` (m) with ``radii``, faces normal to
+    ``normal``, ``thickness`` thick (the moment discs of seed 001 Fig. 1b)."""
+    cmds = []
+    rot = rotation_y_to(normal)
+    for name, c, rad in zip(names, centers, radii):
+        p = child(path, name)
+        cmds.append(mesh(p, cylinder(thickness, rad), material(color, opacity)))
+        if visible:
+            cmds += [place(p, frame_matrix(c, rot)), show(p, True)]
+        else:
+            cmds.append(show(p, False))
+    return cmds

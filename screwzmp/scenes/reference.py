@@ -19,9 +19,9 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.scenes.labels import label
-from screwzmp.scenes.primitives import child, material, mesh, place, segment_matrix, vec3
+from screwzmp.scenes.primitives import (arrow_parts, child, cylinder, disc_parts, material, mesh, place,
+                                        segment_matrix, vec3)
 from screwzmp.scenes.style import COLORS, Scale, nice_number
-from screwzmp.scenes.wrench import _arrow_parts, _cyl, _disc_parts
 
 __all__ = ["reference_scale", "reference_values", "screen_axes"]
 
@@ -76,21 +76,21 @@ def reference_scale(path: str, scale: Scale = Scale(), origin=(0.0, 0.0, 0.0),
     # 1. metre bar with end ticks
     p0, p1 = o + 2 * row * u, o + 2 * row * u + metres * a
     bar = child(path, "metre/bar")
-    cmds += [mesh(bar, _cyl(1.0, 0.25 * w), material(color)), place(bar, segment_matrix(p0, p1))]
+    cmds += [mesh(bar, cylinder(1.0, 0.25 * w), material(color)), place(bar, segment_matrix(p0, p1))]
     for name, p in (("tick0", p0), ("tick1", p1)):
         t = child(path, f"metre/{name}")
-        cmds += [mesh(t, _cyl(1.0, 0.25 * w), material(color)),
+        cmds += [mesh(t, cylinder(1.0, 0.25 * w), material(color)),
                  place(t, segment_matrix(p - 1.2 * w * u, p + 1.2 * w * u))]
     # 2. force arrow
     q0 = o + row * u
-    cmds += _arrow_parts(child(path, "newton"), q0, q0 + scale.newton * newtons * a, w, color)
+    cmds += arrow_parts(child(path, "newton"), q0, q0 + scale.newton * newtons * a, w, color)
     # 3. moment discs on a short axis
     r0 = o
     r1 = o + scale.newton_metre * newton_metres * a
     ax = child(path, "newton_metre/axis")
-    cmds += [mesh(ax, _cyl(1.0, 0.12 * w), material(COLORS["axis"], 0.8)),
+    cmds += [mesh(ax, cylinder(1.0, 0.12 * w), material(COLORS["axis"], 0.8)),
              place(ax, segment_matrix(r0 - 2 * w * a, r1 + 2 * w * a))]
-    cmds += _disc_parts(child(path, "newton_metre"), ("disc_large", "disc_small"), (r0, r1),
+    cmds += disc_parts(child(path, "newton_metre"), ("disc_large", "disc_small"), (r0, r1),
                         (3.2 * w, 1.8 * w), a, 0.3 * w, color)
     if labels:
         gap = 4 * w * a

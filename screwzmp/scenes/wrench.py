@@ -38,6 +38,9 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench
 from screwzmp.scenes.primitives import (
+    arrow_parts,
+    cylinder,
+    disc_parts,
     child,
     frame_matrix,
     material,
@@ -61,7 +64,6 @@ __all__ = [
     "as_world_wrench",
 ]
 
-_RADIAL = 32  # radial segments of cylinders and discs
 
 
 def as_world_wrench(wrench) -> Wrench:
@@ -154,55 +156,14 @@ def wrench_layout(wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0), discs: s
 def _axis_part(path, a, b, width, color, visible=True):
     p = child(path, "axis")
     return [
-        mesh(p, _cyl(1.0, 0.12 * width), material(color, 0.8)),
+        mesh(p, cylinder(1.0, 0.12 * width), material(color, 0.8)),
         place(p, segment_matrix(a, b)),
         show(p, visible),
     ]
 
 
-def _cyl(height, radius, top=None, bottom=None):
-    c = g.Cylinder(height, radius, radiusTop=top, radiusBottom=bottom)
-    c.radialSegments = _RADIAL
-    return c
-
-
-def _arrow_parts(path, tail, tip, width, color, visible=True, head_ratio=(3.0, 1.2)):
-    """A shaft (unit cylinder scaled to length) and a cone head; the head shrinks for short
-    arrows so that the tip is always at ``tip``."""
-    tail, tip = np.asarray(tail, float), np.asarray(tip, float)
-    v = tip - tail
-    length = float(np.linalg.norm(v))
-    shaft, head = child(path, "shaft"), child(path, "head")
-    head_len = head_ratio[0] * width
-    cmds = [
-        mesh(shaft, _cyl(1.0, 0.5 * width), material(color)),
-        mesh(head, _cyl(1.0, 1.0, top=0.0, bottom=head_ratio[1] * width), material(color)),
-    ]
-    if length <= 0.0 or not visible:
-        return cmds + [show(shaft, False), show(head, False)]
-    u = v / length
-    h = min(head_len, 0.5 * length)
-    base = tip - h * u
-    cmds += [
-        place(shaft, segment_matrix(tail, base)),
-        place(head, frame_matrix((base + tip) / 2, rotation_y_to(u), (1.0, h, 1.0))),
-        show(shaft, True),
-        show(head, True),
-    ]
-    return cmds
-
-
-def _disc_parts(path, names, centers, radii, normal, thickness, color, visible=True, opacity=0.9):
-    cmds = []
-    rot = rotation_y_to(normal)
-    for name, c, rad in zip(names, centers, radii):
-        p = child(path, name)
-        cmds.append(mesh(p, _cyl(thickness, rad), material(color, opacity)))
-        if visible:
-            cmds += [place(p, frame_matrix(c, rot)), show(p, True)]
-        else:
-            cmds.append(show(p, False))
-    return cmds
+# the shared parts are public in screwzmp.scenes.primitives (old private names kept for callers)
+_cyl, _arrow_parts, _disc_parts = cylinder, arrow_parts, disc_parts
 
 
 # -- glyphs ---------------------------------------------------------------------------------
@@ -225,8 +186,8 @@ def wrench_glyph(path: str, wrench, scale: Scale = Scale(), near=(0.0, 0.0, 0.0)
     has_force = lay.kind in ("general", "pure force")
     has_moment = lay.kind in ("general", "pure moment") and np.linalg.norm(lay.m_axis) > 0
     cmds = _axis_part(path, *lay.axis_ends, width, COLORS["axis"], show_axis and lay.kind != "zero")
-    cmds += _arrow_parts(path, lay.anchor, lay.tip, width, color, has_force)
-    cmds += _disc_parts(path, ("disc_large", "disc_small"), (lay.disc_large, lay.disc_small),
+    cmds += arrow_parts(path, lay.anchor, lay.tip, width, color, has_force)
+    cmds += disc_parts(path, ("disc_large", "disc_small"), (lay.disc_large, lay.disc_small),
                         (4.0 * width, 2.2 * width), lay.direction, 0.3 * width, color, has_moment)
     cmds += [show(child(path, "tick_large"), False), show(child(path, "tick_small"), False)]
     return cmds
@@ -274,7 +235,7 @@ def screw_glyph(path: str, screw: Screw, scale: Scale = Scale(), near=(0.0, 0.0,
     width = scale.width
     c = COLORS["axis"] if color is None else color
     cmds = _axis_part(path, *ends, width, c, True)
-    cmds += _disc_parts(path, ("tick_large", "tick_small"), (anchor, small),
+    cmds += disc_parts(path, ("tick_large", "tick_small"), (anchor, small),
                         (1.6 * width, 0.9 * width), omega, 0.25 * width, c, finite, opacity=1.0)
     for name in ("shaft", "head", "disc_large", "disc_small"):
         cmds.append(show(child(path, name), False))
@@ -286,4 +247,4 @@ def arrow_glyph(path: str, tail, vector, width: float = 0.02, color: int = COLOR
     ``l`` of the ZMP construction, or a velocity. A zero vector hides it."""
     t = vec3(tail, "tail")
     v = vec3(vector, "vector")
-    return _arrow_parts(path, t, t + v, width, color, bool(np.any(v)))
+    return arrow_parts(path, t, t + v, width, color, bool(np.any(v)))
