@@ -5,6 +5,9 @@ The model is a :class:`screwzmp.models.Biped` (``load_biped("vukobratovic14")``;
 ``pin.SE3`` placements of the URDF links works). Joint angles ``q`` are in *seed numbering*
 (``q1 .. qn``, radians), as everywhere in ``screwzmp.models``.
 
+No file is read here: the URDF's visuals (and any mesh files) come from
+:func:`screwzmp.models.visuals.urdf_visuals` (cached per URDF file).
+
 Scene layout under ``path``: one node per URDF link that has visuals, ``path/<link>``, placed by
 :func:`biped_posture` (a ``set_transform`` per link: the link frame in the world), and under it
 ``path/<link>/v<i>``, the link's i-th visual (box, cylinder, sphere from meshcat's own
@@ -16,9 +19,6 @@ played by the viewer).
 
 from __future__ import annotations
 
-import os
-from functools import lru_cache
-
 import meshcat.geometry as g
 import meshcat.transformations as tf
 import numpy as np
@@ -29,65 +29,10 @@ from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.scenes.primitives import child, cylinder, material, mesh, node, place, segment_matrix, vec3
 from screwzmp.scenes.style import COLORS
 from screwzmp.scenes.ground import point_marker
+from screwzmp.models.visuals import urdf_visuals
 
 __all__ = ["biped", "biped_posture", "biped_animation", "stop_animation", "biped_points", "com_marker",
            "urdf_visuals"]
-
-
-def _rgb(rgba) -> tuple[int, float]:
-    c = np.clip(np.asarray(rgba, float), 0.0, 1.0)
-    r, gr, b = (int(round(255 * x)) for x in c[:3])
-    return (r << 16) | (gr << 8) | b, float(c[3]) if len(c) > 3 else 1.0
-
-
-@lru_cache(maxsize=16)
-def _visuals_of_file(urdf_path: str) -> tuple:
-    import yourdfpy
-
-    return _visuals_of_urdf(yourdfpy.URDF.load(urdf_path), os.path.dirname(urdf_path))
-
-
-def _visuals_of_urdf(u, base_dir: str) -> tuple:
-    """``((link, i, kind, params, origin 4x4, color, alpha), ...)`` for every visual."""
-    mats = {m.name: m.color.rgba for m in (u.robot.materials or []) if m.color is not None}
-    out = []
-    for link in u.robot.links:
-        for i, v in enumerate(link.visuals or []):
-            geo = v.geometry
-            origin = np.eye(4) if v.origin is None else np.asarray(v.origin, float)
-            rgba = None
-            if v.material is not None:
-                rgba = v.material.color.rgba if v.material.color is not None else mats.get(v.material.name)
-            color, alpha = _rgb(rgba) if rgba is not None else (COLORS["link"], 1.0)
-            if geo.box is not None:
-                item = ("box", tuple(float(x) for x in geo.box.size))
-            elif geo.cylinder is not None:
-                item = ("cylinder", (float(geo.cylinder.radius), float(geo.cylinder.length)))
-            elif geo.sphere is not None:
-                item = ("sphere", (float(geo.sphere.radius),))
-            elif geo.mesh is not None:
-                fn = geo.mesh.filename
-                if fn.startswith("file://"):
-                    fn = fn[7:]
-                if not os.path.isabs(fn):
-                    fn = os.path.join(base_dir, fn)
-                scale = tuple(geo.mesh.scale) if geo.mesh.scale is not None else (1.0, 1.0, 1.0)
-                item = ("mesh", (fn, scale))
-            else:  # pragma: no cover - URDF allows nothing else
-                continue
-            out.append((link.name, i, item[0], item[1], origin, color, alpha))
-    return tuple(out)
-
-
-def urdf_visuals(model) -> tuple:
-    """The visuals of ``model``'s URDF (cached per URDF file): tuples
-    ``(link, index, kind, params, origin (4, 4), color 0xRRGGBB, alpha)``."""
-    path = getattr(model, "urdf_path", None)
-    if path is not None and os.path.isfile(str(path)):
-        return _visuals_of_file(os.path.abspath(str(path)))
-    if not hasattr(model, "urdf"):
-        raise InvalidInputError("a biped model needs urdf() or urdf_path", model=repr(model))
-    return _visuals_of_urdf(model.urdf(), os.getcwd())
 
 
 def _geometry(kind: str, params) -> tuple[g.Geometry, np.ndarray]:
@@ -101,15 +46,9 @@ def _geometry(kind: str, params) -> tuple[g.Geometry, np.ndarray]:
         return c, tf.rotation_matrix(np.pi / 2, [1.0, 0.0, 0.0])
     if kind == "sphere":
         return g.Sphere(params[0]), np.eye(4)
-    if kind == "mesh":
-        import trimesh
-
-        fn, scale = params
-        try:
-            m = trimesh.load(fn, force="mesh")
-        except Exception as exc:
-            raise ModelError(f"the URDF mesh {fn} cannot be read", file=fn) from exc
-        return g.TriangularMeshGeometry(np.asarray(m.vertices) * np.asarray(scale), m.faces), np.eye(4)
+    if kind == "mesh":  # vertices (m, 3) and faces (k, 3), read by screwzmp.models.visuals
+        vertices, faces = params
+        return g.TriangularMeshGeometry(np.asarray(vertices, float), np.asarray(faces)), np.eye(4)
     raise ModelError(f"unknown URDF geometry {kind}")  # pragma: no cover
 
 
