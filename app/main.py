@@ -48,6 +48,8 @@ def create_app() -> FastAPI:
             "radians; every 6-vector states its order: Plücker `(m; f)` or pinocchio `[f; τ]`."
         ),
         default_response_class=NumpyJSONResponse,
+        docs_url=None,  # /docs and /redoc are served offline by app.routes.pages
+        redoc_url=None,
     )
 
     @application.exception_handler(ScrewZmpError)

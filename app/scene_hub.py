@@ -333,6 +333,7 @@ class _Page:
     connections: list = field(default_factory=list)
     touched: float = field(default_factory=time.monotonic)
     disconnected: float | None = None
+    frame: Any = None  # the framing key of the camera last sent by a widget update
     sent: int = 0  # messages forwarded (replays not counted)
     sent_bytes: int = 0
 
@@ -420,6 +421,16 @@ class SceneHub:
             page.viewer.clear()
             for conn in page.connections:
                 conn.push([_RESET])
+
+    def frame_changed(self, page_id: str, key: Any) -> bool:
+        """Record ``key`` as the page's camera framing; True if it differs from the last one
+        (a widget's ``Output.frame``: the camera is sent again when the framing changes)."""
+        check_page_id(page_id)
+        with self._lock:
+            page = self._page_locked(page_id)
+            changed = page.frame != key
+            page.frame = key
+            return changed
 
     # -- inspection -----------------------------------------------------------------------------
     def commands(self, page_id: str) -> list[dict]:

@@ -93,8 +93,9 @@ def test_zmp_widget_agrees_with_eq15_on_tilted_ground():
     z = explicit_zmp(Wrench([150, 80, 500], [30, -40, 80]), Plane([0, 0, 0], n))
     np.testing.assert_allclose(nums["zmp"], z, atol=1e-12)
     assert nums["difference"] < 1e-12 and nums["tangential"] < 1e-9
-    diff = next(p for p in out.plots if p.id == "difference").data[0]["y"]
-    assert np.nanmax(diff) < 1e-12
+    # the sweep's agreement is a number (a plot of 1e-17 rounding showed only noise)
+    assert not any(p.id == "difference" for p in out.plots)
+    assert 0.0 <= nums["sweep_difference"] < 1e-12
 
 
 def test_zmp_widget_says_when_the_zmp_does_not_exist(client):

@@ -162,6 +162,7 @@ def test_every_example_shows_what_a_fresh_view_shows(browser, live_server, lesso
             "(el) => Number(el.dataset.updated || 0) >= 1 && el._view && el._view.connected)",
             timeout=120000)
         failures = []
+        compared = 0
         for inst, use in lesson.widgets.items():
             for kind, key, value in _menu_walk(page, inst):
                 values = _choose(page, inst, kind, key, value)
@@ -176,10 +177,13 @@ def test_every_example_shows_what_a_fresh_view_shows(browser, live_server, lesso
                 seen = _settled(lambda: page.evaluate(
                     f"() => ({SNAPSHOT_JS})(document.querySelector('section.widget[data-instance=\"{inst}\"]')._view)"),
                     want=want)
+                assert want, f"{inst}, {kind} {key}: the fresh view shows nothing"
+                compared += 1
                 diffs = _differences(seen, want)
                 if diffs:
                     failures.append(f"{inst}, {kind} {key}{'=' + str(value) if value is not None else ''}: "
                                     f"{len(diffs)} differences, e.g. " + "; ".join(diffs[:4]))
+        assert compared >= len(lesson.widgets), "every widget had a choice to walk"
         assert not failures, "\n".join(failures)
     finally:
         ctx.close()

@@ -217,18 +217,20 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
             out.scene = partial
     if out.error and error is None:
         error, kind = out.error, "no_answer"
-    camera = out.camera if body.seq is None or body.seq <= 1 else []
-    commands = camera + out.scene
+    first = body.seq is None or body.seq <= 1
     pushed = 0
-    if body.page:
-        hub = _hub()
-        if hub is not None:
-            # the camera incrementally (first update only: a learner who orbits keeps the view);
-            # the scene declaratively: it is the whole scene for these values, and the hub sends
-            # the page only the difference from what it shows (app/scene_hub.py)
-            if camera:
-                pushed += hub.send(body.page, camera)
-            pushed += hub.render(body.page, out.scene)
+    camera = out.camera if first else []
+    hub = _hub() if body.page else None
+    if hub is not None and out.camera and hub.frame_changed(body.page, out.frame) and not first:
+        camera = out.camera  # the widget frames another part of the scene now (Output.frame)
+    commands = camera + out.scene
+    if hub is not None:
+        # the camera incrementally (first update, or a new framing: a learner who orbits keeps
+        # the view); the scene declaratively: it is the whole scene for these values, and the
+        # hub sends the page only the difference from what it shows (app/scene_hub.py)
+        if camera:
+            pushed += hub.send(body.page, camera)
+        pushed += hub.render(body.page, out.scene)
     return NumpyJSONResponse({
         "widget": name,
         "seq": body.seq,

@@ -5,6 +5,10 @@
 * ``/static`` — ``app/static`` (course CSS/JS, widget client parts, scene.js).
 * ``GET /vendor/plotly.min.js`` — plotly.js from the INSTALLED plotly package
   (``plotly/package_data/plotly.min.js``), never a CDN.
+* ``GET /docs`` (Swagger UI) and ``GET /redoc`` (ReDoc) — the REST API's interactive
+  documentation, with their scripts and styles from the INSTALLED ``fastapi-offline`` package
+  (``fastapi_offline/static``, mounted at ``/vendor/docs``): no CDN, no web fonts, no online
+  validator, so they work on a machine without internet.
 """
 
 from __future__ import annotations
@@ -12,7 +16,8 @@ from __future__ import annotations
 import pathlib
 
 import plotly
-from fastapi import APIRouter, FastAPI
+from fastapi import APIRouter, FastAPI, Request
+from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html, get_swagger_ui_oauth2_redirect_html
 from fastapi.responses import FileResponse, HTMLResponse
 from fastapi.staticfiles import StaticFiles
 
@@ -24,6 +29,15 @@ router = APIRouter(tags=["pages"])
 
 STATIC = pathlib.Path(__file__).resolve().parents[1] / "static"
 PLOTLY_JS = pathlib.Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+
+
+def _docs_assets() -> pathlib.Path:
+    import fastapi_offline
+
+    return pathlib.Path(fastapi_offline.__file__).resolve().parent / "static"
+
+
+DOCS_URL = "/vendor/docs"
 
 
 @router.get("/", response_class=HTMLResponse, include_in_schema=False)
@@ -61,6 +75,35 @@ def plotly_js() -> FileResponse:
                         headers={"cache-control": "public, max-age=86400"})
 
 
+def _openapi_url(request: Request) -> str:
+    return request.scope.get("root_path", "") + request.app.openapi_url
+
+
+@router.get("/docs", response_class=HTMLResponse, include_in_schema=False)
+def swagger_ui(request: Request) -> HTMLResponse:
+    """Swagger UI for the REST API, every asset from this app."""
+    return get_swagger_ui_html(
+        openapi_url=_openapi_url(request), title="screwzmp — REST API",
+        swagger_js_url=f"{DOCS_URL}/swagger-ui-bundle.js", swagger_css_url=f"{DOCS_URL}/swagger-ui.css",
+        swagger_favicon_url=f"{DOCS_URL}/favicon.png", oauth2_redirect_url="/docs/oauth2-redirect",
+        swagger_ui_parameters={"validatorUrl": None},
+    )
+
+
+@router.get("/docs/oauth2-redirect", response_class=HTMLResponse, include_in_schema=False)
+def swagger_ui_redirect() -> HTMLResponse:
+    return get_swagger_ui_oauth2_redirect_html()
+
+
+@router.get("/redoc", response_class=HTMLResponse, include_in_schema=False)
+def redoc(request: Request) -> HTMLResponse:
+    """ReDoc for the REST API, every asset from this app (no web fonts)."""
+    return get_redoc_html(openapi_url=_openapi_url(request), title="screwzmp — REST API",
+                          redoc_js_url=f"{DOCS_URL}/redoc.standalone.js",
+                          redoc_favicon_url=f"{DOCS_URL}/favicon.png", with_google_fonts=False)
+
+
 def setup(application: FastAPI) -> None:
     STATIC.mkdir(exist_ok=True)
     application.mount("/static", StaticFiles(directory=STATIC), name="static")
+    application.mount(DOCS_URL, StaticFiles(directory=_docs_assets()), name="docs-assets")

@@ -166,7 +166,9 @@ class Output:
     ``visible=False`` parts are fine (a glyph hides the parts a case does not use) as long as
     they depend on the values only. ``camera``: commands sent only on a page's first update
     (the camera, the viewer's grid/background: paths outside ``/meshcat``), so that a learner
-    who orbits the view keeps it; ``message``:
+    who orbits the view keeps it; ``frame``: a name for what the camera is framed on (e.g.
+    ``"step 4"``): when it differs from the page's previous update, ``camera`` is sent again
+    (the view re-frames when the step changes, not when a slider moves); ``message``:
     one sentence of status (may contain $math$); ``error``: a sentence shown in red when the
     situation has no answer although the drawing is still meaningful (e.g. "DEC1 does not
     apply: the axes do not meet").
@@ -179,6 +181,7 @@ class Output:
     message: str = ""
     error: str = ""
     camera: list = field(default_factory=list)
+    frame: str = ""
 
 
 @dataclass

@@ -67,8 +67,10 @@ def ground_normal(alpha: float, beta: float) -> np.ndarray:
     return np.array([math.sin(beta) * math.cos(alpha), -math.sin(alpha), math.cos(beta) * math.cos(alpha)])
 
 
-def _sweep(w: Wrench, alpha: float, beta: float) -> list[Plot]:
-    """The ZMP by both routes over a sweep of the ground's tilt α (β fixed)."""
+def _sweep(w: Wrench, alpha: float, beta: float) -> tuple[float, list[Plot]]:
+    """The ZMP by both routes over a sweep of the ground's tilt α (β fixed): the largest distance
+    between them over the sweep (m; rounding only, so stated as a number rather than plotted)
+    and the plot of the coordinates."""
     alphas = np.linspace(-0.5, 0.5, 51)
     built = np.full((alphas.size, 3), np.nan)
     formula = np.full((alphas.size, 3), np.nan)
@@ -90,24 +92,14 @@ def _sweep(w: Wrench, alpha: float, beta: float) -> list[Plot]:
     lo, hi = float(np.nanmin(built)) if np.isfinite(built).any() else 0.0, float(np.nanmax(built)) if np.isfinite(built).any() else 1.0
     coords.append({"x": [alpha, alpha], "y": [lo, hi], "type": "scatter", "mode": "lines",
                    "name": "current tilt", "line": {"color": "#888", "dash": "dot", "width": 1}})
-    dmax = float(np.nanmax(diff)) if np.isfinite(diff).any() else 0.0
-    return [
+    dmax = float(np.nanmax(diff)) if np.isfinite(diff).any() else math.nan
+    return dmax, [
         Plot("zmp_vs_tilt", coords, {
             "title": {"text": "ZMP over a sweep of the tilt α: construction (lines) and eq. 15 (circles)", "font": {"size": 14}},
             "xaxis": {"title": {"text": "ground tilt α about x [rad]"}},
             "yaxis": {"title": {"text": "ZMP coordinate [m]"}},
             "legend": {"orientation": "h", "y": -0.3},
             "height": 400,
-        }),
-        Plot("difference", [{"x": xs, "y": diff, "type": "scatter", "mode": "lines+markers",
-                             "name": "|construction − eq. 15|", "line": {"color": "#d62728"},
-                             "marker": {"size": 4}}], {
-            "title": {"text": "Their difference |z_construction − z_eq.15|: zero up to rounding", "font": {"size": 14}},
-            "xaxis": {"title": {"text": "ground tilt α about x [rad]"}},
-            "margin": {"l": 90, "r": 20, "t": 40, "b": 50},
-            "yaxis": {"title": {"text": "difference [m]"}, "exponentformat": "e",
-                      "range": [0, max(1e-15, 1.3 * dmax)]},
-            "height": 300,
         }),
     ]
 
@@ -136,7 +128,8 @@ def update(values: dict, params: dict) -> Output:
     ]
     camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
         [[-0.35, -0.35, 0.0], [0.35, 0.35, 0.0], [0.0, 0.0, 0.35]], direction=(1.0, -1.3, 0.8))
-    plots = _sweep(w, values["alpha"], values["beta"]) if params.get("sweep", True) else []
+    frame = "whole"
+    sweep_diff, plots = _sweep(w, values["alpha"], values["beta"]) if params.get("sweep", True) else (None, [])
     try:
         c = construct_zmp(w, ground)
         z_eq = explicit_zmp(w, ground)
@@ -146,6 +139,7 @@ def update(values: dict, params: dict) -> Output:
         raise
 
     cmds += scenes.wrench_glyph("W", w, scale, near=c.P)
+    camera, frame = _framing(step, c, w, scale, n)
     cmds += point_marker("P", c.P, radius=0.012, color=COLORS["point"])
     cmds += label("labels/P", "P", c.P - 0.04 * n)
     cmds += label("labels/n", "n", 0.14 * n)
@@ -193,6 +187,8 @@ def update(values: dict, params: dict) -> Output:
             Number("zmp", "4. ZMP $= P + l$", c.zmp, "m", 4),
             Number("zmp_eq15", "eq. 15 (explicit)", z_eq, "m", 4),
             Number("difference", "$|$construction $-$ eq. 15$|$", float(np.linalg.norm(c.zmp - z_eq)), "m", 2),
+        ] + ([Number("sweep_difference", "largest $|$construction $-$ eq. 15$|$ over the sweep of $\\alpha$ (rounding)",
+                     sweep_diff, "m", 2)] if sweep_diff is not None else []) + [
             Number("m_bar_n", "$\\bar m_n$ = moment about the ZMP", moment_zmp, "N·m", 3),
             Number("tangential", "its part along the ground (zero)", float(np.linalg.norm(tangential)), "N·m", 2),
         ]
@@ -205,7 +201,31 @@ def update(values: dict, params: dict) -> Output:
         4: "Step 4: $P + l$ is the ZMP: there $W^{grf}$ is the pure force $f$ plus a moment normal to the ground. Eq. 15 (orange ring) gives the same point.",
     }
     return Output(scene=cmds, numbers=numbers, plots=plots, legend=legend, message=msgs[step],
-                  camera=camera)
+                  camera=camera, frame=frame)
+
+
+_VIEW = (1.0, -1.3, 0.8)
+
+
+def _framing(step: int, c, w: Wrench, scale, n: np.ndarray) -> tuple[list, str]:
+    """The camera for a step: step 1 the whole ground and the axis; step 2 the two wrenches at
+    ``P``; steps 3 and 4 ``P``, the lever ``l`` and the ZMP fill the view."""
+    from screwzmp import scenes
+
+    style = scenes.viewer_style(grid=False, background="light")
+    if step <= 1:
+        pts = [[-0.35, -0.35, 0.0], [0.35, 0.35, 0.0], [0.0, 0.0, 0.35]]
+        return style + scenes.camera_frame(pts, direction=_VIEW), "step 1"
+    if step == 2:
+        pts = [c.P]
+        for part in (c.W_n, c.W_perp):
+            if not part.is_zero:
+                lay = scenes.wrench_layout(part, scale, near=c.P)
+                pts += [lay.tip, lay.disc_small, lay.disc_large]
+        return style + scenes.camera_frame(np.array(pts), direction=_VIEW, margin=1.2, min_radius=0.08), "step 2"
+    r = max(float(np.linalg.norm(c.l)), 0.03)
+    pts = np.array([c.P, c.zmp, c.P + 0.6 * r * n, c.zmp + 0.6 * r * n])
+    return style + scenes.camera_frame(pts, direction=_VIEW, margin=1.5, min_radius=0.03), f"step {step}"
 
 
 def _facing(direction) -> np.ndarray:

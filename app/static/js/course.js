@@ -429,7 +429,18 @@
     });
   }
 
+  // The lessons' curl snippets are written for http://127.0.0.1:8000: show the address this
+  // page was really served from, so that they can be pasted as they are.
+  function localiseSnippets() {
+    const base = "http://127.0.0.1:8000";
+    if (location.origin === base || !/^https?:/.test(location.origin)) return;
+    document.querySelectorAll("code.language-shell").forEach((c) => {
+      if (c.textContent.includes(base)) c.textContent = c.textContent.split(base).join(location.origin);
+    });
+  }
+
   function init() {
+    localiseSnippets();
     initIndex();
     document.querySelectorAll("section.exercise").forEach(initExercise);
     updateLessonProgress();

@@ -7,8 +7,10 @@
  *   const view = ScrewzmpScene.attach(element, pageId, {controls: false});
  *
  * creates a MeshCat.Viewer filling `element` and connects it to the page's scene,
- * (option `controls: false` hides meshcat's "Open Controls" panel, which holds the scene tree
- * and the animation player),
+ * (meshcat's "Open Controls" panel, which covered the top of the view, is hidden; a small
+ * "scene" button shows it, `controls: false` removes that button; a "reset view" button puts
+ * the camera back where the server last framed it, view.resetView() does the same; option
+ * `tools: false` shows neither button),
  * ws(s)://<host>/ws/scene/<pageId>. The server replays the current scene on every (re)connect
  * and then pushes meshcat commands (msgpack, one per binary message); the connection is
  * re-opened with a back-off when it drops. `pageId` is made by the page (1-64 of A-Z a-z 0-9 _ -;
@@ -91,9 +93,12 @@
 
       const viewer = new MeshCat.Viewer(pane);
       this.viewer = viewer;
-      if (options.controls === false && viewer.gui) {
-        viewer.gui.domElement.style.display = "none";
-      }
+      // meshcat's "Open Controls" bar covered the top of the view: it is hidden, and a small
+      // "scene" toggle of ours shows it (unless controls: false); "reset view" goes back to
+      // the camera the server framed (the last camera position/target it sent)
+      if (viewer.gui) viewer.gui.domElement.style.display = "none";
+      this._home = {};
+      if (options.tools !== false) this._tools(options.controls !== false);
       // size the 3D view to its element (meshcat uses the window height by default)
       const setSize = viewer.set_3d_pane_size.bind(viewer);
       viewer.set_3d_pane_size = (w, h) =>
@@ -123,9 +128,53 @@
       this._connect();
     }
 
+    _tools(withTree) {
+      const bar = document.createElement("div");
+      bar.className = "scene-tools";
+      const reset = document.createElement("button");
+      reset.type = "button";
+      reset.className = "reset-view";
+      reset.textContent = "reset view";
+      reset.title = "back to the view this step was framed with";
+      reset.addEventListener("click", () => this.resetView());
+      bar.appendChild(reset);
+      if (withTree && this.viewer.gui) {
+        const tree = document.createElement("button");
+        tree.type = "button";
+        tree.className = "scene-tree";
+        tree.textContent = "scene";
+        tree.title = "meshcat's scene tree and settings";
+        tree.setAttribute("aria-pressed", "false");
+        tree.addEventListener("click", () => {
+          const el = this.viewer.gui.domElement;
+          const show = el.style.display === "none";
+          el.style.display = show ? "" : "none";
+          if (show) { el.style.top = "32px"; this.viewer.gui.open(); }
+          tree.setAttribute("aria-pressed", String(show));
+        });
+        bar.appendChild(tree);
+      }
+      this.element.appendChild(bar);
+      this.toolbar = bar;
+    }
+
+    /* Put the camera back where the server last framed it. */
+    resetView() {
+      const cam = "/Cameras/default/rotated/<object>";
+      for (const prop of ["position", "target"]) {
+        if (this._home[prop]) {
+          this.viewer.handle_command({ type: "set_property", path: cam, property: prop, value: this._home[prop] });
+        }
+      }
+      this.viewer.set_dirty();
+    }
+
     _after(cmd) {
-      if (cmd.type === "set_property" && cmd.property === "target" &&
-          /^\/Cameras\/default\/rotated\/<object>$/.test(cmd.path)) {
+      const isCam = cmd.type === "set_property" && /^\/Cameras\/default\/rotated\/<object>$/.test(cmd.path);
+      if (isCam && (cmd.property === "position" || cmd.property === "target")) {
+        this._home[cmd.property] = cmd.value;
+      }
+      if (isCam && cmd.property === "target") {
         const v = cmd.value;
         this.viewer.controls.target.set(v[0], v[1], v[2]);
         this.viewer.controls.update();
