@@ -8,17 +8,19 @@
 * ``GET /docs`` (Swagger UI) and ``GET /redoc`` (ReDoc) — the REST API's interactive
   documentation, with their scripts and styles from the INSTALLED ``fastapi-offline`` package
   (``fastapi_offline/static``, mounted at ``/vendor/docs``): no CDN, no web fonts, no online
-  validator, so they work on a machine without internet.
+  validator, so they work on a machine without internet (ReDoc's script is served from
+  ``/vendor/redoc.standalone.js`` with its hard-wired remote logo pointed at a local image).
 """
 
 from __future__ import annotations
 
 import pathlib
+from functools import lru_cache
 
 import plotly
 from fastapi import APIRouter, FastAPI, Request
 from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html, get_swagger_ui_oauth2_redirect_html
-from fastapi.responses import FileResponse, HTMLResponse
+from fastapi.responses import FileResponse, HTMLResponse, Response
 from fastapi.staticfiles import StaticFiles
 
 from app.lessons import all_lessons
@@ -38,6 +40,22 @@ def _docs_assets() -> pathlib.Path:
 
 
 DOCS_URL = "/vendor/docs"
+REDOC_JS_URL = "/vendor/redoc.standalone.js"
+_REDOC_LOGO = "https://cdn.redoc.ly/redoc/logo-mini.svg"
+
+
+@lru_cache(maxsize=1)
+def _redoc_js() -> bytes:
+    """ReDoc's standalone script with its one hard-wired remote asset (the sidebar's small
+    Redocly logo) pointed at the package's own favicon instead."""
+    text = (_docs_assets() / "redoc.standalone.js").read_bytes()
+    return text.replace(_REDOC_LOGO.encode(), f"{DOCS_URL}/favicon.png".encode())
+
+
+@router.get(REDOC_JS_URL, include_in_schema=False)
+def redoc_js() -> Response:
+    return Response(_redoc_js(), media_type="application/javascript",
+                    headers={"cache-control": "public, max-age=86400"})
 
 
 @router.get("/", response_class=HTMLResponse, include_in_schema=False)
@@ -99,7 +117,7 @@ def swagger_ui_redirect() -> HTMLResponse:
 def redoc(request: Request) -> HTMLResponse:
     """ReDoc for the REST API, every asset from this app (no web fonts)."""
     return get_redoc_html(openapi_url=_openapi_url(request), title="screwzmp — REST API",
-                          redoc_js_url=f"{DOCS_URL}/redoc.standalone.js",
+                          redoc_js_url=REDOC_JS_URL,
                           redoc_favicon_url=f"{DOCS_URL}/favicon.png", with_google_fonts=False)
 
 
