@@ -274,8 +274,10 @@ def _render_control(c) -> str:
     help_html = f'<span class="control-help">{render_inline(c.help)}</span>' if c.help else ""
     if c.kind == "slider":
         unit = f'<span class="unit">{escape(c.unit)}</span>' if c.unit else ""
+        # a time axis: course.js adds a play / pause button (app.widgets.Control.play)
+        play = f' data-play="{float(getattr(c, "play", 0.0) or 0.0)}"' if getattr(c, "play", 0.0) else ""
         return (
-            f'<label class="control slider{long}" data-control="{cid}"><span class="control-label">{label}</span>'
+            f'<label class="control slider{long}" data-control="{cid}"{play}><span class="control-label">{label}</span>'
             f'<input type="range" name="{cid}" min="{c.min}" max="{_range_max(c.min, c.max, c.step)}" step="{c.step}" value="{c.value}">'
             f'<output>{_slider_text(c.value, c.step)}</output>{unit}{help_html}</label>'
         )

@@ -187,3 +187,52 @@ def test_every_example_shows_what_a_fresh_view_shows(browser, live_server, lesso
         assert not failures, "\n".join(failures)
     finally:
         ctx.close()
+
+
+def test_the_player_moves_time_and_the_view_together(browser, live_server):
+    """Lesson 8's biped view: "play" runs the time slider to its end; the 3D figure moves on the
+    way, and the view it ends on is the fresh view of the final values."""
+    lesson = next(l for l in LESSONS if l.slug.startswith("08"))
+    inst, use = next((i, u) for i, u in lesson.widgets.items() if u.type == "zmp_feedback")
+    ctx = browser.new_context(viewport={"width": 1280, "height": 900}, base_url=live_server)
+    try:
+        page, fresh = ctx.new_page(), ctx.new_page()
+        page.goto(f"/lessons/{lesson.slug}")
+        sel = f'section.widget[data-instance="{inst}"]'
+        page.wait_for_function(f"() => Number(document.querySelector('{sel}').dataset.updated || 0) >= 1",
+                               timeout=120000)
+        snap = f"() => ({SNAPSHOT_JS})(document.querySelector('{sel}')._view)"
+        start = _settled(lambda: page.evaluate(snap))
+        n0 = int(page.get_attribute(sel, "data-updated"))
+        page.click(f"{sel} .control[data-control=time] button.play")
+        page.wait_for_function(f"() => document.querySelector('{sel}').dataset.playing === 'false'",
+                               timeout=120000)
+        page.wait_for_function(f"() => !document.querySelector('{sel}').classList.contains('busy')")
+        n1 = int(page.get_attribute(sel, "data-updated"))
+        value = float(page.input_value(f"{sel} .control[data-control=time] input"))
+        ctrl = {c.id: c for c in get_controls(use)}["time"]
+        assert abs(value - ctrl.max) < 1e-9, "the player ran to the end"
+        assert n1 - n0 >= 2, f"only {n1 - n0} frames were drawn"  # a busy machine draws fewer
+        values = page.evaluate(f"() => Object.fromEntries(new FormData(document.querySelector('{sel} form')))")
+        pid = "fresh" + uuid.uuid4().hex[:16]
+        fresh.goto(f"/scene-test?page={pid}")
+        fresh.wait_for_function("() => window.scene && window.scene.connected", timeout=15000)
+        vals = {c.id: (float(values[c.id]) if c.kind == "slider" else
+                       (c.id in values) if c.kind == "checkbox" else values[c.id])
+                for c in get_controls(use)}
+        r = fresh.request.post(f"/api/widgets/{use.type}", data=json.dumps(
+            {"values": vals, "lesson": lesson.slug, "instance": inst, "page": pid, "seq": 2}),
+            headers={"content-type": "application/json"}, timeout=120000)
+        assert r.ok, r.text()
+        want = _settled(lambda: fresh.evaluate(SNAPSHOT_JS.join(["(", ")(window.scene)"])))
+        end = _settled(lambda: page.evaluate(snap), want=want)
+        assert not _differences(end, want)
+        assert _differences(start, end), "the figure moved"
+    finally:
+        ctx.close()
+
+
+def get_controls(use):
+    from app.widgets import get_widget
+
+    return get_widget(use.type).controls(use.params)

@@ -66,6 +66,13 @@ class Control:
     select / steps: ``options`` = list of (value, label) and ``value`` (str);
     checkbox: ``value`` (bool). ``label`` may contain ``$math$``; ``group`` puts controls
     under a common heading.
+
+    ``play`` (sliders; seconds, 0 = none): the slider is a time axis and gets a play / pause
+    button. Playing moves it from its value to ``max`` in ``play * (max - value) / (max - min)``
+    seconds of wall-clock time (each new value is sent when the previous update has been
+    answered, so a slow widget shows fewer frames, never a backlog), and the learner can scrub
+    it by hand at any time. The widget draws its 3D scene and its plots' time cursor for the
+    slider's value, so both move together. Opt in with ``slider(..., play=3.0)``.
     """
 
     id: str
@@ -79,6 +86,7 @@ class Control:
     options: list[tuple[str, str]] = field(default_factory=list)
     group: str = ""
     help: str = ""
+    play: float = 0.0
 
     def validate(self, raw: Any) -> Any:
         if self.kind == "slider":
@@ -104,10 +112,10 @@ class Control:
         raise InvalidInputError(f"unknown control kind {self.kind!r}")
 
 
-def slider(id, label, lo, hi, value, step=None, unit="", group="", help="") -> Control:
+def slider(id, label, lo, hi, value, step=None, unit="", group="", help="", play: float = 0.0) -> Control:
     step = step if step is not None else (hi - lo) / 100.0
     return Control(id, "slider", label, float(value), float(lo), float(hi), float(step), unit,
-                   group=group, help=help)
+                   group=group, help=help, play=float(play))
 
 
 def select(id, label, options, value, group="", help="") -> Control:

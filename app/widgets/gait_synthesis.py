@@ -37,7 +37,8 @@ def controls(params: dict) -> list:
     laws = [("I", "I: Δx = 0"), ("II", "II: 0, then 3.5 cm at 0.3 s"), ("III", "III: 0, then 3.5 cm at 0.5 s"),
             ("IV", "IV: −2 cm until 0.2 s, then 0"), ("V", "V: −2 cm, 0 at 0.2 s, 3.5 cm at 0.6 s")]
     return [
-        slider("time", "show the figures at $t$", 0.0, 0.9, 0.3, step=0.01, unit="s", group="view"),
+        slider("time", "show the figures at $t$", 0.0, 0.9, 0.3, step=0.01, unit="s", group="view",
+               play=2.7),  # a player: the walk at 1/3 speed
         checkbox("preview", "preview control beside it", True, group="view"),
         select("law", "ZMP law (Fig. 27.16)", laws, "I", group="the gait"),
         slider("step", "step length $S$", 0.4, 0.7, 0.6, step=0.05, unit="m", group="the gait"),

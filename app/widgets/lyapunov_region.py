@@ -54,7 +54,8 @@ def controls(params: dict) -> list:
                step=0.001, unit="rad", group="region"),
         slider("omega_max", "acceleration bound $\\Omega_{max}$", 0.5, 10.0, 5.0, step=0.5,
                unit="rad/s²", group="region"),
-        slider("time", "time $t$, as a fraction of the plotted horizon", 0.0, 1.0, 0.0, step=0.01, group="scrub"),
+        slider("time", "time $t$, as a fraction of the plotted horizon", 0.0, 1.0, 0.0, step=0.01, group="scrub",
+               play=4.0),
     ]
 
 

@@ -33,7 +33,7 @@ def controls(params: dict) -> list:
         slider("omega", "acceleration bound $\\Omega$", 0.5, 10.0, 5.0, step=0.5, unit="rad/s²",
                group="limit"),
         slider("time", "time $t$", 0.0, 1.0, 0.0, step=0.01, unit="× T*", group="scrub",
-               help="as a fraction of the minimal time T*"),
+               help="as a fraction of the minimal time T*", play=3.0),
     ]
 
 

@@ -47,7 +47,8 @@ def controls(params: dict) -> list:
                group="ZMP feedback (eqs. 27.40-27.45)"),
         select("joint", "compensating joint", [("ankle", "stance ankle (q4)"), ("hip", "stance hip (q6)")],
                "ankle", group="ZMP feedback (eqs. 27.40-27.45)"),
-        slider("time", "show the figures at $t$", 0.0, 0.75, 0.1, step=0.005, unit="s", group="view"),
+        slider("time", "show the figures at $t$", 0.0, 0.75, 0.1, step=0.005, unit="s", group="view",
+               play=3.0),  # a player: the motion at 1/4 speed
         checkbox("trace", "draw the ZMP's path", True, group="view"),
     ]
 

@@ -287,7 +287,51 @@
       if (ev.target.type === "radio" || ev.target.type === "checkbox" || ev.target.tagName === "SELECT") schedule();
     });
     el._send = schedule;
+    form.querySelectorAll(".control.slider[data-play]").forEach((c) => initPlayer(el, c, schedule));
     send();
+  }
+
+  /* A time slider's player (app.widgets.Control.play): play / pause; while playing, the next
+   * value is set when the previous update has been answered (a slow widget shows fewer frames,
+   * never a backlog); moving the slider by hand pauses it. Everything drawn (3D scene, plot
+   * cursors) comes from the slider's value, so the view and the plots stay in step. */
+  function initPlayer(el, c, schedule) {
+    const inp = c.querySelector("input[type=range]");
+    const out = c.querySelector("output");
+    const lo = Number(inp.min), hi = Number(inp.max), step = Number(inp.step) || (hi - lo) / 100;
+    const duration = Math.max(0.1, Number(c.dataset.play)) * 1000;  // ms for min -> max
+    const btn = document.createElement("button");
+    btn.type = "button";
+    btn.className = "play";
+    btn.setAttribute("aria-label", "play the time axis");
+    c.appendChild(btn);
+    let playing = false, t0 = 0, v0 = lo;
+    const show = () => { btn.textContent = playing ? "❚❚ pause" : "▶ play"; btn.setAttribute("aria-pressed", String(playing)); };
+    const stop = () => { playing = false; el.dataset.playing = "false"; show(); };
+    function tick() {
+      if (!playing) return;
+      const v = Math.min(hi, v0 + (performance.now() - t0) / duration * (hi - lo));
+      const snapped = Math.min(hi, lo + Math.round((v - lo) / step) * step);
+      if (Number(inp.value) !== snapped) {
+        inp.value = snapped;
+        out.textContent = sliderText(inp);
+        el.dataset.playTime = String(snapped);
+        schedule();
+      }
+      if (snapped >= hi) { stop(); return; }
+      if (el.classList.contains("busy")) setTimeout(tick, 20);  // wait for the answer
+      else requestAnimationFrame(tick);
+    }
+    btn.addEventListener("click", () => {
+      if (playing) { stop(); return; }
+      if (Number(inp.value) >= hi - step / 2) { inp.value = lo; out.textContent = sliderText(inp); }
+      playing = true; el.dataset.playing = "true"; show();
+      v0 = Number(inp.value); t0 = performance.now();
+      tick();
+    });
+    inp.addEventListener("input", (ev) => { if (ev.isTrusted && playing) stop(); });
+    el._player = { play: () => { if (!playing) btn.click(); }, pause: stop, get playing() { return playing; } };
+    show();
   }
 
   /* ---------------------------------------------------------------- exercises */
