@@ -86,8 +86,18 @@ def _scene(w: Wrench, vals: dict, params: dict, o_b: np.ndarray) -> list:
     lever = np.zeros(3)
     if w.kind in ("general", "pure force") and vals["show_origin_lever"]:
         lever = np.asarray(w.screw().r, float)
-    cmds += scenes.arrow_glyph("lever_r", np.zeros(3), lever, width=0.006)
+    # r lies along the ground from the origin, often along the y axis: its own colour (not the z
+    # axis's blue), thicker than the frame axes so it wraps them instead of hiding under them
+    cmds += scenes.arrow_glyph("lever_r", np.zeros(3), lever, width=0.014, color=_R_COLOR)
+    if np.any(lever):
+        cmds += label("labels/r", "r", 0.5 * lever + [0.0, 0.0, 0.025], color=_R_COLOR)
+    if w.kind in ("general", "pure force"):
+        lay = scenes.wrench_layout(w, scale)
+        cmds += label("labels/f", "f", lay.tip + 0.03 * lay.direction, color=scenes.COLORS["wrench"])
     return cmds
+
+
+_R_COLOR = 0x00A3A3  # teal: no frame axis has it
 
 
 def _frame(path: str, origin: np.ndarray, size: float, visible: bool = True) -> list:
@@ -147,7 +157,7 @@ def update(values: dict, params: dict) -> Output:
     legend = [
         LegendItem(css(COLORS["wrench"]), "wrench: force arrow and moment discs"),
         LegendItem(css(COLORS["axis"]), "screw axis $(\\Delta)$"),
-        LegendItem(css(COLORS["lever"]), "$r$: origin → nearest axis point"),
+        LegendItem(css(_R_COLOR), "$r$: origin → nearest axis point"),
         LegendItem("#e8453c", "frame axes x (red), y (green), z (blue); small: frame B"),
         LegendItem(css(COLORS["scale"]), "reference scale (seed 001, Fig. 2): metre bar, newton arrow, newton-metre discs"),
     ]

@@ -151,6 +151,10 @@ def update(values: dict, params: dict) -> Output:
     if show2:
         cmds += scenes.wrench_glyph("Wn", c.W_n, scale, near=c.P, color=COLORS["normal"])
         cmds += scenes.wrench_glyph("Wperp", c.W_perp, scale, near=c.P, color=COLORS["perp"])
+        for name, part, text in (("Wn", c.W_n, "W′n"), ("Wperp", c.W_perp, "W′⊥")):
+            if not part.is_zero:
+                tip = scenes.wrench_layout(part, scale, near=c.P).tip
+                cmds += label(f"labels/{name}", text, tip, color=COLORS["normal" if name == "Wn" else "perp"])
         legend += [LegendItem(css(COLORS["normal"]), "$W'_n$: normal to the ground, through $P$"),
                    LegendItem(css(COLORS["perp"]), "$W'_\\perp$: perpendicular to $W^{grf}$, through $P$")]
         numbers += [
@@ -162,6 +166,8 @@ def update(values: dict, params: dict) -> Output:
         ]
     if show3:
         cmds += scenes.arrow_glyph("l", c.P, c.l, width=0.006, color=COLORS["lever"])
+        if np.any(c.l):
+            cmds += label("labels/l", "l", c.P + 0.5 * c.l + 0.015 * n, color=COLORS["lever"])
         legend.append(LegendItem(css(COLORS["lever"]), "$l$: from $P$ to the ZMP"))
         f_perp_n = float(np.linalg.norm(c.f_perp))
         numbers += [
@@ -225,7 +231,7 @@ def _framing(step: int, c, w: Wrench, scale, n: np.ndarray) -> tuple[list, str]:
         return style + scenes.camera_frame(np.array(pts), direction=_VIEW, margin=1.2, min_radius=0.08), "step 2"
     r = max(float(np.linalg.norm(c.l)), 0.03)
     pts = np.array([c.P, c.zmp, c.P + 0.6 * r * n, c.zmp + 0.6 * r * n])
-    return style + scenes.camera_frame(pts, direction=_VIEW, margin=1.5, min_radius=0.03), f"step {step}"
+    return style + scenes.camera_frame(pts, direction=_VIEW, margin=2.0, min_radius=0.05), f"step {step}"
 
 
 def _facing(direction) -> np.ndarray:
