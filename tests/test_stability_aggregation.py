@@ -33,8 +33,13 @@ def test_shrinkage_bounds_the_comparison_system(system):
     dV/dt ≤ G V) stays below V_o e^{-βt} (eq. 27.76); if it fails, β ≤ 0."""
     G, V0 = system
     res = aggregation_test(G, V0)
-    assert res.stable == bool(np.all(G @ V0 < 0)) == (res.shrinkage_rate > 0)
+    assert res.stable == bool(np.all(G @ V0 < 0))
+    # β is a result only when the test passes (eq. 27.76 bounds nothing otherwise); β_i keep
+    # their signs either way
+    assert (res.shrinkage_rate is not None) == res.stable
+    assert res.shrinkage_rate is None or res.shrinkage_rate > 0
     np.testing.assert_allclose(res.beta, -(G @ V0) / V0)
+    assert np.all((res.beta <= 0) == (G @ V0 >= 0))
     if res.stable:
         for t in (0.01, 0.05, 0.2, 1.0):
             z = expm(G * t) @ V0

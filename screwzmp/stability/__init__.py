@@ -8,7 +8,10 @@
   G·V_o < 0, shrinkage, practical stability (eqs. 27.74-27.78).
 * :mod:`~screwzmp.stability.coupling` — coupling numbers ξ_ij (eqs. 27.73, 27.80).
 * :mod:`~screwzmp.stability.mechanism` — the nine-DOF sagittal mechanism with motors (Fig. 27.25).
+* :mod:`~screwzmp.stability.lyapunov_choice` — choosing the H_i that make the test strongest.
+* :mod:`~screwzmp.stability.gain_design` — local gains designed on the full linearised loop.
 * :mod:`~screwzmp.stability.analysis` — the full analysis for the three control laws (27.4.3).
+* :mod:`~screwzmp.stability.seed_rereading` — which c_o* produced the seed's printed H⁸.
 * :mod:`~screwzmp.stability.seed_example` — the numbers printed in the seed's example.
 """
 
@@ -23,6 +26,7 @@ from screwzmp.stability.aggregation import (
 )
 from screwzmp.stability.analysis import (
     LAWS,
+    AnalysisParameters,
     LawResult,
     StabilityAnalysis,
     SubsystemReport,
@@ -37,8 +41,16 @@ from screwzmp.stability.lyapunov import (
     level_constant,
     lqr_gains,
     lyapunov_function,
+    modal_lyapunov_function,
     place_gains,
+    scaled_condition,
     stability_degree,
+)
+from screwzmp.stability.lyapunov_choice import (
+    LyapunovChoice,
+    choose_lyapunov_matrices,
+    pair_obstructions,
+    perron_root,
 )
 from screwzmp.stability.mechanism import SagittalMechanism
 from screwzmp.stability.subsystems import (
@@ -53,6 +65,13 @@ from screwzmp.stability.subsystems import (
 
 __all__ = [
     "AggregationResult",
+    "AnalysisParameters",
+    "LyapunovChoice",
+    "choose_lyapunov_matrices",
+    "modal_lyapunov_function",
+    "pair_obstructions",
+    "perron_root",
+    "scaled_condition",
     "Constraint",
     "CouplingEstimate",
     "LAWS",

@@ -107,8 +107,9 @@ def aggregation_matrix(stability_degrees, xi) -> np.ndarray:
 class AggregationResult:
     """Outcome of the test ``G·V_o < 0`` (eqs. 27.74-27.77).
 
-    ``GV0`` (m,) the product; ``beta`` (m,) the β_i of eq. 27.77; ``shrinkage_rate`` β = min β_i
-    (1/s; > 0 iff the test passes); ``stable`` True iff every component of G·V_o is negative,
+    ``GV0`` (m,) the product; ``beta`` (m,) the β_i of eq. 27.77 with their signs (a row that
+    fails has β_i ≤ 0); ``shrinkage_rate`` β = min β_i (1/s), a result only when the test passes
+    (then > 0) — **None** when it fails, since eq. 27.76 then bounds nothing; ``stable`` True iff every component of G·V_o is negative,
     i.e. asymptotic stability in X̃(0) is PROVEN. ``stable`` False means NOT PROVEN, not unstable.
     ``failing`` lists the subsystems (numbered from 1) whose row is ≥ 0; ``verdict`` says it.
     """
@@ -117,7 +118,7 @@ class AggregationResult:
     V0: np.ndarray
     GV0: np.ndarray
     beta: np.ndarray
-    shrinkage_rate: float
+    shrinkage_rate: float | None
     stable: bool
     failing: tuple[int, ...] = field(default_factory=tuple)
     verdict: str = ""
@@ -154,9 +155,9 @@ def aggregation_test(G, V0) -> AggregationResult:
     if not np.all(np.isfinite(GV0)):
         raise InvalidInputError("G·V_o overflows: the numbers of G and V_o are too large")
     beta = -GV0 / V0
-    rate = float(beta.min())
     failing = tuple(int(i) + 1 for i in np.flatnonzero(GV0 >= 0))
     stable = not failing
+    rate = float(beta.min()) if stable else None
     if stable:
         verdict = (
             f"G·V_o < 0 in every row: the whole system is asymptotically stable in X̃(0) "

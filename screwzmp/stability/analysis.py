@@ -1,50 +1,48 @@
 """The whole stability analysis of the nine-DOF sagittal biped (seed 000, 27.4.2-27.4.3), from
 first principles on the project's 20-link model.
 
-Pipeline (each step names its equation):
+:func:`analyse` validates its arguments into an :class:`AnalysisParameters` and runs named
+steps, each with its equations:
 
-1. **Mechanism**: :class:`~screwzmp.stability.mechanism.SagittalMechanism` (the 20-link model
-   with its inactive DOFs frozen, the Table 27.3 motors, q2 unpowered) around one or more nominal
-   states; the exact accelerations and joint torques, and their Jacobians.
-2. **Subsystems** (eqs. 27.47, 27.49-27.55): S1..S7 powered; S8* the composite of q2 and the
-   stance ankle q4 with ``c_o*``, ``f̄_N`` of the pendulum of the whole mechanism (27.49) and, by
-   default, D1, D2 from the linearised two-joint model with every other joint locked (the
-   rigid "whole system" pendulum of the seed; any D1, D2 keep the model exact).
-3. **Local control** (27.63-27.64): powered joints use the limited-acceleration law of
-   eqs. 27.35-27.38 (:func:`screwzmp.control.local.local_gains`) with the time-optimal command
-   replaced, inside its linear zone, by ``u* = -ω² Δq - 2ζω Δq̇`` (so ``k5 = u*/d``); the
-   composite subsystem (whose pendulum is unstable alone) gets gains by pole placement on the
-   model the analysis uses for it (A_z* of 27.55, or its exact locked-rest linearisation for
-   the "loaded" decomposition: the closed loop is so non-normal that placing the poles on a
-   slightly different matrix moves them a lot). Any subsystem's gains can be given.
-4. **Global control** of the three laws of 27.4.3 (eqs. 27.79-27.80): law 1 = local + force
-   feedback ``Δu^G = k4 ΔP`` at every powered joint (``k4 = -f2/(a23 b3 Δt)``, eq. 27.38) + ZMP
-   feedback; law 2 = local + ZMP feedback; law 3 = local only. The ZMP feedback (27.40-27.45,
-   linearised) feeds the generalised force on the unpowered joint, ``ΔP_N = (Δq̈_N -
-   c_o* Δq_N)/f̄_N`` (eq. 27.51, what the sole sensors measure, text of 27.79), to the ankle:
-   ``ΔP_ZMP = ΔP_N/(1 + γ)`` (γ = mℓL/J*, eq. 27.40 upright), realised within one sample,
-   ``Δu = k_ZMP (1/J* - f2)/(a23 b3 Δt) ΔP_ZMP`` (27.42-27.45), with the sign that makes the
-   ankle's reaction torque oppose the disturbance.
-5. **Decoupled closed loops** Ã_i, Π_i (27.82), H_i (27.70) and V_io (27.71, 27.83-27.85) from
-   the allowed joint deviations and the acceleration limit |Δq̈| ≤ Ω_max of the limited-
-   acceleration law. Two decompositions: ``"seed"`` — Ã_i = A_i - b_i k_iᵀ of the bare models
-   (27.47, 27.55), everything else is coupling; ``"loaded"`` (default) — Ã_i is the exact
-   linearised closed loop of subsystem i with every other joint locked (its motor loaded by
-   the rigid rest of the mechanism, its gravity, its own share of the global feedback: the
-   seed's "pendulum corresponds to the whole system" applied to every subsystem), so that only
-   the motion of the other joints counts as coupling.
-6. **Coupling** ξ_ij / ξ*_ij (27.73, 27.80) — :mod:`screwzmp.stability.coupling`: exact induced
-   norms of the linearised coupling, raised where states sampled in X̃ need it.
-7. **Aggregation** G (27.75), the test G·V_o < 0 (27.74), β (27.77); when it fails, whether
-   smaller regions would pass (:func:`~screwzmp.stability.aggregation.largest_proven_levels`).
-8. **Independent check**: the eigenvalues of the full linearised closed loop (26 states) at each
-   nominal — necessary and sufficient for local exponential stability, which the sufficient
-   test can only under-state: a proven law must have all Re λ < 0.
+1. :func:`build_model` — **mechanism and subsystems**: :class:`SagittalMechanism` (the 20-link
+   model with its inactive DOFs frozen, the Table 27.3 motors, q2 unpowered) around one or more
+   nominal states, its Jacobians; S1..S7 powered (eq. 27.47); S8* the composite of q2 and the
+   stance ankle q4 (eqs. 27.49-27.55) with ``c_o*``, ``f̄_N`` of the pendulum of the whole
+   mechanism and, by default, D1, D2 from the locked-rest linearisation.
+2. :func:`global_feedback` — **global control** of the three laws (eqs. 27.38, 27.40-27.45,
+   27.79): law 1 = local + force feedback ``Δu^G = k4 ΔP`` at every powered joint
+   (``k4 = -f2/(a23 b3 Δt)``) + ZMP feedback; law 2 = local + ZMP feedback; law 3 = local only.
+   The ZMP feedback feeds the generalised force on the unpowered joint,
+   ``ΔP_N = (Δq̈_N - c_o* Δq_N)/f̄_N`` (eq. 27.51), to the ankle:
+   ``Δu = k_ZMP (1/J* - f2)/(a23 b3 Δt (1 + γ)) ΔP_N`` (27.40-27.45), with the sign that makes
+   the ankle's reaction torque oppose the disturbance.
+3. :func:`open_loops` — the **linearised closed loop without the local gains**, A_o (26 × 26,
+   one per nominal), and, for the ``"loaded"`` decomposition, each subsystem's own block with
+   every other joint locked.
+4. :func:`design_local_gains` — **local gains** (eq. 27.63). ``gain_design="full"`` (default):
+   designed on the full closed loop (:mod:`screwzmp.stability.gain_design`: pole placement of
+   the powered joints at a stability degree of the seed's order on their blocks of A_o, the
+   composite's gains refined on the spectral abscissa of the 26-state loop); ``"local"``: the
+   earlier per-subsystem design (the limited-acceleration law of eqs. 27.35-27.38 in its linear
+   zone, ``u* = -ω² Δq - 2ζω Δq̇``; the composite's poles placed on its locked-rest model).
+   Given ``gains`` override either.
+5. :func:`analyse_law` — **one law**: decoupled closed loops Ã_i and Π_i (27.64, 27.82), H_i
+   (27.70) chosen to make the test strongest (:mod:`screwzmp.stability.lyapunov_choice`), V_io
+   (27.71, 27.83-27.85), ξ (27.73, 27.80: exact induced norms of the linearised coupling, raised
+   where sampled exact states need it), G (27.75), the test G·V_o < 0 (27.74), β (27.77) only
+   when it passes, smaller regions that would pass, pairs that block any V_o, and the
+   **independent check**: the eigenvalues of the full 26-state linearised closed loop.
+6. :func:`analysis_notes` — sentences for the report.
+
+Decompositions: ``"loaded"`` (default) — Ã_i is the exact linearised closed loop of subsystem i
+with every other joint locked; ``"seed"`` — Ã_i = A_i - b_i k_iᵀ of the bare models (27.47,
+27.55); ``"block"`` — Ã_i is subsystem i's diagonal block of the full linearised closed loop (its
+diagonal coupling is then zero at the nominal; every other state at its nominal).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Any, Sequence
 
 import numpy as np
@@ -66,13 +64,27 @@ from screwzmp.stability.coupling import (
     sample_region,
     sampled_correction,
 )
+from screwzmp.stability.gain_design import (
+    local_feedback_matrix,
+    powered_block_gains,
+    refine_gains,
+    spectral_abscissa,
+)
 from screwzmp.stability.lyapunov import (
     Constraint,
+    LyapunovFunction,
     closed_loop,
     level_constant,
     lyapunov_function,
+    modal_lyapunov_function,
     place_gains,
+    scaled_condition,
     stability_degree,
+)
+from screwzmp.stability.lyapunov_choice import (
+    choose_lyapunov_matrices,
+    pair_obstructions,
+    perron_root,
 )
 from screwzmp.stability.mechanism import (
     COMPOSITE_POWERED,
@@ -91,10 +103,18 @@ from screwzmp.stability.subsystems import (
 __all__ = [
     "LAWS",
     "DEFAULT_DEVIATIONS",
+    "AnalysisParameters",
     "SubsystemReport",
     "LawResult",
     "StabilityAnalysis",
     "analyse",
+    "build_model",
+    "global_feedback",
+    "open_loops",
+    "design_local_gains",
+    "analyse_law",
+    "analysis_notes",
+    "closed_loop_rhs",
     "powered_local_gains",
 ]
 
@@ -103,13 +123,182 @@ LAWS = {1: "local + force feedback + ZMP feedback", 2: "local + ZMP feedback", 3
 #: allowed joint deviations of the example (rad), subsystems S1..S7, then (q2, q4).
 DEFAULT_DEVIATIONS = se.DEVIATIONS_PRINTED
 
+#: upper bounds of the analysis parameters: sampling period Δt (s), bandwidth ω (rad/s),
+#: damping ζ, the ZMP gain k_ZMP and the design degree p (1/s) (far beyond any sensible
+#: design; they keep the numbers finite)
+MAX_DT, MAX_OMEGA, MAX_ZETA, MAX_K_ZMP, MAX_DEGREE = 1.0, 1e4, 1e3, 1e3, 1e4
+#: lower bounds: ω (rad/s), the design degree (1/s) and the allowed joint deviations (rad)
+MIN_OMEGA, MIN_DEGREE, MIN_DEVIATION = 1e-3, 1e-2, 1e-6
+
+DECOMPOSITIONS = ("loaded", "seed", "block")
+GAIN_DESIGNS = ("full", "local")
+LYAPUNOV_CHOICES = ("optimised", "balanced", "modal")
+
+
+# ---------------------------------------------------------------------------------------------
+# parameters
+# ---------------------------------------------------------------------------------------------
+
+def _positive(name, v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a number", **{name: str(v)}) from None
+    if not np.isfinite(v) or v <= 0:
+        raise InvalidInputError(f"{name} must be a positive number", **{name: v})
+    return v
+
+
+def _check_deviations(deviations):
+    devs = list(DEFAULT_DEVIATIONS if deviations is None else deviations)
+    if len(devs) != 8:
+        raise InvalidInputError(
+            "give eight allowed deviations: seven angles for S1..S7 and a pair (q2, q4) for S8*",
+            got=len(devs),
+        )
+    try:
+        out = [float(d) for d in devs[:7]]
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            "the first seven allowed deviations (S1..S7) are single angles in radians"
+        ) from None
+    try:
+        out.append(tuple(float(x) for x in devs[7]))
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            "the eighth allowed deviation is a pair (unpowered q2, ankle q4) in radians"
+        ) from None
+    flat = out[:7] + list(out[7])
+    if len(out[7]) != 2 or any(not np.isfinite(d) or d <= 0 for d in flat):
+        raise InvalidInputError("every allowed deviation must be a positive angle (rad)", deviations=flat)
+    if any(not MIN_DEVIATION <= d <= np.pi for d in flat):
+        raise InvalidInputError(f"every allowed deviation must lie between {MIN_DEVIATION:g} rad and π",
+                                deviations=flat)
+    return out
+
+
+@dataclass(frozen=True)
+class AnalysisParameters:
+    """The validated inputs of :func:`analyse` (SI, radians; see its docstring for each).
+
+    ``gain_design`` "full" | "local"; ``powered_degree`` p (1/s) of the full design, with
+    per-subsystem overrides ``subsystem_degrees`` {1..7: p}; ``lyapunov`` "optimised" (choose
+    each H_i to minimise the Perron root of G), "balanced" (the shifted Lyapunov solve in
+    balanced units, γ = 0.95 Π) or "modal" (the H that certifies Π).
+    """
+
+    laws: tuple[int, ...] = (1, 2, 3)
+    dt: float = 0.005
+    omega: float = 10.0
+    zeta: float = 1.0
+    omega_max: float = 5.0
+    composite_poles: tuple[float, ...] | None = None
+    gains: dict[int, tuple[float, ...]] | None = None
+    deviations: tuple = tuple(DEFAULT_DEVIATIONS)
+    input_limit: float | None = None
+    k_zmp: float = 0.5
+    d1: tuple[float, ...] | None = None
+    d2: tuple[float, ...] | None = None
+    decomposition: str = "loaded"
+    gain_design: str = "full"
+    powered_degree: float = 100.0
+    subsystem_degrees: dict[int, float] | None = None
+    lyapunov: str = "optimised"
+    samples: int = 200
+    seed: int = 0
+
+    @classmethod
+    def create(cls, laws: Sequence[int] = (1, 2, 3), **kw: Any) -> "AnalysisParameters":
+        """Validate every argument (InvalidInputError with the allowed range otherwise)."""
+        unknown = set(kw) - {f for f in cls.__dataclass_fields__ if f != "laws"}
+        if unknown:
+            raise InvalidInputError("unknown analysis parameter(s): " + ", ".join(sorted(unknown)))
+        p = {**{f: getattr(cls, f) for f in cls.__dataclass_fields__ if f != "laws"}, **kw}
+        p["deviations"] = tuple(DEFAULT_DEVIATIONS) if p["deviations"] is None else p["deviations"]
+        if p["decomposition"] not in DECOMPOSITIONS:
+            raise InvalidInputError(
+                "decomposition is 'loaded' (each subsystem with its own exact linearised dynamics), "
+                "'seed' (the bare models of eqs. 27.47 and 27.55) or 'block' (its block of the "
+                "full linearised loop)", decomposition=str(p["decomposition"]))
+        if p["gain_design"] not in GAIN_DESIGNS:
+            raise InvalidInputError("gain_design is 'full' (on the 26-state closed loop) or 'local' "
+                                    "(each subsystem on its own model)", gain_design=str(p["gain_design"]))
+        if p["lyapunov"] not in LYAPUNOV_CHOICES:
+            raise InvalidInputError("lyapunov is 'optimised', 'balanced' or 'modal'",
+                                    lyapunov=str(p["lyapunov"]))
+        laws = tuple(int(law) for law in laws)
+        if not laws or any(law not in LAWS for law in laws):
+            raise InvalidInputError("the control laws are 1, 2 and 3 (seed 000, 27.4.3)", laws=list(laws))
+        for name in ("dt", "omega", "zeta", "omega_max", "powered_degree"):
+            p[name] = _positive(name, p[name])
+        k_zmp = float(p["k_zmp"])
+        if not np.isfinite(k_zmp) or k_zmp < 0:
+            raise InvalidInputError("k_zmp must be a non-negative number", k_zmp=k_zmp)
+        p["k_zmp"] = k_zmp
+        # beyond these the gains (ω²/d, k_ZMP/d ...) overflow floating point: refuse with the range
+        for name, hi, unit in (("dt", MAX_DT, "s"), ("omega", MAX_OMEGA, "rad/s"), ("zeta", MAX_ZETA, ""),
+                               ("k_zmp", MAX_K_ZMP, ""), ("powered_degree", MAX_DEGREE, "1/s")):
+            if p[name] > hi:
+                raise InvalidInputError(f"{name} must be at most {hi:g} {unit}".rstrip(), **{name: p[name]})
+        if p["omega"] < MIN_OMEGA:
+            raise InvalidInputError(f"omega must be at least {MIN_OMEGA:g} rad/s", omega=p["omega"])
+        if p["powered_degree"] < MIN_DEGREE:
+            raise InvalidInputError(f"powered_degree must be at least {MIN_DEGREE:g} 1/s",
+                                    powered_degree=p["powered_degree"])
+        sd = {int(k): float(v) for k, v in (p["subsystem_degrees"] or {}).items()}
+        if any(k not in range(1, 8) for k in sd) or any(
+                not (np.isfinite(v) and MIN_DEGREE <= v <= MAX_DEGREE) for v in sd.values()):
+            raise InvalidInputError(f"subsystem_degrees are given for the powered subsystems 1..7, "
+                                    f"each between {MIN_DEGREE:g} and {MAX_DEGREE:g} 1/s",
+                                    subsystem_degrees={str(k): v for k, v in sd.items()})
+        p["subsystem_degrees"] = sd or None
+        p["samples"] = int(p["samples"])
+        if not 0 <= p["samples"] <= 20000:
+            raise InvalidInputError("samples must be between 0 and 20000", samples=p["samples"])
+        p["seed"] = int(p["seed"])
+        if p["input_limit"] is not None:
+            p["input_limit"] = _positive("input_limit", p["input_limit"])
+        p["deviations"] = tuple(_check_deviations(p["deviations"]))
+        if p["decomposition"] != "seed" and (p["d1"] is not None or p["d2"] is not None):
+            raise InvalidInputError(
+                "D1 and D2 shape the composite model of the 'seed' decomposition; the others "
+                "use the exact locked-rest linearisation: pass decomposition='seed' with them")
+        for name in ("d1", "d2"):
+            if p[name] is not None:
+                p[name] = tuple(float(x) for x in p[name])
+        if p["composite_poles"] is not None:
+            p["composite_poles"] = tuple(float(x) for x in p["composite_poles"])
+        gains = {int(k): tuple(float(x) for x in v) for k, v in (p["gains"] or {}).items()}
+        if any(k not in range(1, 9) for k in gains):
+            raise InvalidInputError("gains are given per subsystem 1..8", subsystems=sorted(gains))
+        p["gains"] = gains or None
+        return cls(laws=laws, **p)
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["deviations"] = [list(x) if isinstance(x, tuple) else x for x in self.deviations]
+        return d
+
+
+def powered_local_gains(actuator, dt: float, omega: float, zeta: float = 1.0) -> np.ndarray:
+    """k (3,) with ``Δu = -kᵀ Δx`` for one powered joint: eqs. 27.37-27.38 (derived k2, see
+    :mod:`screwzmp.control.local`) with the time-optimal command in its linear zone,
+    ``u* = -ω² Δq - 2ζω Δq̇``, so that ``Δu = k1Δq + k2Δq̇ + k3Δi + u*/d``."""
+    g = local_gains(actuator, dt)
+    return -np.array([g.k1 - omega**2 / g.d, g.k2 - 2 * zeta * omega / g.d, g.k3])
+
+
+# ---------------------------------------------------------------------------------------------
+# reports
+# ---------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
 class SubsystemReport:
     """One decoupled closed-loop subsystem: model, gains, Ã, poles, Π of eq. 27.82, the
-    certified rate of V (used in G), H (eq. 27.70), V_io (eq. 27.71) and what limits it, and the
-    condition number of H with every state scaled to its allowed range (a large one makes the
-    coupling bounds of the test very conservative)."""
+    certified rate of V (used in G), H (eq. 27.70) and how it was chosen, V_io (eq. 27.71) and
+    what limits it, the condition number of H with every state scaled to its own range
+    (``condition_number``) and in SI units, and the certified region: the largest deviation of
+    each state inside X̃_i (``reach``: rad, rad/s, A)."""
 
     subsystem: Subsystem
     gains: np.ndarray
@@ -120,10 +309,25 @@ class SubsystemReport:
     H: np.ndarray | None
     V0: float
     limited_by: str
-    balanced_condition: float = float("nan")
+    condition_number: float = float("nan")
+    condition_number_si: float = float("nan")
+    lyapunov: str = ""
+    scales: np.ndarray | None = None
+
+    @property
+    def balanced_condition(self) -> float:  # the earlier name
+        return self.condition_number
+
+    @property
+    def reach(self) -> np.ndarray | None:
+        """Largest |Δx_k| inside X̃_i = {V_i ≤ V_io}: V_io·((H⁻¹)_kk)^½ for every state k."""
+        if self.H is None or not np.isfinite(self.V0):
+            return None
+        return self.V0 * np.sqrt(np.diag(np.linalg.inv(self.H)))
 
     def as_dict(self) -> dict:
         s = self.subsystem
+        reach = self.reach
         return {
             "name": s.name,
             "joints": list(s.joints),
@@ -141,14 +345,20 @@ class SubsystemReport:
             "H": self.H,
             "V0": self.V0,
             "limited_by": self.limited_by,
-            "balanced_condition": self.balanced_condition,
+            "condition_number": self.condition_number,
+            "condition_number_si": self.condition_number_si,
+            "balanced_condition": self.condition_number,
+            "lyapunov": self.lyapunov,
+            "scales": self.scales,
+            "reach": None if reach is None else dict(zip(s.states, reach.tolist())),
         }
 
 
 @dataclass(frozen=True)
 class LawResult:
     """One control law: its decoupled subsystems, coupling numbers, the test, the smaller
-    regions that would pass (if any), and the eigenvalue check of the full linearised loop."""
+    regions that would pass (if any), the pairs that block every V_o, and the eigenvalue check
+    of the full linearised loop (``closed_loop_max_real``, 1/s)."""
 
     law: int
     description: str
@@ -159,16 +369,33 @@ class LawResult:
     closed_loop_max_real: float
     applicable: bool
     reason: str
+    design: list[str] = field(default_factory=list)
+    lyapunov_method: str = ""
+    linear_perron: float = float("nan")
+    obstructions: list[dict] = field(default_factory=list)
+    block_abscissa: list[float] = field(default_factory=list)
 
     @property
     def V0(self) -> np.ndarray:
         return np.array([s.V0 for s in self.subsystems])
 
     @property
+    def proven(self) -> bool:
+        return self.test is not None and self.test.stable
+
+    @property
     def verdict(self) -> str:
         if not self.applicable:
             return f"NOT PROVEN: {self.reason} (this does not mean the system is unstable)"
         return self.test.verdict
+
+    @property
+    def linearisation_verdict(self) -> str:
+        m = self.closed_loop_max_real
+        if m < 0:
+            return f"the linearised 26-state closed loop is stable (largest Re λ = {m:.3g} 1/s)"
+        return (f"the linearised 26-state closed loop is UNSTABLE (largest Re λ = {m:.3g} 1/s): "
+                "this law does not hold the biped, whatever the aggregation test says")
 
     def as_dict(self) -> dict:
         d = {
@@ -180,14 +407,20 @@ class LawResult:
             "reason": self.reason,
             "closed_loop_max_real": self.closed_loop_max_real,
             "closed_loop_stable": self.closed_loop_max_real < 0,
+            "linearisation_verdict": self.linearisation_verdict,
             "proven_levels": self.proven_levels,
-            "verdict": self.verdict,
+            "design": self.design,
+            "lyapunov_method": self.lyapunov_method,
+            "linear_perron_root": self.linear_perron,
+            "obstructions": self.obstructions,
+            "condition_numbers": [s.condition_number for s in self.subsystems],
+            "block_abscissa": self.block_abscissa,
         }
         if self.test is not None:
             d.update(self.test.as_dict())
-            d["verdict"] = self.verdict
         else:
             d.update(stable=False, G=None, GV0=None, beta=None, shrinkage_rate=None, failing=[])
+        d["verdict"] = self.verdict
         if self.coupling is not None:
             d.update(
                 xi=self.coupling.xi,
@@ -230,147 +463,52 @@ class StabilityAnalysis:
         }
 
 
-#: upper bounds of the analysis parameters: sampling period Δt (s), bandwidth ω (rad/s),
-#: damping ζ and the ZMP gain k_ZMP (far beyond any sensible design; they keep the numbers finite)
-MAX_DT, MAX_OMEGA, MAX_ZETA, MAX_K_ZMP = 1.0, 1e4, 1e3, 1e3
-#: lower bounds: ω (rad/s) and the allowed joint deviations (rad) (below, the regions' scales
-#: 1/s² overflow)
-MIN_OMEGA, MIN_DEVIATION = 1e-3, 1e-6
+# ---------------------------------------------------------------------------------------------
+# step 1: mechanism and subsystems
+# ---------------------------------------------------------------------------------------------
+
+@dataclass
+class Model:
+    """The mechanism(s), their linearisations and the eight subsystems (step 1)."""
+
+    biped: Any
+    mechs: list[SagittalMechanism]
+    jac: list[tuple[np.ndarray, np.ndarray]]
+    J_locked: np.ndarray
+    subs: list[Subsystem]
+    pendulum: dict
+    c0: float
+    f_n: float
+    D1: np.ndarray
+    D2: np.ndarray
+    locked_jac: list | None
+
+    @property
+    def mech(self) -> SagittalMechanism:
+        return self.mechs[0]
+
+    @property
+    def blocks(self):
+        return self.mech.layout.blocks
+
+    @property
+    def iN(self) -> int:
+        return self.mech.active.index(UNPOWERED)
+
+    @property
+    def ik(self) -> int:
+        return self.mech.active.index(COMPOSITE_POWERED)
+
+    def composite_columns(self) -> tuple[list[int], list[int]]:
+        L = self.mech.layout
+        xn = [L.q_idx[UNPOWERED], L.v_idx[UNPOWERED]]
+        xc = [L.q_idx[COMPOSITE_POWERED], L.v_idx[COMPOSITE_POWERED], L.i_idx[COMPOSITE_POWERED]]
+        return xn, xc
 
 
-def _positive(name, v):
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number", **{name: str(v)}) from None
-    if not np.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"{name} must be a positive number", **{name: v})
-    return v
-
-
-def powered_local_gains(actuator, dt: float, omega: float, zeta: float = 1.0) -> np.ndarray:
-    """k (3,) with ``Δu = -kᵀ Δx`` for one powered joint: eqs. 27.37-27.38 (derived k2, see
-    :mod:`screwzmp.control.local`) with the time-optimal command in its linear zone,
-    ``u* = -ω² Δq - 2ζω Δq̇``, so that ``Δu = k1Δq + k2Δq̇ + k3Δi + u*/d``."""
-    g = local_gains(actuator, dt)
-    return -np.array([g.k1 - omega**2 / g.d, g.k2 - 2 * zeta * omega / g.d, g.k3])
-
-
-def _scales(sub: Subsystem, dev, omega, a23) -> np.ndarray:
-    """State scales for ``G_0 = diag(1/s²)`` of eq. 27.70: angle = allowed deviation,
-    velocity = ω·deviation, current = the current that gives the acceleration ω²·deviation."""
-    devs = np.atleast_1d(dev).astype(float)
-    if sub.composite:
-        dn, dc = devs
-        return np.array([dn, omega * dn, dc, omega * dc, omega**2 * dc / abs(a23)])
-    (d,) = devs
-    return np.array([d, omega * d, omega**2 * d / abs(a23)])
-
-
-def _check_deviations(deviations):
-    devs = list(DEFAULT_DEVIATIONS if deviations is None else deviations)
-    if len(devs) != 8:
-        raise InvalidInputError(
-            "give eight allowed deviations: seven angles for S1..S7 and a pair (q2, q4) for S8*",
-            got=len(devs),
-        )
-    try:
-        out = [float(d) for d in devs[:7]]
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            "the first seven allowed deviations (S1..S7) are single angles in radians"
-        ) from None
-    try:
-        out.append(tuple(float(x) for x in devs[7]))
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            "the eighth allowed deviation is a pair (unpowered q2, ankle q4) in radians"
-        ) from None
-    flat = out[:7] + list(out[7])
-    if len(out[7]) != 2 or any(not np.isfinite(d) or d <= 0 for d in flat):
-        raise InvalidInputError("every allowed deviation must be a positive angle (rad)", deviations=flat)
-    if any(not MIN_DEVIATION <= d <= np.pi for d in flat):
-        raise InvalidInputError(f"every allowed deviation must lie between {MIN_DEVIATION:g} rad and π",
-                                deviations=flat)
-    return out
-
-
-def analyse(
-    laws: Sequence[int] = (1, 2, 3),
-    *,
-    biped=None,
-    nominal: Sequence[tuple[Any, Any, Any]] | None = None,
-    dt: float = 0.005,
-    omega: float = 10.0,
-    zeta: float = 1.0,
-    omega_max: float = 5.0,
-    composite_poles: Sequence[float] | None = None,
-    gains: dict[int, Sequence[float]] | None = None,
-    deviations: Sequence[Any] | None = None,
-    input_limit: float | None = None,
-    k_zmp: float = 0.5,
-    d1: Sequence[float] | None = None,
-    d2: Sequence[float] | None = None,
-    decomposition: str = "loaded",
-    samples: int = 200,
-    seed: int = 0,
-    progress=None,
-) -> StabilityAnalysis:
-    """Stability analysis of the nine-DOF sagittal biped for the control ``laws`` (1, 2, 3).
-
-    Parameters (SI, radians): ``nominal`` a list of (q, v, a) of the twenty joints (default: the
-    upright posture at rest); ``dt`` the control sampling period Δt (s); ``omega``, ``zeta`` the
-    natural frequency (rad/s) and damping of the linearised acceleration command of the powered
-    joints; ``omega_max`` Ω_max (rad/s²) bounding the closed-loop joint accelerations in X̃;
-    ``composite_poles`` five negative poles for the composite subsystem (default
-    ``(-0.3ω, -0.4ω, -0.5ω, -0.6ω, -1/Δt)``); ``gains`` {subsystem 1..8: k} overrides
-    (``Δu = -kᵀΔx``); ``deviations`` the allowed angle deviations (seven numbers, then a pair for
-    the composite; default the seed's list); ``input_limit`` an optional |Δu| bound (V) for every
-    actuator (eq. 27.83); ``k_zmp`` the ZMP feedback gain (eq. 27.45); ``d1``, ``d2`` the
-    composite's coupling vectors for the ``"seed"`` decomposition (default: the locked-rest
-    linearisation); ``decomposition``
-    ``"loaded"`` or ``"seed"`` (module text, step 5); ``samples`` states sampled in X̃ for the
-    nonlinear part of ξ; ``progress(fraction, message)``. Ranges (InvalidInputError outside):
-    0 < Δt ≤ 1 s, 1e-3 ≤ ω ≤ 1e4 rad/s, 0 < ζ ≤ 1e3, 0 ≤ k_ZMP ≤ 1e3, deviations 1e-6 rad..π.
-
-    Each law's ``test.stable`` is True when G·V_o < 0 proves asymptotic stability in X̃(0); False
-    means NOT PROVEN, which is not "unstable" — ``closed_loop_max_real`` (the largest real part
-    of the linearised closed loop's eigenvalues) says what the linearisation alone says.
-    """
-    if decomposition not in ("loaded", "seed"):
-        raise InvalidInputError(
-            "decomposition is 'loaded' (each subsystem with its own exact linearised dynamics) "
-            "or 'seed' (the bare models of eqs. 27.47 and 27.55)",
-            decomposition=str(decomposition),
-        )
-    laws = tuple(int(law) for law in laws)
-    if not laws or any(law not in LAWS for law in laws):
-        raise InvalidInputError("the control laws are 1, 2 and 3 (seed 000, 27.4.3)", laws=list(laws))
-    dt = _positive("dt", dt)
-    omega = _positive("omega", omega)
-    zeta = _positive("zeta", zeta)
-    omega_max = _positive("omega_max", omega_max)
-    k_zmp = float(k_zmp)
-    if not np.isfinite(k_zmp) or k_zmp < 0:
-        raise InvalidInputError("k_zmp must be a non-negative number", k_zmp=k_zmp)
-    # beyond these the gains (ω²/d, k_ZMP/d ...) overflow floating point: refuse with the range
-    for name, v, hi, unit in (("dt", dt, MAX_DT, "s"), ("omega", omega, MAX_OMEGA, "rad/s"),
-                              ("zeta", zeta, MAX_ZETA, ""), ("k_zmp", k_zmp, MAX_K_ZMP, "")):
-        if v > hi:
-            raise InvalidInputError(f"{name} must be at most {hi:g} {unit}".rstrip(), **{name: v})
-    if omega < MIN_OMEGA:
-        raise InvalidInputError(f"omega must be at least {MIN_OMEGA:g} rad/s", omega=omega)
-    samples = int(samples)
-    if not 0 <= samples <= 20000:
-        raise InvalidInputError("samples must be between 0 and 20000", samples=samples)
-    if input_limit is not None:
-        input_limit = _positive("input_limit", input_limit)
-    devs = _check_deviations(deviations)
-    if decomposition == "loaded" and (d1 is not None or d2 is not None):
-        raise InvalidInputError(
-            "D1 and D2 shape the composite model of the 'seed' decomposition; the 'loaded' one "
-            "uses the exact locked-rest linearisation: pass decomposition='seed' with them")
-
+def build_model(params: AnalysisParameters, biped=None, nominal=None, progress=None) -> Model:
+    """Step 1 (eqs. 27.46-27.55): the mechanisms around each nominal (q, v, a) of the twenty
+    joints (default: upright at rest), their Jacobians, and the subsystems S1..S7, S8*."""
     report(progress, 0.0, "building the mechanism")
     if biped is None:
         from screwzmp.models import load_biped
@@ -381,225 +519,431 @@ def analyse(
         raise InvalidInputError("give at least one nominal state (q, v, a)")
     mechs = [SagittalMechanism(biped, *nom) for nom in nominal]
     mech = mechs[0]
-    L = mech.layout
-    blocks = L.blocks
     others = [j for j in mech.active if j not in (UNPOWERED, COMPOSITE_POWERED)]
-
     jac = []
     for k, mk in enumerate(mechs):
         jac.append(mk.jacobian())
         report(progress, 0.02 + 0.13 * (k + 1) / len(mechs), f"linearised nominal {k + 1}/{len(mechs)}")
     J_locked, _ = mech.jacobian(locked=others)
-
-    # --- subsystems (27.47, 27.49-27.55) ---------------------------------------------------
     pend = mech.pendulum()
     c0, f_n = pendulum_constants(pend["M"], pend["I_o"], pend["rho"], GRAVITY)
-    iN = mech.active.index(UNPOWERED)
-    ik = mech.active.index(COMPOSITE_POWERED)
+    iN, ik = mech.active.index(UNPOWERED), mech.active.index(COMPOSITE_POWERED)
+    L = mech.layout
     xc = [L.q_idx[COMPOSITE_POWERED], L.v_idx[COMPOSITE_POWERED], L.i_idx[COMPOSITE_POWERED]]
     xn = [L.q_idx[UNPOWERED], L.v_idx[UNPOWERED]]
-    ank = mech.actuators[COMPOSITE_POWERED]
-    D1 = J_locked[iN, xc] if d1 is None else np.asarray(d1, dtype=float)
-    D2 = J_locked[ik, xn] if d2 is None else np.asarray(d2, dtype=float)
-    subs: list[Subsystem] = [
-        powered_subsystem(
-            mech.actuators[j], j, name=f"S{r + 1} {j} ({biped.joints[biped.index(j)]['role']})"
-        )
+    D1 = J_locked[iN, xc] if params.d1 is None else np.asarray(params.d1, dtype=float)
+    D2 = J_locked[ik, xn] if params.d2 is None else np.asarray(params.d2, dtype=float)
+    subs = [
+        powered_subsystem(mech.actuators[j], j,
+                          name=f"S{r + 1} {j} ({biped.joints[biped.index(j)]['role']})")
         for r, j in enumerate(POWERED_ORDER)
     ]
-    subs.append(
-        composite_subsystem(c0, f_n, D1, D2, ank, joints=(UNPOWERED, COMPOSITE_POWERED),
-                            name=f"S8* {UNPOWERED} (unpowered) + {COMPOSITE_POWERED} (stance ankle)")
-    )
+    subs.append(composite_subsystem(
+        c0, f_n, D1, D2, mech.actuators[COMPOSITE_POWERED], joints=(UNPOWERED, COMPOSITE_POWERED),
+        name=f"S8* {UNPOWERED} (unpowered) + {COMPOSITE_POWERED} (stance ankle)"))
+    locked_jac = None
+    if params.decomposition == "loaded":
+        locked_jac = [mech.jacobian(locked=[j for j in mech.active if j not in s.joints]) for s in subs]
+    return Model(biped, mechs, jac, J_locked, subs, pend, c0, f_n, D1, D2, locked_jac)
 
-    # --- local gains (27.63) ---------------------------------------------------------------
-    gains = {int(k): v for k, v in (gains or {}).items()}
-    if any(k not in range(1, 9) for k in gains):
-        raise InvalidInputError("gains are given per subsystem 1..8", subsystems=sorted(gains))
-    K = []
-    for r, sub in enumerate(subs):
-        act = mech.actuators[sub.joints[-1]]
-        if (r + 1) in gains:
-            k = np.asarray(gains[r + 1], dtype=float)
-            if k.shape != (sub.order,) or not np.all(np.isfinite(k)):
-                raise InvalidInputError(
-                    f"subsystem {r + 1} needs {sub.order} finite gains", got=list(k.shape)
-                )
-        elif sub.composite:
-            poles = (
-                np.array([-0.3 * omega, -0.4 * omega, -0.5 * omega, -0.6 * omega, -1.0 / dt])
-                if composite_poles is None
-                else np.asarray(composite_poles, dtype=float)
-            )
-            design = sub.A
-            if decomposition == "loaded":
-                # place the poles on the exact locked-rest model the analysis uses for S8*
-                cols = xn + xc
-                design = sub.A.copy()
-                design[1] = J_locked[iN, cols]
-                design[3] = J_locked[ik, cols]
-            k = place_gains(design, sub.B, poles)
-        else:
-            k = powered_local_gains(act, dt, omega, zeta)
-        K.append(k)
-    K_local = block_diag(*[np.outer(sub.B, k) for sub, k in zip(subs, K)])  # (26, 26)
 
-    # --- global control gains (27.38, 27.40-27.45, 27.79) ------------------------------------
-    powered = mech.powered
-    b3 = np.array([mech.actuators[j].b3 for j in powered])
-    a23 = np.array([mech.actuators[j].a23 for j in powered])
-    f2 = np.array([mech.actuators[j].f2 for j in powered])
-    k4 = -f2 / (a23 * b3 * dt)
-    comp = mech.ankle_compensation()
-    # the ankle current's immediate effect on the unpowered joint (its reaction torque)
-    reaction = J_locked[iN, L.i_idx[COMPOSITE_POWERED]]
-    sign = -np.sign(reaction) if reaction != 0 else 1.0
-    kappa = sign * k_zmp * (1.0 / comp["J_star"] - ank.f2) / (
-        ank.a23 * ank.b3 * dt * (1.0 + comp["gamma"]))
-    i_rows = np.array([L.i_idx[j] for j in powered])
-    i_ankle = L.i_idx[COMPOSITE_POWERED]
-    v_rows = np.array([L.v_idx[j] for j in mech.active])
-    q_rows = np.array([L.q_idx[j] for j in mech.active])
-    iqN = L.q_idx[UNPOWERED]
-    act_all = [mech.actuators[j] for j in powered]
-    a32 = np.array([a.a32 for a in act_all])
-    a33 = np.array([a.a33 for a in act_all])
-    vp = np.array([L.v_idx[j] for j in powered])
+# ---------------------------------------------------------------------------------------------
+# step 2: global control and the closed-loop state derivative
+# ---------------------------------------------------------------------------------------------
 
-    def derivative(dA, dP, X, law):
+@dataclass
+class Feedback:
+    """The global gains of the laws (step 2) and the exact closed-loop state derivative."""
+
+    model: Model
+    k4: np.ndarray
+    kappa: float
+    compensation: dict
+
+    def derivative(self, dA, dP, X, law: int, K_local: np.ndarray) -> np.ndarray:
         """Exact closed-loop state-derivative deviations (n, 26) at deviations X (n, 26) from
-        exact acceleration (n, 9) and torque (n, 8) deviations (27.61 with 27.63, 27.79)."""
+        the exact acceleration (n, 9) and torque (n, 8) deviations (eq. 27.61 with 27.63,
+        27.79); ``K_local`` (26, 26) the block-diagonal local feedback Σ B_i k_iᵀ E_i."""
+        mech = self.model.mech
+        L = mech.layout
+        powered = mech.powered
+        acts = [mech.actuators[j] for j in powered]
+        b3 = np.array([a.b3 for a in acts])
+        i_rows = np.array([L.i_idx[j] for j in powered])
+        v_rows = np.array([L.v_idx[j] for j in mech.active])
+        q_rows = np.array([L.q_idx[j] for j in mech.active])
+        vp = np.array([L.v_idx[j] for j in powered])
         d = np.zeros_like(X)
         d[:, q_rows] = X[:, v_rows]
         d[:, v_rows] = dA
-        du = -(X @ K_local.T)[:, i_rows] / b3  # local Δu of each powered joint
+        du = -(X @ K_local.T)[:, i_rows] / b3
         if law == 1:
-            du = du + k4 * dP
+            du = du + self.k4 * dP
         if law in (1, 2):
-            dPN = (dA[:, iN] - c0 * X[:, iqN]) / f_n
-            du[:, list(powered).index(COMPOSITE_POWERED)] += kappa * dPN
+            dPN = (dA[:, self.model.iN] - self.model.c0 * X[:, L.q_idx[UNPOWERED]]) / self.model.f_n
+            du[:, list(powered).index(COMPOSITE_POWERED)] += self.kappa * dPN
+        a32 = np.array([a.a32 for a in acts])
+        a33 = np.array([a.a33 for a in acts])
         d[:, i_rows] = a32 * X[:, vp] + a33 * X[:, i_rows] + b3 * du
         return d
 
+
+def global_feedback(model: Model, params: AnalysisParameters) -> Feedback:
+    """Step 2: force-feedback gains k4 (eq. 27.38) and the ZMP gain κ (eqs. 27.40-27.45)."""
+    mech = model.mech
+    acts = [mech.actuators[j] for j in mech.powered]
+    b3 = np.array([a.b3 for a in acts])
+    a23 = np.array([a.a23 for a in acts])
+    f2 = np.array([a.f2 for a in acts])
+    k4 = -f2 / (a23 * b3 * params.dt)
+    comp = mech.ankle_compensation()
+    ank = mech.actuators[COMPOSITE_POWERED]
+    # the ankle current's immediate effect on the unpowered joint (its reaction torque)
+    reaction = model.J_locked[model.iN, mech.layout.i_idx[COMPOSITE_POWERED]]
+    sign = -np.sign(reaction) if reaction != 0 else 1.0
+    kappa = float(sign * params.k_zmp * (1.0 / comp["J_star"] - ank.f2) / (
+        ank.a23 * ank.b3 * params.dt * (1.0 + comp["gamma"])))
+    return Feedback(model, k4, kappa, comp)
+
+
+# ---------------------------------------------------------------------------------------------
+# step 3: the linearised loops without local gains
+# ---------------------------------------------------------------------------------------------
+
+def open_loops(fb: Feedback, law: int) -> tuple[list[np.ndarray], list[np.ndarray] | None]:
+    """Step 3: A_o (26, 26) at each nominal — the linearised mechanism + motors + the law's
+    global feedback, without the local gains — and, for the "loaded" decomposition, each
+    subsystem's block (n_i, n_i) of the same with every other joint locked."""
     eye = np.eye(26)
-    # each subsystem's own dynamics with every other joint locked (servos infinitely stiff)
-    locked_jac = []
-    if decomposition == "loaded":
-        for sub in subs:
-            rest = [j for j in mech.active if j not in sub.joints]
-            locked_jac.append(mech.jacobian(locked=rest))
-    report(progress, 0.2, "sampling the region")
-    rng = np.random.default_rng(seed)
+    zero = np.zeros((26, 26))
+    A_open = [fb.derivative(Ja.T, JP.T, eye, law, zero).T for Ja, JP in fb.model.jac]
+    if not all(np.all(np.isfinite(A)) for A in A_open):
+        raise SolverError("the linearised closed loop is not finite: the gains overflow "
+                          "(lower ω, ζ, k_ZMP or raise Δt)", law=law)
+    locked = None
+    if fb.model.locked_jac is not None:
+        locked = [fb.derivative(Jl.T, JPl.T, eye, law, zero).T[a:b, a:b]
+                  for (Jl, JPl), (a, b) in zip(fb.model.locked_jac, fb.model.blocks)]
+    return A_open, locked
 
-    results = []
-    n_laws = len(laws)
-    for li, law in enumerate(laws):
-        frac0 = 0.2 + 0.8 * li / n_laws
-        A_full = [derivative(Ja.T, JP.T, eye, law).T for Ja, JP in jac]  # (26, 26) each
-        if not all(np.all(np.isfinite(A)) for A in A_full):
-            raise SolverError("the linearised closed loop is not finite: the gains overflow "
-                              "(lower ω, ζ, k_ZMP or raise Δt)", law=law)
-        max_re = float(max(np.linalg.eigvals(A).real.max() for A in A_full))
-        # decoupled closed loops
-        reports: list[SubsystemReport] = []
-        bad = None
-        for r, sub in enumerate(subs):
-            a, b = blocks[r]
-            act = mech.actuators[sub.joints[-1]]
-            if decomposition == "seed":
-                A_cl = closed_loop(sub.A, sub.B, K[r])
-            else:
-                Jl, JPl = locked_jac[r]
-                A_cl = derivative(Jl.T, JPl.T, eye, law).T[a:b, a:b].copy()
-            poles = np.linalg.eigvals(A_cl)
-            Pi = stability_degree(A_cl)
-            if Pi <= 0:
-                bad = bad or f"the decoupled subsystem {sub.name} is not exponentially stable (max Re σ = {-Pi:.3g})"
-                reports.append(SubsystemReport(sub, K[r], A_cl, poles, Pi, Pi, None, float("nan"), "unstable"))
-                continue
-            sc = _scales(sub, devs[r], omega, act.a23)
-            V = lyapunov_function(A_cl, G0=np.diag(1.0 / sc**2), scales=sc)
-            cons = []
-            for a_idx, dv in zip(sub.angle_index, np.atleast_1d(devs[r])):
-                j = sub.joints[list(sub.angle_index).index(a_idx)]
-                cons.append(Constraint(np.eye(sub.order)[a_idx], float(dv), f"|Δ{j}| ≤ {dv:g} rad"))
-            for a_idx, j in zip(sub.angle_index, sub.joints):
-                if j in L.i_idx:  # powered joint: its closed-loop acceleration within Ω_max
-                    cons.append(Constraint(A_cl[a_idx + 1], omega_max,
-                                           f"|Δq̈({j})| ≤ Ω_max = {omega_max:g} rad/s²"))
-            if input_limit is not None:
-                cons.append(Constraint(K[r], input_limit, f"|Δu| ≤ {input_limit:g} V"))
-            V0, lim = level_constant(V.H, cons)
-            cond = float(np.linalg.cond(V.H * sc[:, None] * sc[None, :]))
-            reports.append(SubsystemReport(sub, K[r], A_cl, poles, Pi, V.rate, V.H, V0, lim, cond))
-        if bad:
-            results.append(LawResult(law, LAWS[law], reports, None, None, None, max_re, False, bad))
-            report(progress, frac0 + 0.8 / n_laws, f"law {law}: not applicable")
-            continue
-        H_list = [s.H for s in reports]
-        V0 = np.array([s.V0 for s in reports])
-        A_dec = block_diag(*[s.A_cl for s in reports])
-        # step 1: linear coupling at every nominal
-        xi_lin = None
-        for A in A_full:
-            xb = block_bounds(A - A_dec, blocks, H_list)
-            xi_lin = xb if xi_lin is None else np.maximum(xi_lin, xb)
-        # step 2: exact coupling at sampled states
-        corr = np.zeros(len(blocks))
-        viol = 0
-        if samples:
-            Xs = sample_region(blocks, H_list, V0, samples, rng)
-            for km, mk in enumerate(mechs):
-                report(progress, frac0 + 0.7 / n_laws * km / len(mechs),
-                       f"law {law}: exact coupling at {samples} sampled states, nominal {km + 1}/{len(mechs)}")
-                acc0, P0 = mk.nominal()
-                acc, P = mk.accelerations_many(mk.x0 + Xs)
-                cs = derivative(acc - acc0, P - P0, Xs, law) - Xs @ A_dec.T
-                ck, vk = sampled_correction(Xs, cs, blocks, H_list, xi_lin)
-                corr = np.maximum(corr, ck)
-                viol += vk
-        xi = xi_lin + corr[:, None]
-        off = xi - np.diag(np.diag(xi))
-        xi = np.where(off < 0, 0.0, off) + np.diag(np.diag(xi))
-        method = (
-            f"ξ from the exact induced norms of the linearised coupling at {len(mechs)} nominal "
-            f"state(s), raised where {samples} exact states sampled in X̃ needed it ({viol} did); "
-            "an estimate from samples, not a bound proven over all of X̃"
-        )
-        est = CouplingEstimate(xi, xi_lin, corr, samples, viol, method)
-        G = aggregation_matrix([s.rate for s in reports], xi)
-        test = aggregation_test(G, V0)
-        proven = None if test.stable else largest_proven_levels(G, V0)
-        results.append(LawResult(law, LAWS[law], reports, est, test, proven, max_re, True, ""))
-        report(progress, frac0 + 0.8 / n_laws, f"law {law}: {'proven' if test.stable else 'not proven'}")
 
-    report(progress, 1.0, "done")
+# ---------------------------------------------------------------------------------------------
+# step 4: local gains
+# ---------------------------------------------------------------------------------------------
+
+def _composite_start(model: Model, params: AnalysisParameters) -> np.ndarray:
+    """The composite's gains by pole placement on its locked-rest model (A_z* of eq. 27.55 for
+    the "seed" decomposition)."""
+    sub = model.subs[7]
+    w, dt = params.omega, params.dt
+    poles = (np.array([-0.3 * w, -0.4 * w, -0.5 * w, -0.6 * w, -1.0 / dt])
+             if params.composite_poles is None else np.asarray(params.composite_poles, dtype=float))
+    design = sub.A
+    if params.decomposition != "seed":
+        # place the poles on the exact locked-rest model of S8* (the closed loop is so non-normal
+        # that placing them on a slightly different matrix moves them a lot)
+        xn, xc = model.composite_columns()
+        cols = xn + xc
+        design = sub.A.copy()
+        design[1] = model.J_locked[model.iN, cols]
+        design[3] = model.J_locked[model.ik, cols]
+    return place_gains(design, sub.B, poles)
+
+
+def design_local_gains(model: Model, params: AnalysisParameters, A_open: list[np.ndarray]
+                       ) -> tuple[list[np.ndarray], list[str]]:
+    """Step 4 (eq. 27.63): the eight local gain vectors k_i (Δu_i = -k_iᵀ Δx_i) and sentences
+    saying how each was designed (module text)."""
+    given = params.gains or {}
+    K: list[np.ndarray] = []
+    notes: list[str] = []
+    for r, sub in enumerate(model.subs):
+        if (r + 1) in given:
+            k = np.asarray(given[r + 1], dtype=float)
+            if k.shape != (sub.order,) or not np.all(np.isfinite(k)):
+                raise InvalidInputError(f"subsystem {r + 1} needs {sub.order} finite gains",
+                                        got=list(k.shape))
+        elif sub.composite:
+            k = _composite_start(model, params)
+        elif params.gain_design == "full":
+            p = (params.subsystem_degrees or {}).get(r + 1, params.powered_degree)
+            k = powered_block_gains(A_open[0], model.blocks[r], sub.B, p)
+        else:
+            k = powered_local_gains(model.mech.actuators[sub.joints[-1]], params.dt, params.omega,
+                                    params.zeta)
+        K.append(k)
+    if params.gain_design == "full":
+        degs = {r + 1: (params.subsystem_degrees or {}).get(r + 1, params.powered_degree)
+                for r in range(7) if (r + 1) not in given}
+        if degs:
+            notes.append("powered joints: poles placed at -p·(1, 1.3, 1.6) on their blocks of the "
+                         "26-state loop, p = " + ", ".join(f"S{i}: {v:g}" for i, v in degs.items()) + " 1/s")
+        if 8 not in given:
+            ref = refine_gains(A_open, [s.B for s in model.subs], K, 7)
+            K[7] = ref.gains
+            notes.append("composite S8*: poles placed on its locked-rest model, then " + ref.method)
+    else:
+        notes.append(f"powered joints: limited-acceleration law in its linear zone, ω = {params.omega:g} "
+                     f"rad/s, ζ = {params.zeta:g}; composite S8*: poles placed on its own model")
+    if given:
+        notes.append("given gains for subsystem(s) " + ", ".join(str(k) for k in sorted(given)))
+    return K, notes
+
+
+# ---------------------------------------------------------------------------------------------
+# step 5: one law
+# ---------------------------------------------------------------------------------------------
+
+def _scales(sub: Subsystem, dev, rate: float, a23: float) -> np.ndarray:
+    """State scales s (the units of ``condition_number``, and ``G_0 = diag(1/s²)`` of eq. 27.70):
+    angle = allowed deviation, velocity = w·deviation, current = the current that gives the
+    acceleration w²·deviation, with w the subsystem's design rate (1/s)."""
+    devs = np.atleast_1d(dev).astype(float)
+    if sub.composite:
+        dn, dc = devs
+        return np.array([dn, rate * dn, dc, rate * dc, rate**2 * dc / abs(a23)])
+    (d,) = devs
+    return np.array([d, rate * d, rate**2 * d / abs(a23)])
+
+
+def _constraints(sub: Subsystem, A_cl, k, dev, params: AnalysisParameters, powered_joints):
+    """The limits of X_i (eqs. 27.83-27.85) as |cᵀΔx| ≤ bound."""
+    cons = []
+    for a_idx, dv, j in zip(sub.angle_index, np.atleast_1d(dev), sub.joints):
+        cons.append(Constraint(np.eye(sub.order)[a_idx], float(dv), f"|Δ{j}| ≤ {dv:g} rad"))
+    for a_idx, j in zip(sub.angle_index, sub.joints):
+        if j in powered_joints:  # powered joint: its closed-loop acceleration within Ω_max
+            cons.append(Constraint(A_cl[a_idx + 1], params.omega_max,
+                                   f"|Δq̈({j})| ≤ Ω_max = {params.omega_max:g} rad/s²"))
+    if params.input_limit is not None:
+        cons.append(Constraint(k, params.input_limit, f"|Δu| ≤ {params.input_limit:g} V"))
+    return cons
+
+
+def _lyapunov(A_cl, sc, how: str) -> LyapunovFunction:
+    if how == "modal":
+        return modal_lyapunov_function(A_cl, scales=sc)
+    return lyapunov_function(A_cl, G0=np.diag(1.0 / sc**2), scales=sc)
+
+
+def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int,
+                rng: np.random.Generator, progress=None, frac=(0.2, 1.0)) -> LawResult:
+    """Step 5: the aggregation test of one law and the eigenvalue check (module text)."""
+    f0, f1 = frac
+    mech = model.mech
+    blocks = model.blocks
+    A_open, A_locked = open_loops(fb, law)
+    K, design = design_local_gains(model, params, A_open)
+    K_local = local_feedback_matrix([s.B for s in model.subs], K)
+    A_full = [A - K_local for A in A_open]
+    max_re = float(max(spectral_abscissa(A) for A in A_full))
+    # G_ii ≥ μ_H(Ã_i) + μ_H(C_ii) ≥ μ_H(A_ii) ≥ α(A_ii) for every H_i and every split: a diagonal
+    # block of the full loop with α(A_ii) ≥ 0 makes row i fail whatever is chosen
+    blk_abs = [float(max(spectral_abscissa(A[a:b, a:b]) for A in A_full)) for a, b in blocks]
+    # decoupled closed loops
+    A_dec = []
+    for r, sub in enumerate(model.subs):
+        a, b = blocks[r]
+        if params.decomposition == "seed":
+            A_dec.append(closed_loop(sub.A, sub.B, K[r]))
+        elif params.decomposition == "loaded":
+            A_dec.append(A_locked[r] - np.outer(sub.B, K[r]))
+        else:
+            A_dec.append(A_full[0][a:b, a:b].copy())
+    devs = params.deviations
+    scales = []
+    for r, sub in enumerate(model.subs):
+        act = mech.actuators[sub.joints[-1]]
+        w = params.omega
+        if params.gain_design == "full" and not sub.composite and (r + 1) not in (params.gains or {}):
+            w = (params.subsystem_degrees or {}).get(r + 1, params.powered_degree)
+        scales.append(_scales(sub, devs[r], w, act.a23))
+    unstable = [(r, stability_degree(A)) for r, A in enumerate(A_dec) if stability_degree(A) <= 0]
+    if unstable:
+        reports = []
+        for r, sub in enumerate(model.subs):
+            poles = np.linalg.eigvals(A_dec[r])
+            Pi = stability_degree(A_dec[r])
+            reports.append(SubsystemReport(sub, K[r], A_dec[r], poles, Pi, Pi, None, float("nan"),
+                                           "unstable" if Pi <= 0 else "", scales=scales[r]))
+        r, Pi = unstable[0]
+        bad = (f"the decoupled subsystem {model.subs[r].name} is not exponentially stable "
+               f"(max Re σ = {-Pi:.3g} 1/s)")
+        return LawResult(law, LAWS[law], reports, None, None, None, max_re, False, bad, design,
+                         block_abscissa=blk_abs)
+    A_dec_full = block_diag(*A_dec)
+    couplings = [A - A_dec_full for A in A_full]
+    # H_i (eq. 27.70), chosen to make the test strongest
+    if params.lyapunov == "optimised":
+        choice = choose_lyapunov_matrices(A_dec, couplings, blocks, scales)
+        lyap, labels, lmethod = choice.functions, choice.labels, choice.method
+    else:
+        lyap = [_lyapunov(A, s, params.lyapunov) for A, s in zip(A_dec, scales)]
+        labels = ["modal" if params.lyapunov == "modal" else "balanced, γ = 0.95 Π"] * len(lyap)
+        lmethod = f"every H_i {labels[0]}"
+    powered_joints = set(mech.powered)
+    reports: list[SubsystemReport] = []
+    for r, sub in enumerate(model.subs):
+        V = lyap[r]
+        cons = _constraints(sub, A_dec[r], K[r], devs[r], params, powered_joints)
+        V0, lim = level_constant(V.H, cons)
+        reports.append(SubsystemReport(
+            sub, K[r], A_dec[r], np.linalg.eigvals(A_dec[r]), V.pole_degree, V.rate, V.H, V0, lim,
+            scaled_condition(V.H, scales[r]), float(np.linalg.cond(V.H)), labels[r], scales[r]))
+    H_list = [s.H for s in reports]
+    V0 = np.array([s.V0 for s in reports])
+    # coupling, step 1: linear at every nominal
+    xi_lin = None
+    for C in couplings:
+        xb = block_bounds(C, blocks, H_list)
+        xi_lin = xb if xi_lin is None else np.maximum(xi_lin, xb)
+    # step 2: exact coupling at sampled states
+    corr = np.zeros(len(blocks))
+    viol = 0
+    if params.samples:
+        Xs = sample_region(blocks, H_list, V0, params.samples, rng)
+        for km, mk in enumerate(model.mechs):
+            report(progress, f0 + 0.9 * (f1 - f0) * km / len(model.mechs),
+                   f"law {law}: exact coupling at {params.samples} sampled states, nominal "
+                   f"{km + 1}/{len(model.mechs)}")
+            acc0, P0 = mk.nominal()
+            acc, P = mk.accelerations_many(mk.x0 + Xs)
+            cs = fb.derivative(acc - acc0, P - P0, Xs, law, K_local) - Xs @ A_dec_full.T
+            ck, vk = sampled_correction(Xs, cs, blocks, H_list, xi_lin)
+            corr = np.maximum(corr, ck)
+            viol += vk
+    xi = xi_lin + corr[:, None]
+    off = xi - np.diag(np.diag(xi))
+    xi = np.where(off < 0, 0.0, off) + np.diag(np.diag(xi))
+    method = (
+        f"ξ from the exact induced norms of the linearised coupling at {len(model.mechs)} nominal "
+        f"state(s), raised where {params.samples} exact states sampled in X̃ needed it ({viol} did); "
+        "an estimate from samples, not a bound proven over all of X̃"
+    )
+    est = CouplingEstimate(xi, xi_lin, corr, params.samples, viol, method)
+    G = aggregation_matrix([s.rate for s in reports], xi)
+    test = aggregation_test(G, V0)
+    proven = None if test.stable else largest_proven_levels(G, V0)
+    G_lin = -np.diag([s.rate for s in reports]) + xi_lin
+    obstr = pair_obstructions(G, [s.subsystem.name.split()[0] for s in reports])
+    return LawResult(law, LAWS[law], reports, est, test, proven, max_re, True, "", design,
+                     lmethod, perron_root(G_lin), obstr[:5], blk_abs)
+
+
+def closed_loop_rhs(fb: Feedback, law: int, K: Sequence[np.ndarray], nominal: int = 0):
+    """``f(t, Δx) -> Δẋ`` (26,) of the exact nonlinear closed loop (pinocchio dynamics + motors,
+    eq. 27.61 with the local gains K and the law's global feedback) around nominal ``nominal``,
+    for an independent check by simulation (e.g. scipy ``solve_ivp``)."""
+    mk = fb.model.mechs[nominal]
+    K_local = local_feedback_matrix([s.B for s in fb.model.subs], K)
+    acc0, P0 = mk.nominal()
+
+    def f(t, dx):
+        X = np.asarray(dx, dtype=float)[None]
+        acc, P = mk.accelerations_many(mk.x0 + X)
+        return fb.derivative(acc - acc0, P - P0, X, law, K_local)[0]
+
+    return f
+
+
+# ---------------------------------------------------------------------------------------------
+# step 6: notes, and the whole analysis
+# ---------------------------------------------------------------------------------------------
+
+def analysis_notes(model: Model, results: list[LawResult], params: AnalysisParameters) -> list[str]:
+    """Step 6: sentences for the report (pendulum, D1/D2, conditioning, obstructions)."""
+    pend, c0, f_n = model.pendulum, model.c0, model.f_n
     notes = [
         f"pendulum of the whole mechanism (27.49): M = {pend['M']:.2f} kg, ρ = {pend['rho']:.3f} m, "
         f"I_o + Mρ² = {pend['I_about_joint']:.2f} kg·m² → c_o* = {c0:.3f} 1/s², f̄_N = {f_n:.5f} "
         "(the seed prints 0.882 and 0.01387 for its own model)",
-        f"D1 = {np.round(D1, 4).tolist()}, D2 = {np.round(D2, 4).tolist()} "
-        + ("(locked-rest linearisation)" if d1 is None and d2 is None else "(given)"),
-        f"locked-rest linearisation gives ∂q̈_N/∂q_N = {J_locked[iN, iqN]:.3f} 1/s² "
+        f"D1 = {np.round(model.D1, 4).tolist()}, D2 = {np.round(model.D2, 4).tolist()} "
+        + ("(locked-rest linearisation)" if params.d1 is None and params.d2 is None else "(given)"),
+        f"locked-rest linearisation gives ∂q̈_N/∂q_N = {model.J_locked[model.iN, model.mech.layout.q_idx[UNPOWERED]]:.3f} 1/s² "
         f"(pendulum formula: {c0:.3f})",
         "the test is sufficient, not necessary: 'not proven' is not 'unstable'",
     ]
     for res in results:
-        conds = [s.balanced_condition for s in res.subsystems]
-        worst = int(np.nanargmax(conds)) if np.any(np.isfinite(conds)) else None
-        if worst is not None and conds[worst] > 1e8:
-            notes.append(
-                f"law {res.law}: H of {res.subsystems[worst].subsystem.name} has condition number "
-                f"{conds[worst]:.1e} even in balanced units: its region is a needle and every "
-                "coupling into it is strongly amplified in the bounds ξ")
+        notes.append(f"law {res.law}: " + res.linearisation_verdict)
+        conds = [s.condition_number for s in res.subsystems]
+        if np.any(np.isfinite(conds)):
+            worst = int(np.nanargmax(conds))
+            notes.append(f"law {res.law}: largest cond(H_i) in scaled units {conds[worst]:.2g} "
+                         f"({res.subsystems[worst].subsystem.name})")
+        for r, a in enumerate(res.block_abscissa):
+            if a >= 0:
+                notes.append(
+                    f"law {res.law}: {res.subsystems[r].subsystem.name.split()[0]}'s own block of the full "
+                    f"linearised loop has max Re λ = {a:.3g} 1/s ≥ 0, and G_ii ≥ that for every H_i and "
+                    "every choice of decoupled model: with these gains no test of this form can pass")
+        for ob in res.obstructions[:2]:
+            if ob["i"] == ob["j"]:
+                notes.append(f"law {res.law}: row {ob['names'][0]} of G has G_ii ≥ 0: its coupling "
+                             "onto itself outweighs its own decay, so no levels V_o can pass")
+            else:
+                notes.append(f"law {res.law}: the pair {ob['names'][0]}-{ob['names'][1]} blocks the "
+                             f"test: ξ_ij ξ_ji / (G_ii G_jj) = {ob['ratio']:.3g} ≥ 1, so no levels "
+                             "V_o pass with these H_i (a property of the pair's shapes, not their scales)")
+    return notes
+
+
+def analyse(
+    laws: Sequence[int] = (1, 2, 3),
+    *,
+    biped=None,
+    nominal: Sequence[tuple[Any, Any, Any]] | None = None,
+    progress=None,
+    **kw: Any,
+) -> StabilityAnalysis:
+    """Stability analysis of the nine-DOF sagittal biped for the control ``laws`` (1, 2, 3).
+
+    Parameters (SI, radians; :class:`AnalysisParameters`): ``nominal`` a list of (q, v, a) of
+    the twenty joints (default: upright at rest); ``dt`` the control sampling period Δt (s);
+    ``omega``, ``zeta`` the bandwidth (rad/s) and damping of the limited-acceleration law
+    (``gain_design="local"``) and the velocity scale of the composite's states; ``omega_max``
+    Ω_max (rad/s²) bounding the closed-loop joint accelerations in X̃; ``gain_design`` "full"
+    (default: on the 26-state loop) or "local"; ``powered_degree`` p (1/s, default 100) and
+    ``subsystem_degrees`` {1..7: p} of the full design; ``composite_poles`` five negative poles
+    for the start of the composite's design (default ``(-0.3ω, -0.4ω, -0.5ω, -0.6ω, -1/Δt)``);
+    ``gains`` {subsystem 1..8: k} overrides (``Δu = -kᵀΔx``); ``deviations`` the allowed angle
+    deviations (seven numbers, then a pair for the composite; default the seed's list);
+    ``input_limit`` an optional |Δu| bound (V) (eq. 27.83); ``k_zmp`` the ZMP gain (eq. 27.45);
+    ``d1``, ``d2`` the composite's coupling vectors (``"seed"`` decomposition only);
+    ``decomposition`` "loaded", "seed" or "block" (module text); ``lyapunov`` "optimised",
+    "balanced" or "modal"; ``samples`` states sampled in X̃ for the nonlinear part of ξ;
+    ``seed`` of the sampling; ``progress(fraction, message)``. Ranges (InvalidInputError
+    outside): 0 < Δt ≤ 1 s, 1e-3 ≤ ω ≤ 1e4 rad/s, 0 < ζ ≤ 1e3, 0 ≤ k_ZMP ≤ 1e3, 1e-2 ≤ p ≤ 1e4,
+    deviations 1e-6 rad..π.
+
+    Each law's ``test.stable`` is True when G·V_o < 0 proves asymptotic stability in X̃(0); False
+    means NOT PROVEN, which is not "unstable" — ``closed_loop_max_real`` (the largest real part
+    of the linearised closed loop's eigenvalues) says what the linearisation alone says.
+    """
+    params = AnalysisParameters.create(laws, **kw)
+    model = build_model(params, biped, nominal, progress)
+    fb = global_feedback(model, params)
+    report(progress, 0.2, "sampling the region")
+    rng = np.random.default_rng(params.seed)
+    results = []
+    n = len(params.laws)
+    for li, law in enumerate(params.laws):
+        frac = (0.2 + 0.8 * li / n, 0.2 + 0.8 * (li + 1) / n)
+        try:
+            res = analyse_law(model, fb, params, law, rng, progress, frac)
+        except np.linalg.LinAlgError as exc:
+            raise SolverError(f"law {law}: the linear algebra failed ({exc}); choose less extreme "
+                              "gains") from None
+        results.append(res)
+        state = "proven" if res.proven else ("not applicable" if not res.applicable else "not proven")
+        report(progress, frac[1] if li < n - 1 else 0.999, f"law {law}: {state}")
+    report(progress, 1.0, "done")
+    notes = analysis_notes(model, results, params)
     return StabilityAnalysis(
         results,
-        dict(pend, c0=c0, f_n=f_n),
-        {"c0": c0, "f_n": f_n, "D1": D1, "D2": D2, "kappa_zmp": kappa, "k4": k4,
-         "dc0_locked": float(J_locked[iN, iqN]), **comp},
-        {"dt": dt, "omega": omega, "zeta": zeta, "omega_max": omega_max, "k_zmp": k_zmp,
-         "deviations": devs, "input_limit": input_limit, "samples": samples,
-         "nominal_states": len(mechs), "decomposition": decomposition,
-         "composite_poles": None if composite_poles is None else list(map(float, composite_poles))},
+        dict(model.pendulum, c0=model.c0, f_n=model.f_n),
+        {"c0": model.c0, "f_n": model.f_n, "D1": model.D1, "D2": model.D2, "kappa_zmp": fb.kappa,
+         "k4": fb.k4, "dc0_locked": float(model.J_locked[model.iN, model.mech.layout.q_idx[UNPOWERED]]),
+         **fb.compensation},
+        {**params.as_dict(), "nominal_states": len(model.mechs)},
         notes,
     )

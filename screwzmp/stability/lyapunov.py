@@ -18,6 +18,13 @@
   velocity-torque characteristic) and ``|Δq_j| ≤ Δq_j,max`` (allowed deviations). On the
   ellipsoid ``{xᵀ H x ≤ V²}`` the largest ``|cᵀx|`` is ``V (cᵀ H⁻¹ c)^½``, so the largest
   admissible level is ``V_io = min_c bound_c / (cᵀ H⁻¹ c)^½`` — exact, no sampling.
+* The **modal** choice (:func:`modal_lyapunov_function`) is the H that reaches the largest
+  possible rate: with the eigenvectors W of Ã (columns normalised in the scaled coordinates
+  z = x/s), ``H = D⁻¹ W⁻ᴴ W⁻¹ D⁻¹`` makes ``V = |W⁻¹ z|`` and ``V̇ ≤ -Π V`` with Π of eq. 27.82
+  itself (no margin); its condition number in scaled units is cond(W)², the price of a
+  non-normal closed loop.
+* :func:`scaled_condition` — cond(D H D), the condition number of H with every state measured
+  in its own scale (rad, rad/s, A of the allowed region): the number reported beside verdicts.
 """
 
 from __future__ import annotations
@@ -40,6 +47,8 @@ __all__ = [
     "lyapunov_function",
     "Constraint",
     "level_constant",
+    "modal_lyapunov_function",
+    "scaled_condition",
 ]
 
 
@@ -209,3 +218,62 @@ def level_constant(H, constraints: Sequence[Constraint]) -> tuple[float, str]:
     if not np.isfinite(best):
         raise InvalidInputError("the constraints do not bound the region")
     return float(best), label
+
+
+def _check_scales(scales, n) -> np.ndarray:
+    d = np.ones(n) if scales is None else np.asarray(scales, dtype=float)
+    if d.shape != (n,) or np.any(~np.isfinite(d)) or np.any(d <= 0):
+        raise InvalidInputError("the state scales must be n positive numbers", scales=np.asarray(d).tolist())
+    return d
+
+
+def _certified_rate(A_cl: np.ndarray, H: np.ndarray) -> float:
+    """The largest ρ with ``ÃᵀH + HÃ ≤ -2ρH``: ``λ_min(H⁻¹ Q)/2``, Q = -(ÃᵀH + HÃ)."""
+    Q = -(A_cl.T @ H + H @ A_cl)
+    try:
+        return float(eigh(0.5 * (Q + Q.T), H, eigvals_only=True).min() / 2.0)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError("the Lyapunov matrix H is too ill-conditioned to use (its smallest "
+                          "eigenvalue is lost in round-off): choose less extreme gains") from exc
+
+
+def modal_lyapunov_function(A_cl, scales=None) -> LyapunovFunction:
+    """V_i of eq. 27.69 with the H that certifies the stability degree Π itself (eq. 27.68).
+
+    ``A_cl`` (n, n) Hurwitz and diagonalisable; ``scales`` (n,) the state scales s. In
+    z = x/s, with ``Ã_z = W Λ W⁻¹`` (columns of W of unit length, which is within √n of the
+    best-conditioned eigenvector basis, van der Sluis), ``H_z = W⁻ᴴ W⁻¹`` (real: conjugate
+    eigenvectors pair up) gives ``V = |W⁻¹ z|``, ``V̇ = Σ Re λ_k |w_k|² / V ≤ -Π V``. Then
+    ``H = D⁻¹ H_z D⁻¹``. The certified rate is recomputed from H (not assumed). ``G0`` of the
+    result is ``-(ÃᵀH + HÃ)`` (eq. 27.70 with this H).
+    """
+    A_cl = np.asarray(A_cl, dtype=float)
+    n = A_cl.shape[0]
+    Pi = stability_degree(A_cl)
+    if Pi <= 0:
+        raise InvalidInputError(
+            "the closed-loop subsystem is not exponentially stable (a pole has Re σ ≥ 0), "
+            "so it has no quadratic Lyapunov function: choose other gains",
+            max_real_part=-Pi,
+        )
+    d = _check_scales(scales, n)
+    Az = A_cl * d[None, :] / d[:, None]
+    _, W = np.linalg.eig(Az)
+    W = W / np.linalg.norm(W, axis=0)
+    if np.linalg.cond(W) > 1e12:
+        raise SolverError("the closed loop is (nearly) defective: its eigenvectors are almost "
+                          "parallel, so it has no modal Lyapunov matrix", cond=float(np.linalg.cond(W)))
+    Wi = np.linalg.inv(W)
+    Hz = (Wi.conj().T @ Wi).real
+    Hz = 0.5 * (Hz + Hz.T)
+    H = Hz / d[:, None] / d[None, :]
+    rate = _certified_rate(A_cl, H)
+    return LyapunovFunction(H, A_cl, Pi, rate, -(A_cl.T @ H + H @ A_cl))
+
+
+def scaled_condition(H, scales=None) -> float:
+    """cond(D H D) with D = diag(scales): the condition number of H with each state measured
+    in its own scale (for the report beside every verdict)."""
+    H = np.asarray(H, dtype=float)
+    d = _check_scales(scales, H.shape[0])
+    return float(np.linalg.cond(H * d[:, None] * d[None, :]))

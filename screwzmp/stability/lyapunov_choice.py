@@ -1,0 +1,181 @@
+"""Choosing the Lyapunov matrices H_i that make the aggregation test as strong as it can be
+(seed 000, eqs. 27.69-27.70, 27.73-27.75).
+
+Eq. 27.70 leaves G_i free, so H_i is a choice, and the verdict depends on it: the aggregation
+matrix ``G = -diag(Π_V) + ξ`` (eq. 27.75) has, for the linearised coupling ``C_ij``,
+
+    G_ii = -Π_V,i + λ_max(sym(L_iᵀ C_ii L_i⁻ᵀ)),   G_ij = σ_max(L_iᵀ C_ij L_j⁻ᵀ)   (H_i = L_i L_iᵀ)
+
+(:func:`screwzmp.stability.coupling.block_bounds`). Some positive V_o with G·V_o < 0 exists iff
+the Metzler matrix G is Hurwitz (its Perron root — the largest real eigenvalue — is negative:
+:func:`screwzmp.stability.aggregation.largest_proven_levels`). Scaling one H_i by a number
+rescales row and column i of G by inverse factors and leaves the Perron root unchanged; only the
+*shape* of each H_i matters. So we choose the shapes to **minimise the Perron root of the
+linearised G**:
+
+* candidates per subsystem: the shifted-Lyapunov H of eq. 27.70 in balanced units
+  (:func:`~screwzmp.stability.lyapunov.lyapunov_function`, ``G_0 = diag(1/s²)``, shift
+  ``γ = (1 - margin) Π`` for margins 0.5, 0.2, 0.05) and the modal H that certifies Π itself
+  (:func:`~screwzmp.stability.lyapunov.modal_lyapunov_function`);
+* method: coordinate descent — for each subsystem in turn, keep the candidate with the
+  smallest Perron root of G, the others fixed; repeat until no choice changes (at most
+  ``sweeps`` passes). Each evaluation is exact linear algebra (no sampling).
+
+A principal submatrix of a Metzler matrix has a Perron root no larger than the whole matrix's:
+if the 2×2 block of a pair (i, j) is not Hurwitz, i.e. ``ξ_ij ξ_ji ≥ G_ii G_jj`` with
+``G_ii, G_jj < 0``, **no** choice of the levels V_o can pass the test with these H_i.
+:func:`pair_obstructions` lists such pairs; the product ``ξ_ij ξ_ji / (G_ii G_jj)`` is unchanged
+by rescaling H_i or H_j.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from screwzmp.errors import ScrewZmpError, SolverError
+from screwzmp.stability.coupling import block_bounds
+from screwzmp.stability.lyapunov import LyapunovFunction, lyapunov_function, modal_lyapunov_function
+
+__all__ = ["LyapunovChoice", "choose_lyapunov_matrices", "perron_root", "pair_obstructions",
+           "linear_aggregation_matrix"]
+
+#: the candidate family of each H_i: (label, margin) for the balanced shifted solve; "modal"
+CANDIDATES = (("balanced, γ = 0.5 Π", 0.5), ("balanced, γ = 0.8 Π", 0.2),
+              ("balanced, γ = 0.95 Π", 0.05), ("modal", None))
+
+
+def perron_root(G) -> float:
+    """The largest real part of the eigenvalues of G (for a Metzler G: its Perron root)."""
+    return float(np.max(np.linalg.eigvals(np.asarray(G, dtype=float)).real))
+
+
+def linear_aggregation_matrix(A_dec: Sequence[np.ndarray], couplings: Sequence[np.ndarray],
+                              blocks, lyap: Sequence[LyapunovFunction]) -> np.ndarray:
+    """``G = -diag(Π_V) + ξ_lin`` (eq. 27.75) with ξ_lin the entrywise maximum over the
+    linearised couplings ``couplings`` (N, N) (one per nominal state) of the exact induced
+    norms. ``A_dec`` the decoupled closed loops (unused beyond their count, kept for clarity)."""
+    H = [v.H for v in lyap]
+    xi = None
+    for C in couplings:
+        b = block_bounds(C, blocks, H)
+        xi = b if xi is None else np.maximum(xi, b)
+    return -np.diag([v.rate for v in lyap]) + xi
+
+
+@dataclass(frozen=True)
+class LyapunovChoice:
+    """The chosen V_i (``functions``), the label of each choice, the Perron root of the
+    linearised G before (all balanced γ = 0.95 Π, the previous default) and after the choice,
+    and a sentence naming the method."""
+
+    functions: list[LyapunovFunction]
+    labels: list[str]
+    perron_start: float
+    perron: float
+    method: str
+
+
+def _candidates(A_cl, scales):
+    out = []
+    for label, margin in CANDIDATES:
+        try:
+            if margin is None:
+                v = modal_lyapunov_function(A_cl, scales=scales)
+            else:
+                v = lyapunov_function(A_cl, G0=np.diag(1.0 / np.asarray(scales) ** 2),
+                                      margin=margin, scales=scales)
+            np.linalg.cholesky(v.H)
+        except (ScrewZmpError, np.linalg.LinAlgError):
+            continue
+        if v.rate > 0:
+            out.append((label, v))
+    return out
+
+
+def choose_lyapunov_matrices(A_dec: Sequence[np.ndarray], couplings: Sequence[np.ndarray],
+                             blocks, scales: Sequence[np.ndarray], sweeps: int = 3) -> LyapunovChoice:
+    """Choose each H_i among :data:`CANDIDATES` to minimise the Perron root of the linearised
+    G (module text). ``A_dec`` the m decoupled closed loops (n_i, n_i), all Hurwitz;
+    ``couplings`` the linearised couplings (N, N) at each nominal; ``blocks`` (start, stop) of
+    each subsystem; ``scales`` (n_i,) the state scales of each subsystem.
+
+    A change of H_i changes only row and column i of G, so each trial recomputes those 2m - 1
+    entries (same numbers as :func:`linear_aggregation_matrix`)."""
+    cands = [_candidates(A, s) for A, s in zip(A_dec, scales)]
+    for i, c in enumerate(cands):
+        if not c:
+            raise SolverError(f"subsystem {i + 1} has no usable Lyapunov matrix (its closed loop "
+                              "is too ill-conditioned)")
+    m = len(blocks)
+    # L_i and L_i^-T of every candidate
+    fac = [[(np.linalg.cholesky(v.H), None) for _, v in c] for c in cands]
+    fac = [[(L, np.linalg.inv(L).T) for L, _ in row] for row in fac]
+    Cs = [[[C[a:b, c:d] for C in couplings] for (c, d) in blocks] for (a, b) in blocks]
+
+    def entry(i, ki, j, kj):
+        Li = fac[i][ki][0]
+        LjT = fac[j][kj][1]
+        best = -np.inf
+        for Cij in Cs[i][j]:
+            M = Li.T @ Cij @ LjT
+            val = (np.linalg.eigvalsh(0.5 * (M + M.T)).max() if i == j
+                   else np.linalg.svd(M, compute_uv=False)[0])
+            best = max(best, float(val))
+        if i == j:
+            best -= cands[i][ki][1].rate
+        return best
+
+    # start: the balanced γ = 0.95 Π solve where it exists (the previous default)
+    pick = [next((k for k, (lab, _) in enumerate(c) if "0.95" in lab), 0) for c in cands]
+    G = np.array([[entry(i, pick[i], j, pick[j]) for j in range(m)] for i in range(m)])
+    best = perron_root(G)
+    start = best
+    for _ in range(max(1, int(sweeps))):
+        changed = False
+        for i, c in enumerate(cands):
+            for k in range(len(c)):
+                if k == pick[i]:
+                    continue
+                T = G.copy()
+                for j in range(m):
+                    T[i, j] = entry(i, k, j, pick[j] if j != i else k)
+                    if j != i:
+                        T[j, i] = entry(j, pick[j], i, k)
+                v = perron_root(T)
+                if v < best - 1e-12 * max(1.0, abs(best)):
+                    best, G, changed = v, T, True
+                    pick = list(pick)
+                    pick[i] = k
+        if not changed:
+            break
+    method = ("each H_i chosen among the balanced shifted-Lyapunov solutions of eq. 27.70 "
+              "(γ = 0.5, 0.8, 0.95 Π, G_0 = diag(1/s²)) and the modal H (rate = Π), by coordinate "
+              "descent on the Perron root of the linearised G "
+              f"({start:.4g} → {best:.4g} 1/s; < 0 would mean some V_o passes)")
+    return LyapunovChoice([cands[i][k][1] for i, k in enumerate(pick)],
+                          [cands[i][k][0] for i, k in enumerate(pick)], start, best, method)
+
+
+def pair_obstructions(G, names: Sequence[str] | None = None) -> list[dict]:
+    """Pairs (i, j) whose 2×2 principal block of the Metzler G is not Hurwitz: then no levels
+    V_o pass the test (module text). Each entry: ``i``, ``j`` (1-based), ``ratio`` =
+    ξ_ij ξ_ji / (G_ii G_jj) (≥ 1 blocks the test; only the shapes of H_i, H_j change it),
+    ``names``. Sorted by ratio, largest first. Rows with G_ii ≥ 0 are reported with ``j = i``."""
+    G = np.asarray(G, dtype=float)
+    m = G.shape[0]
+    nm = list(names) if names is not None else [f"S{i + 1}" for i in range(m)]
+    out = []
+    for i in range(m):
+        if G[i, i] >= 0:
+            out.append({"i": i + 1, "j": i + 1, "ratio": float("inf"), "names": [nm[i]]})
+    for i in range(m):
+        for j in range(i + 1, m):
+            if G[i, i] < 0 and G[j, j] < 0:
+                r = G[i, j] * G[j, i] / (G[i, i] * G[j, j])
+                if r >= 1.0:
+                    out.append({"i": i + 1, "j": j + 1, "ratio": float(r), "names": [nm[i], nm[j]]})
+    out.sort(key=lambda d: -d["ratio"])
+    return out
