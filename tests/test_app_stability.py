@@ -73,6 +73,11 @@ def test_analyse_with_progress(client):
     for law in out["laws"]:
         assert isinstance(law["stable"], bool) and "verdict" in law
         assert len(law["subsystems"]) == 8 and len(law["V0"]) == 8
+        # cond(H_i) beside every verdict; β only when the test passes
+        assert all(np.isfinite(s["condition_number"]) and s["condition_number"] >= 1
+                   for s in law["subsystems"])
+        assert (law["shrinkage_rate"] is None) == (not law["stable"])
+        assert np.all((np.array(law["beta"]) <= 0) == (np.array(law["GV0"]) >= 0))
     assert "not 'unstable'" in out["sufficient_only"]
     job = client.get("/api/jobs/stab-1").json()
     assert job["state"] == "done" and job["fraction"] == 1.0
@@ -90,6 +95,8 @@ def test_analyse_bad_input(client):
 def test_seed_example_route(client):
     out = client.get("/api/stability/seed-example").json()
     assert out["A_z8"] == se.A_Z8_PRINTED.tolist()
+    rd = {r["c0"]: r for r in out["composite_readings"]}
+    assert rd[0.882]["max_relative_error"] < 0.01 < rd[8.82]["max_relative_error"]
     np.testing.assert_allclose(out["laws"][0]["V0_implied"][:2], [2.055, 0.6507], rtol=2e-3)
 
 
@@ -99,6 +106,8 @@ def test_seed_example_route(client):
         ({"composite_poles": [1, -1, -2, -3, -4]}, "negative real parts"),
         ({"composite_poles": [-1, -1, -1, -1, -1]}, "pole placement"),
         ({"d1": [1, 0, 0]}, "seed"),
+        ({"powered_degree": -1}, "powered_degree"),
+        ({"subsystem_degrees": {"2": 1e9}}, "subsystem_degrees"),
         ({"deviations": [[0.1, 0.2]] + [0.1] * 6 + [[0.01, 0.07]]}, "first seven"),
         ({"deviations": [0.1] * 8}, "eighth"),
     ],

@@ -112,3 +112,40 @@ def test_practical_stability_with_the_seeds_own_numbers():
     swapped = practical_stability(res, H, *boxes(dc, dn), tau_s=0.75)
     assert swapped.initial_inside and swapped.allowed_inside
     assert swapped.time_to_final < 0.75 and swapped.practically_stable
+
+
+@pytest.fixture(scope="module")
+def readings():
+    from screwzmp.stability.seed_rereading import composite_reading
+
+    return {c: composite_reading(c) for c in (0.882, 8.82)}
+
+
+def test_the_printed_h8_was_computed_with_c0_0882(readings):
+    """With c_o* = 0.882 there are local gains k and G = α·I (α ≈ 1: G = I) whose Lyapunov
+    solution of eq. 27.70 is the printed H⁸ to its printed digits; with 8.82 no gains come
+    closer than ~8 % — although 8.82 is the physical pendulum (ρ = 0.919 m, I_o = 12.5 kg·m²)
+    and 0.882 would put the mass centre 9 cm above the foot edge."""
+    r1, r2 = readings[0.882], readings[8.82]
+    assert r1.max_relative_error < 0.01 < 0.05 < r2.max_relative_error
+    assert r1.alpha == pytest.approx(1.0, abs=0.03)
+    # the fitted H solves its own Lyapunov equation (independent residual check) and is the
+    # printed one entry by entry
+    A = se.A_Z8_PRINTED.copy()
+    Acl = A - np.outer([0, 0, 0, 0, 2000.0], r1.gains)
+    R = Acl.T @ r1.H + r1.H @ Acl + r1.alpha * np.eye(5)
+    assert np.abs(R).max() < 1e-6 * np.abs(r1.H).max()
+    d = np.sqrt(np.diag(se.H8_PRINTED))
+    assert np.abs((r1.H - se.H8_PRINTED) / np.outer(d, d)).max() < 0.01
+    assert np.all(r1.poles.real < 0)
+    assert r1.rho == pytest.approx(0.0919, abs=1e-3) and r2.rho == pytest.approx(0.919, abs=1e-3)
+    assert r2.I_o == pytest.approx(12.5, abs=0.1)
+
+
+def test_the_printed_v80_does_not_follow_from_the_printed_bounds(readings):
+    """Under either reading the largest level inside ±0.01 rad (unpowered) / ±0.077 rad (ankle)
+    is 0.10-0.14, not the printed 0.3291 (or the 0.355 Table 27.4 implies): the printed level
+    reaches |Δq_N| = 0.033-0.036 rad, beyond ±0.01."""
+    for r in readings.values():
+        assert 0.09 < r.V80_from_bounds < 0.15
+        assert 0.033 < r.reach_printed["V80=0.3291"]["q_N"] < r.reach_printed["V80=0.3552"]["q_N"] < 0.037

@@ -9,7 +9,8 @@
 * ``POST /api/stability/analyse`` — the full analysis of the nine-DOF sagittal biped for the
   three control laws of example 27.4.3 (``?job=<id>`` for progress and cancelling).
 * ``GET /api/stability/seed-example`` — the numbers printed in the seed's example (Table 27.4
-  etc.) and what recomputing them gives.
+  etc.) and what recomputing them gives, with the two readings of c_o* (0.882, 8.82) fitted to
+  the printed H⁸ (``composite_readings``).
 
 "stable": true means G·V_o < 0 PROVES asymptotic stability in X̃(0); false means NOT PROVEN —
 the test is sufficient, not necessary, so it never says "unstable". Units SI, radians. Bad input
@@ -18,6 +19,7 @@ answers 422 with a sentence.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Literal, Optional, Union
 
 import numpy as np
@@ -107,7 +109,8 @@ class AnalyseIn(Strict):
         "nominal half-step (sampled at `nominal_samples` instants)")
     nominal_samples: int = Field(default=3, ge=1, le=20)
     dt: Finite = Field(default=0.005, description="control sampling period Δt (s)")
-    omega: Finite = Field(default=10.0, description="bandwidth ω of the local acceleration law (rad/s)")
+    omega: Finite = Field(default=10.0, description="bandwidth ω of the local acceleration law "
+                          "(gain_design 'local') and the composite's design scale (rad/s)")
     zeta: Finite = Field(default=1.0, description="damping ζ of the local acceleration law")
     omega_max: Finite = Field(default=5.0, description="Ω_max bounding joint accelerations in X̃ (rad/s²)")
     composite_poles: Optional[list[Finite]] = Field(default=None, min_length=5, max_length=5)
@@ -119,7 +122,15 @@ class AnalyseIn(Strict):
     k_zmp: Finite = Field(default=0.5)
     d1: Optional[Vec3] = Field(default=None, description="D1 of the composite (decomposition 'seed' only)")
     d2: Optional[Vec2] = Field(default=None, description="D2 of the composite (decomposition 'seed' only)")
-    decomposition: Literal["loaded", "seed"] = "loaded"
+    decomposition: Literal["loaded", "seed", "block"] = "loaded"
+    gain_design: Literal["full", "local"] = Field(
+        default="full", description="local gains designed on the 26-state closed loop ('full') "
+        "or each subsystem on its own model ('local')")
+    powered_degree: Finite = Field(default=100.0, description="stability degree p (1/s) of the "
+                                   "powered joints in the full design: poles -p·(1, 1.3, 1.6)")
+    subsystem_degrees: Optional[dict[Literal["1", "2", "3", "4", "5", "6", "7"], Finite]] = None
+    lyapunov: Literal["optimised", "balanced", "modal"] = Field(
+        default="optimised", description="how each H_i is chosen (eq. 27.70)")
     samples: int = Field(default=200, ge=0, le=5000)
     seed: int = Field(default=0, ge=0)
 
@@ -134,9 +145,15 @@ def _analyse(body: AnalyseIn, progress=None):
         q, v, a = nom(t)
         nominal = list(zip(q, v, a))
     gains = None if body.gains is None else {int(k): v for k, v in body.gains.items()}
+    degrees = (None if body.subsystem_degrees is None
+               else {int(k): v for k, v in body.subsystem_degrees.items()})
     return analyse(
         body.laws,
         nominal=nominal,
+        gain_design=body.gain_design,
+        powered_degree=body.powered_degree,
+        subsystem_degrees=degrees,
+        lyapunov=body.lyapunov,
         dt=body.dt,
         omega=body.omega,
         zeta=body.zeta,
@@ -161,6 +178,13 @@ def analyse_route(body: AnalyseIn, job: Optional[str] = Query(default=None)):
     principles): per law the decoupled subsystems (poles, Π, H, V_io), ξ, G, G·V_o, β, the
     verdict, and the eigenvalue check of the linearised closed loop."""
     return NumpyJSONResponse(run_with_job(job, lambda progress=None: _analyse(body, progress)).as_dict())
+
+
+@lru_cache(maxsize=1)
+def _readings():
+    from screwzmp.stability.seed_rereading import READINGS, composite_reading
+
+    return [composite_reading(c).as_dict() for c in READINGS]
 
 
 @router.get("/api/stability/seed-example")
@@ -188,4 +212,5 @@ def seed_example():
         "V0_printed": se.V0_PRINTED,
         "deviations": [d if isinstance(d, float) else list(d) for d in se.DEVIATIONS_PRINTED],
         "laws": laws,
+        "composite_readings": _readings(),
     })
