@@ -24,8 +24,11 @@ def test_lyapunov_region_states():
     v, bound = np.asarray(decay.data[0]["y"]), np.asarray(decay.data[1]["y"])
     assert np.all(v <= bound + 1e-9) and v[0] == pytest.approx(1.0)
     assert out.scene and "limited by" in out.message
-    comp = _numbers(w.update(w.validate({"sub": "8", "dev": 0.01}, {}), {}))
+    assert n["cond"] >= 1 and n["reach_v"] > 0
+    comp_out = w.update(w.validate({"sub": "8", "dev": 0.01}, {}), {})
+    comp = _numbers(comp_out)
     assert comp["reach"] <= 0.01 + 1e-9 and comp["cond"] > 1e6  # the needle-shaped composite
+    assert "needle" in comp_out.message
 
 
 def test_aggregation_widget_seed_pass_and_fail():
@@ -50,6 +53,15 @@ def test_aggregation_widget_model_and_route(client):
     out = w.update(w.validate({"source": "model", "law": "1"}, {}), {})
     n = _numbers(out)
     assert n["eig"] < 0 and n["proven"] == "not proven" and "stable" in out.message
+    # no β printed for a failed test, the β_i keep their signs, cond(H_i) beside the verdict
+    assert isinstance(n["rate"], str) and "no result" in n["rate"]
+    assert np.all((np.asarray(n["beta_i"]) <= 0) == (np.asarray(n["GV0"]) >= 0))
+    assert len(n["cond"]) == 8 and "cond(H_i)" in out.message
+    # the row of S8* cannot pass: its own block of the full loop is unstable (G_88 ≥ that)
+    assert n["block"][7] > 0 and "whatever H is chosen" in out.message
+    heat = next(p for p in out.plots if p.id == "G")
+    z = np.asarray(heat.data[0]["z"], dtype=float)
+    assert np.nanmin(z) < 0 < np.nanmax(z)  # the signs of G are kept
     r = client.post("/api/widgets/aggregation_test", json={"values": {"law": "2"}, "params": {}})
     assert r.status_code == 200 and r.json()["plots"]
     r = client.post("/api/widgets/aggregation_test", json={"values": {"gain": 9.0}, "params": {}})

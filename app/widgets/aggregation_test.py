@@ -9,13 +9,15 @@ Two sources for G and V_o:
   −G_ii (a stiffer or softer local loop: a larger or smaller Π_i) and its level V_io (a larger
   or smaller allowed deviation: the region X̃_i grows or shrinks).
 * ``model``: the same analysis from first principles on the project's nine-DOF sagittal biped
-  (:func:`screwzmp.stability.analyse`, a few hundred exact states sampled in X̃): the factor
-  scales the chosen subsystem's local bandwidth ω (S8*: its five poles) and its allowed
-  deviation. The eigenvalues of the linearised closed loop say, independently, whether the
-  linearisation is stable.
+  (:func:`screwzmp.stability.analyse` with its defaults: gains designed on the 26-state loop,
+  each H_i chosen to minimise the Perron root of G, 150 exact states sampled in X̃): the factor
+  scales the chosen subsystem's design degree p (S8*: the start poles of its design) and its
+  allowed deviation. The eigenvalues of the linearised closed loop say, independently, whether
+  the linearisation is stable; cond(H_i) (states in their own scales) is shown for every row.
 
 Plot: β_i = −(G·V_o)_i / V_io per subsystem (green: row < 0, red: the row fails), on a signed
-log scale; the matrix G (log₁₀|G_ij|). 3D: the biped with the analysed joints coloured by their
+log scale (the sign is kept: a failing row has β_i ≤ 0); the matrix G on a signed log scale
+(sign(G)·log₁₀(1+|G|), blue < 0 < red). β = min β_i is printed only when the test passes. 3D: the biped with the analysed joints coloured by their
 row, and in front of it one arrow per subsystem at its height, up (β_i > 0) or down, of length
 ∝ β_i (0.12 m per 50 1/s, capped at ±400 1/s). The verdict says "PROVEN" or "NOT PROVEN" — never "unstable".
 
@@ -69,10 +71,13 @@ def presets(params: dict) -> list:
     ]
 
 
+#: the design degree p (1/s) of the powered joints (the analysis default)
+_P = 100.0
+
+
 @lru_cache(maxsize=32)
 def _model(law: int, sub: int, gain: float, region: float):
-    from screwzmp.control.actuators import actuator_for_joint
-    from screwzmp.stability import analyse, powered_local_gains
+    from screwzmp.stability import analyse
 
     devs = list(se.DEVIATIONS_PRINTED)
     kw = {}
@@ -82,8 +87,7 @@ def _model(law: int, sub: int, gain: float, region: float):
         kw["composite_poles"] = list(np.array([-0.3, -0.4, -0.5, -0.6, 0.0]) * omega * gain + [0, 0, 0, 0, -200.0])
     else:
         devs[sub - 1] = devs[sub - 1] * region
-        act = actuator_for_joint(_JOINTS[sub - 1])
-        kw["gains"] = {sub: powered_local_gains(act, 0.005, omega * gain)}
+        kw["subsystem_degrees"] = {sub: _P * gain}
     r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, **kw)
     return r.law(law)
 
@@ -101,6 +105,7 @@ def update(values: dict, params: dict) -> Output:
     gain, region = float(values["gain"]), float(values["region"])
     numbers = []
     extra = ""
+    lr = None
     if values["source"] == "seed":
         G = se.G_TABLE_27_4[law - 1].copy()
         G[sub - 1, sub - 1] *= gain
@@ -112,9 +117,18 @@ def update(values: dict, params: dict) -> Output:
         lr = _model(law, sub, gain, region)
         numbers.append(Number("eig", "largest Re λ of the linearised closed loop",
                               lr.closed_loop_max_real, "1/s", 3))
+        numbers.append(Number("cond", "cond($H_i$), states in their own scales",
+                              np.array([s.condition_number for s in lr.subsystems]), "", 2))
+        numbers.append(Number("block", "largest Re λ of each subsystem's own block of the full loop "
+                              "(a lower bound of $G_{ii}$)", np.array(lr.block_abscissa), "1/s", 3))
         extra = (" The linearised closed loop is " +
                  ("stable" if lr.closed_loop_max_real < 0 else "UNSTABLE") +
-                 f" (largest Re λ = {lr.closed_loop_max_real:.3g} 1/s).")
+                 f" (largest Re λ = {lr.closed_loop_max_real:.3g} 1/s). cond(H_i): " +
+                 ", ".join(f"{s.subsystem.name.split()[0]} {s.condition_number:.1e}" for s in lr.subsystems) + ".")
+        bad_blocks = [lr.subsystems[r].subsystem.name.split()[0] for r, a in enumerate(lr.block_abscissa) if a >= 0]
+        if bad_blocks:
+            extra += (f" {', '.join(bad_blocks)}: its own block of the full loop is unstable, so its row of "
+                      "G is positive whatever H is chosen — no test of this form can pass with these gains.")
         if lr.test is None:
             from screwzmp.errors import InvalidInputError
 
@@ -136,11 +150,12 @@ def update(values: dict, params: dict) -> Output:
         "height": 400, "showlegend": False,
     })
     short = [lab.split()[0] for lab in labels]
-    with np.errstate(divide="ignore"):
-        z = np.where(G != 0, np.log10(np.abs(G)), np.nan)
+    z = np.where(G != 0, _signed_log(G), np.nan)
+    zmax = float(np.nanmax(np.abs(z))) if np.any(np.isfinite(z)) else 1.0
     heat = Plot("G", [
-        {"z": z, "x": short, "y": short, "type": "heatmap", "colorscale": "Viridis",
-         "colorbar": {"title": {"text": "log₁₀|G_ij|"}}, "customdata": G.tolist(),
+        {"z": z, "x": short, "y": short, "type": "heatmap", "colorscale": "RdBu", "reversescale": True,
+         "zmin": -zmax, "zmax": zmax, "zmid": 0.0,
+         "colorbar": {"title": {"text": "sign·log₁₀(1+|G_ij|)"}}, "customdata": G.tolist(),
          "hovertemplate": "G[%{y}, %{x}] = %{customdata:.4g}<extra></extra>"},
     ], {"title": {"text": "The aggregation matrix G: row i = what drives V_i (blank: 0)"},
         "xaxis": {"title": {"text": "column j: the subsystem that disturbs"}},
@@ -148,7 +163,10 @@ def update(values: dict, params: dict) -> Output:
 
     numbers += [
         Number("GV0", "$G\\cdot V_o$", res.GV0, "", 3),
-        Number("rate", "shrinkage rate $\\beta = \\min_i \\beta_i$ (27.77)", res.shrinkage_rate, "1/s", 3),
+        Number("beta_i", "$\\beta_i = -(G V_o)_i / V_{io}$ (signs kept)", res.beta, "1/s", 3),
+        Number("rate", "shrinkage rate $\\beta = \\min_i \\beta_i$ (27.77)",
+               res.shrinkage_rate if res.stable else "— (no result: the test failed)",
+               "1/s" if res.stable else "", 3),
         Number("proven", "proven", "yes" if res.stable else "not proven", ""),
     ]
     if not res.stable:

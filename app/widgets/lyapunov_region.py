@@ -1,13 +1,16 @@
 """One decoupled subsystem, its Lyapunov function and its region (lesson 9; seed 000, eqs.
 27.62-27.71, 27.82-27.85).
 
-The learner picks a subsystem of the nine-DOF sagittal biped (S1..S7 powered joints, S8* the
-composite of the unpowered foot-edge joint q2 and the stance ankle q4), the bandwidth ω of the
-local law, the allowed deviation of its joint and the acceleration bound Ω_max. The library
-(:func:`screwzmp.stability.analyse`, law 3 = local control, no sampling) gives the decoupled
-closed loop Ã_i, its poles and stability degree Π_i (27.82), H_i from the Lyapunov equation
-(27.70), the certified decay rate of V_i and the level V_io of the largest region
-X̃_i = {V_i ≤ V_io} inside the limits (27.71).
+The learner picks a control law, a subsystem of the nine-DOF sagittal biped (S1..S7 powered
+joints, S8* the composite of the unpowered foot-edge joint q2 and the stance ankle q4), the
+design degree p of the powered joints' local loops (poles -p·(1, 1.3, 1.6), designed on the
+26-state loop), the allowed deviation of its joint and the acceleration bound Ω_max. The
+library (:func:`screwzmp.stability.analyse`, no sampling) gives the decoupled closed loop Ã_i,
+its poles and stability degree Π_i (27.82), H_i of eq. 27.70 as chosen for the test (the
+balanced or the modal solve, whichever makes G's Perron root smallest), its condition number
+with each state in its own scale, the certified decay rate of V_i and the level V_io of the
+largest region X̃_i = {V_i ≤ V_io} inside the limits (27.71), with the largest angle and
+angular velocity it contains (rad, rad/s).
 
 Plots: the shadow of the level sets V_i = ¼, ½, ¾, 1 × V_io on the plane (Δq, Δq̇) of the joint
 (for S8*: of the unpowered joint), the allowed-deviation lines, and the decoupled trajectory from
@@ -48,8 +51,11 @@ _LIMIT = "#d62728"
 def controls(params: dict) -> list:
     return [
         select("sub", "subsystem", _NAMES, "1", group="subsystem"),
-        slider("omega", "bandwidth $\\omega$ of the local law", 2.0, 30.0, 10.0, step=0.5,
-               unit="rad/s", group="local control"),
+        select("law", "control law", [("1", "1: local + force + ZMP feedback"),
+                                       ("2", "2: local + ZMP feedback"), ("3", "3: local only")],
+               "1", group="subsystem"),
+        slider("omega", "design degree $p$ of the powered loops", 10.0, 300.0, 100.0, step=5.0,
+               unit="1/s", group="local control"),
         slider("dev", "allowed deviation $\\Delta q_{max}$ (S8*: of $q_2$)", 0.002, 0.1, 0.03,
                step=0.001, unit="rad", group="region"),
         slider("omega_max", "acceleration bound $\\Omega_{max}$", 0.5, 10.0, 5.0, step=0.5,
@@ -61,15 +67,15 @@ def controls(params: dict) -> list:
 def presets(params: dict) -> list:
     return [
         ("knee", "the stance knee with the seed's limit ±0.044 rad",
-         {"sub": "1", "dev": 0.044, "omega": 10.0, "omega_max": 5.0}),
-        ("hip", "the stance hip (M2): a softer motor", {"sub": "2", "dev": 0.0422, "omega": 10.0}),
+         {"sub": "1", "dev": 0.044, "omega": 100.0, "omega_max": 5.0}),
+        ("hip", "the stance hip (M2): a softer motor", {"sub": "2", "dev": 0.0422, "omega": 100.0}),
         ("composite", "the composite subsystem, pendulum limit ±0.01 rad",
-         {"sub": "8", "dev": 0.01, "omega": 10.0, "omega_max": 5.0}),
+         {"sub": "8", "dev": 0.01, "omega": 100.0, "omega_max": 5.0}),
     ]
 
 
 @lru_cache(maxsize=64)
-def _analysis(sub: int, omega: float, dev: float, omega_max: float):
+def _analysis(law: int, sub: int, degree: float, dev: float, omega_max: float):
     from screwzmp.stability import analyse
 
     devs = list(se.DEVIATIONS_PRINTED)
@@ -77,8 +83,8 @@ def _analysis(sub: int, omega: float, dev: float, omega_max: float):
         devs[7] = (dev, devs[7][1])
     else:
         devs[sub - 1] = dev
-    r = analyse(laws=[3], omega=omega, deviations=devs, omega_max=omega_max, samples=0)
-    return r.law(3).subsystems[sub - 1]
+    r = analyse(laws=[law], powered_degree=degree, deviations=devs, omega_max=omega_max, samples=0)
+    return r.law(law).subsystems[sub - 1]
 
 
 def _shadow(H, V0, idx):
@@ -94,7 +100,8 @@ def update(values: dict, params: dict) -> Output:
     from screwzmp.models import load_biped
 
     sub = int(values["sub"])
-    rep = _analysis(sub, float(values["omega"]), float(values["dev"]), float(values["omega_max"]))
+    law = int(values.get("law", "1"))
+    rep = _analysis(law, sub, float(values["omega"]), float(values["dev"]), float(values["omega_max"]))
     s = rep.subsystem
     if rep.H is None:
         from screwzmp.errors import InvalidInputError
@@ -173,11 +180,16 @@ def update(values: dict, params: dict) -> Output:
         Number("rate", "certified rate of $V_i$: $\\dot V \\le -\\Pi_V V$", rep.rate, "1/s", 3),
         Number("V0", "level $V_{io}$ of $\\tilde X_i$", V0, "", 4),
         Number("reach", f"largest |Δ{joint}| in $\\tilde X_i$", float(np.sqrt(e @ Hi @ e) * V0), "rad", 4),
-        Number("cond", "condition number of $H_i$", float(np.linalg.cond(H)), "", 2),
+        Number("reach_v", f"largest |Δ{joint}'| in $\\tilde X_i$", float(rep.reach[a + 1]), "rad/s", 4),
+        Number("cond", "cond($H_i$), each state in its own scale", rep.condition_number, "", 2),
+        Number("cond_si", "cond($H_i$) in SI units", rep.condition_number_si, "", 2),
+        Number("choice", "$H_i$ chosen as", rep.lyapunov, ""),
     ]
-    msg = (f"{s.name}: $\\tilde X_i$ is limited by {rep.limited_by}. Every trajectory of the decoupled "
-           f"loop that starts in $\\tilde X_i$ stays in it and $V_i$ shrinks at least as "
-           f"$e^{{-{rep.rate:.2f}\\,t}}$.")
+    msg = (f"{s.name}, law {law}: $\\tilde X_i$ is limited by {rep.limited_by}. Every trajectory of the "
+           f"decoupled loop that starts in $\\tilde X_i$ stays in it and $V_i$ shrinks at least as "
+           f"$e^{{-{rep.rate:.2f}\\,t}}$. cond($H_i$) = {rep.condition_number:.2g} with each state in its "
+           "own scale" + (" — a needle-shaped region: every coupling into it is amplified in the test."
+                          if rep.condition_number > 1e6 else "."))
     legend = [
         LegendItem(_SUB, "level sets of $V_i$; thick: $V_i = V_{io}$"),
         LegendItem(_LIMIT, "allowed deviation"),
