@@ -56,7 +56,7 @@ def controls(params: dict) -> list:
         select("sub", "change subsystem", _SUBS, "8", group="change one subsystem"),
         slider("gain", "its local loop: stability factor", 0.25, 4.0, 1.0, step=0.05,
                unit="×", group="change one subsystem",
-               help="seed: scales −G_ii; model: scales the bandwidth ω (S8*: its poles)"),
+               help="seed: scales −G_ii; model: scales the design degree p (S8*: its start poles)"),
         slider("region", "its allowed deviation", 0.25, 4.0, 1.0, step=0.05, unit="×",
                group="change one subsystem", help="seed: scales V_io; model: scales Δq_max"),
     ]
@@ -153,7 +153,7 @@ def update(values: dict, params: dict) -> Output:
     z = np.where(G != 0, _signed_log(G), np.nan)
     zmax = float(np.nanmax(np.abs(z))) if np.any(np.isfinite(z)) else 1.0
     heat = Plot("G", [
-        {"z": z, "x": short, "y": short, "type": "heatmap", "colorscale": "RdBu", "reversescale": True,
+        {"z": z, "x": short, "y": short, "type": "heatmap", "colorscale": "RdBu",
          "zmin": -zmax, "zmax": zmax, "zmid": 0.0,
          "colorbar": {"title": {"text": "sign·log₁₀(1+|G_ij|)"}}, "customdata": G.tolist(),
          "hovertemplate": "G[%{y}, %{x}] = %{customdata:.4g}<extra></extra>"},

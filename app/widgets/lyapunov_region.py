@@ -129,11 +129,14 @@ def update(values: dict, params: dict) -> Output:
                      "line": {"color": _SUB, "width": w, "dash": "solid" if f == 1 else "dot"}})
     dev = float(values["dev"])
     vmax = float(np.max(np.abs(_shadow(H, V0, idx)[1]))) * 1.3
-    qmax = max(float(np.max(np.abs(_shadow(H, V0, idx)[0]))), dev) * 1.3
-    for sgn in (-1, 1):
-        data.append({"x": [sgn * dev, sgn * dev], "y": [-vmax, vmax], "type": "scatter",
-                     "mode": "lines", "name": "allowed deviation" if sgn > 0 else None,
-                     "showlegend": sgn > 0, "line": {"color": _LIMIT, "dash": "dash"}})
+    q_edge = float(np.max(np.abs(_shadow(H, V0, idx)[0])))
+    # zoom on the region; the allowed-deviation lines only when they are in view
+    qmax = (max(q_edge, dev) if dev <= 4 * q_edge else q_edge) * 1.3
+    if dev <= qmax:
+        for sgn in (-1, 1):
+            data.append({"x": [sgn * dev, sgn * dev], "y": [-vmax, vmax], "type": "scatter",
+                         "mode": "lines", "name": "allowed deviation" if sgn > 0 else None,
+                         "showlegend": sgn > 0, "line": {"color": _LIMIT, "dash": "dash"}})
     data.append({"x": X[:, a], "y": X[:, a + 1], "type": "scatter", "mode": "lines",
                  "name": "decoupled trajectory", "line": {"color": "#2ca02c", "width": 2}})
     data.append({"x": [X[k_now, a]], "y": [X[k_now, a + 1]], "type": "scatter", "mode": "markers",
@@ -190,6 +193,9 @@ def update(values: dict, params: dict) -> Output:
            f"$e^{{-{rep.rate:.2f}\\,t}}$. cond($H_i$) = {rep.condition_number:.2g} with each state in its "
            "own scale" + (" — a needle-shaped region: every coupling into it is amplified in the test."
                           if rep.condition_number > 1e6 else "."))
+    if dev > 4 * q_edge:
+        msg += (f" The region reaches only {q_edge:.2g} rad of the allowed ±{dev:g} rad (the plot is "
+                "zoomed on it): with stiff loops the acceleration bound Ω_max is met first.")
     legend = [
         LegendItem(_SUB, "level sets of $V_i$; thick: $V_i = V_{io}$"),
         LegendItem(_LIMIT, "allowed deviation"),
