@@ -257,12 +257,10 @@ class SagittalMechanism:
             h[L.q_idx[j]], h[L.v_idx[j]] = steps[0], steps[1]
         for j in self.powered:
             h[L.i_idx[j]] = steps[2]
-        Ja, JP = np.zeros((9, 26)), np.zeros((8, 26))
-        for c in range(26):
-            e = np.zeros(26)
-            e[c] = h[c]
-            ap, Pp = self.accelerations(self.x0 + e, locked)
-            am, Pm = self.accelerations(self.x0 - e, locked)
-            Ja[:, c] = (ap - am) / (2 * h[c])
-            JP[:, c] = (Pp - Pm) / (2 * h[c])
+        E = np.diag(h)
+        # all 52 perturbed states in one batch (one pinocchio pass per state, no Python loop
+        # around the motor and unpowered-joint equations)
+        acc, P = self.accelerations_many(self.x0 + np.vstack([E, -E]), locked)
+        Ja = ((acc[:26] - acc[26:]) / (2 * h[:, None])).T
+        JP = ((P[:26] - P[26:]) / (2 * h[:, None])).T
         return Ja, JP
