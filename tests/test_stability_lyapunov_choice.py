@@ -91,3 +91,29 @@ def test_pair_obstruction_means_no_levels_pass(G):
         assert largest_proven_levels(G, np.ones(G.shape[0])) is None
     if perron_root(G) < 0:
         assert not obs
+
+
+def test_a_certified_region_holds_along_simulated_trajectories():
+    """Where the test passes (weak coupling), trajectories of the coupled system started inside
+    X̃(0) = {V_i ≤ V_io} stay inside and max_i V_i/V_io shrinks at least as e^{-βt} (eq. 27.76)."""
+    from screwzmp.stability.aggregation import aggregation_test
+
+    A_dec, C, blocks, scales = _two_joint_system(5.0)
+    ch = choose_lyapunov_matrices(A_dec, [C], blocks, scales)
+    G = linear_aggregation_matrix(A_dec, [C], blocks, ch.functions)
+    V0 = largest_proven_levels(G, np.array([1.0, 1.0]))
+    assert V0 is not None
+    res = aggregation_test(G, V0)
+    assert res.stable and res.shrinkage_rate > 0
+    A = block_diag(*A_dec) + C
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        x0 = np.zeros(6)
+        for i, (a, b) in enumerate(blocks):  # a random point on the boundary V_i = V_io
+            L = np.linalg.cholesky(ch.functions[i].H)
+            z = rng.normal(size=b - a)
+            x0[a:b] = np.linalg.solve(L.T, z / np.linalg.norm(z)) * V0[i]
+        for t in (0.002, 0.01, 0.05, 0.2):
+            x = expm(A * t) @ x0
+            r = max(ch.functions[i](x[a:b]) / V0[i] for i, (a, b) in enumerate(blocks))
+            assert r <= np.exp(-res.shrinkage_rate * t) * (1 + 1e-7)

@@ -387,7 +387,11 @@ class LawResult:
     def verdict(self) -> str:
         if not self.applicable:
             return f"NOT PROVEN: {self.reason} (this does not mean the system is unstable)"
-        return self.test.verdict
+        conds = [s.condition_number for s in self.subsystems]
+        worst = int(np.nanargmax(conds))
+        return (self.test.verdict + f" cond(H_i), states in their own scales: "
+                + ", ".join(f"{s.subsystem.name.split()[0]} {c:.2g}" for s, c in zip(self.subsystems, conds))
+                + f" (largest: {self.subsystems[worst].subsystem.name.split()[0]}).")
 
     @property
     def linearisation_verdict(self) -> str:
