@@ -13,8 +13,12 @@
   the printed H⁸ (``composite_readings``).
 
 "stable": true means G·V_o < 0 PROVES asymptotic stability in X̃(0); false means NOT PROVEN —
-the test is sufficient, not necessary, so it never says "unstable". Units SI, radians. Bad input
-answers 422 with a sentence.
+the test is sufficient, not necessary, so it never says "unstable"; then ``shrinkage_rate`` (β) is
+null (the β_i keep their signs). Every subsystem of the analysis carries ``condition_number``
+(cond(H_i) with each state in its own scale), ``condition_number_si`` and ``reach`` (the largest
+deviation of each state inside X̃_i: rad, rad/s, A); each law carries ``closed_loop_max_real``
+(the eigenvalue check), ``block_abscissa`` (a lower bound of each G_ii, whatever H_i) and
+``obstructions``. Units SI, radians. Bad input answers 422 with a sentence.
 """
 
 from __future__ import annotations
