@@ -152,7 +152,7 @@ def update(values: dict, params: dict) -> Output:
         {"x": t, "y": V / V0, "type": "scatter", "mode": "lines", "name": "V(t)/V_o",
          "line": {"color": _SUB, "width": 3}},
         {"x": t, "y": np.exp(-rep.rate * t), "type": "scatter", "mode": "lines",
-         "name": "bound e^(−Π t)", "line": {"color": "#444", "dash": "dash"}},
+         "name": "bound e^(−Π_V t), the certified rate", "line": {"color": "#444", "dash": "dash"}},
         {"x": [t[k_now]] * 2, "y": [0, 1], "type": "scatter", "mode": "lines", "showlegend": False,
          "line": {"color": "#aaa", "dash": "dot"}},
     ], {
