@@ -88,3 +88,25 @@ def test_a_zmp_off_the_ground_is_refused_not_projected():
 def test_absurd_feet_are_refused_with_a_reason(kw):
     with pytest.raises(InvalidInputError, match="foot|sole"):
         Foot(**kw)
+
+
+@pytest.mark.parametrize("d", [0.0, 0.03, -0.04])
+def test_the_shares_are_continuous_in_the_zmp_no_jump_at_the_centres(d):
+    """Our choice (the seed is silent beyond the centres): the pressure centres move as little
+    as the loads allow, so R_a(s) is continuous; at s ≤ 0 foot a carries everything."""
+    AB = FB.center - FA.center
+    n = np.array([-AB[1], AB[0]]) / np.linalg.norm(AB)
+    s = np.linspace(-0.2, 1.2, 561)
+    P = FA.center + s[:, None] * AB + d * n
+    F = np.tile([50.0, 0.0, 700.0], (len(s), 1))
+    out = distribute_many(P, F, FA, FB, 0.6)
+    ok = out["ok"]
+    Ra = out["R_a"][ok]
+    assert ok.sum() > 100
+    # neighbouring samples (Δs = 0.0025) never differ by more than a lever-rule step
+    steps = np.abs(np.diff(Ra))[np.diff(np.flatnonzero(ok)) == 1]
+    assert steps.max() < 700 * 0.0025 * 1.5 + 1e-9
+    inside_a = ok & (s <= 0)
+    assert np.allclose(out["R_a"][inside_a], 700.0) and np.allclose(out["R_b"][inside_a], 0.0)
+    for k in np.flatnonzero(ok)[::20]:
+        _check(distribute(P[k], F[k], FA, FB, 0.6), P[k], F[k])

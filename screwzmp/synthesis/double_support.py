@@ -19,10 +19,12 @@ force ``T`` — the seed distributes them so that
 With pure forces at ``A`` and ``B`` the last condition forces the ZMP onto the segment AB. For a
 ZMP elsewhere in the enveloping polygon (the convex hull of both soles) the feet's pressure
 centres move off the sole centres: every point of the hull is ``λ p_a + (1 − λ) p_b`` with
-``p_a`` on sole a and ``p_b`` on sole b, and we take the pair closest to the centres (first the
-common shift of A and B perpendicular to AB, exact when it stays on both soles; otherwise the
-linear programme in the perspective variables ``λ p_a``, ``(1 − λ) p_b`` that puts both pressure
-centres as deep inside their soles as possible, scipy's ``linprog``). Then ``ℓ_a = p_a − p``, ``ℓ_b = p_b − p`` and all of 27.20-27.26 hold exactly.
+``p_a`` on sole a and ``p_b`` on sole b, and we take the pair that moves the pressure centres
+least, weighted by the loads (``λ |p_a − A|² + (1 − λ) |p_b − B|²``, see :func:`_points`): the
+common shift of A and B across AB, and beyond a centre the nearer foot alone. This choice is
+ours (the seed does not say), made so that the distribution is **continuous** in the ZMP: as the
+ZMP passes a sole centre the other foot's share goes smoothly to zero instead of jumping. Then
+``ℓ_a = p_a − p``, ``ℓ_b = p_b − p`` and all of 27.20-27.26 hold exactly.
 
 Refusals (:class:`~screwzmp.errors.InfeasibleError`, with the reason): a ZMP outside the
 enveloping polygon, a ground that would have to pull (``R_z ≤ 0``), a friction demand outside
@@ -170,34 +172,79 @@ def _vec(x, n: int, what: str) -> np.ndarray:
 
 
 def _points(p: np.ndarray, fa: Foot, fb: Foot) -> tuple[np.ndarray, np.ndarray, float, bool]:
-    """Pressure centres p_a, p_b on the soles with p on [p_a, p_b], closest to the centres."""
+    """Pressure centres p_a, p_b on the soles and the share λ of foot a with
+    p = λ p_a + (1 − λ) p_b, the pressure centres moved as little as possible from the sole
+    centres: minimise the load-weighted displacement
+
+        λ |p_a − A|² + (1 − λ) |p_b − B|²
+
+    (convex in the perspective variables u = λ p_a, w = (1 − λ) p_b = p − u). Without the soles'
+    edges its minimum is the common shift δ = p − λA − (1 − λ)B of both centres with
+    λ = 1 − s clipped to [0, 1] (s: the ZMP's position along AB): the seed's lever rule on AB,
+    the same shift across it, and beyond a centre (s < 0 or s > 1) the nearer foot carries all,
+    its pressure centre on the ZMP — continuous in the ZMP, with no jump at s = 0 or 1. When that
+    shift would leave a sole, scipy's SLSQP solves the convex programme with the edges."""
     A, B = fa.center, fb.center
     AB = B - A
     L2 = float(AB @ AB)
     if L2 < 1e-18:
         raise InvalidInputError("the two feet have the same centre", center=A.tolist())
     s = float((p - A) @ AB / L2)
-    d = p - (A + s * AB)
-    if 0.0 <= s <= 1.0:
-        pa, pb = A + d, B + d
-        if fa.contains(pa, 1e-12) and fb.contains(pb, 1e-12):
-            return pa, pb, 1.0 - s, bool(np.linalg.norm(d) < 1e-12)
-    # otherwise a linear programme in u = λ p_a, λ (then w = p − u = (1 − λ) p_b):
-    # u ∈ λ·sole_a and w ∈ (1 − λ)·sole_b, maximising the smallest slack t (pressure centres
-    # as deep inside their soles as this ZMP allows)
+    lam = float(np.clip(1.0 - s, 0.0, 1.0))
+    d = p - lam * A - (1.0 - lam) * B
+    pa, pb = A + d, B + d
+    ok_a = lam <= 0.0 or fa.contains(pa, 1e-12)
+    ok_b = lam >= 1.0 or fb.contains(pb, 1e-12)
+    if ok_a and ok_b:
+        if lam >= 1.0:
+            pb = B.copy()     # foot b carries nothing: its (empty) pressure centre stays at B
+        if lam <= 0.0:
+            pa = A.copy()
+        return pa, pb, lam, bool(0.0 < lam < 1.0 and np.linalg.norm(d) < 1e-12)
+    return _points_constrained(p, fa, fb)
+
+
+def _points_constrained(p: np.ndarray, fa: Foot, fb: Foot) -> tuple[np.ndarray, np.ndarray, float, bool]:
+    """The convex programme of :func:`_points` with the soles' edges (u = λ p_a, λ).
+
+    Candidates: all on foot a (λ = 1, p_a = p, if p is on sole a), all on foot b, and the
+    interior optimum from SLSQP started at the deepest feasible point (a linear programme);
+    the cheapest that satisfies the edges wins."""
+    A, B = fa.center, fb.center
     Na, ca = fa.halfplanes()
     Nb, cb = fb.halfplanes()
-    A_ub = np.vstack([np.column_stack([Na, -ca, np.ones(4)]),
-                      np.column_stack([-Nb, cb, np.ones(4)])])
+    cands = []
+    if fa.contains(p, 1e-12):
+        cands.append((float((p - A) @ (p - A)), p.copy(), B.copy(), 1.0))
+    if fb.contains(p, 1e-12):
+        cands.append((float((p - B) @ (p - B)), A.copy(), p.copy(), 0.0))
+    # a strictly feasible start: u ∈ λ·sole_a, p − u ∈ (1 − λ)·sole_b, largest common slack t
+    A_ub = np.vstack([np.column_stack([Na, -ca, np.ones(4)]), np.column_stack([-Nb, cb, np.ones(4)])])
     b_ub = np.concatenate([np.zeros(4), cb - Nb @ p])
-    res = linprog(c=[0, 0, 0, -1.0], A_ub=A_ub, b_ub=b_ub,
-                  bounds=[(None, None), (None, None), (0.0, 1.0), (None, 1.0)], method="highs")
-    if not res.success or res.x[3] < -1e-9:
+    lp = linprog(c=[0, 0, 0, -1.0], A_ub=A_ub, b_ub=b_ub,
+                 bounds=[(None, None), (None, None), (1e-6, 1 - 1e-6), (None, 1.0)], method="highs")
+    if lp.success and lp.x[3] >= -1e-9:
+        from scipy.optimize import minimize
+
+        def cost(x):
+            u, lam = x[:2], x[2]
+            w = p - u
+            ea, eb = u - lam * A, w - (1 - lam) * B
+            return float(ea @ ea / lam + eb @ eb / (1 - lam))
+
+        cons = [{"type": "ineq", "fun": lambda x: x[2] * ca - Na @ x[:2]},
+                {"type": "ineq", "fun": lambda x: (1 - x[2]) * cb - Nb @ (p - x[:2])}]
+        res = minimize(cost, lp.x[:3], method="SLSQP", bounds=[(None, None), (None, None), (1e-9, 1 - 1e-9)],
+                       constraints=cons, options={"ftol": 1e-14, "maxiter": 200})
+        for x in ([res.x] if res.success else []) + [lp.x[:3]]:
+            u, lam = x[:2], float(x[2])
+            pa, pb = u / lam, (p - u) / (1 - lam)
+            if fa.contains(pa, 1e-9) and fb.contains(pb, 1e-9):
+                cands.append((cost(x), pa, pb, lam))
+                break
+    if not cands:
         raise InfeasibleError("no pressure centres on the two soles reproduce this ZMP", zmp=p.tolist())
-    u, lam = res.x[:2], float(res.x[2])
-    if lam < 1e-12 or lam > 1 - 1e-12:  # all on one foot: its own pressure centre is the ZMP
-        return (p.copy(), fb.center.copy(), 1.0, False) if lam > 0.5 else (fa.center.copy(), p.copy(), 0.0, False)
-    pa, pb = u / lam, (p - u) / (1.0 - lam)
+    _, pa, pb, lam = min(cands, key=lambda c: c[0])
     return pa, pb, float(lam), False
 
 
