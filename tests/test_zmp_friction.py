@@ -55,3 +55,20 @@ def test_normal_moment_about_the_zmp():
     m_o = np.cross(z, f) + [0, 0, M]
     assert normal_moment_about(z, f, m_o) == pytest.approx(M)
     assert len(sole_grid(SOLE)) == 45
+
+
+def test_a_contact_field_reproduces_the_wrench_inside_its_cones():
+    from screwzmp.zmp.friction import contact_field
+
+    z, f, M, mu = np.array([0.02, 0.01]), np.array([80.0, -30.0, 650.0]), 25.0, 0.6
+    fld = contact_field(SOLE, z, f, M, mu)
+    assert np.all(fld.pressure >= -1e-9)
+    assert np.all(np.linalg.norm(fld.friction, axis=1) <= mu * fld.pressure + 1e-6)
+    F = np.column_stack([fld.friction, fld.pressure])
+    r = np.column_stack([fld.points, np.zeros(len(fld.points))])
+    assert np.allclose(F.sum(axis=0), f, atol=1e-6)
+    m_o = np.cross(r, F).sum(axis=0)                      # independent: sum the moments about O
+    assert normal_moment_about([*z, 0], f, m_o) == pytest.approx(M, abs=1e-6)
+    assert np.allclose(m_o[:2], np.cross([*z, 0], f)[:2], atol=1e-6)   # the CoP is the ZMP
+    with pytest.raises(InfeasibleError, match="spin"):
+        contact_field(SOLE, z, f, 80.0, mu)

@@ -38,7 +38,8 @@ from scipy.optimize import linprog
 
 from screwzmp.errors import InfeasibleError, InvalidInputError, SolverError
 
-__all__ = ["sole_grid", "TorsionLimits", "torsion_limits", "least_friction", "normal_moment_about"]
+__all__ = ["sole_grid", "TorsionLimits", "torsion_limits", "least_friction", "normal_moment_about",
+           "ContactField", "contact_field"]
 
 
 def _corners(sole) -> np.ndarray:
@@ -205,3 +206,41 @@ def least_friction(sole, zmp, force, moment_n: float, facets: int = 24, grid: tu
         raise SolverError(f"the linear programme for the least friction failed: {res.message}")
     sigma = float(res.x[-1])
     return 0.0 if sigma >= mu_max * (1 - 1e-9) else 1.0 / sigma
+
+
+@dataclass(frozen=True)
+class ContactField:
+    """One field of elementary contact forces that supplies a ground wrench: at ``points`` (N, 2)
+    the normal forces ``pressure`` (N,) ≥ 0 and the friction forces ``friction`` (N, 2), each
+    inside its (inscribed) cone of coefficient ``mu``. Their sum is the ground force, their CoP
+    the ZMP, their moment about the normal through the ZMP ``moment_n``."""
+
+    points: np.ndarray
+    pressure: np.ndarray
+    friction: np.ndarray
+    mu: float
+    moment_n: float
+
+
+def contact_field(sole, zmp, force, moment_n: float, mu: float, facets: int = 24,
+                  grid: tuple[int, int] = (9, 5)) -> ContactField:
+    """A field of contact forces on ``sole`` that gives the force ``force`` (3,) at ``zmp`` with
+    the moment ``moment_n`` about the normal, every elementary force inside its friction cone
+    ``mu`` (a vertex of the linear programme: the load sits on few points). Raises
+    InfeasibleError, with the torsion range this μ allows, when there is none."""
+    z, f = _check(zmp, force, mu)
+    if not np.isfinite(moment_n):
+        raise InvalidInputError("the moment about the normal must be a finite number", moment_n=moment_n)
+    pts = sole_grid(sole, grid)
+    res, mrow = _lp(pts, z, f, mu, facets, moment=moment_n)
+    if res.status == 2:
+        lim = torsion_limits(sole, z, f, mu, facets, grid)
+        raise InfeasibleError(
+            f"the sole cannot twist the body with {moment_n:.1f} N·m about the normal: with μ = {mu:.2f} "
+            f"and this force at this ZMP the friction gives between {lim.low:.1f} and {lim.high:.1f} N·m "
+            "— the foot would spin on the ground", moment_n=float(moment_n), low=lim.low, high=lim.high)
+    if not res.success:
+        raise SolverError(f"the linear programme for the contact field failed: {res.message}")
+    N = len(pts)
+    return ContactField(points=pts, pressure=res.x[:N], friction=np.column_stack([res.x[N:2 * N], res.x[2 * N:]]),
+                        mu=float(mu), moment_n=float(moment_n))

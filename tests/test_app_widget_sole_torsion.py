@@ -1,0 +1,35 @@
+"""The lesson-7 torsion widget: update() directly and through the widget route."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.widgets import get_widget
+from screwzmp.errors import InfeasibleError
+
+W = get_widget("sole_torsion")
+
+
+def _vals(pid):
+    return W.validate({p: v for p, _, v in W.presets({})}[pid], {})
+
+
+def test_corners_reach_the_analytic_limit_and_more_twist_spins():
+    out = W.update(_vals("corners"), {})
+    nums = {n.id: n.value for n in out.numbers}
+    lo, hi = nums["range"]
+    assert hi == pytest.approx(0.6 * 700 * np.hypot(0.12, 0.05), rel=0.01) and lo == pytest.approx(-hi)
+    assert nums["least_mu"] <= 0.6
+    with pytest.raises(InfeasibleError, match="spin") as err:
+        W.update(_vals("gait"), {})
+    assert err.value.scene  # the sole, the ZMP and the wrench are still drawn
+
+
+def test_route(client):
+    r = client.post("/api/widgets/sole_torsion", json={"values": {"mn": 0.0}, "params": {}})
+    assert r.status_code == 200
+    nums = {n["id"]: n["value"] for n in r.json()["numbers"]}
+    assert nums["least_mu"] == pytest.approx(0.0, abs=1e-9)
+    r = client.post("/api/widgets/sole_torsion", json={"values": {"mn": 90.0}, "params": {}})
+    assert r.status_code == 200 and "spin" in r.json()["error"]
