@@ -183,6 +183,16 @@ def update(values: dict, params: dict) -> Output:
                [r.R_a / r.R_b if r.R_b > 0 else np.inf, lb / la if la > 0 else np.inf], "", 3),
         Number("mu_need", "friction demand $|T|/R_z$ (each foot) vs $\\mu$", [r.friction_ratio, r.mu], "", 3),
     ]
+    # each foot's contact wrench, written about the ZMP in Plücker coordinates (m; f): a pure
+    # force at its pressure centre (27.20), so m_i = ℓ_i × F_i; their sum is the total reaction
+    # about the ZMP, whose moment has no horizontal part (the ZMP) and here no vertical one (27.26)
+    wa = np.r_[np.cross([*r.l_a, 0.0], Fa), Fa]
+    wb = np.r_[np.cross([*r.l_b, 0.0], Fb), Fb]
+    numbers += [
+        Number("wrench_a", "foot a's wrench about the ZMP $(m; f)$", wa, "N·m; N", 1),
+        Number("wrench_b", "foot b's wrench about the ZMP $(m; f)$", wb, "N·m; N", 1),
+        Number("wrench_sum", "their sum: the total reaction about the ZMP", wa + wb, "N·m; N", 1),
+    ]
     where = ("on the line of the sole centres: each foot's force acts at its centre, as the seed "
              "assumes" if r.at_centres else
              "off the line of the sole centres: each foot's pressure centre moves so that the ZMP "
