@@ -1,0 +1,123 @@
+"""A figure of the seeds, redrawn from the library (placed where a lesson cites it).
+
+params: ``figure`` (required), one of :data:`FIGURES`:
+
+* seed 001: ``"001-fig1a"`` (a screw and its pitch), ``"001-fig2"`` (a wrench with its reference
+  scale: |F| = 35 N, |M| = 2.4 N·m, λ = −0.07 m), ``"001-fig3a"`` / ``"001-fig3b"`` (a pure force,
+  a pure moment), ``"001-fig4a"`` (DEC1), ``"001-fig4b"`` (DEC2), ``"001-fig5"`` (DEC3),
+  ``"001-fig6"`` (the ZMP construction on a tilted ground) — :mod:`screwzmp.scenes.figures`,
+  :mod:`screwzmp.scenes.seed_figures`;
+* seed 000: ``"000-fig27.13"`` (the 14-link biped of Table 27.1 with its joints numbered, Figs.
+  27.13-27.14), ``"000-fig27.22"`` (the 20-link biped of Table 27.2, Fig. 27.22).
+
+or ``figures`` (a list of them): then a menu picks one. One more control: whether to show
+the labels. The decompositions are computed (the numbers under the
+view), the bipeds are drawn from their URDF with every joint axis from pinocchio.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.widgets import LegendItem, Number, Output, checkbox, select
+from screwzmp.errors import InvalidInputError
+
+TITLE = "A figure of the seeds, redrawn"
+
+FIGURES = ("001-fig1a", "001-fig2", "001-fig3a", "001-fig3b", "001-fig4a", "001-fig4b", "001-fig5", "001-fig6",
+           "000-fig27.13", "000-fig27.22")
+
+_TITLES = {
+    "001-fig1a": "Seed 001, Fig. 1a: a screw",
+    "001-fig2": "Seed 001, Figs. 1b and 2: a wrench and its reference lengths",
+    "001-fig3a": "Seed 001, Fig. 3a: a pure force",
+    "001-fig3b": "Seed 001, Fig. 3b: a pure moment",
+    "001-fig4a": "Seed 001, Fig. 4a: DEC1, a force into two forces",
+    "001-fig4b": "Seed 001, Fig. 4b: DEC2, a moment into two moments",
+    "001-fig5": "Seed 001, Fig. 5: DEC3, a force into a force and a moment",
+    "001-fig6": "Seed 001, Fig. 6: the ZMP constructed from the ground wrench",
+    "000-fig27.13": "Seed 000, Figs. 27.13-27.14: the 14-link biped and its joints",
+    "000-fig27.22": "Seed 000, Fig. 27.22: the 20-link biped and its joints",
+}
+
+
+def _names(params: dict) -> list[str]:
+    names = params.get("figures") or [params.get("figure")]
+    if not isinstance(names, list) or not names or any(n not in FIGURES for n in names):
+        raise InvalidInputError(f"seed_figure needs params.figure (or a list params.figures) from {', '.join(FIGURES)}",
+                                figure=params.get("figure"), figures=params.get("figures"))
+    return names
+
+
+def controls(params: dict) -> list:
+    names = _names(params)
+    menu = [select("figure", "figure", [(n, _TITLES[n]) for n in names], names[0])] if len(names) > 1 else []
+    return menu + [checkbox("labels", "show the labels", True)]
+
+
+def _path(c) -> str:
+    p = getattr(c, "path", None)
+    return p.lower() if hasattr(p, "lower") else str(p)
+
+
+def _split(cmds) -> tuple[list, list]:
+    """(scene under /meshcat, viewer/camera commands elsewhere)."""
+    scene, cam = [], []
+    for c in cmds:
+        (scene if _path(c).startswith("/meshcat") else cam).append(c)
+    return scene, cam
+
+
+def _no_labels(cmds) -> list:
+    return [c for c in cmds if "/labels/" not in _path(c) and not _path(c).endswith("/labels")]
+
+
+def update(values: dict, params: dict) -> Output:
+    from screwzmp.scenes import COLORS, css
+
+    names = _names(params)
+    name = values.get("figure", names[0])
+    numbers, legend, msg = [], [], _TITLES[name]
+    if name in ("001-fig1a", "001-fig2", "001-fig3a", "001-fig3b", "001-fig6"):
+        from screwzmp.scenes.figures import seed_figure
+
+        scene, cam = _split(seed_figure({"001-fig2": "fig2"}.get(name, name[4:])))
+        legend = [LegendItem(css(COLORS["wrench"]), "force (arrow) and moment along the axis (discs, large → small)"),
+                  LegendItem(css(COLORS["axis"]), "the screw axis (Δ)"),
+                  LegendItem(css(COLORS["scale"]), "reference lengths: m, N, N·m")]
+        if name == "001-fig6":
+            legend += [LegendItem(css(COLORS["point"]), "P: the axis meets the ground"),
+                       LegendItem(css(COLORS["normal"]), "$W'_n$, normal to the ground"),
+                       LegendItem(css(COLORS["perp"]), "$W'_\\perp$, perpendicular to $W^{grf}$"),
+                       LegendItem(css(COLORS["lever"]), "$l$, from P to the ZMP"),
+                       LegendItem(css(COLORS["zmp"]), "the ZMP and the force there"),
+                       LegendItem(css(COLORS["moment"]), "$\\bar m_n$, the moment left about the normal")]
+    elif name in ("001-fig4a", "001-fig4b", "001-fig5"):
+        from screwzmp.scenes import seed_figures as sf
+
+        scene, cam, r = {"001-fig4a": sf.fig4a, "001-fig4b": sf.fig4b, "001-fig5": sf.fig5}[name]()
+        numbers = [Number("intensities", "the two (pseudo-)intensities $v'_1, v'_2$", list(r.intensities), "N or N·m", 3),
+                   Number("residual", "$|W'_1 + W'_2 - W|$ (sum of the Plücker coordinates, eq. 5)",
+                          float(np.linalg.norm(np.r_[(r.total().force - r.wrench.force), (r.total().moment - r.wrench.moment)])),
+                          "", 1)]
+        legend = [LegendItem(css(COLORS["force"]), "the given force or moment"),
+                  LegendItem(css(COLORS["normal"]), "first component"),
+                  LegendItem(css(COLORS["perp"]), "second component (DEC1, DEC2)"),
+                  LegendItem(css(COLORS["moment"]), "the moment $M'$ (DEC3)"),
+                  LegendItem(css(COLORS["axis"]), "the axes"),
+                  LegendItem(css(COLORS["scale"]), "reference lengths: m, N, N·m")]
+        msg = f"{_TITLES[name]} — {r.why}"
+    else:
+        from screwzmp.models import load_biped
+        from screwzmp.scenes.seed_figures import joint_map
+
+        b = load_biped("vukobratovic14" if name == "000-fig27.13" else "vukobratovic20")
+        scene, cam = joint_map(b)
+        numbers = [Number("n", "joints (seed numbering)", b.n, "", 0),
+                   Number("mass", "total mass", b.total_mass, "kg", 2)]
+        legend = [LegendItem(css(COLORS["lever"]), "a powered joint's axis, with its number"),
+                  LegendItem(css(COLORS["izmp"]), "an unpowered joint: the whole body tipping about the sole's edge"),
+                  LegendItem(css(COLORS["link"]), "the links (URDF, translucent)")]
+    if not values["labels"]:
+        scene = _no_labels(scene)
+    return Output(scene=scene, numbers=numbers, legend=legend, message=msg, camera=cam)

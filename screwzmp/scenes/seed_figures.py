@@ -1,0 +1,159 @@
+"""More of the seeds' figures, redrawn from the library as 3D scenes (pure functions, no I/O).
+
+Each function returns ``(scene, camera)``: the whole scene under ``/meshcat`` (declarative: the
+same arguments give the same commands) and the camera/viewer commands for a page's first view.
+
+* :func:`fig4a` — seed 001 Fig. 4a, DEC1: a pure force F decomposed into F′₁, F′₂ on two axes
+  through one point of its line, in the plane they span (:func:`screwzmp.geometry.dec1`).
+* :func:`fig4b` — Fig. 4b, DEC2: a pure moment M decomposed into M′₁, M′₂
+  (:func:`screwzmp.geometry.dec2`).
+* :func:`fig5` — Fig. 5, DEC3: a force F on (Δ) as the same force F′ on a parallel axis plus the
+  moment M′ = −r ∧ F (:func:`screwzmp.geometry.dec3`).
+* :func:`joint_map` — seed 000 Figs. 27.13-27.14 (the 14-link biped) and 27.22 (the 20-link
+  one): the figure from its URDF, every joint's axis as an arrow labelled with its seed number,
+  the unpowered foot-edge joints in pink.
+
+The numbers of the seed 001 figures are our choice (the drawings carry none); the decompositions
+are computed, not drawn by hand.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from screwzmp.geometry import Line, Wrench
+from screwzmp.scenes.camera import camera_frame, viewer_style
+from screwzmp.scenes.labels import label
+from screwzmp.scenes.reference import reference_scale, screen_axes
+from screwzmp.scenes.style import COLORS, Scale
+from screwzmp.scenes.wrench import arrow_glyph, pure_force_glyph, pure_moment_glyph
+
+__all__ = ["fig4a", "fig4b", "fig5", "joint_map", "SEED_FIGURE_SCALE"]
+
+#: reference lengths of the three decomposition figures: 10 N ↔ 0.1 m, 1 N·m ↔ 0.1 m
+SEED_FIGURE_SCALE = Scale(newton=0.01, newton_metre=0.1, width=0.012)
+
+
+def _axis_line(path, point, direction, length=1.2, color=COLORS["axis"]):
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    a = np.asarray(point, float) - 0.5 * length * d
+    return arrow_glyph(path, a, length * d, width=0.003, color=color)
+
+
+def _camera(points, direction=(0.5, -1.0, 0.6), scale: Scale = SEED_FIGURE_SCALE):
+    pts = np.asarray(points, float)
+    cam = camera_frame(pts, direction=direction, margin=1.05)
+    return viewer_style(grid=False) + cam
+
+
+def _reference(points, scale: Scale, direction=(0.5, -1.0, 0.6)):
+    pts = np.asarray(points, float)
+    target = pts.mean(axis=0)
+    eye = target + np.asarray(direction, float)
+    along, up = screen_axes(eye, target)
+    span = float(np.ptp(pts, axis=0).max())
+    return reference_scale("reference", scale, origin=target - 0.55 * span * along - 0.45 * span * up,
+                           along=along, up=up, length=0.1)
+
+
+def fig4a():
+    """DEC1 (seed 001 Fig. 4a): F = (0, 0, 30) N through p = (0, 0, 0); axes (Δ)′₁, (Δ)′₂ through p
+    in the xz-plane at ±35° from the vertical."""
+    from screwzmp.geometry import dec1
+
+    s = SEED_FIGURE_SCALE
+    p = np.zeros(3)
+    F = np.array([10.0, 0.0, 30.0])
+    d1 = np.array([np.sin(0.6), 0.0, np.cos(0.6)])
+    d2 = np.array([-np.sin(0.3), 0.0, np.cos(0.3)])
+    r = dec1(Wrench(F, np.cross(p, F)), Line(p, d1), Line(p, d2))
+    f1, f2 = (np.asarray(c.force) for c in r.components)
+    cmds = _axis_line("axes/delta", p, F) + _axis_line("axes/d1", p, d1, color=COLORS["normal"]) \
+        + _axis_line("axes/d2", p, d2, color=COLORS["perp"])
+    cmds += pure_force_glyph("F", F, p, s) + pure_force_glyph("F1", f1, p, s, color=COLORS["normal"]) \
+        + pure_force_glyph("F2", f2, p, s, color=COLORS["perp"])
+    # the parallelogram's other two sides, thin
+    cmds += arrow_glyph("sides/a", s.newton * f1, s.newton * f2, width=0.002, color=0x999999)
+    cmds += arrow_glyph("sides/b", s.newton * f2, s.newton * f1, width=0.002, color=0x999999)
+    cmds += label("labels/F", f"F = {np.linalg.norm(F):.1f} N", s.newton * F * 1.08, COLORS["force"])
+    cmds += label("labels/F1", f"F′₁ = {np.linalg.norm(f1):.1f} N", s.newton * f1 * 1.1, COLORS["normal"])
+    cmds += label("labels/F2", f"F′₂ = {np.linalg.norm(f2):.1f} N", s.newton * f2 * 1.1, COLORS["perp"])
+    cmds += label("labels/p", "p", p + [0.02, 0, -0.03])
+    pts = [p, s.newton * F, s.newton * f1, s.newton * f2, [0, 0, -0.1]]
+    return cmds + _reference(pts, s), _camera(pts), r
+
+
+def fig4b():
+    """DEC2 (seed 001 Fig. 4b): M = (0, 0, 3) N·m decomposed along two directions in the xz-plane
+    (a moment's axes may be anywhere: only their directions count)."""
+    from screwzmp.geometry import dec2
+
+    s = SEED_FIGURE_SCALE
+    M = np.array([1.0, 0.0, 3.0])
+    d1 = np.array([np.sin(0.6), 0.0, np.cos(0.6)])
+    d2 = np.array([-np.sin(0.3), 0.0, np.cos(0.3)])
+    r = dec2(Wrench(np.zeros(3), M), d1, d2)
+    m1, m2 = (np.asarray(c.moment) for c in r.components)
+    o, o1, o2 = np.zeros(3), np.array([0.35, 0.0, 0.0]), np.array([-0.35, 0.0, 0.0])
+    cmds = pure_moment_glyph("M", M, o, s) + pure_moment_glyph("M1", m1, o1, s, color=COLORS["normal"]) \
+        + pure_moment_glyph("M2", m2, o2, s, color=COLORS["perp"])
+    cmds += _axis_line("axes/delta", o, M, 0.6) + _axis_line("axes/d1", o1, d1, 0.6, COLORS["normal"]) \
+        + _axis_line("axes/d2", o2, d2, 0.6, COLORS["perp"])
+    cmds += label("labels/M", f"M = {np.linalg.norm(M):.2f} N·m", o + [0.05, 0, 0.3], COLORS["moment"])
+    cmds += label("labels/M1", f"M′₁ = {np.linalg.norm(m1):.2f} N·m", o1 + [0.05, 0, 0.3], COLORS["normal"])
+    cmds += label("labels/M2", f"M′₂ = {np.linalg.norm(m2):.2f} N·m", o2 + [0.05, 0, 0.3], COLORS["perp"])
+    pts = [o1 + [0, 0, 0.3], o2 + [0, 0, -0.3], o + [0, 0, 0.35]]
+    return cmds + _reference(pts, s), _camera(pts), r
+
+
+def fig5():
+    """DEC3 (seed 001 Fig. 5): F = (0, 0, 30) N on the axis through a = (0, 0, 0), moved to the
+    parallel axis through b = (0.25, 0.1, 0.05): F′ = F there plus M′ = −r ∧ F, r = b − a
+    (F and r need not be perpendicular)."""
+    from screwzmp.geometry import dec3
+
+    s = SEED_FIGURE_SCALE
+    a = np.zeros(3)
+    b = np.array([0.25, 0.1, 0.05])
+    F = np.array([0.0, 0.0, 30.0])
+    rr = b - a
+    mdir = np.cross(rr, F)
+    r = dec3(Wrench(F, np.cross(a, F)), Line(b, F), mdir)
+    comp = {("force" if np.linalg.norm(c.force) > 0 else "moment"): c for c in r.components}
+    Mp = np.asarray(comp["moment"].moment)
+    cmds = _axis_line("axes/delta", a, F, 0.9) + _axis_line("axes/delta_f", b, F, 0.9, COLORS["normal"])
+    cmds += pure_force_glyph("F", F, a, s) + pure_force_glyph("Fp", F, b, s, color=COLORS["normal"])
+    mid = 0.5 * (a + b) + [0, 0, 0.15]
+    cmds += pure_moment_glyph("Mp", Mp, mid, s)
+    cmds += arrow_glyph("r", a, rr, width=0.006, color=COLORS["lever"])
+    cmds += label("labels/F", "F on (Δ)", a + [0, -0.03, 0.32], COLORS["force"])
+    cmds += label("labels/Fp", "F′ = F on (Δ)′_f", b + [0, -0.03, 0.32], COLORS["normal"])
+    cmds += label("labels/Mp", f"M′ = −r ∧ F: {np.linalg.norm(Mp):.2f} N·m", mid + [0, 0, 0.12], COLORS["moment"])
+    cmds += label("labels/r", "r", 0.5 * rr + [0, 0, -0.03], COLORS["lever"])
+    pts = [a + [0, 0, -0.15], b + [0, 0, 0.4], mid + [0, 0, 0.25], [-0.1, -0.1, 0]]
+    return cmds + _reference(pts, s), _camera(pts), r
+
+
+def joint_map(model, q=None, axis_length: float = 0.13, opacity: float = 0.45):
+    """The biped ``model`` (:func:`screwzmp.models.load_biped`) in posture ``q`` (default upright),
+    translucent, with every joint q1..qn as an arrow along its world axis from its position,
+    labelled with its seed number; powered joints dark blue, the unpowered ones pink. Joints at
+    one point (an ankle with two axes) fan out along their different axes."""
+    from screwzmp.scenes.biped import biped
+
+    q = np.zeros(model.n) if q is None else np.asarray(q, float)
+    cmds = biped("biped", model, q, opacity=opacity)
+    pos = model.joint_positions(q)
+    ax = model.joint_axes(q)
+    for k in range(model.n):
+        col = COLORS["lever"] if model.powered[k] else COLORS["izmp"]
+        # the axis is undirected: draw it pointing away from the sagittal plane or forward/up,
+        # so labels do not hide inside the body
+        d = ax[k] / np.linalg.norm(ax[k])
+        if d @ np.array([0.3, 0.2, 0.1]) < 0:
+            d = -d
+        cmds += arrow_glyph(f"joints/{k + 1}", pos[k], axis_length * d, width=0.01, color=col)
+        cmds += label(f"labels/{k + 1}", str(k + 1), pos[k] + 1.25 * axis_length * d, col)
+    lo, hi = pos.min(axis=0) - 0.15, pos.max(axis=0) + 0.15
+    cam = viewer_style(grid=False) + camera_frame(np.array([lo, hi]), direction=(1.0, -0.9, 0.35), margin=1.0)
+    return cmds, cam
