@@ -21,9 +21,12 @@ def test_corners_reach_the_analytic_limit_and_more_twist_spins():
     lo, hi = nums["range"]
     assert hi == pytest.approx(0.6 * 700 * np.hypot(0.12, 0.05), rel=0.01) and lo == pytest.approx(-hi)
     assert nums["least_mu"] <= 0.6
-    with pytest.raises(InfeasibleError, match="spin") as err:
-        W.update(_vals("gait"), {})
-    assert err.value.scene  # the sole, the ZMP and the wrench are still drawn
+    out = W.update(_vals("gait"), {})          # μ too small: said in red, the plots stay
+    assert "spin" in out.error and out.scene and any(p.id == "range" for p in out.plots)
+    nums = {n.id: n.value for n in out.numbers}
+    assert nums["least_mu"] > 1.0 and nums["range"][1] < 10.0
+    with pytest.raises(InfeasibleError, match="off the sole"):
+        W.update(W.validate({"zx": 0.18, "zy": 0.05, "fx": 0.0, "mn": 0.0}, {}) | {"zx": 0.25}, {})
 
 
 def test_route(client):

@@ -129,9 +129,11 @@ def _range_plot(sole, z, f, mn, mu_now) -> Plot:
     from screwzmp.zmp.friction import torsion_limits
 
     lo_mu = float(np.hypot(f[0], f[1]) / f[2])
-    mus = np.linspace(max(lo_mu * 1.0001, 0.02), 1.5, 6)   # the limits are piecewise linear in μ
-    hi = np.array([torsion_limits(sole, z, f, m).high for m in mus])
-    lo = np.array([torsion_limits(sole, z, f, m).low for m in mus])
+    start = max(lo_mu / np.cos(np.pi / 24) * 1.001, 0.02)   # the inscribed cones need a little more
+    mus = np.linspace(start, max(1.5, 1.5 * start), 7)
+    lims = [torsion_limits(sole, z, f, m) for m in mus]
+    hi = np.array([t.high for t in lims])
+    lo = np.array([t.low for t in lims])
     return Plot("range", [
         {"x": mus, "y": hi, "type": "scatter", "mode": "lines", "name": "largest twist the sole can give",
          "line": {"color": "#2ca02c", "width": 3}},
@@ -177,12 +179,24 @@ def update(values: dict, params: dict) -> Output:
               LegendItem(css(COLORS["force"]), "elementary contact forces of one field that does it")]
     plots_extra = [_gait_plot(str(params["gait"]), mu)] if params.get("gait") else []
     try:
-        field = contact_field(sole, z, f, mn, mu)
-    except ScrewZmpError as exc:
+        need = least_friction(sole, z, f, mn)
+    except ScrewZmpError as exc:          # the ZMP off the sole, a ground that pulls
         exc.scene = _scene(sole, z, f, mn)
         raise
+    try:
+        field = contact_field(sole, z, f, mn, mu)
+    except ScrewZmpError as exc:          # μ too small: say so, and keep the plots that show why
+        numbers = [Number("least_mu", "least μ for this force **and** twist", need, "", 3)]
+        try:
+            lim = torsion_limits(sole, z, f, mu)
+            numbers.insert(0, Number("range", "twist the sole can give, $[\\bar m_{n,\\min}, \\bar m_{n,\\max}]$",
+                                     [lim.low, lim.high], "N·m", 1))
+        except ScrewZmpError:             # the force alone leaves the cone
+            pass
+        return Output(scene=_scene(sole, z, f, mn), numbers=numbers,
+                      plots=[_range_plot(sole, z, f, mn, mu)] + plots_extra, legend=legend,
+                      error=exc.message, camera=camera)
     lim = torsion_limits(sole, z, f, mu)
-    need = least_friction(sole, z, f, mn)
     numbers = [
         Number("range", "twist the sole can give, $[\\bar m_{n,\\min}, \\bar m_{n,\\max}]$", [lim.low, lim.high], "N·m", 1),
         Number("force_only", "force cone alone needs $|f_t|/f_n$", float(np.hypot(f[0], f[1]) / f[2]), "", 3),

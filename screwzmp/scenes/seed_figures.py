@@ -30,29 +30,44 @@ from screwzmp.scenes.wrench import arrow_glyph, pure_force_glyph, pure_moment_gl
 
 __all__ = ["fig4a", "fig4b", "fig5", "joint_map", "SEED_FIGURE_SCALE"]
 
-#: reference lengths of the three decomposition figures: 10 N ↔ 0.1 m, 1 N·m ↔ 0.1 m
-SEED_FIGURE_SCALE = Scale(newton=0.01, newton_metre=0.1, width=0.012)
+#: reference lengths of the three decomposition figures: 10 N ↔ 0.1 m, 1 N·m ↔ 0.04 m
+SEED_FIGURE_SCALE = Scale(newton=0.01, newton_metre=0.04, width=0.012)
 
 
-def _axis_line(path, point, direction, length=1.2, color=COLORS["axis"]):
+_VIEW = (0.3, -1.0, 0.3)   # the figures lie mostly in the xz-plane: look from −y, a little from above
+
+
+def _axis_line(path, point, direction, length=0.8, color=COLORS["axis"]):
+    """A thin line (an axis is undirected: no arrow head) of ``length`` centred on ``point``."""
+    from screwzmp.scenes.primitives import cylinder, material, mesh, place, segment_matrix
+
     d = np.asarray(direction, float) / np.linalg.norm(direction)
     a = np.asarray(point, float) - 0.5 * length * d
-    return arrow_glyph(path, a, length * d, width=0.003, color=color)
+    return [mesh(f"{path}/line", cylinder(1.0, 0.0025), material(color)),
+            place(f"{path}/line", segment_matrix(a, a + length * d))]
 
 
-def _camera(points, direction=(0.5, -1.0, 0.6), scale: Scale = SEED_FIGURE_SCALE):
-    pts = np.asarray(points, float)
-    cam = camera_frame(pts, direction=direction, margin=1.05)
-    return viewer_style(grid=False) + cam
+def _ends(point, direction, length=0.8):
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    return [np.asarray(point, float) - 0.5 * length * d, np.asarray(point, float) + 0.5 * length * d]
 
 
-def _reference(points, scale: Scale, direction=(0.5, -1.0, 0.6)):
+def _camera(points):
+    """Frame the figure and leave room on the left for the reference scale."""
     pts = np.asarray(points, float)
     target = pts.mean(axis=0)
-    eye = target + np.asarray(direction, float)
-    along, up = screen_axes(eye, target)
+    along, up = screen_axes(target + np.asarray(_VIEW, float), target)
     span = float(np.ptp(pts, axis=0).max())
-    return reference_scale("reference", scale, origin=target - 0.55 * span * along - 0.45 * span * up,
+    ref_corner = target - 0.75 * span * along - 0.45 * span * up
+    return viewer_style(grid=False) + camera_frame(np.vstack([pts, ref_corner]), direction=_VIEW, margin=1.0)
+
+
+def _reference(points, scale: Scale):
+    pts = np.asarray(points, float)
+    target = pts.mean(axis=0)
+    along, up = screen_axes(target + np.asarray(_VIEW, float), target)
+    span = float(np.ptp(pts, axis=0).max())
+    return reference_scale("reference", scale, origin=target - 0.75 * span * along - 0.4 * span * up,
                            along=along, up=up, length=0.1)
 
 
@@ -79,7 +94,7 @@ def fig4a():
     cmds += label("labels/F1", f"F′₁ = {np.linalg.norm(f1):.1f} N", s.newton * f1 * 1.1, COLORS["normal"])
     cmds += label("labels/F2", f"F′₂ = {np.linalg.norm(f2):.1f} N", s.newton * f2 * 1.1, COLORS["perp"])
     cmds += label("labels/p", "p", p + [0.02, 0, -0.03])
-    pts = [p, s.newton * F, s.newton * f1, s.newton * f2, [0, 0, -0.1]]
+    pts = [*_ends(p, F), *_ends(p, d1), *_ends(p, d2), s.newton * F * 1.15]
     return cmds + _reference(pts, s), _camera(pts), r
 
 
@@ -99,10 +114,11 @@ def fig4b():
         + pure_moment_glyph("M2", m2, o2, s, color=COLORS["perp"])
     cmds += _axis_line("axes/delta", o, M, 0.6) + _axis_line("axes/d1", o1, d1, 0.6, COLORS["normal"]) \
         + _axis_line("axes/d2", o2, d2, 0.6, COLORS["perp"])
+    ends = [*_ends(o, M, 0.6), *_ends(o1, d1, 0.6), *_ends(o2, d2, 0.6)]
     cmds += label("labels/M", f"M = {np.linalg.norm(M):.2f} N·m", o + [0.05, 0, 0.3], COLORS["moment"])
     cmds += label("labels/M1", f"M′₁ = {np.linalg.norm(m1):.2f} N·m", o1 + [0.05, 0, 0.3], COLORS["normal"])
     cmds += label("labels/M2", f"M′₂ = {np.linalg.norm(m2):.2f} N·m", o2 + [0.05, 0, 0.3], COLORS["perp"])
-    pts = [o1 + [0, 0, 0.3], o2 + [0, 0, -0.3], o + [0, 0, 0.35]]
+    pts = ends + [o + [0, 0, 0.35]]
     return cmds + _reference(pts, s), _camera(pts), r
 
 
@@ -127,10 +143,10 @@ def fig5():
     cmds += pure_moment_glyph("Mp", Mp, mid, s)
     cmds += arrow_glyph("r", a, rr, width=0.006, color=COLORS["lever"])
     cmds += label("labels/F", "F on (Δ)", a + [0, -0.03, 0.32], COLORS["force"])
-    cmds += label("labels/Fp", "F′ = F on (Δ)′_f", b + [0, -0.03, 0.32], COLORS["normal"])
-    cmds += label("labels/Mp", f"M′ = −r ∧ F: {np.linalg.norm(Mp):.2f} N·m", mid + [0, 0, 0.12], COLORS["moment"])
+    cmds += label("labels/Fp", "F′ = F on the parallel axis", b + [0, -0.03, 0.32], COLORS["normal"])
+    cmds += label("labels/Mp", f"M′ = −r ∧ F: {np.linalg.norm(Mp):.2f} N·m", mid + [0, 0, -0.1], COLORS["moment"])
     cmds += label("labels/r", "r", 0.5 * rr + [0, 0, -0.03], COLORS["lever"])
-    pts = [a + [0, 0, -0.15], b + [0, 0, 0.4], mid + [0, 0, 0.25], [-0.1, -0.1, 0]]
+    pts = [*_ends(a, F, 0.9), *_ends(b, F, 0.9), mid + [0, 0, 0.25]]
     return cmds + _reference(pts, s), _camera(pts), r
 
 
