@@ -150,7 +150,7 @@ def fig5():
     return cmds + _reference(pts, s), _camera(pts), r
 
 
-def joint_map(model, q=None, axis_length: float = 0.13, opacity: float = 0.45):
+def joint_map(model, q=None, axis_length: float = 0.18, opacity: float = 0.45):
     """The biped ``model`` (:func:`screwzmp.models.load_biped`) in posture ``q`` (default upright),
     translucent, with every joint q1..qn as an arrow along its world axis from its position,
     labelled with its seed number; powered joints dark blue, the unpowered ones pink. Joints at
@@ -161,15 +161,18 @@ def joint_map(model, q=None, axis_length: float = 0.13, opacity: float = 0.45):
     cmds = biped("biped", model, q, opacity=opacity)
     pos = model.joint_positions(q)
     ax = model.joint_axes(q)
+    view = np.array([1.0, -0.9, 0.35])
     for k in range(model.n):
         col = COLORS["lever"] if model.powered[k] else COLORS["izmp"]
-        # the axis is undirected: draw it pointing away from the sagittal plane or forward/up,
-        # so labels do not hide inside the body
+        # a joint axis is undirected: draw it towards the camera, so no label hides in the body
         d = ax[k] / np.linalg.norm(ax[k])
-        if d @ np.array([0.3, 0.2, 0.1]) < 0:
+        if d @ view < 0:
             d = -d
         cmds += arrow_glyph(f"joints/{k + 1}", pos[k], axis_length * d, width=0.01, color=col)
         cmds += label(f"labels/{k + 1}", str(k + 1), pos[k] + 1.25 * axis_length * d, col)
-    lo, hi = pos.min(axis=0) - 0.15, pos.max(axis=0) + 0.15
-    cam = viewer_style(grid=False) + camera_frame(np.array([lo, hi]), direction=(1.0, -0.9, 0.35), margin=1.0)
+    from screwzmp.scenes.biped import biped_points
+
+    body = np.vstack([biped_points(model, q), pos])
+    body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])  # the head
+    cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
     return cmds, cam
