@@ -48,3 +48,14 @@ def test_a_menu_of_figures_and_a_bad_name():
     assert "DEC3" in out.message
     with pytest.raises(InvalidInputError):
         W.controls({"figure": "fig99"})
+
+
+def test_fig27_3_the_three_cases_from_the_library():
+    out = W.update(W.validate({}, {"figure": "000-fig27.3"}), {"figure": "000-fig27.3"})
+    n = {x.id: x.value for x in out.numbers}
+    # (a) 60 N at 1.40 m: x = F h / (m g); (b) beyond the toes at 0.18 m, CoP on the edge
+    assert n["zmp_a"][0] == pytest.approx(60 * 1.40 / (70.53 * 9.81), abs=1e-3)
+    assert n["izmp_b"][0] > 0.18 and n["cop_b"][0] == pytest.approx(0.18)
+    assert n["moment_b"] == pytest.approx(70.53 * 9.81 * (n["izmp_b"][0] - 0.18), rel=1e-3)
+    paths = {_path(c) for c in out.scene}
+    assert "/meshcat/panel1/izmp/sphere" in paths and "/meshcat/panel0/zmp/sphere" in paths

@@ -7,7 +7,8 @@ params: ``figure`` (required), one of :data:`FIGURES`:
   a pure moment), ``"001-fig4a"`` (DEC1), ``"001-fig4b"`` (DEC2), ``"001-fig5"`` (DEC3),
   ``"001-fig6"`` (the ZMP construction on a tilted ground) — :mod:`screwzmp.scenes.figures`,
   :mod:`screwzmp.scenes.seed_figures`;
-* seed 000: ``"000-fig27.13"`` (the 14-link biped of Table 27.1 with its joints numbered, Figs.
+* seed 000: ``"000-fig27.3"`` (Figs. 27.2-27.3: ZMP and CoP in the three cases, on the 14-link
+  biped pushed at the chest), ``"000-fig27.13"`` (the 14-link biped of Table 27.1 with its joints numbered, Figs.
   27.13-27.14), ``"000-fig27.22"`` (the 20-link biped of Table 27.2, Fig. 27.22).
 
 or ``figures`` (a list of them): then a menu picks one. One more control: whether to show
@@ -25,7 +26,7 @@ from screwzmp.errors import InvalidInputError
 TITLE = "A figure of the seeds, redrawn"
 
 FIGURES = ("001-fig1a", "001-fig2", "001-fig3a", "001-fig3b", "001-fig4a", "001-fig4b", "001-fig5", "001-fig6",
-           "000-fig27.13", "000-fig27.22")
+           "000-fig27.3", "000-fig27.13", "000-fig27.22")
 
 _TITLES = {
     "001-fig1a": "Seed 001, Fig. 1a: a screw",
@@ -36,6 +37,7 @@ _TITLES = {
     "001-fig4b": "Seed 001, Fig. 4b: DEC2, a moment into two moments",
     "001-fig5": "Seed 001, Fig. 5: DEC3, a force into a force and a moment",
     "001-fig6": "Seed 001, Fig. 6: the ZMP constructed from the ground wrench",
+    "000-fig27.3": "Seed 000, Figs. 27.2-27.3: ZMP and CoP — balanced, unbalanced (IZMP), on a pinpoint",
     "000-fig27.13": "Seed 000, Figs. 27.13-27.14: the 14-link biped and its joints",
     "000-fig27.22": "Seed 000, Fig. 27.22: the 20-link biped and its joints",
 }
@@ -107,6 +109,23 @@ def update(values: dict, params: dict) -> Output:
                   LegendItem(css(COLORS["axis"]), "the axes"),
                   LegendItem(css(COLORS["scale"]), "reference lengths: m, N, N·m")]
         msg = f"{_TITLES[name]} — {r.why}"
+    elif name == "000-fig27.3":
+        from screwzmp.models import load_biped
+        from screwzmp.scenes.seed_figures import fig27_3
+
+        scene, cam, res = fig27_3(load_biped("vukobratovic14"))
+        (ra, _, aa), (rb, _, ab), (rc, _, ac) = res
+        numbers = [Number("zmp_a", "a) ZMP = CoP (world)", ra.zmp, "m", 3),
+                   Number("izmp_b", "b) IZMP (world)", rb.zmp, "m", 3),
+                   Number("cop_b", "b) CoP, on the front edge", ab.cop, "m", 3),
+                   Number("moment_b", "b) unbalanced moment $R_z d$", ab.unbalanced_moment, "N·m", 1),
+                   Number("zmp_c", "c) ZMP = CoP on the pinpoint", rc.zmp, "m", 3)]
+        legend = [LegendItem(css(COLORS["support"]), "support polygon"),
+                  LegendItem(css(COLORS["zmp"]), "ZMP (inside)"),
+                  LegendItem(css(COLORS["izmp"]), "imaginary ZMP and its distance $d$ from the edge"),
+                  LegendItem(css(COLORS["cop"]), "centre of pressure"),
+                  LegendItem(css(COLORS["force"]), "the ground reaction, at the CoP"),
+                  LegendItem("#9467bd", "the push at the chest")]
     else:
         from screwzmp.models import load_biped
         from screwzmp.scenes.seed_figures import joint_map

@@ -176,3 +176,73 @@ def joint_map(model, q=None, axis_length: float = 0.18, opacity: float = 0.45):
     body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])  # the head
     cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
     return cmds, cam
+
+
+def fig27_3(model, push_ok: float = 60.0, push_tip: float = 130.0, height: float = 1.40, gap: float = 1.1):
+    """Seed 000 Fig. 27.3 (with 27.2), the three relative positions of ZMP and CoP, on the 14-link
+    ``model`` standing upright on both feet, side by side ``gap`` m apart along y:
+
+    (a) a forward push of ``push_ok`` N at the chest (``height``): the ZMP inside the polygon, the
+        CoP on it — the balanced case;
+    (b) a push of ``push_tip`` N: the ZMP beyond the toes is imaginary (IZMP, pink), the CoP stays
+        on the polygon's front edge, and ``R_z·d`` is the unbalanced moment (the arrow d from
+        the CoP to the IZMP);
+    (c) no push, on a pinpoint support 2 cm wide under the centre of mass (balletic locomotion):
+        small, and balanced — ZMP and CoP coincide.
+
+    Every point is the library's (:meth:`Biped.zmp` with the support analysis of
+    :func:`screwzmp.models.support.assess`). Returns ``(scene, camera, results)`` with the three
+    :class:`~screwzmp.models.multibody_zmp.ZmpResult`."""
+    from screwzmp.models import push
+    from screwzmp.models.support import SupportPolygon, assess
+    from screwzmp.scenes.biped import biped
+    from screwzmp.scenes.ground import cop_marker, ground_plane, izmp_marker, support_polygon, zmp_marker
+    from screwzmp.scenes.primitives import place, frame_matrix
+
+    q = np.zeros(model.n)
+    com = model.com(q)
+    pushes = [push("link10", [push_ok, 0, 0], [0, com[1], height]),
+              push("link10", [push_tip, 0, 0], [0, com[1], height]), None]
+    cmds, results = [], []
+    scale = Scale(newton=0.001, newton_metre=0.004, width=0.014)
+    titles = ["a) balanced: ZMP = CoP", "b) unbalanced: the IZMP, d outside", "c) a pinpoint support: ZMP = CoP"]
+    for k, ext in enumerate(pushes):
+        panel = f"panel{k}"
+        cmds.append(place(panel, frame_matrix([k * gap, 0.0, 0.0])))
+        if ext is None:
+            r0 = model.zmp(q)
+            z = r0.zmp
+            sq = np.array([[-0.01, -0.01], [0.01, -0.01], [0.01, 0.01], [-0.01, 0.01]]) + z[:2]
+            poly = SupportPolygon.from_points(sq)
+            a = assess(poly, z, r0.ground_wrench.force)
+            res = (r0, poly, a)
+        else:
+            r0 = model.zmp(q, external=[ext], support="double")
+            res = (r0, r0.support, r0.assessment)
+        results.append(res)
+        r, poly, a = res
+        z = np.asarray(r.zmp, float)
+        f = np.asarray(r.ground_wrench.force, float)
+        cmds += biped(f"{panel}/biped", model, q, opacity=0.35)
+        cmds += ground_plane(f"{panel}/ground", None, size=0.8, center=(0.1, com[1], 0.0), grid=0.1, opacity=0.25)
+        cmds += support_polygon(f"{panel}/support", poly.vertices)
+        cop = np.asarray(a.cop, float)
+        cmds += cop_marker(f"{panel}/cop", cop, radius=0.025)
+        if a.inside:
+            cmds += zmp_marker(f"{panel}/zmp", z, radius=0.014)
+        else:
+            cmds += izmp_marker(f"{panel}/izmp", z, radius=0.014)
+            cmds += arrow_glyph(f"{panel}/d", cop + [0, 0, 0.01], z - cop, width=0.008, color=COLORS["izmp"])
+            cmds += label(f"{panel}/labels/d", f"d = {a.distance_outside:.3f} m, R_z·d = {a.unbalanced_moment:.0f} N·m",
+                          z + [0.0, 0, -0.12], COLORS["izmp"])
+        # the ground's force where it can act: at the CoP
+        cmds += pure_force_glyph(f"{panel}/R", f, cop, scale)
+        if ext is not None:
+            pf = np.asarray(ext.wrench.force, float)
+            pp = np.array([0.0, com[1], height])
+            cmds += arrow_glyph(f"{panel}/push", pp - scale.newton * 2 * pf, scale.newton * 2 * pf, width=0.012,
+                                color=0x9467BD)
+        cmds += label(f"{panel}/labels/title", titles[k], [-0.25, com[1], 1.95 - 0.12 * (k % 2)], COLORS["axis"])
+    pts = np.array([[-0.35, com[1], -0.1], [2 * gap + 0.45, com[1], 2.0]])
+    cam = viewer_style(grid=False) + camera_frame(pts, direction=(0.15, -1.0, 0.25), margin=1.0)
+    return cmds, cam, results
