@@ -52,10 +52,14 @@ import pinocchio as pin
 
 from screwzmp.errors import InvalidInputError, SolverError
 from screwzmp.progress import ProgressCallback, report
-from screwzmp.synthesis.synergy import Synergy, prescribed_synergy
-from screwzmp.synthesis.zmp_laws import ZmpLaw, zmp_law
+from screwzmp.synthesis.gait_zmp import GaitZmp
+from screwzmp.synthesis.pelvis_synergy import pelvis_synergy
+from screwzmp.synthesis.synergy import prescribed_synergy
+from screwzmp.synthesis.zmp_laws import zmp_law
 
-__all__ = ["SynthesisResult", "TrunkModel", "synthesize", "REPEAT_SIGNS", "ZMP_TOLERANCE"]
+__all__ = ["SynthesisResult", "TrunkModel", "ShootingGrid", "synthesize", "make_synergy", "shooting_grid",
+           "integrate", "newton_step", "solve_periodic", "multibody_check", "REPEAT_SIGNS",
+           "ZMP_TOLERANCE"]
 
 #: Repeatability signs of (q9, q10, q̇9, q̇10) after a half-step (eq. 27.19, mirror y → −y).
 REPEAT_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
@@ -91,7 +95,8 @@ def _cross(a, b):
 
 @dataclass
 class TrunkModel:
-    """The upper body U (links 9-14, arms fixed) on the pelvis, and the prescribed lower body.
+    """The upper body U (14-link: links 9-14; 20-link: 15-20; arms fixed) on the pelvis, and the
+    prescribed lower body.
 
     Built from a biped and a fixed arm posture. ``prescribed(q, v, a)`` evaluates, for (N, n)
     states of the whole model (trunk angles ignored), the pelvis kinematics and the lower-body
@@ -107,12 +112,15 @@ class TrunkModel:
     def __post_init__(self) -> None:
         b = self.biped
         m = b.model
-        self.j5 = int(b._jid[b.index("stance_hip")])
-        self.j9 = int(b._jid[b.index("trunk_sagittal")])
+        self.i_trunk = b.index("trunk_sagittal")  # 8 (14-link: q9) or 14 (20-link: q15)
+        self.i_arms = slice(self.i_trunk + 2, b.n)
+        self.j9 = int(b._jid[self.i_trunk])
         self.j10 = int(b._jid[b.index("trunk_frontal")])
+        self.j5 = int(m.parents[self.j9])  # the pelvis' joint (14-link q5, 20-link q8)
         self.j1 = int(b._jid[0])
-        if m.parents[self.j9] != self.j5 or m.parents[self.j10] != self.j9:
-            raise InvalidInputError("the trunk must hang on the pelvis by q9 then q10", model=b.name)
+        if m.parents[self.j10] != self.j9 or b.index("trunk_frontal") != self.i_trunk + 1:
+            raise InvalidInputError("the trunk must hang on the pelvis by its sagittal then its "
+                                    "frontal joint", model=b.name)
         M9, M10 = m.jointPlacements[self.j9], m.jointPlacements[self.j10]
         self.R_p9, self.t_p9 = M9.rotation.copy(), M9.translation.copy()
         self.R_910, self.t_910 = M10.rotation.copy(), M10.translation.copy()
@@ -120,7 +128,7 @@ class TrunkModel:
         self.a10 = np.asarray(b.table.link(b.index("trunk_frontal") + 1).axis, float)
         # composite inertia of the subtree of q9 (U) in joint-10's frame, arms at their posture
         q = np.zeros(b.n)
-        q[10:] = self.arms
+        q[self.i_arms] = self.arms
         d = m.createData()
         pin.forwardKinematics(m, d, b.to_pin(q))
         sub = [j for j in range(1, m.njoints) if self._in_subtree(m, j, self.j9)]
@@ -226,17 +234,24 @@ class TrunkModel:
 
 @dataclass(frozen=True)
 class SynthesisResult:
-    """A synthesised half-step (seed joint order, SI units, radians).
+    """A synthesised half-step or half-cycle (seed joint order, SI units, radians).
 
-    ``t`` (N,) [s]; ``q``, ``v``, ``a`` (N, n); ``zmp_reference`` (N, 3) the prescribed ZMP;
-    ``zmp`` (N, 3) the ZMP recomputed from the full multibody dynamics; ``zmp_error`` (N,) their
-    distance [m]; ``torques`` (N, n) P = H q̈ + h (27.27; P1, P2 at the unpowered foot edge are
-    the moments the sole's pressure supplies); ``powered`` (n,) bool; ``ground_force``,
-    ``ground_moment`` (N, 3) (moment about O); ``vertical_reaction`` (N,) [N];
-    ``friction_demand`` (N,) |horizontal force| / vertical force (the least friction
-    coefficient the motion needs); ``repeatability`` (4,) residuals of eq. 27.19 (q9, q10, q̇9,
-    q̇10); ``law`` (:class:`ZmpLaw`), ``synergy`` (:class:`Synergy`); ``iterations`` (Newton);
-    ``method`` "semi-inverse".
+    ``t`` (N,) [s]; ``q``, ``v``, ``a`` (N, n); ``phase`` (N,) "single" | "double";
+    ``zmp_reference`` (N, 3) the prescribed ZMP; ``zmp`` (N, 3) the ZMP recomputed from the full
+    multibody dynamics; ``zmp_error`` (N,) their distance [m]; ``torques`` (N, n) P = H q̈ + h
+    (27.27; P1, P2 at the unpowered foot edge are the moments the sole's pressure supplies);
+    ``powered`` (n,) bool; ``ground_force``, ``ground_moment`` (N, 3) (moment about O);
+    ``vertical_reaction`` (N,) [N]; ``friction_demand`` (N,) |horizontal force| / vertical force
+    (the least friction coefficient the motion needs); ``vertical_moment`` (N,) M_V [N m], the
+    moment about the vertical axis through the ZMP that friction must supply (eqs. 27.13,
+    27.15: assumed available, not imposed); ``torsion_demand`` (N,) the least friction
+    coefficient that moment needs from a uniformly loaded sole about the ZMP,
+    |M_V| / (R_z ρ̄), ρ̄ the sole's mean distance from the ZMP (single support only; NaN in
+    double support); ``feet`` (dict, double support: each foot's vertical and friction force by
+    eqs. 27.20-27.26, NaN elsewhere); ``repeatability`` (4,) residuals of eq. 27.19 (trunk
+    sagittal, frontal and their rates); ``trunk`` (2,) the seed numbers of the compensating
+    joints; ``law`` (:class:`~screwzmp.synthesis.gait_zmp.GaitZmp`), ``synergy``;
+    ``iterations`` (Newton); ``method`` "semi-inverse"; ``model`` the biped's name.
     """
 
     t: np.ndarray
@@ -253,40 +268,71 @@ class SynthesisResult:
     vertical_reaction: np.ndarray
     friction_demand: np.ndarray
     repeatability: np.ndarray
-    law: ZmpLaw
-    synergy: Synergy
+    law: Any
+    synergy: Any
     iterations: int
+    phase: np.ndarray = None
+    vertical_moment: np.ndarray = None
+    torsion_demand: np.ndarray = None
+    feet: dict = None
+    trunk: tuple = (9, 10)
+    model: str = "vukobratovic14"
     method: str = "semi-inverse"
 
     def to_dict(self) -> dict:
         """Plain data for the REST answer (lists, seed order, radians)."""
         return {
-            "method": self.method,
-            "t": self.t, "q": self.q, "v": self.v, "a": self.a,
+            "method": self.method, "model": self.model,
+            "t": self.t, "q": self.q, "v": self.v, "a": self.a, "phase": self.phase,
             "joint_names": [f"q{k + 1}" for k in range(self.q.shape[1])],
+            "trunk_joints": [f"q{k}" for k in self.trunk],
             "zmp_reference": self.zmp_reference, "zmp": self.zmp, "zmp_error": self.zmp_error,
             "zmp_error_max": float(np.max(self.zmp_error)),
             "torques": self.torques, "powered": self.powered,
             "ground_force": self.ground_force, "ground_moment": self.ground_moment,
             "vertical_reaction": self.vertical_reaction, "friction_demand": self.friction_demand,
+            "vertical_moment": self.vertical_moment, "torsion_demand": self.torsion_demand,
+            "feet": self.feet,
             "repeatability": self.repeatability,
             "repeatability_max": float(np.max(np.abs(self.repeatability))),
-            "law": self.law.as_dict(),
-            "synergy": {"step_length": self.synergy.step_length,
-                        "half_step_duration": self.synergy.half_step,
-                        "swing_foot": self.synergy.swing_foot,
-                        "thigh_scale": self.synergy.thigh_scale,
-                        "corrections": self.synergy.corrections,
-                        "clearance": self.synergy.clearance},
+            "law": self.law.single.as_dict(), "zmp_law_per_phase": self.law.as_dict(),
+            "synergy": self.synergy.describe(),
             "iterations": self.iterations,
         }
 
 
-def _grid(T2: float, samples: np.ndarray, breaks: np.ndarray):
-    """Shooting pieces and their RK4 grids: every sample, every law jump is a grid node."""
+@dataclass
+class ShootingGrid:
+    """Multiple-shooting pieces and their RK4 grids over ``[0, T]``.
+
+    ``cuts`` (K+1,) piece boundaries [s] (the law's jumps, the phase boundary and pieces of at
+    most 0.15 s); ``tg`` (K, J+1) RK4 nodes per piece, padded with zero-length steps (identity
+    steps of RK4); ``h`` (K, J) step sizes; ``tm`` (K, J) midpoints; ``pieces`` the unpadded node
+    arrays. Every output sample and every cut is a node."""
+
+    cuts: np.ndarray
+    pieces: list
+    tg: np.ndarray
+    h: np.ndarray
+    tm: np.ndarray
+
+    @property
+    def K(self) -> int:
+        return self.tg.shape[0]
+
+    @property
+    def J(self) -> int:
+        return self.tg.shape[1] - 1
+
+
+def shooting_grid(T: float, samples: np.ndarray, breaks) -> ShootingGrid:
+    """Cut ``[0, T]`` at ``breaks`` and into pieces of at most ``_MAX_PIECE``; RK4 nodes at every
+    sample, steps of at most ``_MAX_STEP``."""
     cuts = [0.0]
-    for b in list(breaks) + [T2]:
+    for b in list(breaks) + [T]:
         lo = cuts[-1]
+        if b <= lo + 1e-12:
+            continue
         n = int(np.ceil((b - lo) / _MAX_PIECE - 1e-9))
         cuts.extend(lo + (b - lo) * np.arange(1, n + 1) / n)
     cuts = np.array(cuts)
@@ -301,177 +347,168 @@ def _grid(T2: float, samples: np.ndarray, breaks: np.ndarray):
             m = max(1, int(np.ceil((x1 - x0) / _MAX_STEP - 1e-9)))
             fine.extend(x0 + (x1 - x0) * np.arange(1, m + 1) / m)
         pieces.append(np.array(fine))
-    return cuts, pieces
-
-
-def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: float = 0.75,
-               rate: float = 100.0, swing_foot: str = "human", arms=None, nominal=(0.0, 0.0),
-               tol: float = 1e-10, max_iterations: int = 30,
-               progress: ProgressCallback | None = None) -> SynthesisResult:
-    """Synthesise one single-support half-step by the semi-inverse method (seed 000, 27.2.1).
-
-    ``biped``: the 14-link model (default ``load_biped("vukobratovic14")``); ``law``: "I" … "V"
-    (Fig. 27.16), a dict ``{"times", "dx", "dy"}`` or a :class:`ZmpLaw`; ``step_length`` S [m];
-    ``half_step`` T/2 [s] (seed: T = 1.5 s, so 0.75 s); ``rate`` output samples per second;
-    ``swing_foot`` "human" | "flat"; ``arms`` (4,) fixed angles of q11-q14 (default 0, hanging,
-    mirror-symmetric: q11 = q13, q12 = q14 required); ``nominal`` (x, y) of the nominal ZMP [m].
-
-    Raises InvalidInputError (bad parameters, a ZMP off the sole), InfeasibleError (swing foot
-    hits the ground), SolverError (no periodic solution), Cancelled (through ``progress``).
-    """
-    if biped is None:
-        from screwzmp.models import load_biped
-
-        biped = load_biped("vukobratovic14")
-    if not np.isfinite(rate) or not 10.0 <= rate <= 1000.0:
-        raise InvalidInputError("rate must be between 10 and 1000 samples per second", rate=rate)
-    arms = np.zeros(4) if arms is None else np.asarray(arms, dtype=float)
-    if arms.shape != (4,) or not np.all(np.isfinite(arms)):
-        raise InvalidInputError("arms are the four fixed angles q11-q14 (rad)", arms=np.asarray(arms).tolist())
-    if abs(arms[0] - arms[2]) > 1e-12 or abs(arms[1] - arms[3]) > 1e-12:
-        raise InvalidInputError("the fixed arm posture must be mirror-symmetric (q11 = q13, q12 = q14) "
-                                "for the gait to repeat after the legs swap", arms=arms.tolist())
-    # (a half-step outside its own range is refused by prescribed_synergy with that reason)
-    if np.isfinite(half_step) and 0.3 <= half_step <= 3.0 and half_step * rate > MAX_SAMPLES:
-        raise InvalidInputError(f"at most {MAX_SAMPLES} samples per half-step: lower the rate",
-                                rate=rate, half_step=half_step)
-    report(progress, 0.0, "prescribing the leg synergy")
-    syn = prescribed_synergy(biped, step_length, half_step, swing_foot)
-    T2 = syn.half_step
-    lw = zmp_law(law, T2, nominal)
-    if abs(lw.duration - T2) > 1e-12:
-        raise InvalidInputError("the ZMP law is for another half-step duration",
-                                law_duration=lw.duration, half_step=T2)
-    lw.check_inside(biped.sole)
-    trunk = TrunkModel(biped, arms)
-
-    nS = int(np.floor(T2 * rate + 1e-9))
-    samples = np.arange(nS + 1) / rate
-    if samples[-1] < T2 - 1e-12:
-        samples = np.append(samples, T2)
-    cuts, pieces = _grid(T2, samples, lw.breakpoints)
     K = len(pieces)
     J = max(len(p) for p in pieces) - 1
-    # padded grids (zero-length steps at the end are identity steps of RK4)
     tg = np.empty((K, J + 1))
     for k, p in enumerate(pieces):
         tg[k, : len(p)] = p
         tg[k, len(p):] = p[-1]
-    h = np.diff(tg, axis=1)  # (K, J)
-    tm = tg[:, :-1] + 0.5 * h
+    h = np.diff(tg, axis=1)
+    return ShootingGrid(cuts=cuts, pieces=pieces, tg=tg, h=h, tm=tg[:, :-1] + 0.5 * h)
 
-    report(progress, 0.05, "dynamics of the prescribed legs")
-    # prescribed quantities at every node and midpoint (ZMP right-continuous: a stage at the
-    # start of a piece uses the piece's own law value; midpoints lie inside a piece)
-    all_t = np.concatenate([tg.ravel(), tm.ravel()])
+
+def _zmp_on_grid(law, grid: ShootingGrid):
+    """The ZMP at every RK4 node and midpoint (K, J+1, 3), (K, J, 3). In single support the law
+    is constant on each piece (its value inside the piece: right-continuous at the jumps, and a
+    stage at the start of a piece uses the piece's own value); in double support it moves."""
+    K, J = grid.K, grid.J
+    mid = 0.5 * (grid.cuts[:-1] + grid.cuts[1:])
+    const = law(mid)  # (K, 3)
+    zn = np.repeat(const[:, None, :], J + 1, axis=1)
+    zm = np.repeat(const[:, None, :], J, axis=1)
+    dbl = mid > law.single_support + 1e-12
+    if np.any(dbl):
+        zn[dbl] = law(grid.tg[dbl].ravel()).reshape(-1, J + 1, 3)
+        zm[dbl] = law(grid.tm[dbl].ravel()).reshape(-1, J, 3)
+    return zn, zm
+
+
+def _prescribed_on_grid(trunk: TrunkModel, syn, grid: ShootingGrid):
+    """The prescribed part (pelvis kinematics, lower-body wrench) at every node and midpoint,
+    each value a (K, J+1, ...) or (K, J, ...) array (computed once per distinct time)."""
+    b = trunk.biped
+    all_t = np.concatenate([grid.tg.ravel(), grid.tm.ravel()])
     uniq, inv = np.unique(np.round(all_t, 12), return_inverse=True)
-    qp, vp, ap = syn.full(uniq, biped.n)
-    qp[:, 10:] = arms
+    qp, vp, ap = syn.full(uniq, b.n)
+    qp[:, trunk.i_arms] = trunk.arms
     pre_u = trunk.prescribed(qp, vp, ap)
-    node_idx = inv[: tg.size].reshape(tg.shape)
-    mid_idx = inv[tg.size:].reshape(tm.shape)
-    zmp_u = lw(uniq)
-    # the law value of piece k applies on [cut_k, cut_{k+1}]: evaluate it inside the piece
-    piece_mid = 0.5 * (cuts[:-1] + cuts[1:])
-    zmp_piece = lw(piece_mid)  # (K, 3)
+    node_idx = inv[: grid.tg.size].reshape(grid.tg.shape)
+    mid_idx = inv[grid.tg.size:].reshape(grid.tm.shape)
+    return ({k: v[node_idx] for k, v in pre_u.items()}, {k: v[mid_idx] for k, v in pre_u.items()})
 
-    def pre_at(idx):
-        return {k: v[idx] for k, v in pre_u.items()}
 
-    pre_nodes = pre_at(node_idx)  # each (K, J+1, ...)
-    pre_mids = pre_at(mid_idx)
+def integrate(trunk: TrunkModel, grid: ShootingGrid, pre, zmp, X0: np.ndarray, keep: bool = False):
+    """Classical RK4 of the trunk ODE (27.18) over every piece at once.
 
-    def rhs(x, pre, zmp):
-        acc = trunk.accelerations(pre, x, zmp)
-        return np.concatenate([x[..., 2:], acc], axis=-1)
+    ``pre`` = (nodes, mids) from :func:`_prescribed_on_grid`, ``zmp`` = (nodes, mids) from
+    :func:`_zmp_on_grid`, ``X0`` (K, B, 4) start states (B a batch: the Newton perturbations).
+    Returns the end states (K, B, 4), and with ``keep`` also the path (K, J+1, B, 4)."""
+    pre_n, pre_m = pre
+    zn, zm = zmp
 
-    def take(pre, j):
-        return {k: v[:, j][:, None] for k, v in pre.items()}  # (K, 1, ...) broadcast over batch
+    def rhs(x, p, z):
+        return np.concatenate([x[..., 2:], trunk.accelerations(p, x, z)], axis=-1)
 
-    def integrate(X0, keep=False):
-        """RK4 over every piece at once. X0 (K, B, 4) → end states (K, B, 4) (and the path)."""
-        x = X0
-        zp = zmp_piece[:, None, :]
-        path = [x] if keep else None
-        for j in range(J):
-            hj = h[:, j][:, None, None]
-            p0, pm, p1 = take(pre_nodes, j), take(pre_mids, j), take(pre_nodes, j + 1)
-            k1 = rhs(x, p0, zp)
-            k2 = rhs(x + 0.5 * hj * k1, pm, zp)
-            k3 = rhs(x + 0.5 * hj * k2, pm, zp)
-            k4 = rhs(x + hj * k3, p1, zp)
-            x = x + hj / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-            if not np.all(np.isfinite(x)) or np.any(np.abs(x[..., :2]) > _MAX_TRUNK):
-                raise SolverError("no periodic solution found: holding the ZMP on this law would "
-                                  "make the trunk lean by more than 80°", time=float(tg[0, j]))
-            if keep:
-                path.append(x)
-        return (x, np.stack(path, axis=1)) if keep else x
+    def take(d, j):
+        return {k: v[:, j][:, None] for k, v in d.items()}  # (K, 1, ...) broadcast over batch
 
-    eps = 1e-6
-    X = np.zeros((K, 4))
+    x = X0
+    path = [x] if keep else None
+    for j in range(grid.J):
+        hj = grid.h[:, j][:, None, None]
+        p0, pm, p1 = take(pre_n, j), take(pre_m, j), take(pre_n, j + 1)
+        z0, z_m, z1 = zn[:, j][:, None], zm[:, j][:, None], zn[:, j + 1][:, None]
+        k1 = rhs(x, p0, z0)
+        k2 = rhs(x + 0.5 * hj * k1, pm, z_m)
+        k3 = rhs(x + 0.5 * hj * k2, pm, z_m)
+        k4 = rhs(x + hj * k3, p1, z1)
+        x = x + hj / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        if not np.all(np.isfinite(x)) or np.any(np.abs(x[..., :2]) > _MAX_TRUNK):
+            raise SolverError("no periodic solution found: holding the ZMP on this law would "
+                              "make the trunk lean by more than 80°", time=float(grid.tg[0, j]))
+        if keep:
+            path.append(x)
+    return (x, np.stack(path, axis=1)) if keep else x
+
+
+def newton_step(trunk, grid, pre, zmp, X: np.ndarray, eps: float = 1e-6):
+    """One Newton step on the matching and repeatability conditions (27.19) of the multiple
+    shooting: residual ``r`` (K, 4) (piece k's end minus piece k+1's start; the last piece's
+    end, mirrored by :data:`REPEAT_SIGNS`, minus the first start) and the update ``dX`` (K, 4),
+    from finite-difference sensitivities of every piece (one batch of 5 integrations)."""
+    K = grid.K
+    batch = np.repeat(X[:, None, :], 5, axis=1)
+    for i in range(4):
+        batch[:, i + 1, i] += eps
+    end = integrate(trunk, grid, pre, zmp, batch)
+    phi = end[:, 0, :]
+    Jk = (end[:, 1:, :] - phi[:, None, :]).transpose(0, 2, 1) / eps  # (K, 4, 4) dΦ/dx
     D = np.diag(REPEAT_SIGNS)
-    it = 0
+    r = np.empty((K, 4))
+    r[:-1] = phi[:-1] - X[1:]
+    r[-1] = D @ phi[-1] - X[0]
+    Jac = np.zeros((4 * K, 4 * K))
+    for k in range(K - 1):
+        Jac[4 * k:4 * k + 4, 4 * k:4 * k + 4] = Jk[k]
+        Jac[4 * k:4 * k + 4, 4 * (k + 1):4 * (k + 1) + 4] = -np.eye(4)
+    Jac[-4:, -4:] = D @ Jk[-1]
+    Jac[-4:, :4] -= np.eye(4)
+    try:
+        dX = np.linalg.solve(Jac, -r.ravel()).reshape(K, 4)
+    except np.linalg.LinAlgError:
+        raise SolverError("no periodic solution: the repeatability conditions (27.19) are "
+                          "singular for this law", residual=float(np.max(np.abs(r)))) from None
+    return r, dX
+
+
+def solve_periodic(trunk, grid, pre, zmp, tol: float, max_iterations: int, progress=None):
+    """Newton's method from the upright trunk (all pieces start at 0) until the matching and
+    repeatability residual is below ``tol``. Returns (piece start states (K, 4), iterations)."""
+    X = np.zeros((grid.K, 4))
     prev = np.inf
     for it in range(1, max_iterations + 1):
-        batch = np.repeat(X[:, None, :], 5, axis=1)
-        for i in range(4):
-            batch[:, i + 1, i] += eps
-        try:
-            end = integrate(batch)
-        except SolverError:
-            raise
-        phi = end[:, 0, :]  # (K, 4)
-        Jk = (end[:, 1:, :] - phi[:, None, :]).transpose(0, 2, 1) / eps  # (K, 4, 4) dΦ/dx
-        r = np.empty((K, 4))
-        r[:-1] = phi[:-1] - X[1:]
-        r[-1] = D @ phi[-1] - X[0]
+        r, dX = newton_step(trunk, grid, pre, zmp, X)
         norm = float(np.max(np.abs(r)))
         report(progress, 0.1 + 0.7 * min(1.0, it / 6.0), f"Newton iteration {it}: residual {norm:.1e}")
         if norm < tol:
-            break
+            return X, it
         if it > 8 and norm > 0.5 * prev:
             raise SolverError("no periodic solution: Newton's method on the repeatability "
                               "conditions (27.19) does not converge", residual=norm, iterations=it)
         prev = norm
-        Jac = np.zeros((4 * K, 4 * K))
-        for k in range(K - 1):
-            Jac[4 * k:4 * k + 4, 4 * k:4 * k + 4] = Jk[k]
-            Jac[4 * k:4 * k + 4, 4 * (k + 1):4 * (k + 1) + 4] = -np.eye(4)
-        Jac[-4:, -4:] = D @ Jk[-1]
-        Jac[-4:, :4] -= np.eye(4)
-        try:
-            dX = np.linalg.solve(Jac, -r.ravel())
-        except np.linalg.LinAlgError:
-            raise SolverError("no periodic solution: the repeatability conditions (27.19) are "
-                              "singular for this law", residual=norm) from None
-        X = X + dX.reshape(K, 4)
-    else:
-        raise SolverError("no periodic solution: Newton's method did not reach the repeatability "
-                          "conditions (27.19)", residual=norm, iterations=max_iterations)
+        X = X + dX
+    raise SolverError("no periodic solution: Newton's method did not reach the repeatability "
+                      "conditions (27.19)", residual=norm, iterations=max_iterations)
 
-    report(progress, 0.85, "driving torques and the multibody ZMP check")
-    _, path = integrate(X[:, None, :], keep=True)  # (K, J+1, 1, 4)
-    path = path[:, :, 0, :]
-    # states at the samples
+
+def _states_at_samples(grid: ShootingGrid, path: np.ndarray, samples: np.ndarray) -> np.ndarray:
+    """Trunk states (N, 4) at the samples, read off the integrated path (K, J+1, 4)."""
     xs = np.empty((len(samples), 4))
     taken = np.zeros(len(samples), bool)
-    for k, p in enumerate(pieces):
+    for k, p in enumerate(grid.pieces):
         for j, tj in enumerate(p):
             m = np.abs(samples - tj) < 1e-9
             if np.any(m):
-                idx = np.flatnonzero(m)
                 # a sample on a cut belongs to the later piece (right-continuous law)
-                xs[idx] = path[k, j]
-                taken[idx] = True
+                xs[m] = path[k, j]
+                taken[m] = True
     if not taken.all():  # pragma: no cover - every sample is a grid node
         raise SolverError("internal: a sample is not on the integration grid")
+    return xs
+
+
+def _mean_distance(sole: dict, p: np.ndarray, n: int = 24) -> np.ndarray:
+    """Mean distance [m] of the stance sole's points (uniform grid) from the points p (N, 2)."""
+    xs = np.linspace(-sole["heel"], sole["toe"], 2 * n + 1)[1::2]
+    ys = np.linspace(-0.5 * sole["width"], 0.5 * sole["width"], n + 1)[1::2]
+    G = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    return np.mean(np.linalg.norm(G[None, :, :] - p[:, None, :], axis=-1), axis=1)
+
+
+def multibody_check(biped, trunk: TrunkModel, syn, law, samples: np.ndarray, xs: np.ndarray,
+                    arms: np.ndarray) -> dict:
+    """The synthesised motion at the samples, checked with the full multibody dynamics: the
+    ZMP of ``biped.zmp_many`` (RNEA over all links) must follow the law within
+    :data:`ZMP_TOLERANCE` and the ground must push; then the torques (27.27), the friction
+    demand, M_V about the vertical through the ZMP (27.13/27.15) and, in double support, the
+    feet's shares (27.20-27.26). Returns the fields of :class:`SynthesisResult`."""
     Q, V, A = syn.full(samples, biped.n)
-    Q[:, 10:] = arms
-    zref = lw(samples)
+    Q[:, trunk.i_arms] = arms
+    zref = law(samples)
     pre_s = trunk.prescribed(Q, V, A)
     acc = trunk.accelerations(pre_s, xs, zref)
-    Q[:, 8:10], V[:, 8:10], A[:, 8:10] = xs[:, :2], xs[:, 2:], acc
+    it = trunk.i_trunk
+    Q[:, it:it + 2], V[:, it:it + 2], A[:, it:it + 2] = xs[:, :2], xs[:, 2:], acc
     zb = biped.zmp_many(Q, V, A)
     if np.any(zb.forces[:, 2] <= 0.0):
         k = int(np.argmax(zb.forces[:, 2] <= 0.0))
@@ -488,10 +525,142 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     P = biped.inverse_dynamics(Q, V, A)
     F, M = zb.forces, zb.moments
     fz = F[:, 2]
-    rep = np.concatenate([REPEAT_SIGNS[:2] * xs[-1, :2] - xs[0, :2], REPEAT_SIGNS[2:] * xs[-1, 2:] - xs[0, 2:]])
+    p = zb.zmp
+    MV = M[:, 2] - (p[:, 0] * F[:, 1] - p[:, 1] * F[:, 0])  # (m_O − p × f)_z, eq. 27.15
+    phase = law.phase(samples)
+    single = phase == "single"
+    torsion = np.full(len(samples), np.nan)
+    if np.any(single):
+        torsion[single] = np.abs(MV[single]) / (fz[single] * _mean_distance(biped.sole, p[single, :2]))
+    feet = None
+    if np.any(~single):
+        from screwzmp.synthesis.double_support import Foot, distribute_many
+
+        cx = 0.5 * (biped.sole["toe"] - biped.sole["heel"])
+        fa = Foot((cx, 0.0), 0.0, biped.sole["length"], biped.sole["width"])
+        fb = Foot((law.step_length + cx, law.step_width), 0.0, biped.sole["length"], biped.sole["width"])
+        dbl = np.flatnonzero(~single)
+        dist = distribute_many(p[dbl, :2], F[dbl], fa, fb, mu=1e6)
+        feet = {k: np.full((len(samples),) + np.shape(dist[k])[1:], np.nan) for k in
+                ("R_a", "R_b", "T_a", "T_b", "p_a", "p_b")}
+        for k in feet:
+            feet[k][dbl] = dist[k]
+        feet["rear"] = "a (the stance foot of single support)"
+        feet["front"] = "b (the foot that has just landed)"
+    return {"q": Q, "v": V, "a": A, "zmp_reference": zref, "zmp": zb.zmp, "zmp_error": err,
+            "torques": P, "ground_force": F, "ground_moment": M, "vertical_reaction": fz,
+            "friction_demand": np.linalg.norm(F[:, :2], axis=1) / fz, "vertical_moment": MV,
+            "torsion_demand": torsion, "feet": feet, "phase": phase}
+
+
+def _sample_times(T: float, rate: float) -> np.ndarray:
+    nS = int(np.floor(T * rate + 1e-9))
+    samples = np.arange(nS + 1) / rate
+    if samples[-1] < T - 1e-12:
+        samples = np.append(samples, T)
+    return samples
+
+
+def make_synergy(biped, synergy="pendulum", step_length: float = 0.6, half_step: float = 0.75,
+                 double_support_fraction: float = 0.0, swing_foot: str = "human", **options):
+    """The prescribed synergy of the legs: ``"pendulum"`` (default; the hip keeps moving
+    through the exchange, :func:`~screwzmp.synthesis.pelvis_synergy.pelvis_synergy`, both
+    models, double support allowed) or ``"human-angles"`` (the human joint angles on the flat
+    foot, :func:`~screwzmp.synthesis.synergy.prescribed_synergy`; 14-link, single support; its
+    hip stalls at the exchange). A synergy object is returned as it is."""
+    if not isinstance(synergy, str):
+        return synergy
+    if synergy == "pendulum":
+        return pelvis_synergy(biped, step_length, half_step, double_support_fraction, **options)
+    if synergy == "human-angles":
+        if double_support_fraction:
+            raise InvalidInputError("the human-angle synergy has no double-support phase; use "
+                                    'synergy="pendulum"', double_support_fraction=double_support_fraction)
+        if options:
+            raise InvalidInputError("the human-angle synergy takes no options", options=sorted(options))
+        return prescribed_synergy(biped, step_length, half_step, swing_foot)
+    raise InvalidInputError('synergy must be "pendulum" or "human-angles"', synergy=str(synergy))
+
+
+def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: float = 0.75,
+               rate: float = 100.0, swing_foot: str = "human", arms=None, nominal=(0.0, 0.0),
+               tol: float = 1e-10, max_iterations: int = 30,
+               progress: ProgressCallback | None = None, synergy: Any = "pendulum",
+               double_support_fraction: float = 0.0, transfer: str = "smooth",
+               synergy_options: dict | None = None) -> SynthesisResult:
+    """Synthesise one half-step by the semi-inverse method (seed 000, 27.2.1-27.2.2).
+
+    ``biped``: the 14- or 20-link model (default ``load_biped("vukobratovic14")``); ``law``:
+    "I" … "V" (Fig. 27.16, breakpoints scaled to the single-support duration), a dict
+    ``{"times", "dx", "dy"}`` (single support, in s and m) or a :class:`ZmpLaw`;
+    ``step_length`` S [m]; ``half_step`` T/2 [s] (seed: T = 1.5 s, so 0.75 s; single plus double
+    support); ``rate`` output samples per second; ``swing_foot`` "human" | "flat" (human-angle
+    synergy only); ``arms`` (4,) fixed angles of the four arm joints (default 0, hanging,
+    mirror-symmetric); ``nominal`` (x, y) of the nominal ZMP [m]; ``synergy`` "pendulum" |
+    "human-angles" | a synergy object (:func:`make_synergy`); ``double_support_fraction``
+    T_ds/(T/2), the double-support phase at the end of the half-step during which the ZMP moves
+    from the rear to the front foot by ``transfer`` ("linear" | "smooth" | "cosine",
+    :mod:`~screwzmp.synthesis.gait_zmp`); ``synergy_options`` passed to
+    :func:`~screwzmp.synthesis.pelvis_synergy.pelvis_synergy` (e.g. ``hip_speed_variation``,
+    ``sway``).
+
+    Steps: the synergy; the shooting grid (:func:`shooting_grid`); the prescribed part on it
+    (one RNEA per node); Newton on the repeatability conditions (:func:`solve_periodic`,
+    :func:`newton_step`); the multibody check (:func:`multibody_check`).
+
+    Raises InvalidInputError (bad parameters, a ZMP off the sole), InfeasibleError (swing foot
+    hits the ground, a leg too short), SolverError (no periodic solution), Cancelled (through
+    ``progress``).
+    """
+    if biped is None:
+        from screwzmp.models import load_biped
+
+        biped = load_biped("vukobratovic14")
+    if not np.isfinite(rate) or not 10.0 <= rate <= 1000.0:
+        raise InvalidInputError("rate must be between 10 and 1000 samples per second", rate=rate)
+    arms = np.zeros(4) if arms is None else np.asarray(arms, dtype=float)
+    if arms.shape != (4,) or not np.all(np.isfinite(arms)):
+        raise InvalidInputError("arms are the four fixed angles of the arm joints (rad)",
+                                arms=np.asarray(arms).tolist())
+    if abs(arms[0] - arms[2]) > 1e-12 or abs(arms[1] - arms[3]) > 1e-12:
+        raise InvalidInputError("the fixed arm posture must be mirror-symmetric (right shoulder = "
+                                "left shoulder, right elbow = left elbow) for the gait to repeat "
+                                "after the legs swap", arms=arms.tolist())
+    # (a half-step outside its own range is refused by the synergy with that reason)
+    if np.isfinite(half_step) and 0.3 <= half_step <= 3.0 and half_step * rate > MAX_SAMPLES:
+        raise InvalidInputError(f"at most {MAX_SAMPLES} samples per half-step: lower the rate",
+                                rate=rate, half_step=half_step)
+    report(progress, 0.0, "prescribing the leg synergy")
+    syn = make_synergy(biped, synergy, step_length, half_step, double_support_fraction,
+                       swing_foot, **(synergy_options or {}))
+    T2 = syn.half_step
+    T_ss = getattr(syn, "single_support", T2)
+    single = zmp_law(law, T_ss, nominal)
+    if abs(single.duration - T_ss) > 1e-12:
+        raise InvalidInputError("the ZMP law is for another single-support duration",
+                                law_duration=single.duration, single_support=T_ss)
+    single.check_inside(biped.sole)
+    w = float(biped.joints[biped.index("swing_hip" if biped.n == 14 else "swing_hip_frontal")]
+              ["position_reference"][1])
+    lw = GaitZmp(single, T2 - T_ss, syn.step_length, w, transfer)
+    trunk = TrunkModel(biped, arms)
+
+    samples = _sample_times(T2, rate)
+    breaks = list(lw.breakpoints) + ([T_ss] if T2 - T_ss > 1e-12 else [])
+    grid = shooting_grid(T2, samples, sorted(breaks))
+    report(progress, 0.05, "dynamics of the prescribed legs")
+    pre = _prescribed_on_grid(trunk, syn, grid)
+    zmp = _zmp_on_grid(lw, grid)
+    X, it = solve_periodic(trunk, grid, pre, zmp, tol, max_iterations, progress)
+
+    report(progress, 0.85, "driving torques and the multibody ZMP check")
+    _, path = integrate(trunk, grid, pre, zmp, X[:, None, :], keep=True)
+    xs = _states_at_samples(grid, path[:, :, 0, :], samples)
+    out = multibody_check(biped, trunk, syn, lw, samples, xs, arms)
+    rep = np.concatenate([REPEAT_SIGNS[:2] * xs[-1, :2] - xs[0, :2],
+                          REPEAT_SIGNS[2:] * xs[-1, 2:] - xs[0, 2:]])
     report(progress, 1.0, "done")
     return SynthesisResult(
-        t=samples, q=Q, v=V, a=A, zmp_reference=zref, zmp=zb.zmp, zmp_error=err, torques=P,
-        powered=np.asarray(biped.powered).copy(), ground_force=F, ground_moment=M,
-        vertical_reaction=fz, friction_demand=np.linalg.norm(F[:, :2], axis=1) / fz,
-        repeatability=rep, law=lw, synergy=syn, iterations=it)
+        t=samples, powered=np.asarray(biped.powered).copy(), repeatability=rep, law=lw,
+        synergy=syn, iterations=it, trunk=(trunk.i_trunk + 1, trunk.i_trunk + 2),
+        model=biped.name, **out)

@@ -301,6 +301,21 @@ class Synergy:
         w = [np.sin(ws * t) ** 2, ws * np.sin(2 * ws * t), 2 * ws**2 * np.cos(2 * ws * t)]
         return [w[0] * p[0], w[1] * p[0] + w[0] * p[1], w[2] * p[0] + 2 * w[1] * p[1] + w[0] * p[2]]
 
+    kind = "human-angles"
+    single_support = property(lambda self: self.half_step)
+    double_support = 0.0
+
+    def describe(self) -> dict:
+        """Plain data for the REST answer."""
+        return {"kind": self.kind, "step_length": self.step_length,
+                "half_step_duration": self.half_step, "single_support": self.half_step,
+                "double_support": 0.0, "swing_foot": self.swing_foot,
+                "thigh_scale": self.thigh_scale, "corrections": self.corrections,
+                "clearance": self.clearance}
+
+    def phase(self, t):
+        return np.full(np.shape(np.atleast_1d(t)), "single")
+
     def full(self, t, n: int, rest=None):
         """``evaluate`` padded to an ``n``-joint vector (N, n) ×3, joints 9…n from ``rest``
         ((n − 8,) angles, constant; default zeros)."""
