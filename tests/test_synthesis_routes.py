@@ -41,13 +41,42 @@ def test_bad_parameters_422(client):
     for body, word in (({"zmp_law": "VI"}, "zmp_law"), ({"step_length": 3}, "step_length"),
                        ({"zmp_law": {"times": [0, 0.2], "dx": [0]}}, "same length"),
                        ({"zmp_law": {"times": [0], "dx": [0.4]}}, "stance sole"),
-                       ({"rate": 1}, "rate"), ({"model": "vukobratovic20"}, "model"),
+                       ({"rate": 1}, "rate"), ({"model": "vukobratovic30"}, "model"),
+                       ({"double_support_fraction": 0.2}, "cycle"),
+                       ({"phases": "cycle", "double_support_fraction": 0.7}, "double_support_fraction"),
+                       ({"phases": "cycle", "steps": 40}, "steps"),
+                       ({"phases": "cycle", "synergy": "human-angles"}, "pendulum"),
+                       ({"model": "vukobratovic20", "method": "both"}, "preview control"),
                        ({"step_length": 5.0}, "step_length"),
                        ({"half_step_duration": 0.01}, "half_step"),
                        ({"half_step_duration": 1e9}, "half_step must be")):
         r = client.post("/api/synthesis", json={**base, **body})
         assert r.status_code == 422, body
         assert word in r.json()["detail"], r.json()
+
+
+def test_20_link_cycle_with_phases(client):
+    body = {"model": "vukobratovic20", "zmp_law": "I", "step_length": 0.4, "phases": "cycle",
+            "double_support_fraction": 0.2, "steps": 4, "transfer": "linear", "rate": 50}
+    r = client.post("/api/synthesis", json=body)
+    assert r.status_code == 200, r.text
+    d = r.json()
+    assert np.asarray(d["q"]).shape == (len(d["t"]), 20) and d["trunk_joints"] == ["q15", "q16"]
+    ph = np.array(d["phase"])
+    t = np.array(d["t"])
+    assert set(ph) == {"single", "double"} and np.all(ph[t > 0.6 + 1e-9] == "double")
+    law = d["zmp_law_per_phase"]
+    assert law["double"]["transfer"] == "linear" and law["single"]["name"] == "I"
+    assert d["zmp_error_max"] < 1e-3 and d["repeatability_max"] < 1e-6
+    assert len(d["vertical_moment"]) == len(t)
+    w = d["walk"]
+    n = len(t)
+    assert len(w["t"]) == 4 * (n - 1) + 1 and np.isclose(w["t"][-1], 4 * 0.75)
+    assert w["stance_side"][0] == "right" and w["stance_side"][-1] == "left"
+    zw = np.asarray(w["zmp_reference"])
+    # continuous walk: no step bigger than the double-support transfer per sample (0.48 m / 7.5)
+    assert np.max(np.linalg.norm(np.diff(zw[:, :2], axis=0), axis=1)) < 0.07
+    assert np.isclose(zw[-1, 0], 4 * 0.4, atol=1e-9)  # ends on the fifth foot, 4 steps on
 
 
 def test_double_support(client):

@@ -132,3 +132,119 @@ def test_progress_and_cancel(biped):
 def test_sample_count_is_bounded(biped):
     with pytest.raises(InvalidInputError, match="samples"):
         synthesize(biped, "I", half_step=3.0, rate=1000)
+
+
+# -- issue 12: the moving-hip synergy, the 20-link biped, double support, M_V -----------------
+
+def _hip_speed(biped, r, role):
+    """Forward speed of a joint (world) along a result, by pinocchio's kinematics."""
+    import pinocchio as pin
+
+    j = biped.joint_id(role)
+    out = []
+    for q, v in zip(r.q, r.v):
+        pin.forwardKinematics(biped.model, biped.data, biped.to_pin(q), biped.to_pin(v))
+        out.append(pin.getVelocity(biped.model, biped.data, j, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear[0])
+    return np.array(out)
+
+
+@pytest.fixture(scope="module")
+def short_steps(biped):
+    return {syn: synthesize(biped, "I", step_length=0.4, synergy=syn) for syn in ("pendulum", "human-angles")}
+
+
+def test_a_moving_hip_needs_little_trunk_swing(biped, short_steps):
+    """Law I, S = 0.4 m, T/2 = 0.75 s: with the hip moving through the exchange (≥ 0.5 × its
+    mean speed) the sagittal trunk swing q9 stays within 10° peak to peak; with the human angles
+    on the flat foot the hip stalls at the exchange and the trunk must swing far more."""
+    r = short_steps["pendulum"]
+    vx = _hip_speed(biped, r, "stance_hip")
+    mean = np.trapezoid(vx, r.t) / r.t[-1]
+    assert vx[0] >= 0.5 * mean and vx[-1] >= 0.5 * mean
+    assert np.ptp(np.rad2deg(r.q[:, 8])) <= 10.0
+    old = short_steps["human-angles"]
+    v_old = _hip_speed(biped, old, "stance_hip")
+    assert v_old[0] < 0.1 * mean  # the stall
+    assert np.ptp(np.rad2deg(old.q[:, 8])) > 1.5 * np.ptp(np.rad2deg(r.q[:, 8]))
+
+
+def test_mid_sole_nominal_zmp_now_has_a_periodic_solution(biped):
+    """The seed's step (S = 0.6 m): with the moving hip a nominal ZMP at mid-sole (6 cm ahead of
+    the ankle) is walkable with the same synergy (made for the ZMP under the ankle); the
+    human-angle synergy has no periodic solution there."""
+    r = synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0))
+    assert np.max(r.zmp_error) < 1e-3 and np.max(np.abs(r.repeatability)) < 1e-6
+    with pytest.raises(SolverError, match="no periodic solution"):
+        synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0), synergy="human-angles")
+
+
+@pytest.fixture(scope="module")
+def b20():
+    return load_biped("vukobratovic20")
+
+
+@pytest.fixture(scope="module")
+def r20(b20):
+    return synthesize(b20, "I", step_length=0.4)
+
+
+def test_20_link_synthesis_follows_the_law_and_repeats(b20, r20):
+    r = r20
+    assert r.q.shape == (76, 20) and r.trunk == (15, 16)
+    z = b20.zmp_many(r.q, r.v, r.a).zmp  # recomputed here
+    assert np.max(np.linalg.norm(z[:, :2] - r.zmp_reference[:, :2], axis=1)) < 1e-3
+    assert abs(r.q[-1, 14] - r.q[0, 14]) < 1e-6 and abs(r.q[-1, 15] + r.q[0, 15]) < 1e-6
+    assert np.allclose(r.q[:, 16:], 0) and np.all(r.q[:, :2] == 0)
+    assert np.all(r.vertical_reaction > 0)
+
+
+def test_20_link_sway_keeps_the_trunk_within_5_degrees(b20, r20, results):
+    """Law I: the frontal hip and ankle joints sway the pelvis; the trunk stays within ±5° in
+    both planes (the 14-link trunk, which must carry the whole CoM sideways, leans ~16°)."""
+    q = np.rad2deg(r20.q)
+    assert np.abs(q[:, 14]).max() <= 5 and np.abs(q[:, 15]).max() <= 5
+    assert np.abs(q[:, 2]).max() > 2  # the ankle's frontal joint does move
+    assert np.rad2deg(results["I"].q[:, 9]).max() > 10
+
+
+@pytest.fixture(scope="module")
+def ds(biped):
+    return synthesize(biped, "V", step_length=0.4, double_support_fraction=0.2, transfer="smooth")
+
+
+def test_double_support_phase_zmp_continuous_and_followed(biped, ds):
+    r = ds
+    T_ss = 0.6
+    assert set(r.phase) == {"single", "double"}
+    assert np.all(r.phase[r.t <= T_ss + 1e-9] == "single") and np.all(r.phase[r.t > T_ss + 1e-9] == "double")
+    z = biped.zmp_many(r.q, r.v, r.a).zmp
+    assert np.max(np.linalg.norm(z[:, :2] - r.zmp_reference[:, :2], axis=1)) < 1e-3
+    dbl = r.phase == "double"
+    zr = r.zmp_reference[:, :2]
+    # continuous across the boundary into double support and into the next half-step (mirror)
+    p_end, p_next = r.law.p_end, r.law.p_next
+    assert np.allclose(zr[r.t <= T_ss][-1], p_end) and np.allclose(zr[-1], p_next)
+    assert np.allclose(p_next, [0.4 + zr[0, 0], 0.27 - zr[0, 1]])
+    steps = np.linalg.norm(np.diff(zr[dbl], axis=0), axis=1)
+    assert steps.max() < 1.6 * np.linalg.norm(p_next - p_end) / dbl.sum() * 1.5 + 1e-12
+    # on the segment from the rear to the front foot
+    u = (zr[dbl] - p_end) @ (p_next - p_end) / np.sum((p_next - p_end) ** 2)
+    assert np.allclose(zr[dbl], p_end + np.outer(u, p_next - p_end), atol=1e-12)
+    # the feet share the load (27.22), rear to front
+    Ra, Rb = r.feet["R_a"][dbl], r.feet["R_b"][dbl]
+    assert np.allclose(Ra + Rb, r.vertical_reaction[dbl]) and Ra[0] > Rb[0] and Rb[-1] > Ra[-1]
+    assert np.max(np.abs(r.repeatability)) < 1e-6
+
+
+def test_vertical_friction_moment_by_the_link_sum(biped, results):
+    """M_V (27.13/27.15) = the vertical moment about the ZMP of the ground wrench, checked by the
+    seed's sum over links (an independent route) at a few samples."""
+    from screwzmp.models.link_sum import gravito_inertial_wrench
+
+    r = results["V"]
+    for k in (0, 20, 50, 75):
+        f, m = gravito_inertial_wrench(biped, r.q[k], r.v[k], r.a[k])
+        f, m = -f, -m  # the ground wrench
+        p = r.zmp[k]
+        assert np.isclose(m[2] - (p[0] * f[1] - p[1] * f[0]), r.vertical_moment[k], atol=1e-8)
+    assert np.all(np.isfinite(r.torsion_demand)) and np.all(r.torsion_demand >= 0)

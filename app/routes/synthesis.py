@@ -1,11 +1,16 @@
 """Gait synthesis routes (seed 000, section 27.2).
 
-* ``POST /api/synthesis[?job=ID]`` — one single-support half-step by the semi-inverse method:
-  ``{"model": "vukobratovic14", "zmp_law": "I".."V" | {"times", "dx", "dy"}, "step_length": 0.6,
-  "half_step_duration": 0.75, "rate": 100, "method": "semi-inverse" | "preview" | "both"}`` →
-  ``{"t" [N], "q", "v", "a" [N][n], "zmp_reference" [N][3], "zmp" [N][3] (full multibody),
-  "torques" [N][n], "vertical_reaction", "friction_demand", "repeatability", ...}`` in the seed's
-  joint numbering, radians. ``method="both"`` adds ``"preview"`` (Kajita's preview control on
+* ``POST /api/synthesis[?job=ID]`` — a half-step by the semi-inverse method:
+  ``{"model": "vukobratovic14" | "vukobratovic20", "zmp_law": "I".."V" | {"times", "dx", "dy"},
+  "step_length": 0.6, "half_step_duration": 0.75, "rate": 100, "synergy": "pendulum" |
+  "human-angles", "phases": "half-step" | "cycle", "double_support_fraction": 0.2, "steps": 2,
+  "transfer": "smooth", "method": "semi-inverse" | "preview" | "both"}`` →
+  ``{"t" [N], "phase" [N] ("single" | "double"), "q", "v", "a" [N][n], "zmp_reference" [N][3],
+  "zmp" [N][3] (full multibody), "zmp_law_per_phase", "torques" [N][n], "vertical_reaction",
+  "friction_demand", "vertical_moment" (M_V), "torsion_demand", "feet" (double support),
+  "repeatability", "trunk_joints", ...}`` in the seed's joint numbering, radians; with
+  ``"phases": "cycle"`` also ``"walk"``: ``steps`` half-steps in a row in world coordinates
+  (:mod:`screwzmp.synthesis.walk`), with the phase and stance side of every sample. ``method="both"`` adds ``"preview"`` (Kajita's preview control on
   the same model, step and law, realised by the legs; ``"preview_corrections"`` 0-5 passes of
   the two-stage correction, default 1; ``"preview_com_height"`` z_c in m, optional) and
   ``"comparison"`` (both measured the same way). Progress and
@@ -29,9 +34,11 @@ from pydantic import Field
 from app.jobs import run_with_job
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict, Vec2, Vec3
+from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
 from screwzmp.progress import report
 from screwzmp.synthesis import synthesize
+from screwzmp.synthesis.walk import MAX_STEPS, walk
 from screwzmp.synthesis.double_support import Foot, distribute
 from screwzmp.synthesis.preview import compare, preview_synthesize
 
@@ -49,13 +56,30 @@ class CustomLaw(Strict):
 class SynthesisIn(Strict):
     """Body of POST /api/synthesis: ``model`` and ``zmp_law`` required, the rest default to the seed example."""
 
-    model: Literal["vukobratovic14"] = Field(description="the 14-link biped of Table 27.1 (required)")
+    model: Literal["vukobratovic14", "vukobratovic20"] = Field(
+        description="the 14-link biped of Table 27.1 or the 20-link one of Table 27.2 (required)")
     zmp_law: Union[Literal["I", "II", "III", "IV", "V"], CustomLaw] = Field(
         description="a law of Fig. 27.16 or a piecewise-constant law (required)")
     step_length: Finite = Field(default=0.6, description="S [m], distance between the feet at the exchange")
     half_step_duration: Finite = Field(default=0.75, description="T/2 [s] (seed: T = 1.5 s)")
     rate: Finite = Field(default=100.0, description="output samples per second")
-    swing_foot: Literal["human", "flat"] = "human"
+    swing_foot: Literal["human", "flat"] = Field(
+        default="human", description="human-angle synergy only: the swing foot's pitch")
+    synergy: Literal["pendulum", "human-angles"] = Field(
+        default="pendulum", description="the legs' prescribed synergy: the hip keeps moving through "
+        "the exchange (pendulum-like speed, knees bent in double support), or the human joint "
+        "angles on the flat foot (14-link, single support; its hip stalls at the exchange)")
+    phases: Literal["half-step", "cycle"] = Field(
+        default="half-step", description="half-step: the seed's single-support half-step; cycle: "
+        "single support then double support, repeated mirrored for `steps` half-steps (two = one "
+        "whole cycle: SS, DS, SS on the other leg, DS)")
+    double_support_fraction: Optional[Finite] = Field(
+        default=None, description="cycle only: share of the half-step spent in double support "
+        "(0-0.5, default 0.2)")
+    steps: int = Field(default=2, description="cycle only: half-steps in a row (1-12)")
+    transfer: Literal["linear", "smooth", "cosine"] = Field(
+        default="smooth", description="cycle only: how the ZMP moves from the rear foot to the "
+        "front foot in double support")
     method: Literal["semi-inverse", "preview", "both"] = "semi-inverse"
     preview_corrections: int = Field(
         default=1, description="preview control: passes of Kajita's two-stage correction by the "
@@ -97,23 +121,53 @@ def _law(spec):
     return spec
 
 
+def _check(body: SynthesisIn) -> float:
+    """The double-support fraction the request asks for (422 for inconsistent fields)."""
+    if body.phases == "half-step":
+        if body.double_support_fraction not in (None, 0, 0.0):
+            raise InvalidInputError('double_support_fraction needs "phases": "cycle" (a half-step '
+                                    "is the seed's single support only)",
+                                    double_support_fraction=body.double_support_fraction)
+        dsf = 0.0
+    else:
+        dsf = 0.2 if body.double_support_fraction is None else float(body.double_support_fraction)
+        if not 0.0 < dsf < 0.5:
+            raise InvalidInputError("double_support_fraction must be between 0 and 0.5 for a cycle "
+                                    "(a share of the half-step)", double_support_fraction=dsf)
+        if not 1 <= body.steps <= MAX_STEPS:
+            raise InvalidInputError(f"steps must be between 1 and {MAX_STEPS} half-steps", steps=body.steps)
+        if body.synergy != "pendulum":
+            raise InvalidInputError('a cycle with double support needs "synergy": "pendulum"',
+                                    synergy=body.synergy)
+    if body.method != "semi-inverse" and (body.model != "vukobratovic14" or dsf > 0):
+        raise InvalidInputError("preview control is available for the 14-link model's "
+                                "single-support half-step only", model=body.model, phases=body.phases)
+    return dsf
+
+
 def _run(body: SynthesisIn, progress=None) -> dict:
+    dsf = _check(body)
     biped = load_biped(body.model)
     law = _law(body.zmp_law)
     kw = dict(step_length=body.step_length, half_step=body.half_step_duration, rate=body.rate,
               swing_foot=body.swing_foot)
     pkw = dict(kw, corrections=body.preview_corrections, com_height=body.preview_com_height)
+    skw = dict(kw, synergy=body.synergy, double_support_fraction=dsf, transfer=body.transfer)
     if body.method == "preview":
         return preview_synthesize(biped, law, progress=progress, **pkw).to_dict()
     if body.method == "semi-inverse":
-        return synthesize(biped, law, progress=progress, **kw).to_dict()
+        res = synthesize(biped, law, progress=progress, **skw)
+        out = res.to_dict()
+        if body.phases == "cycle":
+            out["walk"] = walk(res, body.steps).to_dict()
+        return out
 
     def part(lo, hi):
         if progress is None:
             return None
         return lambda f, m: progress(lo + (hi - lo) * f, m)
 
-    semi = synthesize(biped, law, progress=part(0.0, 0.7), **kw)
+    semi = synthesize(biped, law, progress=part(0.0, 0.7), **skw)
     prev = preview_synthesize(biped, law, progress=part(0.7, 0.99), **pkw)
     out = semi.to_dict()
     out["preview"] = prev.to_dict()
