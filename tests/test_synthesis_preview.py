@@ -41,7 +41,8 @@ def biped():
 
 @pytest.fixture(scope="module")
 def both(biped):
-    return biped, synthesize(biped, "II"), preview_synthesize(biped, "II")
+    # the preview realisation walks the human-angle synergy's swing foot: compare on that step
+    return biped, synthesize(biped, "II", synergy="human-angles"), preview_synthesize(biped, "II")
 
 
 @pytest.fixture(scope="module")
