@@ -35,7 +35,8 @@ class Walk:
     "single" | "double"; ``stance_side`` (M,) "right" | "left"; ``stance_foot`` (M, 2) world x, y
     of the stance ankle [m]; ``mirror`` (M,) ±1 (−1: model y is world −y); ``q``, ``v``, ``a``
     (M, n) in the model's numbering; ``zmp``, ``zmp_reference`` (M, 3) world [m];
-    ``hip`` (M, 3) world position of the stance hip [m]; ``law_per_phase`` the ZMP law of each
+    ``hip`` (M, 3) world position of the pelvis centre (halfway between the hip joints) [m]
+    (NaN for the human-angle synergy); ``law_per_phase`` the ZMP law of each
     phase (model frame of every half-step); ``half_step`` [s]; ``step_length``, ``step_width``
     [m]."""
 
@@ -85,7 +86,8 @@ def walk(result, steps: int = 2) -> Walk:
     S, w = float(r.law.step_length), float(r.law.step_width)
     T = float(r.t[-1])
     n = len(r.t)
-    hip = r.synergy.hip(r.t)[0] if hasattr(r.synergy, "hip") else None
+    # the pelvis centre, halfway between the hip joints (the stance hip changes side at a swap)
+    hip = r.synergy.hip(r.t)[0] + np.array([0.0, 0.5 * w, 0.0]) if hasattr(r.synergy, "hip") else None
     parts = {k: [] for k in ("t", "step", "phase", "side", "foot", "mirror", "q", "v", "a", "zmp",
                              "zref", "hip")}
     for k in range(steps):
