@@ -85,12 +85,14 @@ def _mv(R, x):
     return np.einsum("...ij,...j->...i", R, x)
 
 
+_I1 = np.array([1, 2, 0])
+_I2 = np.array([2, 0, 1])
+
+
 def _cross(a, b):
     """a × b over the last axis (3,), broadcasting; np.cross's axis handling costs more than
-    the arithmetic for these small batches."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+    the arithmetic for these small batches (same arithmetic: a1 b2 − a2 b1, …)."""
+    return a[..., _I1] * b[..., _I2] - a[..., _I2] * b[..., _I1]
 
 
 @dataclass
@@ -179,6 +181,13 @@ class TrunkModel:
             out["w"][k] = R @ vl.angular
             out["al"][k] = R @ al.angular
             out["acc"][k] = R @ (al.linear + np.cross(vl.angular, vl.linear))
+        # the parts of the trunk's kinematics that do not depend on the trunk's own state
+        RP, pP, wP, aP = out["R"], out["p"], out["w"], out["al"]
+        out["R9base"] = RP @ self.R_p9
+        out["e9"] = _mv(out["R9base"], self.a9)
+        out["o9"] = pP + _mv(RP, self.t_p9)
+        r9 = out["o9"] - pP
+        out["acc9"] = out["acc"] + _cross(aP, r9) + _cross(wP, _cross(wP, r9))
         return out
 
     def condition(self, pre: dict, x: np.ndarray, zmp: np.ndarray):
@@ -189,11 +198,9 @@ class TrunkModel:
         A [q̈9, q̈10] + b (N m), and the U state pieces (for diagnostics)."""
         g = self.biped.gravity
         q9, q10, w9, w10 = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
-        RP, pP, wP, aP, accP = pre["R"], pre["p"], pre["w"], pre["al"], pre["acc"]
-        R9base = RP @ self.R_p9
-        e9 = _mv(R9base, self.a9)
+        wP, aP = pre["w"], pre["al"]
+        R9base, e9, o9, acc9 = pre["R9base"], pre["e9"], pre["o9"], pre["acc9"]
         R9 = R9base @ _rot(self.a9, q9)
-        o9 = pP + _mv(RP, self.t_p9)
         R10base = R9 @ self.R_910
         e10 = _mv(R10base, self.a10)
         R10 = R10base @ _rot(self.a10, q10)
@@ -202,8 +209,6 @@ class TrunkModel:
         om10 = om9 + w10[..., None] * e10
         al9_0 = aP + _cross(wP, w9[..., None] * e9)
         al10_0 = al9_0 + _cross(om9, w10[..., None] * e10)
-        r9 = o9 - pP
-        acc9 = accP + _cross(aP, r9) + _cross(wP, _cross(wP, r9))
         d910 = o10 - o9
         acc10_0 = acc9 + _cross(al9_0, d910) + _cross(om9, _cross(om9, d910))
         c = o10 + _mv(R10, self.com_local)
@@ -425,12 +430,13 @@ def newton_step(trunk, grid, pre, zmp, X: np.ndarray, eps: float = 1e-6):
     """One Newton step on the matching and repeatability conditions (27.19) of the multiple
     shooting: residual ``r`` (K, 4) (piece k's end minus piece k+1's start; the last piece's
     end, mirrored by :data:`REPEAT_SIGNS`, minus the first start) and the update ``dX`` (K, 4),
-    from finite-difference sensitivities of every piece (one batch of 5 integrations)."""
+    from finite-difference sensitivities of every piece (one batch of 5 integrations), and the
+    path (K, J+1, 4) of the unperturbed states ``X``."""
     K = grid.K
     batch = np.repeat(X[:, None, :], 5, axis=1)
     for i in range(4):
         batch[:, i + 1, i] += eps
-    end = integrate(trunk, grid, pre, zmp, batch)
+    end, path = integrate(trunk, grid, pre, zmp, batch, keep=True)
     phi = end[:, 0, :]
     Jk = (end[:, 1:, :] - phi[:, None, :]).transpose(0, 2, 1) / eps  # (K, 4, 4) dΦ/dx
     D = np.diag(REPEAT_SIGNS)
@@ -448,20 +454,21 @@ def newton_step(trunk, grid, pre, zmp, X: np.ndarray, eps: float = 1e-6):
     except np.linalg.LinAlgError:
         raise SolverError("no periodic solution: the repeatability conditions (27.19) are "
                           "singular for this law", residual=float(np.max(np.abs(r)))) from None
-    return r, dX
+    return r, dX, path[:, :, 0, :]
 
 
 def solve_periodic(trunk, grid, pre, zmp, tol: float, max_iterations: int, progress=None):
     """Newton's method from the upright trunk (all pieces start at 0) until the matching and
-    repeatability residual is below ``tol``. Returns (piece start states (K, 4), iterations)."""
+    repeatability residual is below ``tol``. Returns (piece start states (K, 4), iterations, the
+    integrated path of those states (K, J+1, 4))."""
     X = np.zeros((grid.K, 4))
     prev = np.inf
     for it in range(1, max_iterations + 1):
-        r, dX = newton_step(trunk, grid, pre, zmp, X)
+        r, dX, path = newton_step(trunk, grid, pre, zmp, X)
         norm = float(np.max(np.abs(r)))
         report(progress, 0.1 + 0.7 * min(1.0, it / 6.0), f"Newton iteration {it}: residual {norm:.1e}")
         if norm < tol:
-            return X, it
+            return X, it, path
         if it > 8 and norm > 0.5 * prev:
             raise SolverError("no periodic solution: Newton's method on the repeatability "
                               "conditions (27.19) does not converge", residual=norm, iterations=it)
@@ -651,11 +658,10 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     report(progress, 0.05, "dynamics of the prescribed legs")
     pre = _prescribed_on_grid(trunk, syn, grid)
     zmp = _zmp_on_grid(lw, grid)
-    X, it = solve_periodic(trunk, grid, pre, zmp, tol, max_iterations, progress)
+    X, it, path = solve_periodic(trunk, grid, pre, zmp, tol, max_iterations, progress)
 
     report(progress, 0.85, "driving torques and the multibody ZMP check")
-    _, path = integrate(trunk, grid, pre, zmp, X[:, None, :], keep=True)
-    xs = _states_at_samples(grid, path[:, :, 0, :], samples)
+    xs = _states_at_samples(grid, path, samples)
     out = multibody_check(biped, trunk, syn, lw, samples, xs, arms)
     rep = np.concatenate([REPEAT_SIGNS[:2] * xs[-1, :2] - xs[0, :2],
                           REPEAT_SIGNS[2:] * xs[-1, 2:] - xs[0, 2:]])
