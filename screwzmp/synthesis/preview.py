@@ -1,6 +1,11 @@
 """Beyond the seed: Kajita's ZMP preview control (cart-table model) on the same biped, step and
 ZMP law, for comparison with the semi-inverse synthesis.
 
+Two steps, two modules: the cart-table preview servo (:mod:`screwzmp.synthesis.cart_table`)
+plans the centre of mass; the legs realise the plan on the model
+(:mod:`screwzmp.synthesis.leg_ik`). This module walks the footstep plan, runs both, checks the
+realised motion with the full multibody ZMP and compares the methods.
+
 Kajita et al., "Biped walking pattern generation by using preview control of zero-moment point"
 (ICRA 2003), with the integral-action servo of Katayama et al. (1985):
 
@@ -15,7 +20,7 @@ On the biped: the ZMP reference of several half-steps (each the chosen law under
 foot, feet ``S`` apart, alternating sides, mirrored law ``dy``) is previewed from standing; one
 half-step in the periodic regime is cut out and expressed in the model's frame (mirrored when its
 stance foot is the left one). The plan is then realised the way humanoids do it, by the legs
-(:func:`_realise_legs`, whole-body inverse kinematics with pinocchio's Jacobians, solved at every
+(:func:`~screwzmp.synthesis.leg_ik.realise_by_legs`, whole-body inverse kinematics with pinocchio's Jacobians, solved at every
 sample from the previous one; velocities and accelerations by the same Jacobians with the exact
 drift terms, no numerical differentiation):
 
@@ -51,89 +56,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
-from scipy.linalg import solve_discrete_are
 
 from screwzmp.errors import InvalidInputError, SolverError
 from screwzmp.progress import ProgressCallback, report
+from screwzmp.synthesis.cart_table import PreviewController, preview_controller
+from screwzmp.synthesis.leg_ik import realise_by_legs, realise_by_trunk
 from screwzmp.synthesis.synergy import prescribed_synergy
 from screwzmp.synthesis.zmp_laws import zmp_law
 
 __all__ = ["PreviewController", "preview_controller", "PreviewResult", "preview_synthesize",
            "zmp_tracking_error", "compare", "COM_DROP"]
-
-
-@dataclass(frozen=True)
-class PreviewController:
-    """Discrete cart-table preview servo: matrices ``A`` (3,3), ``B`` (3,), ``C`` (3,), gains
-    ``Gi`` (scalar), ``Gx`` (3,), ``Gd`` (N_L,), ``dt`` [s], ``zc`` [m]."""
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    Gi: float
-    Gx: np.ndarray
-    Gd: np.ndarray
-    dt: float
-    zc: float
-
-    def run(self, pref: np.ndarray, x0=None) -> tuple[np.ndarray, np.ndarray]:
-        """Track ``pref`` (K, m) for m axes at once; returns CoM states (K, m, 3) and the
-        cart-table ZMP (K, m). The reference is held at its last value beyond the end."""
-        pref = np.asarray(pref, dtype=float)
-        K, m = pref.shape
-        NL = len(self.Gd)
-        ext = np.vstack([pref, np.repeat(pref[-1:], NL + 1, axis=0)])
-        x = np.zeros((m, 3)) if x0 is None else np.array(x0, dtype=float)
-        if x0 is None:
-            x[:, 0] = pref[0]
-        xs = np.empty((K, m, 3))
-        ps = np.empty((K, m))
-        esum = np.zeros(m)
-        for k in range(K):
-            p = x @ self.C
-            xs[k], ps[k] = x, p
-            esum += p - pref[k]
-            u = -self.Gi * esum - x @ self.Gx - self.Gd @ ext[k + 1:k + 1 + NL]
-            x = x @ self.A.T + np.outer(u, self.B)
-        return xs, ps
-
-
-def preview_controller(zc: float, dt: float = 0.01, preview: float = 1.6, Qe: float = 1.0,
-                       R: float = 1e-6, g: float = 9.81) -> PreviewController:
-    """The preview servo of Kajita (2003) for a cart at height ``zc`` [m], sampled every ``dt``
-    [s], previewing ``preview`` seconds, weights ``Qe`` (ZMP error) and ``R`` (jerk)."""
-    for name, v in (("zc", zc), ("dt", dt), ("preview", preview), ("Qe", Qe), ("R", R)):
-        if not np.isfinite(v) or v <= 0:
-            raise InvalidInputError(f"preview control: {name} must be positive", **{name: v})
-    A = np.array([[1.0, dt, dt * dt / 2], [0.0, 1.0, dt], [0.0, 0.0, 1.0]])
-    B = np.array([dt**3 / 6, dt * dt / 2, dt])
-    C = np.array([1.0, 0.0, -zc / g])
-    At = np.zeros((4, 4))
-    At[0, 0] = 1.0
-    At[0, 1:] = C @ A
-    At[1:, 1:] = A
-    Bt = np.concatenate([[C @ B], B])[:, None]
-    Qt = np.zeros((4, 4))
-    Qt[0, 0] = Qe
-    try:
-        P = solve_discrete_are(At, Bt, Qt, np.array([[R]]))
-    except (np.linalg.LinAlgError, ValueError) as exc:
-        raise SolverError("the preview controller's Riccati equation has no stabilising solution",
-                          reason=str(exc)) from None
-    S = float(R + (Bt.T @ P @ Bt)[0, 0])
-    Kt = (Bt.T @ P @ At) / S
-    Gi, Gx = float(Kt[0, 0]), Kt[0, 1:].copy()
-    Ac = At - Bt @ Kt
-    NL = int(round(preview / dt))
-    I1 = np.array([1.0, 0, 0, 0])[:, None]
-    X = -Ac.T @ P @ I1
-    Gd = np.empty(NL)
-    Gd[0] = -Gi
-    for j in range(1, NL):
-        Gd[j] = float((Bt.T @ X)[0, 0]) / S
-        X = Ac.T @ X
-    return PreviewController(A, B, C, Gi, Gx, Gd, dt, float(zc))
 
 
 @dataclass(frozen=True)
@@ -284,10 +216,10 @@ def preview_synthesize(biped=None, law="I", step_length: float = 0.6, half_step:
         if realise == "legs":
             report(progress, lo + 0.3 * share, "whole-body inverse kinematics: the legs carry the "
                    "planned centre of mass")
-            Q, V, A = _realise_legs(biped, Qs, Vs, As, com, zc)
+            Q, V, A = realise_by_legs(biped, Qs, Vs, As, com, zc)
         else:
             report(progress, lo + 0.3 * share, "placing the trunk on the planned centre of mass")
-            Q, V, A = _realise(biped, Qs, Vs, As, com)
+            Q, V, A = realise_by_trunk(biped, Qs, Vs, As, com)
         report(progress, lo + 0.7 * share, "multibody ZMP")
         zb = biped.zmp_many(Q, V, A)
         passes.append(_split_error(t, zb.zmp, zref, lw.breakpoints, half_step))
@@ -322,151 +254,6 @@ def _split_error(t, zmp, zref, breakpoints, half_step) -> dict:
         part = zmp_tracking_error(t, z, zref, breakpoints, half_step=half_step)
         out[f"{axis}_max"], out[f"{axis}_rms"] = part["max"], part["rms"]
     return out
-
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_MAX_NEWTON = 50
-
-
-def _realise_legs(biped, Qs, Vs, As, com, zc):
-    """Whole-body inverse kinematics of the preview plan (positions, velocities, accelerations).
-
-    Unknowns: q3 … q10 (stance ankle, knee, hip; swing hip, knee, ankle; trunk q9, q10); the
-    foot edge q1 = q2 = 0 (stance foot flat at the origin) and the arms (q11-q14 = 0) are fixed.
-    Eight tasks, a square system:
-
-    * the swing sole's placement (x, z and pitch; its y, roll and yaw cannot change in this
-      sagittal leg chain) follows the synergy's ``Qs`` — the same swing trajectory, lifting off
-      flat at −S and landing flat at +S;
-    * the whole-body CoM (pinocchio ``centerOfMass`` / ``jacobianCenterOfMass``) is on the plan
-      ``com`` (N, 2, 3) horizontally (x by the legs, y by the trunk's frontal joint q10, the only
-      joint that moves the CoM sideways) and at the cart height ``zc``;
-    * the pelvis upright (its pitch −(q3 + q4 + q5) = 0) and the trunk upright on it (q9 = 0).
-
-    Positions: damped least-squares Newton (λ = 1e-9) from the previous sample (the first sample
-    by continuation from the synergy's posture); a knee flexion that Newton steps across zero is
-    reflected (the knee bends forward only). Velocities and accelerations: the same square
-    Jacobian, ``J q̇ = ẋ`` and ``J q̈ = ẍ − J̇ q̇`` with the sole's and the CoM's exact
-    drift (pinocchio, zero joint acceleration) — no numerical differentiation, so the multibody
-    ZMP sees exactly the planned CoM acceleration."""
-    m, d = biped.model, biped.data
-    fs = m.getFrameId("swing_sole")
-    cols = np.array([biped.index(r) for r in ("stance_ankle", "stance_knee", "stance_hip", "swing_hip",
-                                               "swing_knee", "swing_ankle", "trunk_sagittal",
-                                               "trunk_frontal")])
-    i_knees = [biped.index("stance_knee"), biped.index("swing_knee")]
-    lin = np.zeros((2, biped.n))
-    lin[0, cols[:3]] = 1.0  # pelvis pitch (upright: q3 + q4 + q5 = 0)
-    lin[1, biped.index("trunk_sagittal")] = 1.0  # trunk upright on the pelvis
-    N = Qs.shape[0]
-    # the swing sole's target placement, velocity and classical acceleration (world axes)
-    S_pose, S_vel, S_acc = [], np.empty((N, 6)), np.empty((N, 6))
-    for k in range(N):
-        pin.forwardKinematics(m, d, biped.to_pin(Qs[k]), biped.to_pin(Vs[k]), biped.to_pin(As[k]))
-        S_pose.append(pin.updateFramePlacement(m, d, fs).copy())
-        S_vel[k] = pin.getFrameVelocity(m, d, fs, _LWA).vector
-        S_acc[k] = pin.getFrameClassicalAcceleration(m, d, fs, _LWA).vector
-    rows = [0, 2, 4]  # x, z, ω_y
-
-    def jac(qp):
-        pin.computeJointJacobians(m, d, qp)
-        c = pin.centerOfMass(m, d, qp, False)
-        Jc = biped.from_pin(pin.jacobianCenterOfMass(m, d, qp, False))
-        Js = biped.from_pin(pin.getFrameJacobian(m, d, fs, _LWA))
-        return c, np.vstack([Js[rows], Jc, lin])[:, cols]
-
-    def residual(q, c, target_c, Mt):
-        M = pin.updateFramePlacement(m, d, fs)
-        ep = Mt.translation - M.translation
-        er = pin.log3(Mt.rotation @ M.rotation.T)
-        return np.concatenate([[ep[0], ep[2], er[1]], target_c - c, -lin @ q])
-
-    def solve(q, target_c, Mt, where):
-        for _ in range(_MAX_NEWTON):
-            qp = biped.to_pin(q)
-            c, J = jac(qp)
-            e = residual(q, c, target_c, Mt)
-            if np.max(np.abs(e)) < 1e-12:
-                return q
-            q = q.copy()
-            q[cols] += J.T @ np.linalg.solve(J @ J.T + 1e-18 * np.eye(8), e)
-            q[i_knees] = np.abs(q[i_knees])
-        raise SolverError("the legs cannot carry the planned centre of mass here (inverse "
-                          "kinematics did not converge: a leg would have to stretch beyond its "
-                          "length); try a shorter step or a lower com_height",
-                          time_index=where, residual=float(np.max(np.abs(e))))
-
-    Q, V, A = Qs.copy(), Vs.copy(), As.copy()
-    Q[:, 8:] = V[:, 8:] = A[:, 8:] = 0.0
-    # continuation from the synergy's first posture to the first target
-    q = Q[0].copy()
-    c0 = biped.com(q)
-    for s in np.linspace(0.05, 1.0, 20):
-        target = (1 - s) * c0 + s * np.array([com[0, 0, 0], com[0, 1, 0], zc])
-        q = solve(q, target, S_pose[0], 0)
-    zero = np.zeros(m.nv)
-    for k in range(N):
-        q = solve(q, np.array([com[k, 0, 0], com[k, 1, 0], zc]), S_pose[k], k)
-        qp = biped.to_pin(q)
-        _, J = jac(qp)
-        if np.linalg.cond(J) > 1e8:
-            raise SolverError("the legs cannot carry the planned centre of mass here (a leg is "
-                              "stretched straight: its Jacobian is singular)", time_index=k)
-        v = np.zeros(biped.n)
-        v[cols] = np.linalg.solve(J, np.concatenate([S_vel[k][rows], com[k, :, 1], [0.0, 0.0, 0.0]]))
-        vp = biped.to_pin(v)
-        pin.forwardKinematics(m, d, qp, vp, zero)
-        sd = pin.getFrameClassicalAcceleration(m, d, fs, _LWA).vector
-        pin.centerOfMass(m, d, qp, vp, zero)
-        cd = d.acom[0]
-        rhs = np.concatenate([S_acc[k][rows] - sd[rows], com[k, :, 2] - cd[:2], [-cd[2], 0.0, 0.0]])
-        a = np.zeros(biped.n)
-        a[cols] = np.linalg.solve(J, rhs)
-        Q[k], V[k], A[k] = q, v, a
-    return Q, V, A
-
-
-def _realise(biped, Q, V, A, com):
-    """(``realise="trunk"``, for comparison only.) Trunk angles, rates and accelerations (q9, q10) that put the model's CoM on ``com``
-    (N, 2 axes, 3 = position, velocity, acceleration) horizontally; legs as given."""
-    m, d = biped.model, biped.data
-    i9, i10 = biped.index("trunk_sagittal"), biped.index("trunk_frontal")
-    cols = [i9, i10]
-    Q, V, A = Q.copy(), V.copy(), A.copy()
-    x = np.zeros(2)
-    for k in range(Q.shape[0]):
-        target = com[k, :, 0]
-        q = Q[k].copy()
-        q[cols] = x
-        for _ in range(30):
-            qp = biped.to_pin(q)
-            c = pin.centerOfMass(m, d, qp)[:2]
-            r = c - target
-            if np.max(np.abs(r)) < 1e-12:
-                break
-            J = biped.from_pin(pin.jacobianCenterOfMass(m, d, qp))[:2][:, cols]
-            q[cols] -= np.linalg.solve(J, r)
-            if np.any(np.abs(q[cols]) > np.deg2rad(80)):
-                raise SolverError("the trunk cannot carry the planned centre of mass (it would lean "
-                                  "by more than 80°)", time_index=k)
-        else:
-            raise SolverError("placing the trunk on the planned centre of mass did not converge",
-                              time_index=k)
-        x = q[cols]
-        qp = biped.to_pin(q)
-        J = biped.from_pin(pin.jacobianCenterOfMass(m, d, qp))
-        Jx = J[:2][:, cols]
-        v = V[k].copy()
-        v[cols] = 0.0
-        vel = np.linalg.solve(Jx, com[k, :, 1] - J[:2] @ v)
-        v[cols] = vel
-        a = A[k].copy()
-        a[cols] = 0.0
-        pin.centerOfMass(m, d, qp, biped.to_pin(v), biped.to_pin(a))
-        drift = d.acom[0][:2]
-        a[cols] = np.linalg.solve(Jx, com[k, :, 2] - drift)
-        Q[k], V[k], A[k] = q, v, a
-    return Q, V, A
 
 
 def zmp_tracking_error(t, zmp, zmp_reference, breakpoints, margin: float = 0.05,
