@@ -38,6 +38,7 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
 from screwzmp.progress import report
 from screwzmp.synthesis import synthesize
+from screwzmp.synthesis.passive_arms import passive_arm_effect
 from screwzmp.synthesis.walk import MAX_STEPS, walk
 from screwzmp.synthesis.double_support import Foot, distribute
 from screwzmp.synthesis.preview import compare, preview_synthesize
@@ -80,6 +81,10 @@ class SynthesisIn(Strict):
     transfer: Literal["linear", "smooth", "cosine"] = Field(
         default="smooth", description="cycle only: how the ZMP moves from the rear foot to the "
         "front foot in double support")
+    arms: Literal["fixed", "passive"] = Field(
+        default="fixed", description="fixed: hanging, fixed to the chest as in the seed's example "
+        "(Table 27.1); passive: also report the half-step with unpowered arms (zero arm torques), "
+        "which changes the trunk's frontal compensation (slow: ~10 s)")
     method: Literal["semi-inverse", "preview", "both"] = "semi-inverse"
     preview_corrections: int = Field(
         default=1, description="preview control: passes of Kajita's two-stage correction by the "
@@ -160,6 +165,9 @@ def _run(body: SynthesisIn, progress=None) -> dict:
         out = res.to_dict()
         if body.phases == "cycle":
             out["walk"] = walk(res, body.steps).to_dict()
+        if body.arms == "passive":
+            report(progress, 0.9, "the same half-step with passive arms (collocation, scipy solve_bvp)")
+            out["passive_arms"] = passive_arm_effect(res)
         return out
 
     def part(lo, hi):
