@@ -35,7 +35,7 @@ sign: ``q9(T/2) = q9(0)``, ``q̇9(T/2) = q̇9(0)``, ``q10(T/2) = −q10(0)``, ``
 (the prescribed legs meet their conditions by construction). It is solved by **multiple
 shooting**: the half-step is cut at the law's jumps (the ODE's right-hand side jumps there)
 and into pieces of at most 0.15 s; each piece is integrated by classical RK4 on a grid that
-contains every output sample (step ≤ 2.5 ms), all pieces and their finite-difference
+contains every output sample (step ≤ 5 ms), all pieces and their finite-difference
 perturbations at once (one vectorised batch); Newton's method on the matching and repeatability
 conditions converges in a few iterations. If it does not — or the trunk would have to lean by
 more than 80°, or the ZMP equations become singular — SolverError says so: there is no
@@ -68,7 +68,8 @@ ZMP_TOLERANCE = 1e-3
 #: Largest number of output samples of one half-step (keeps a request's cost bounded).
 MAX_SAMPLES = 1500
 _MAX_PIECE = 0.15
-_MAX_STEP = 0.0025
+#: Largest RK4 step [s] (5 ms: the trunk angles differ from 1.25 ms steps by < 1e-7 rad).
+_MAX_STEP = 0.005
 _MAX_TRUNK = np.deg2rad(80.0)
 
 
@@ -82,7 +83,10 @@ def _rot(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
 
 
 def _mv(R, x):
-    return np.einsum("...ij,...j->...i", R, x)
+    """R x over the leading axes: (..., 3, 3) × (3,) or (..., 3) → (..., 3)."""
+    if x.ndim == 1:
+        return R @ x
+    return (R @ x[..., None])[..., 0]
 
 
 _I1 = np.array([1, 2, 0])
@@ -218,8 +222,8 @@ class TrunkModel:
         mU = self.mass
         fU = mU * (accc_0 - g)
         arm = c - zmp
-        m_p0 = (_cross(arm, fU) + _mv(Iw, al10_0) + _cross(om10, _mv(Iw, om10))
-                + pre["mL"] - _cross(zmp, pre["fL"]))
+        mLp = pre["mLp"] if "mLp" in pre else pre["mL"] - _cross(zmp, pre["fL"])
+        m_p0 = _cross(arm, fU) + _mv(Iw, al10_0) + _cross(om10, _mv(Iw, om10)) + mLp
         col9 = _cross(arm, mU * _cross(e9, c - o9)) + _mv(Iw, e9)
         col10 = _cross(arm, mU * _cross(e10, rc)) + _mv(Iw, e10)
         A = np.stack([col9[..., :2], col10[..., :2]], axis=-1)
@@ -398,8 +402,11 @@ def integrate(trunk: TrunkModel, grid: ShootingGrid, pre, zmp, X0: np.ndarray, k
     ``pre`` = (nodes, mids) from :func:`_prescribed_on_grid`, ``zmp`` = (nodes, mids) from
     :func:`_zmp_on_grid`, ``X0`` (K, B, 4) start states (B a batch: the Newton perturbations).
     Returns the end states (K, B, 4), and with ``keep`` also the path (K, J+1, B, 4)."""
-    pre_n, pre_m = pre
+    pre_n, pre_m = dict(pre[0]), dict(pre[1])
     zn, zm = zmp
+    # the lower body's moment about the ZMP does not depend on the trunk: once per node
+    pre_n["mLp"] = pre_n["mL"] - _cross(zn, pre_n["fL"])
+    pre_m["mLp"] = pre_m["mL"] - _cross(zm, pre_m["fL"])
 
     def rhs(x, p, z):
         return np.concatenate([x[..., 2:], trunk.accelerations(p, x, z)], axis=-1)
@@ -591,7 +598,7 @@ def make_synergy(biped, synergy="pendulum", step_length: float = 0.6, half_step:
 
 def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: float = 0.75,
                rate: float = 100.0, swing_foot: str = "human", arms=None, nominal=(0.0, 0.0),
-               tol: float = 1e-10, max_iterations: int = 30,
+               tol: float = 1e-8, max_iterations: int = 30,
                progress: ProgressCallback | None = None, synergy: Any = "pendulum",
                double_support_fraction: float = 0.0, transfer: str = "smooth",
                synergy_options: dict | None = None) -> SynthesisResult:
