@@ -5,13 +5,24 @@ from __future__ import annotations
 import numpy as np
 
 from app.widgets import get_widget
-from screwzmp.synthesis import synthesize
+from screwzmp.models import load_biped
+from screwzmp.synthesis import synthesize, walk
 
 W = get_widget("gait_synthesis")
 
 
 def _numbers(out):
     return {n.id: n.value for n in out.numbers}
+
+
+def _transforms(out):
+    """path → 4×4 world matrix of every set_transform in the scene."""
+    out_ = {}
+    for c in out.scene:
+        if type(c).__name__ == "SetTransform":
+            d = c.lower()
+            out_[d["path"]] = np.array(d["matrix"], float).reshape(4, 4).T
+    return out_
 
 
 def test_widget_is_long_and_agrees_with_the_library():
@@ -25,12 +36,35 @@ def test_widget_is_long_and_agrees_with_the_library():
     k = int(np.argmin(np.abs(r.t - 0.4)))
     assert np.allclose(nums["trunk_now"], np.rad2deg(r.q[k, 8:10]))
     assert nums["zmp_err_semi"] < 1.0  # mm
+    assert nums["hip_ratio"] >= 0.5
     assert nums["cmp_prev"][1] > nums["cmp_semi"][1]
     assert nums["cmp_prev"][1] < 20 < nums["cmp_plain"][1]  # mm: one correction, then none
     assert "correction" in out.message
     plain = _numbers(W.update(W.validate({"law": "II", "time": 0.4, "passes": "0"}, {}), {}))
     assert np.allclose(plain["cmp_prev"], plain["cmp_plain"]) and plain["cmp_prev"][1] > 50
-    assert len(out.plots) == 3 and out.scene and out.legend
+    assert [p.id for p in out.plots] == ["trunk", "hip", "zmpx", "zmpy"] and out.scene and out.legend
+
+
+def test_the_walk_is_drawn_on_the_left_foot_in_the_second_half_step():
+    """20-link, double support, t = 1.0 s (half-step 1, the left foot in support): the figure's
+    stance foot is drawn on the left footprint 0.4 m ahead, mirrored; the ZMP marker is where the
+    library's walk puts it."""
+    vals = W.validate({"law": "I", "time": 1.0, "preview": True, "model": "vukobratovic20",
+                       "double": True, "step": 0.4}, {})
+    out = W.update(vals, {})
+    b = load_biped("vukobratovic20")
+    w = walk(synthesize(b, "I", step_length=0.4, double_support_fraction=0.2), 4)
+    k = int(np.argmin(np.abs(w.t - 1.0)))
+    assert w.step[k] == 1 and w.stance_side[k] == "left"
+    tf = _transforms(out)
+    M = tf["/meshcat/semi/biped/link2"]  # the stance foot's link (its frame at the ankle edge)
+    M0 = b.link_placements(w.q[k])["link2"].homogeneous
+    assert np.allclose(M[:3, 3], [M0[0, 3] + 0.4, 0.27 - M0[1, 3], M0[2, 3]], atol=1e-9)
+    assert np.isclose(np.linalg.det(M[:3, :3]), 1.0)
+    assert np.allclose(tf["/meshcat/semi/zmp/sphere"][:2, 3], w.zmp[k, :2], atol=1e-9)
+    nums = _numbers(out)
+    assert np.all(np.abs(nums["q9_range"]) <= 5) and np.all(np.abs(nums["q10_range"]) <= 5)
+    assert "preview control is shown" in out.message.lower()
 
 
 def test_route_and_refusal(client):
