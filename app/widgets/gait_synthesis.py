@@ -307,8 +307,10 @@ def update(values: dict, params: dict, progress=None) -> Output:
                    np.rad2deg([prev.q[:, 9].min(), prev.q[:, 9].max()]), "deg", 1),
         ]
         n = prev.corrections
-        off = prev.zmp[:, 0] > b.sole["toe"]
-        late = f" and leaves the sole's toe from t = {prev.t[np.argmax(off)]:.2f} s" if off.any() else ""
+        zp = prev.zmp
+        off = ((zp[:, 0] > b.sole["toe"]) | (zp[:, 0] < -b.sole["heel"])
+               | (np.abs(zp[:, 1]) > 0.5 * b.sole["width"])) & (prev.t > 0.5 * T2)
+        late = f" and leaves the stance sole from t = {prev.t[np.argmax(off)]:.2f} s" if off.any() else ""
         msg += (f" Preview control, realised by the legs (trunk upright, knees bent, CoM at "
                 f"{prev.zc:.2f} m), misses it by {1000 * c['preview_control']['rms']:.0f} mm RMS "
                 f"after {n} correction{'' if n == 1 else 's'}{late}: it previews the jump of the "
