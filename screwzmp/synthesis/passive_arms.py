@@ -54,7 +54,14 @@ def _rhs(biped, syn, law):
             e = np.zeros((6, M))
             e[i] = 1.0
             G[:, :, i] = (_conditions(biped, syn, law, t, y, e) - g0).T
-        u = np.linalg.solve(G, -g0.T[..., None])[..., 0].T
+        if not np.all(np.isfinite(G)) or not np.all(np.isfinite(g0)):
+            raise SolverError("no periodic passive arm swing: the motion runs away (non-finite "
+                              "accelerations)")
+        try:
+            u = np.linalg.solve(G, -g0.T[..., None])[..., 0].T
+        except np.linalg.LinAlgError:
+            raise SolverError("no periodic passive arm swing: the equations of the trunk and the "
+                              "passive arms are singular here") from None
         return np.vstack([y[6:], u])
     return f
 
@@ -85,7 +92,10 @@ def synthesize_passive_arms(fixed, nodes: int = 31, tol: float = 1e-3):
     y0[:6] = np.array([np.interp(t, fixed.t, fixed.q[:, it + k]) for k in range(6)])
     y0[6:] = np.array([np.interp(t, fixed.t, fixed.v[:, it + k]) for k in range(6)])
     bc = lambda ya, yb: _mirror(yb) - ya  # noqa: E731
-    sol = solve_bvp(_rhs(biped, syn, law), bc, t, y0, tol=tol, max_nodes=1000)
+    try:
+        sol = solve_bvp(_rhs(biped, syn, law), bc, t, y0, tol=tol, max_nodes=1000)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise SolverError("no periodic passive arm swing found for this gait", reason=str(exc)) from None
     if not sol.success:
         raise SolverError("no periodic passive arm swing found for this gait: " + sol.message)
     tt = np.asarray(fixed.t, dtype=float)
