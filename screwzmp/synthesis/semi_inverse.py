@@ -73,13 +73,22 @@ _MAX_STEP = 0.005
 _MAX_TRUNK = np.deg2rad(80.0)
 
 
-def _rot(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """Rotation matrices about a fixed unit ``axis`` (3,) by ``angle`` (...,) → (..., 3, 3)."""
-    k = axis
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+_EYE3 = np.eye(3)
+
+
+def _skew(k: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+
+
+def _rot(axis: np.ndarray, angle: np.ndarray, K=None, KK=None) -> np.ndarray:
+    """Rotation matrices about a fixed unit ``axis`` (3,) by ``angle`` (...,) → (..., 3, 3)
+    (Rodrigues; ``K`` = [axis]×, ``KK`` = K² may be passed precomputed)."""
+    if K is None:
+        K = _skew(axis)
+        KK = K @ K
     s = np.sin(angle)[..., None, None]
     c = np.cos(angle)[..., None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+    return _EYE3 + s * K + (1.0 - c) * KK
 
 
 def _mv(R, x):
@@ -132,6 +141,8 @@ class TrunkModel:
         self.R_910, self.t_910 = M10.rotation.copy(), M10.translation.copy()
         self.a9 = np.asarray(b.table.link(b.index("trunk_sagittal") + 1).axis, float)
         self.a10 = np.asarray(b.table.link(b.index("trunk_frontal") + 1).axis, float)
+        self.K9, self.K10 = _skew(self.a9), _skew(self.a10)
+        self.KK9, self.KK10 = self.K9 @ self.K9, self.K10 @ self.K10
         # composite inertia of the subtree of q9 (U) in joint-10's frame, arms at their posture
         q = np.zeros(b.n)
         q[self.i_arms] = self.arms
@@ -204,10 +215,10 @@ class TrunkModel:
         q9, q10, w9, w10 = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
         wP, aP = pre["w"], pre["al"]
         R9base, e9, o9, acc9 = pre["R9base"], pre["e9"], pre["o9"], pre["acc9"]
-        R9 = R9base @ _rot(self.a9, q9)
+        R9 = R9base @ _rot(self.a9, q9, self.K9, self.KK9)
         R10base = R9 @ self.R_910
         e10 = _mv(R10base, self.a10)
-        R10 = R10base @ _rot(self.a10, q10)
+        R10 = R10base @ _rot(self.a10, q10, self.K10, self.KK10)
         o10 = o9 + _mv(R9, self.t_910)
         om9 = wP + w9[..., None] * e9
         om10 = om9 + w10[..., None] * e10
@@ -396,30 +407,46 @@ def _prescribed_on_grid(trunk: TrunkModel, syn, grid: ShootingGrid):
     return ({k: v[node_idx] for k, v in pre_u.items()}, {k: v[mid_idx] for k, v in pre_u.items()})
 
 
+def _steps(grid: ShootingGrid, pre, zmp) -> list:
+    """Per RK4 step j: (h, prescribed part at the node, midpoint and next node, ZMP there), each
+    (K, 1, ...) to broadcast over the batch; made once per grid (cached on the ``pre`` tuple's
+    first dict) — with the lower body's moment about the ZMP, which does not depend on the
+    trunk."""
+    pre_n, pre_m = pre
+    cache = pre_n.get("_steps")
+    if cache is not None and cache[0] is zmp:
+        return cache[1]
+    zn, zm = zmp
+    pn, pm = dict(pre_n), dict(pre_m)
+    pn.pop("_steps", None)
+    pm.pop("_steps", None)
+    pn["mLp"] = pn["mL"] - _cross(zn, pn["fL"])
+    pm["mLp"] = pm["mL"] - _cross(zm, pm["fL"])
+
+    def take(d, j):
+        return {k: v[:, j][:, None] for k, v in d.items()}
+
+    steps = [(grid.h[:, j][:, None, None], take(pn, j), take(pm, j), take(pn, j + 1),
+              zn[:, j][:, None], zm[:, j][:, None], zn[:, j + 1][:, None]) for j in range(grid.J)]
+    pre_n["_steps"] = (zmp, steps)
+    return steps
+
+
 def integrate(trunk: TrunkModel, grid: ShootingGrid, pre, zmp, X0: np.ndarray, keep: bool = False):
     """Classical RK4 of the trunk ODE (27.18) over every piece at once.
 
     ``pre`` = (nodes, mids) from :func:`_prescribed_on_grid`, ``zmp`` = (nodes, mids) from
     :func:`_zmp_on_grid`, ``X0`` (K, B, 4) start states (B a batch: the Newton perturbations).
     Returns the end states (K, B, 4), and with ``keep`` also the path (K, J+1, B, 4)."""
-    pre_n, pre_m = dict(pre[0]), dict(pre[1])
-    zn, zm = zmp
-    # the lower body's moment about the ZMP does not depend on the trunk: once per node
-    pre_n["mLp"] = pre_n["mL"] - _cross(zn, pre_n["fL"])
-    pre_m["mLp"] = pre_m["mL"] - _cross(zm, pre_m["fL"])
+    steps = _steps(grid, pre, zmp)
 
     def rhs(x, p, z):
         return np.concatenate([x[..., 2:], trunk.accelerations(p, x, z)], axis=-1)
 
-    def take(d, j):
-        return {k: v[:, j][:, None] for k, v in d.items()}  # (K, 1, ...) broadcast over batch
-
     x = X0
     path = [x] if keep else None
     for j in range(grid.J):
-        hj = grid.h[:, j][:, None, None]
-        p0, pm, p1 = take(pre_n, j), take(pre_m, j), take(pre_n, j + 1)
-        z0, z_m, z1 = zn[:, j][:, None], zm[:, j][:, None], zn[:, j + 1][:, None]
+        hj, p0, pm, p1, z0, z_m, z1 = steps[j]
         k1 = rhs(x, p0, z0)
         k2 = rhs(x + 0.5 * hj * k1, pm, z_m)
         k3 = rhs(x + 0.5 * hj * k2, pm, z_m)
