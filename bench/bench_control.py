@@ -18,7 +18,7 @@ import time
 
 from screwzmp.control import simulate_half_step
 from screwzmp.control import nominal as _nominal
-from screwzmp.control import simulation as _simulation
+from screwzmp.control import plant as _plant
 
 from bench.timing import best_of
 
@@ -29,7 +29,7 @@ def _best(fn, repeat: int = 5) -> float:
 
 def main() -> list[dict]:
     _nominal.nominal_half_step.cache_clear()
-    _simulation._plant.cache_clear()
+    _plant.half_step_plant.cache_clear()
     t0 = time.perf_counter()
     r = simulate_half_step()
     cold = time.perf_counter() - t0

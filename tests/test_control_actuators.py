@@ -80,26 +80,24 @@ def test_armature_coupling_equals_the_actuator_rows_with_the_mechanism_torque():
     """Two routes: pinocchio ABA with the motors' reflected inertia as armature and the torque
     K_t i - B q̇, versus the actuator's second row with P = H q̈ + h from RNEA (no armature)."""
     from screwzmp.control.nominal import nominal_half_step
-    from screwzmp.control.simulation import ACTUATED_JOINTS, _plant
+    from screwzmp.control.simulation import plant_for
 
-    nom = nominal_half_step()
-    pl = _plant(nom)
+    pl = plant_for(nominal_half_step())
     rm = pl.rmodel
     rd = rm.createData()
     rng = np.random.default_rng(3)
     qr = pin.neutral(rm) + rng.normal(scale=0.2, size=rm.nq)
     vr = rng.normal(scale=0.5, size=rm.nv)
     cur = rng.normal(scale=2.0, size=8)
-    tau = np.zeros(rm.nv)
-    tau[pl.r_idx] = pl.Kt * cur - pl.Bm * vr[pl.r_idx]
-    a = pin.aba(rm, rd, qr, vr, tau)
+    a = pl.acceleration(rd, qr, vr, cur)  # ABA with the armature, plant order
     fm = pl.biped.model
-    qf = pl.q_locked_pin.copy()
+    qf = pl.full_configuration(qr)
     vf = np.zeros(fm.nv)
     af = np.zeros(fm.nv)
-    qf[pl.full_idx], vf[pl.full_idx], af[pl.full_idx] = qr[pl.r_idx], vr[pl.r_idx], a[pl.r_idx]
-    P = pin.rnea(fm, fm.createData(), qf, vf, af)[pl.full_idx]
-    for k, j in enumerate(ACTUATED_JOINTS):
+    vf[pl.full_index], af[pl.full_index] = vr, a
+    P = pin.rnea(fm, fm.createData(), qf, vf, af)[pl.full_index]
+    np.testing.assert_allclose(P, pl.joint_torque(vr, cur, a), rtol=1e-9, atol=1e-9)
+    for k, j in enumerate(pl.joints):
         act = ACTUATOR_OF_JOINT_20LINK[j]
-        row2 = act.a22 * vr[pl.r_idx[k]] + act.a23 * cur[k] + act.f2 * P[k]
-        assert a[pl.r_idx[k]] == pytest.approx(row2, rel=1e-9, abs=1e-9)
+        row2 = act.a22 * vr[k] + act.a23 * cur[k] + act.f2 * P[k]
+        assert a[k] == pytest.approx(row2, rel=1e-9, abs=1e-9)

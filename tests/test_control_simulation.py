@@ -8,12 +8,11 @@ report says why).
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 from scipy.integrate import solve_ivp
 
 from screwzmp.control.nominal import nominal_half_step
-from screwzmp.control.simulation import ACTUATED_JOINTS, _plant, sensor_forces, simulate_half_step
+from screwzmp.control.simulation import ACTUATED_JOINTS, plant_for, sensor_forces, simulate_half_step
 from screwzmp.errors import Cancelled, InvalidInputError, ModelError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.models import load_biped
@@ -74,33 +73,22 @@ def test_sensors_a_b_c_read_the_ground_wrench_and_eq_27_39_gives_the_zmp(runs):
 
 
 def test_fixed_step_rk4_agrees_with_an_adaptive_solver():
-    """Re-integrate the first 120 ms with scipy's DOP853 under the same sampled inputs."""
+    """Re-integrate the first 120 ms with scipy's DOP853 under the same sampled inputs (the
+    plant's own derivative, one solve per held sample)."""
     r = simulate_half_step(omega_max=5.0, zmp_feedback=True)
-    nom = nominal_half_step()
-    pl = _plant(nom)
-    rm, rd = pl.rmodel, pl.rmodel.createData()
-    ri = pl.r_idx
-    n = rm.nq
-
-    def rhs(_, x, u):
-        q, v, i = x[:n], x[n:2 * n], x[2 * n:]
-        tau = np.zeros(n)
-        tau[ri] = pl.Kt * i - pl.Bm * v[ri]
-        a = pin.aba(rm, rd, q, v, tau)
-        return np.r_[v, a, pl.a32 * v[ri] + pl.a33 * i + pl.b3 * u]
-
-    q0 = pin.neutral(rm)
-    q0[ri] = r.q[0, pl.free_seed]
-    v0 = np.zeros(n)
-    v0[ri] = r.v[0, pl.free_seed]
-    x = np.r_[q0, v0, r.currents[0]]
+    pl = plant_for(nominal_half_step())
+    rd = pl.new_data()
+    n = pl.n
+    back = pl.from_output  # output order -> plant order
+    si = pl.seed_index
+    x = np.r_[r.q[0, si], r.v[0, si], r.currents[0, back]]
     K = 120
     for k in range(K):
-        sol = solve_ivp(rhs, (r.t[k], r.t[k + 1]), x, method="DOP853", rtol=1e-10, atol=1e-12,
-                        args=(r.inputs[k],))
+        sol = solve_ivp(lambda _, y, u: pl.derivative(rd, y, u), (r.t[k], r.t[k + 1]), x,
+                        method="DOP853", rtol=1e-10, atol=1e-12, args=(r.inputs[k, back],))
         x = sol.y[:, -1]
-    assert np.max(np.abs(x[:n][ri] - r.q[K, pl.free_seed])) < 1e-6
-    assert np.max(np.abs(x[2 * n:] - r.currents[K])) < 1e-3 * np.max(np.abs(r.currents[K]))
+    assert np.max(np.abs(x[:n] - r.q[K, si])) < 1e-6
+    assert np.max(np.abs(x[2 * n:] - r.currents[K, back])) < 1e-3 * np.max(np.abs(r.currents[K]))
 
 
 def test_seed_fig_27_23_local_feedback_only(runs):

@@ -5,6 +5,11 @@
 * :mod:`~screwzmp.control.local` — local controller with limited acceleration (27.35-27.38).
 * :mod:`~screwzmp.control.zmp_feedback` — two-body model, global ZMP feedback (27.40-27.45).
 * :mod:`~screwzmp.control.nominal` — a simple smooth nominal half-step of the 20-link biped.
+* :mod:`~screwzmp.control.settings` — the simulation's parameters and the readings of 27.43-27.45.
+* :mod:`~screwzmp.control.plant` — the reduced 20-link model with its motors (state derivative).
+* :mod:`~screwzmp.control.integrator` — one RK4 step under a held input.
+* :mod:`~screwzmp.control.measurement` — ground wrench, ZMP, sole margin, sensors A, B, C.
+* :mod:`~screwzmp.control.controller` — the sampled control law (27.33, 27.37, 27.40-27.45).
 * :mod:`~screwzmp.control.simulation` — the single-support simulation of example 27.3.3.
 """
 
@@ -20,11 +25,13 @@ from screwzmp.control.actuators import (
 )
 from screwzmp.control.local import LocalGains, local_control, local_gains
 from screwzmp.control.nominal import NominalHalfStep, nominal_half_step
+from screwzmp.control.settings import READINGS, HalfStepSettings, reading_options
 from screwzmp.control.simulation import (
     ACTUATED_JOINTS,
     COMPENSATING_JOINTS,
     SimulationResult,
     sensor_forces,
+    simulate,
     simulate_half_step,
 )
 from screwzmp.control.time_optimal import (
@@ -48,6 +55,10 @@ __all__ = [
     "ACTUATED_JOINTS",
     "ACTUATORS",
     "COMPENSATING_JOINTS",
+    "HalfStepSettings",
+    "READINGS",
+    "reading_options",
+    "simulate",
     "NominalHalfStep",
     "SimulationResult",
     "nominal_half_step",

@@ -53,6 +53,12 @@ class NominalHalfStep:
     leg: float = 0.86     # ankle-to-hip length of the stance leg (m), Table 27.2
     n: int = 20
 
+    def describe(self) -> dict:
+        """What this nominal is, as plain data (the simulation's ``parameters["nominal"]``)."""
+        return {"kind": "hand-made", "title": "hand-made smooth half-step (inverted-pendulum hip, "
+                "cosine swing)", "T": self.T, "gamma": self.gamma, "p": self.p, "X": self.X,
+                "swing": self.swing}
+
     def __call__(self, t):
         t = np.atleast_1d(np.asarray(t, dtype=float))
         N = t.shape[0]

@@ -55,6 +55,7 @@ __all__ = [
     "zmp_moment",
     "zmp_correction_torque",
     "zmp_input",
+    "two_body_gain",
 ]
 
 
@@ -104,16 +105,30 @@ def two_body_model(axis, joint_point, mass, com, inertia_about_com, zmp_point) -
     m = float(mass)
     if not (np.isfinite(m) and m > 0):
         raise InvalidInputError("the upper body's mass must be positive", mass=mass)
+    J, kappa, ell, L = _two_body(a, pk, m, c, Ic, o)
+    cos_pa = kappa / (m * ell * L) if ell * L > 1e-15 else 1.0
+    return TwoBodyModel(m, J, ell, L, cos_pa, kappa, a, pk, c, o)
+
+
+def _two_body(a, pk, m, c, Ic, o):
+    """(J_k*, κ, ℓ, L) for a unit axis ``a`` (3,) through ``pk``, upper body of mass ``m`` with
+    mass centre ``c`` and inertia ``Ic`` about it, O = ``o`` (the math of :func:`two_body_model`)."""
     r_kc = c - pk
     r_ok = pk - o
     rkc_p = r_kc - (r_kc @ a) * a   # components in the plane normal to the axis
     rok_p = r_ok - (r_ok @ a) * a
     ell2, L2 = float(rkc_p @ rkc_p), float(rok_p @ rok_p)
-    ell, L = ell2**0.5, L2**0.5
     J = float(a @ Ic @ a) + m * ell2  # parallel axes: J_k* = J_C + m ℓ²
     kappa = m * float(rok_p @ rkc_p)
-    cos_pa = kappa / (m * ell * L) if ell * L > 1e-15 else 1.0
-    return TwoBodyModel(m, J, ell, L, cos_pa, kappa, a, pk, c, o)
+    return J, kappa, ell2**0.5, L2**0.5
+
+
+def two_body_gain(axis, joint_point, mass, com, inertia_about_com, zmp_point) -> tuple[float, float]:
+    """``(1/(1 + κ/J_k*), J_k*)`` of :func:`two_body_model` without its checks or its record: the
+    gain of eq. 27.40 and the upper body's inertia about the axis (unit ``axis`` expected), for
+    inner loops."""
+    J, kappa, _, _ = _two_body(axis, joint_point, mass, com, inertia_about_com, zmp_point)
+    return 1.0 / (1.0 + kappa / J), J
 
 
 def zmp_moment(axis, Rz, dp) -> np.ndarray:
@@ -140,8 +155,9 @@ def zmp_input(actuator: DcActuator, dt: float, dq_dot, dq_ddot, di, dP, dP_zmp, 
     eq. 27.40), ``du`` (V, the local input of eq. 27.37), ``J_star`` (kg·m²), ``k_zmp`` the gain.
     """
     a = actuator
-    qdd_T = np.asarray(dq_ddot, float) + np.asarray(dP_zmp, float) / J_star          # 27.43
-    i_star = (qdd_T - a.a22 * dq_dot - a.f2 * (np.asarray(dP, float) + dP_zmp)) / a.a23  # 27.42
+    # plain arithmetic: floats stay floats (the simulation's inner loop), arrays broadcast
+    qdd_T = dq_ddot + dP_zmp / J_star                                   # 27.43
+    i_star = (qdd_T - a.a22 * dq_dot - a.f2 * (dP + dP_zmp)) / a.a23    # 27.42
     di_dt = (i_star - di) / dt
-    u_needed = (di_dt - a.a32 * np.asarray(dq_dot, float) - a.a33 * np.asarray(di, float)) / a.b3
-    return k_zmp * (u_needed - np.asarray(du, float))                               # 27.45
+    u_needed = (di_dt - a.a32 * dq_dot - a.a33 * di) / a.b3
+    return k_zmp * (u_needed - du)                                      # 27.45

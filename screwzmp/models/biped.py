@@ -458,6 +458,27 @@ class Biped:
             self._link_joint_id(e.link)  # a wrong link name is an error even here
         return np.broadcast_to(ef, (N, 3)), np.broadcast_to(em, (N, 3))
 
+    def ground_wrench_pin(self, qp: np.ndarray, vp: np.ndarray, ap: np.ndarray,
+                          data: pin.Data | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The ground wrench for a state in *pinocchio's* order, unchecked: ``(force (3,),
+        moment about O (3,))``, world frame. The same route as :meth:`ground_wrench` (which
+        calls it): ``pin.rnea``, then the spatial force through joint q1 mapped to the world.
+        For inner loops (the control simulation); ``data`` defaults to the thread's."""
+        d = self.data if data is None else data
+        pin.rnea(self.model, d, qp, vp, ap)
+        return self._joint1_force_to_world(d.f[self._j1].vector, float(qp[self._iq[0]]))
+
+    def _joint1_force_to_world(self, f6: np.ndarray, q1: float) -> tuple[np.ndarray, np.ndarray]:
+        """``[f; τ]`` transmitted through joint q1 (its frame, moment about q1) → world force
+        and moment about O."""
+        R = self._M1.rotation if q1 == 0.0 else self._joint1_rotation(np.array([q1]))[0]
+        force = R @ f6[:3]
+        moment = R @ f6[3:]
+        p = self._M1.translation
+        if p[0] != 0.0 or p[1] != 0.0 or p[2] != 0.0:
+            moment = moment + np.cross(p, force)
+        return force, moment
+
     def ground_wrench(self, q: Any, v: Any = None, a: Any = None,
                       external: Sequence[ExternalWrench] | None = None) -> Wrench:
         """The wrench the ground exerts on the mechanism (world frame, moment about O).
@@ -474,10 +495,8 @@ class Biped:
             pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a), self._fext(qp, external))
         else:
             pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a))
-        R = self._joint1_rotation(np.array([q[0]]))[0]
-        f6 = d.f[self._j1].vector  # [f; τ] in joint q1's frame, moment about joint q1
-        force = R @ f6[:3]
-        moment = R @ f6[3:] + np.cross(self._M1.translation, force)
+        # [f; τ] in joint q1's frame, moment about joint q1
+        force, moment = self._joint1_force_to_world(d.f[self._j1].vector, float(q[0]))
         if not (np.all(np.isfinite(force)) and np.all(np.isfinite(moment))):
             raise _overflow("ground wrench")
         return Wrench(force, moment)

@@ -91,6 +91,16 @@ class SupportPolygon:
         x, y = self.vertices[:, 0], self.vertices[:, 1]
         return float(0.5 * (x @ np.roll(y, -1) - y @ np.roll(x, -1)))
 
+    def half_planes(self) -> tuple[np.ndarray, np.ndarray]:
+        """The polygon as the intersection of half-planes ``n_k · p ≤ c_k``: outward unit edge
+        normals ``n`` (m, 2) and offsets ``c`` (m,) [m], edge k from ``vertices[k]``. Inside the
+        polygon ``min_k (c_k - n_k · p)`` is the distance to the nearest edge (= the margin of
+        :meth:`signed_distance`); it turns negative as the point crosses an edge: the cheap
+        test of an inner loop (the control simulation watches the ZMP with it)."""
+        V, E = self.edges
+        n = np.column_stack([E[:, 1], -E[:, 0]]) / np.linalg.norm(E, axis=1)[:, None]
+        return n, np.einsum("kj,kj->k", n, V)
+
     def _closest(self, points: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """For (N, 2|3) points: (inside (N,), distance to boundary (N,), nearest boundary point
         (N, 2), index of the nearest edge (N,))."""
