@@ -82,7 +82,8 @@ class HalfStepController:
         self._axis_local = np.asarray(b.table.link(int(st.compensating_joint_name[1:])).axis, float)
         self._data = rm.createData()
         self._dqd_prev = None
-        self.local_on_k = st.local_on_compensating or not self.active
+        # no local law on joint k whenever it is the ZMP feedback's joint (also at k_ZMP = 0)
+        self.local_on_k = st.local_on_compensating or not st.zmp_feedback
 
     def command(self, dq: np.ndarray, dqd: np.ndarray) -> np.ndarray:
         """u* (8,) rad/s² of eq. 27.33 (literal or proximate)."""

@@ -83,11 +83,11 @@ class StanceFootSensing:
         """Measure at the full pinocchio state (``qp``, ``vp``, ``ap``); ``sensors_nominal`` (3,)
         the nominal readings R°_A, R°_B, R°_C (N) for eq. 27.39."""
         force, moment = self.biped.ground_wrench_pin(qp, vp, ap, self._data)
-        fz = float(force[2])
-        Rs = self._S_inv @ np.array((fz, moment[0], moment[1]))
+        fz, mx, my = float(force[2]), float(moment[0]), float(moment[1])
+        Rs = self._S_inv @ np.array((fz, mx, my))
         if fz > 0:
-            zmp = np.array((-moment[1] / fz, moment[0] / fz))
-            margin = float(np.min(self.offsets - self.normals @ zmp))
+            zmp = np.array((-my / fz, mx / fz))
+            margin = float((self.offsets - self.normals @ zmp).min())
             meas = (self._D39 @ (Rs - sensors_nominal)) / fz                  # eq. 27.39
         else:
             zmp = np.full(2, np.nan)

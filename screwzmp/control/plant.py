@@ -63,6 +63,10 @@ class HalfStepPlant:
     to_output: np.ndarray
     from_output: np.ndarray
 
+    def __post_init__(self):
+        D = np.diag
+        object.__setattr__(self, "_W", np.block([[D(-self.Bm), D(self.Kt)], [D(self.a32), D(self.a33)]]))
+
     @property
     def n(self) -> int:
         """Number of actuated joints (8)."""
@@ -81,10 +85,29 @@ class HalfStepPlant:
 
     def derivative(self, data: pin.Data, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """ẋ (24,) for state ``x`` (24,) and voltages ``u`` (8,) (see the module text)."""
+        return self.derivative_bu(data, x, self.b3 * u)
+
+    def derivative_bu(self, data: pin.Data, x: np.ndarray, bu: np.ndarray) -> np.ndarray:
+        """:meth:`derivative` with ``b3 u`` (8,) given (the integrator holds it over a step).
+        One product ``W (q̇; i)`` gives both the motor torques ``K_t i - B_m q̇`` and the
+        armature's ``a32 q̇ + a33 i``."""
         n = self.n
-        q, v, i = x[:n], x[n:2 * n], x[2 * n:]
-        a = pin.aba(self.rmodel, data, q, v, self.Kt * i - self.Bm * v)
-        return np.concatenate((v, a, self.a32 * v + self.a33 * i + self.b3 * u))
+        w = self.W @ x[n:]
+        return np.concatenate((x[n:2 * n], pin.aba(self.rmodel, data, x[:n], x[n:2 * n], w[:n]),
+                               w[n:] + bu))
+
+    @property
+    def W(self) -> np.ndarray:
+        """(16, 16) ``[[-diag B_m, diag K_t], [diag a32, diag a33]]`` acting on (q̇; i)."""
+        return self._W
+
+    def measure(self, data: pin.Data, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(q̈ (8,), P (8,)) at state ``x`` (24,): :meth:`acceleration` and :meth:`joint_torque`
+        in one pass."""
+        n = self.n
+        tau = self._W[:n] @ x[n:]
+        a = pin.aba(self.rmodel, data, x[:n], x[n:2 * n], tau).copy()
+        return a, tau - self.Jm * a
 
     def joint_torque(self, v: np.ndarray, i: np.ndarray, a: np.ndarray) -> np.ndarray:
         """P (8,) N·m: the torque the motors deliver to the links, ``K_t i - B_m q̇ - J_m q̈``."""

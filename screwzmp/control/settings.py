@@ -13,9 +13,10 @@ The seed's text leaves three choices open; each is an option of :class:`HalfStep
   eq. 27.37"); zero when joint k has no local law (next option).
 * ``local_on_compensating`` — eq. 27.44 subtracts the local input Δu^k of eq. 27.37, so that
   joint k receives ``Δu^k + Δu_ZMP^k``. ``True`` (default): joint k keeps its local law and the
-  two inputs mix in the ratio (1 - k_ZMP) : k_ZMP. ``False``: joint k has no local law while it
-  compensates (Δu^k = 0 in eqs. 27.44-27.45), its input is k_ZMP times the ZMP-serving input.
-  At k_ZMP = 1 both give joint k the same input, so the two readings coincide there.
+  two inputs mix in the ratio (1 - k_ZMP) : k_ZMP. ``False``: joint k has no local law while the
+  ZMP feedback is switched on (Δu^k = 0 in eqs. 27.44-27.45, even at k_ZMP = 0: then the joint
+  gets its feed-forward only); its input is k_ZMP times the ZMP-serving input. At k_ZMP = 1 both
+  give joint k the same input, so the two readings coincide there.
 * ``law`` — eq. 27.33 ``"bang-bang"`` literally (it chatters at the sampling rate), or
   ``"proximate"`` (default): the same switching parabola tracked without chattering
   (:func:`~screwzmp.control.time_optimal.proximate_time_optimal_control`).

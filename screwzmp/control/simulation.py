@@ -45,6 +45,7 @@ Deviations are always "actual minus nominal": Δq, Δq̇, Δi, ΔP (joint torque
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -218,13 +219,15 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     x = np.concatenate((q0, nom.v_p[0], nom.current[0]))
 
     # ---- outputs ------------------------------------------------------------------------------
-    Q, V, A = np.empty((N + 1, n)), np.empty((N + 1, n)), np.empty((N + 1, n))
-    cur_o, u_o, tq_o = np.empty((N + 1, n)), np.empty((N + 1, n)), np.empty((N + 1, n))
+    X = np.empty((N + 1, 3 * n))          # the state per sample
+    A = np.empty((N + 1, n))
+    u_o = np.empty((N + 1, n))
     zmp = np.zeros((N + 1, 3))
     zmp_meas = np.empty((N + 1, 2))
     uz_o = np.zeros(N + 1)
     sens_o = np.empty((N + 1, 3))
     force_o = np.empty((N + 1, 3))
+    xn = np.hstack((nom.q_p, nom.v_p, nom.current))
     qf = plant.q_locked.copy()
     vf = np.zeros_like(qf)
     af = np.zeros_like(qf)
@@ -233,18 +236,19 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     tipped, t_tip, edge = False, None, None
     last = N
     step_report = max(1, N // 20)
-
-    def f(y, u):
-        return plant.derivative(rd, y, u)
+    deriv = plant.derivative_bu
+    W_arm = plant.W[n:]          # (8, 16): a32 q̇ + a33 i from (q̇; i)
+    b3 = plant.b3
+    read = sensing.read
 
     for k in range(N + 1):
-        q, v, i = x[:n], x[n:2 * n], x[2 * n:]
+        X[k] = x
+        q, v = x[:n], x[n:2 * n]
         # -- measure: acceleration, joint torques, ground wrench, ZMP, sensors -----------------
-        a = plant.acceleration(rd, q, v, i)
-        P = plant.joint_torque(v, i, a)
+        a, P = plant.measure(rd, x)
+        A[k] = a
         qf[fi], vf[fi], af[fi] = q, v, a
-        r = sensing.read(qf, vf, af, nom.sensors[k])
-        Q[k], V[k], A[k], cur_o[k], tq_o[k] = q, v, a, i, P
+        r = read(qf, vf, af, nom.sensors[k])
         zmp[k, :2] = r.zmp
         zmp_meas[k] = r.measured_deviation
         sens_o[k] = r.sensors
@@ -258,21 +262,26 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
             u_o[k] = nom.input[k]
             break
         # -- control (eq. 27.37 + 27.45) ---------------------------------------------------------
-        du, uz = ctrl(q, q - nom.q_p[k], v - nom.v_p[k], i - nom.current[k], P - nom.torque[k],
+        dx = x - xn[k]
+        du, uz = ctrl(q, dx[:n], dx[n:2 * n], dx[2 * n:], P - nom.torque[k],
                       r.fz, r.measured_deviation, nom.zmp[k])
         u = nom.input[k] + du
         u_o[k] = u
         uz_o[k] = uz
         # -- integrate one sample (RK4, zero-order hold; k1 is the measured derivative) ----------
-        k1 = np.concatenate((v, a, plant.a32 * v + plant.a33 * i + plant.b3 * u))
-        x = rk4_step(lambda y: f(y, u), x, dt, k1)
-        if not np.all(np.isfinite(x)):
+        bu = b3 * u
+        k1 = np.concatenate((v, a, W_arm @ x[n:] + bu))
+        x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
+        if not math.isfinite(x @ x):
             raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
         if k % step_report == 0:
             report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
 
     m = last + 1
-    res = _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp, zmp_meas,
+    Xs = X[:m]
+    Q, V, I = Xs[:, :n], Xs[:, n:2 * n], Xs[:, 2 * n:]
+    tq = plant.joint_torque(V, I, A[:m])
+    res = _result(plant, nom, st, nominal, sensing, m, Q, V, A, I, u_o, tq, zmp, zmp_meas,
                   uz_o, sens_o, force_o, tipped, t_tip, edge)
     report(progress, 1.0, "tipped" if tipped else "done")
     return res
@@ -291,6 +300,7 @@ def _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp,
     zmp = zmp[sl]
     zmp[~(fz > 0)] = np.nan
     cur, inp = cur_o[sl][:, out], u_o[sl][:, out]
+    tq_o = tq_o[sl]
     sole = plant.biped.sole
     params = st.as_dict()
     params["sensor_layout"] = params.pop("layout")
@@ -301,7 +311,7 @@ def _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp,
         t=nom.t[sl], q=q, dq=q - nom.q[sl], dq_dot=v - nom.v[sl], v=v, a=a, zmp=zmp,
         zmp_nominal=nom.zmp[sl], zmp_deviation=zmp[:, :2] - nom.zmp[sl, :2],
         zmp_measured_deviation=zmp_meas[sl], margin=sensing.margins(zmp), currents=cur,
-        inputs=inp, torques=tq_o[sl][:, out], d_currents=cur - nom.current[sl][:, out],
+        inputs=inp, torques=tq_o[:, out], d_currents=cur - nom.current[sl][:, out],
         d_inputs=inp - nom.input[sl][:, out], zmp_input=uz_o[sl], sensors=sens_o[sl],
         normal_force=fz, friction_ratio=mu, tipped=tipped, tip_time=t_tip, tip_edge=edge,
         parameters=params,

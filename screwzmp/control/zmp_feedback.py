@@ -126,8 +126,23 @@ def _two_body(a, pk, m, c, Ic, o):
 def two_body_gain(axis, joint_point, mass, com, inertia_about_com, zmp_point) -> tuple[float, float]:
     """``(1/(1 + κ/J_k*), J_k*)`` of :func:`two_body_model` without its checks or its record: the
     gain of eq. 27.40 and the upper body's inertia about the axis (unit ``axis`` expected), for
-    inner loops."""
-    J, kappa, _, _ = _two_body(axis, joint_point, mass, com, inertia_about_com, zmp_point)
+    inner loops. The same formulas in plain floats (tests hold it equal to two_body_model)."""
+    a0, a1, a2 = np.asarray(axis, float).tolist()
+    p0, p1, p2 = np.asarray(joint_point, float).tolist()
+    c0, c1, c2 = np.asarray(com, float).tolist()
+    o0, o1, o2 = np.asarray(zmp_point, float).tolist()
+    (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = np.asarray(inertia_about_com, float).tolist()
+    m = float(mass)
+    r0, r1, r2 = c0 - p0, c1 - p1, c2 - p2           # r_kC
+    s0, s1, s2 = p0 - o0, p1 - o1, p2 - o2           # r_Ok
+    ra = r0 * a0 + r1 * a1 + r2 * a2
+    sa = s0 * a0 + s1 * a1 + s2 * a2
+    r0, r1, r2 = r0 - ra * a0, r1 - ra * a1, r2 - ra * a2   # in the plane normal to the axis
+    s0, s1, s2 = s0 - sa * a0, s1 - sa * a1, s2 - sa * a2
+    Ja = (a0 * (i00 * a0 + i01 * a1 + i02 * a2) + a1 * (i10 * a0 + i11 * a1 + i12 * a2)
+          + a2 * (i20 * a0 + i21 * a1 + i22 * a2))
+    J = Ja + m * (r0 * r0 + r1 * r1 + r2 * r2)        # parallel axes: J_k* = J_C + m ℓ²
+    kappa = m * (s0 * r0 + s1 * r1 + s2 * r2)
     return 1.0 / (1.0 + kappa / J), J
 
 

@@ -166,6 +166,9 @@ class Biped:
             raise ModelError(f"{self.name}: joint q1 must hang on the ground")
         self._j1 = j1
         self._M1 = m.jointPlacements[j1].copy()
+        self._R1 = np.array(self._M1.rotation)      # q1 = 0: joint q1's frame in the world
+        self._p1 = np.array(self._M1.translation)
+        self._p1_zero = not np.any(self._p1)
         self._axis1 = np.asarray(table.link(1).axis, dtype=float)  # in joint 1's own frame
         self._frame_ids = {
             m.frames[i].name: i for i in range(m.nframes) if m.frames[i].type == pin.FrameType.BODY
@@ -471,12 +474,11 @@ class Biped:
     def _joint1_force_to_world(self, f6: np.ndarray, q1: float) -> tuple[np.ndarray, np.ndarray]:
         """``[f; τ]`` transmitted through joint q1 (its frame, moment about q1) → world force
         and moment about O."""
-        R = self._M1.rotation if q1 == 0.0 else self._joint1_rotation(np.array([q1]))[0]
-        force = R @ f6[:3]
-        moment = R @ f6[3:]
-        p = self._M1.translation
-        if p[0] != 0.0 or p[1] != 0.0 or p[2] != 0.0:
-            moment = moment + np.cross(p, force)
+        R = self._R1 if q1 == 0.0 else self._joint1_rotation(np.array([q1]))[0]
+        fm = R @ f6.reshape(2, 3).T           # (3, 2): force and moment columns
+        force, moment = fm[:, 0], fm[:, 1]
+        if not self._p1_zero:
+            moment = moment + np.cross(self._p1, force)
         return force, moment
 
     def ground_wrench(self, q: Any, v: Any = None, a: Any = None,
