@@ -1,30 +1,67 @@
-"""Benchmark of the control simulation (issue 6).
+"""Benchmark of the control simulation (issues 6, 13).
 
 * One 0.75 s single-support half-step of the 20-link biped (seed example 27.3.3: Δq15(0) =
   0.2 rad, Ω_max = 5 rad/s², ZMP feedback through the ankle, k_ZMP = 0.5; 750 samples of 1 ms,
-  RK4 with four ABA calls per step, one RNEA, CRBA and the sensor model per sample): simulated
-  time / wall-clock time, measured in this run (best of 5, after one warm-up that builds and
-  caches the nominal and the reduced model). Target: at least 5x faster than real time.
-* The same without ZMP feedback (local control only, Ω_max = 3 rad/s², no tipping): ratio to
-  real time, informative.
-* The cold start (nominal synthesis + reduced model + simulation) once, as a ratio to real time:
-  informative.
+  RK4 with four ABA calls per step, one RNEA (the model's ground wrench) and one reduced CRBA
+  (the two-body model) per sample): simulated time / wall-clock time, best of 7 after a
+  warm-up. Target (issue 13): at least 8x real time on a quiet machine. The load average
+  (``/proc/loadavg``) is printed beside it, and the same ratio from the process's CPU time (what a
+  quiet machine would give, minus cache effects of the neighbours).
+* The same without ZMP feedback (local control only, Ω_max = 3 rad/s²): informative.
+* The cold start (nominal + reduced model + run) once, as a ratio to real time: informative.
+* The gain curve k_ZMP → (mean ZMP deviation, ankle drift) at Ω_max = 3, 5, 7 for each reading of
+  eqs. 27.43-27.45 (:mod:`screwzmp.control.curves`), against the seed's "about 1 cm at
+  k_ZMP = 0.5, ankle not affected much": one row per reading and Ω (no target; the figures are
+  the result). ``python -m bench control`` prints them.
 """
 
 from __future__ import annotations
 
 import time
 
-
-from screwzmp.control import simulate_half_step
 from screwzmp.control import nominal as _nominal
 from screwzmp.control import plant as _plant
+from screwzmp.control import simulate_half_step
+from screwzmp.control.curves import SEED_CLAIM, k_zmp_curves
 
 from bench.timing import best_of
 
 
-def _best(fn, repeat: int = 5) -> float:
-    return best_of(fn, repeat)
+def _loadavg() -> str:
+    try:
+        return open("/proc/loadavg").read().split()[0]
+    except OSError:  # pragma: no cover
+        return "?"
+
+
+def _best_cpu(fn, repeat: int = 7) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        c0 = time.process_time()
+        fn()
+        best = min(best, time.process_time() - c0)
+    return best
+
+
+def _curve_rows() -> list[dict]:
+    data = k_zmp_curves()
+    rows = []
+    for name, r in data["readings"].items():
+        for om, pts in r["curves"].items():
+            cells = []
+            for p in pts:
+                if p["tipped"]:
+                    cells.append(f"k={p['k_zmp']:g}: tips {p['tip_edge']} at {p['tip_time']:.3f}s")
+                else:
+                    cells.append(f"k={p['k_zmp']:g}: {100 * p['mean_zmp_deviation']:.2f} cm, "
+                                 f"ankle {p['ankle_drift']:.3f} rad")
+            rows.append({
+                "name": f"control: k_ZMP curve, reading '{name}', Ω = {om} rad/s² "
+                        "(mean |ΔZMP|, max |Δq4|)",
+                "ratio": None, "target": None, "ok": True,
+                "note": "; ".join(cells) + f" — seed: {SEED_CLAIM['text']}",
+            })
+    return rows
 
 
 def main() -> list[dict]:
@@ -35,15 +72,20 @@ def main() -> list[dict]:
     cold = time.perf_counter() - t0
     T = float(r.t[-1])
     assert not r.tipped
-    wall = _best(lambda: simulate_half_step())
-    wall_local = _best(lambda: simulate_half_step(omega_max=3.0, zmp_feedback=False))
-    return [
+    load0 = _loadavg()
+    wall = best_of(lambda: simulate_half_step(), 7)
+    cpu = _best_cpu(lambda: simulate_half_step())
+    load1 = _loadavg()
+    wall_local = best_of(lambda: simulate_half_step(omega_max=3.0, zmp_feedback=False), 5)
+    rows = [
         {
             "name": "control: 0.75 s half-step, ZMP feedback (simulated / wall time)",
             "ratio": T / wall,
-            "target": 5.0,
-            "ok": T / wall >= 5.0,
-            "note": f"{wall * 1e3:.0f} ms wall for {T:.2f} s simulated, {len(r.t) - 1} RK4 steps of 1 ms",
+            "target": 8.0,
+            "ok": T / wall >= 8.0,
+            "note": f"{wall * 1e3:.0f} ms wall for {T:.2f} s simulated, {len(r.t) - 1} RK4 steps "
+                    f"of 1 ms; load average {load0}-{load1} (2 cores); from CPU time: "
+                    f"{T / cpu:.1f}x ({cpu * 1e3:.0f} ms)",
         },
         {
             "name": "control: 0.75 s half-step, local control only (simulated / wall time)",
@@ -60,6 +102,7 @@ def main() -> list[dict]:
             "note": f"{cold * 1e3:.0f} ms wall, once per process",
         },
     ]
+    return rows + _curve_rows()
 
 
 if __name__ == "__main__":

@@ -32,3 +32,20 @@ def test_route_and_a_bad_value(client):
     assert any(n["id"] == "final_time" for n in r.json()["numbers"])
     r = client.post("/api/widgets/time_optimal", json={"values": {"omega": 0.0}, "params": {}})
     assert r.status_code == 422 and "omega" in r.json()["detail"]
+
+
+def test_the_sampled_literal_law_chatters_and_the_proximate_one_does_not():
+    """The law choice overlays the 1 ms sampled realisation: the literal eq. 27.33 switches ±Ω
+    sample after sample once at the origin; the proximate law settles on the same parabola."""
+    w = get_widget("time_optimal")
+    nums = {}
+    for law in ("bang-bang", "proximate"):
+        out = w.update(w.validate({"alpha": 0.13, "beta": 0.0, "omega": 5.0, "law": law}, {}), {})
+        nums[law] = {n.id: n.value for n in out.numbers}
+        phase = {p.id: p for p in out.plots}["phase"]
+        sampled = [t for t in phase.data if t["name"].startswith("sampled")]
+        assert len(sampled) == 1 and abs(sampled[0]["x"][0] - 0.13) < 1e-12
+    assert nums["bang-bang"]["switches_after"] > 10
+    assert nums["proximate"]["switches_after"] == 0
+    exact = w.update(w.validate({"alpha": 0.13, "law": "exact"}, {}), {})
+    assert "switches_after" not in {n.id for n in exact.numbers}

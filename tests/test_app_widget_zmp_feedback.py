@@ -21,7 +21,32 @@ def test_the_seed_example_local_tips_feedback_holds():
     assert n["mean_dev_fb"] < n["mean_dev_local"]
     assert "tips over the heel" in out.message and "keeps its foot flat" in out.message
     assert calls and calls[-1] == 1.0
-    assert {p.id for p in out.plots} == {"dq", "zmp"}
+    assert {p.id for p in out.plots} == {"dq", "zmp", "curve"}
+
+
+def _trace(plot, prefix):
+    return [t for t in plot.data if t["name"].startswith(prefix)]
+
+
+def test_the_reading_is_a_choice_and_the_curve_marks_the_seed_claim():
+    w = get_widget("zmp_feedback")
+    base = w.update(w.validate({"omega": 3.0}, {}), {})
+    com = w.update(w.validate({"omega": 3.0, "reading": "commanded"}, {}), {})
+    bb = w.update(w.validate({"omega": 3.0, "reading": "bang-bang"}, {}), {})
+    nb, nc, nbb = _numbers(base), _numbers(com), _numbers(bb)
+    # the commanded Δq̈ holds the ZMP less well and moves the ankle less (the simulation says)
+    assert nc["mean_dev_fb"] > nb["mean_dev_fb"] + 0.3 and nc["ankle_fb"] < nb["ankle_fb"]
+    assert nbb["tipped_fb"] is not None and nbb["tipped_local"] is not None
+    curve = {p.id: p for p in base.plots}["curve"]
+    star = _trace(curve, "seed 000")[0]
+    assert star["x"] == [0.5] and star["y"] == [1.0]
+    # the present point (Ω = 3, k = 0.5) is ringed at the run's own mean deviation
+    ring = _trace(curve, "the runs above")[0]
+    assert ring["x"] == [0.5] and abs(ring["y"][0] - nb["mean_dev_fb"]) < 1e-6
+    # the literal bang-bang tips at every gain: only tip markers, no deviation line
+    bcurve = {p.id: p for p in bb.plots}["curve"]
+    assert all(len(t["x"]) == 0 for t in _trace(bcurve, "mean |ΔZMP|"))
+    assert sum(len(t["x"]) for t in _trace(bcurve, "tips over")) == 3 * 12
 
 
 def test_moving_the_time_reuses_the_runs_and_moves_the_figures():

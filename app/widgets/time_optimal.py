@@ -8,6 +8,12 @@ regions where u = +Ω and u = -Ω, the trajectory, the present state) and Δq, �
 The 3D view: the 20-link biped standing, its trunk leaning by the present Δq15 (positive: back),
 a ghost of the upright trunk for comparison. A time slider scrubs along the trajectory.
 
+The law (a control): the exact continuous-time bang-bang trajectory alone, or, overlaid, the
+same law *sampled* every Δt = 1 ms as a controller runs it
+(:func:`screwzmp.control.time_optimal.sampled_trajectory`): the literal bang-bang of eq. 27.33,
+which chatters between ±Ω at every sample once it is near the origin, or the proximate law
+(the same switching parabola tracked without chattering) that the biped simulation uses.
+
 params: none.
 """
 
@@ -15,13 +21,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, slider
+from app.widgets import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.control import switching_curve, time_optimal_trajectory
+from screwzmp.control.time_optimal import sampled_trajectory
 
 TITLE = "The time-optimal law: bang-bang back to the nominal"
 
 _PLUS = "#2ca02c"
 _MINUS = "#d62728"
+_SAMPLED = "#9467bd"
+_DT = 1e-3  # s, the biped simulation's sampling period
 
 
 def controls(params: dict) -> list:
@@ -32,6 +41,11 @@ def controls(params: dict) -> list:
                unit="rad/s", group="initial state"),
         slider("omega", "acceleration bound $\\Omega$", 0.5, 10.0, 5.0, step=0.5, unit="rad/s²",
                group="limit"),
+        select("law", "realisation", [
+            ("exact", "exact bang-bang (continuous time)"),
+            ("bang-bang", "+ bang-bang sampled every 1 ms (eq. 27.33 literally)"),
+            ("proximate", "+ proximate law sampled every 1 ms (the simulation's)"),
+        ], "exact", group="limit"),
         slider("time", "time $t$", 0.0, 1.0, 0.0, step=0.01, unit="× T*", group="scrub",
                help="as a fraction of the minimal time T*"),
     ]
@@ -46,7 +60,7 @@ def presets(params: dict) -> list:
     ]
 
 
-def _phase_plot(tr, omega: float, now: tuple[float, float]) -> Plot:
+def _phase_plot(tr, omega: float, now: tuple[float, float], sampled=None) -> Plot:
     vmax = max(1.6, float(np.max(np.abs(tr.dq_dot))) * 1.2)
     v = np.linspace(-vmax, vmax, 161)
     s = switching_curve(v, omega)
@@ -65,6 +79,12 @@ def _phase_plot(tr, omega: float, now: tuple[float, float]) -> Plot:
          "line": {"color": "#1f77b4", "width": 3}},
         {"x": [now[0]], "y": [now[1]], "type": "scatter", "mode": "markers", "name": "state at t",
          "marker": {"color": "#1f77b4", "size": 12}},
+    ]
+    if sampled is not None:
+        data.append({"x": sampled[1], "y": sampled[2], "type": "scatter", "mode": "lines",
+                     "name": f"sampled {sampled[4]} law (Δt = 1 ms)",
+                     "line": {"color": _SAMPLED, "width": 2, "dash": "dot"}})
+    data += [
         {"x": [0.0], "y": [0.0], "type": "scatter", "mode": "markers", "name": "nominal (0, 0)",
          "marker": {"color": "#000", "size": 9, "symbol": "x"}},
     ]
@@ -76,7 +96,7 @@ def _phase_plot(tr, omega: float, now: tuple[float, float]) -> Plot:
     })
 
 
-def _time_plot(tr, t_now: float) -> Plot:
+def _time_plot(tr, t_now: float, sampled=None) -> Plot:
     T = max(tr.final_time, 1e-6)
     om = float(np.max(np.abs(tr.u))) if len(tr.u) and np.max(np.abs(tr.u)) > 0 else 1.0
     # both axes symmetric about 0, so that u = 0 lies on the line Δq = Δq̇ = 0
@@ -90,9 +110,13 @@ def _time_plot(tr, t_now: float) -> Plot:
          "line": {"color": "#7f7f7f", "width": 2, "shape": "hv"}, "yaxis": "y2"},
         {"x": [t_now, t_now], "y": [-1, 1], "type": "scatter", "mode": "lines", "name": "t",
          "line": {"color": "#aaa", "dash": "dot"}, "yaxis": "y3", "showlegend": False},
-    ], {
+    ] + ([] if sampled is None else [
+        {"x": sampled[0], "y": sampled[3], "type": "scatter", "mode": "lines",
+         "name": f"u, sampled {sampled[4]} [rad/s²]", "yaxis": "y2",
+         "line": {"color": _SAMPLED, "width": 1, "shape": "hv"}},
+    ]), {
         "title": {"text": "Over time: the acceleration is always ±Ω, one switch"},
-        "xaxis": {"title": {"text": "t [s]"}, "range": [0, T * 1.05]},
+        "xaxis": {"title": {"text": "t [s]"}, "range": [0, T * (1.05 if sampled is None else 1.25)]},
         "yaxis": {"title": {"text": "Δq [rad], Δq̇ [rad/s]"}, "range": [-big, big]},
         "yaxis2": {"title": {"text": "u [rad/s²]"}, "overlaying": "y", "side": "right",
                    "range": [-1.2 * om, 1.2 * om], "tickvals": [-om, 0.0, om], "showgrid": False,
@@ -115,6 +139,12 @@ def update(values: dict, params: dict) -> Output:
     dq_now, dqd_now = float(tr.dq[k]), float(tr.dq_dot[k])
     u_now = float(tr.u[min(k, len(tr.u) - 1)]) if T > 0 else 0.0
 
+    sampled = None
+    law = values.get("law", "exact")
+    if law != "exact" and T > 0:
+        ts, qs, vs, us = sampled_trajectory(a, b_, om, law, _DT, 1.25 * T)
+        sampled = (ts, qs, vs, us, law)
+
     biped = load_biped("vukobratovic20")
     q = biped.neutral()
     q[biped.index("q15")] = dq_now
@@ -131,6 +161,13 @@ def update(values: dict, params: dict) -> Output:
         Number("state", "$(\\Delta q, \\Delta\\dot q)$ at $t$", [dq_now, dqd_now], "rad, rad/s", 3),
         Number("u", "acceleration $u$ at $t$", u_now, "rad/s²", 2),
     ]
+    flips = 0
+    if sampled is not None:
+        tail = sampled[0] >= T
+        flips = int(np.sum(np.abs(np.diff(sampled[3][tail])) > 0.5 * om)) if np.any(tail) else 0
+        numbers.append(Number("switches_after", "sampled law: switches of u after $T^*$", flips, "", 0))
+        numbers.append(Number("residual", "sampled law: $|\\Delta q|$ at $1.25\\,T^*$",
+                              abs(float(sampled[1][-1])), "rad", 6))
     if b_ == 0.0:
         numbers.append(Number("closed_form", "closed form $2\\sqrt{|\\alpha|/\\Omega}$",
                               float(2 * np.sqrt(abs(a) / om)), "s", 3))
@@ -142,6 +179,11 @@ def update(values: dict, params: dict) -> Output:
     elif tr.switch_time == 0:
         msg = (f"The state starts on the switching curve: a single braking arc of {T:.3f} s "
                "reaches the nominal.")
+    if sampled is not None:
+        msg += (" Sampled every 1 ms, the literal law then switches between ±Ω at every sample "
+                f"({flips} switches in the {0.25 * T:.2f} s after $T^*$)." if law == "bang-bang" else
+                " Sampled every 1 ms, the proximate law follows the same parabola and settles "
+                "without switching.")
     legend = [
         LegendItem(_PLUS, "region where the law gives u = +Ω"),
         LegendItem(_MINUS, "region where the law gives u = −Ω"),
@@ -149,5 +191,5 @@ def update(values: dict, params: dict) -> Output:
         LegendItem("#999999", "the upright trunk (nominal)"),
     ]
     return Output(scene=cmds, camera=camera, numbers=numbers,
-                  plots=[_phase_plot(tr, om, (dq_now, dqd_now)), _time_plot(tr, t_now)],
+                  plots=[_phase_plot(tr, om, (dq_now, dqd_now), sampled), _time_plot(tr, t_now, sampled)],
                   legend=legend, message=msg)

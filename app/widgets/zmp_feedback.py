@@ -11,7 +11,14 @@ the simulation stops there and the figure is shown at that instant, its ZMP red.
 3D view: both figures at time t (the left one 0.6 m behind, the right one 0.6 m ahead; the
 stance sole green, the ZMP blue, the nominal ZMP grey, the ZMP's path so far). Plots: the joint
 deviations Δq15 (trunk), Δq4 (ankle), Δq6 (hip) and the ZMP's x coordinate against the sole's
-heel and toe, for both runs.
+heel and toe, for both runs; and the gain curve k_ZMP → (mean ZMP deviation, ankle drift) at
+Ω_max = 3, 5, 7 for the chosen reading of eqs. 27.43-27.45 (the stored curves of
+:mod:`screwzmp.control.curves`), with the seed's "about 1 cm" at k_ZMP = 0.5 marked and the
+present (k_ZMP, Ω_max) ringed when it is on the grid.
+
+The reading (a control): "measured" (eq. 27.43 with the backward-difference Δq̈, the ankle's own
+law kept), "commanded" (Δq̈ = the local law's u*), "no-local" (no local Δu on the compensating
+joint), "bang-bang" (the literal eq. 27.33 at every joint, in both runs).
 
 params: none. Each new parameter set runs two simulations (≈ 0.1-0.3 s each, with progress);
 moving only the time slider reuses them.
@@ -24,7 +31,8 @@ import functools
 import numpy as np
 
 from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
-from screwzmp.control import simulate_half_step
+from screwzmp.control import READINGS, simulate_half_step
+from screwzmp.control.curves import SEED_CLAIM, stored_curves
 from screwzmp.progress import report
 
 TITLE = "Keeping the ZMP on the sole: local control vs ZMP feedback"
@@ -33,6 +41,13 @@ _OFFSET = 0.6  # m, along x: the left figure at -0.6, the right one at +0.6
 _RUNS = ("local", "zmpfb")
 _NAMES = {"local": "local control only", "zmpfb": "with ZMP feedback"}
 _COL = {"local": "#ff7f0e", "zmpfb": "#1f77b4"}
+_READING_OPTIONS = [
+    ("measured", "measured Δq̈ (backward difference), local law kept"),
+    ("commanded", "commanded Δq̈ = u* of the local law"),
+    ("no-local", "no local Δu on the compensating joint"),
+    ("bang-bang", "literal bang-bang law (eq. 27.33) everywhere"),
+]
+_OMEGA_COL = {"3": "#2ca02c", "5": "#1f77b4", "7": "#9467bd"}
 
 
 def controls(params: dict) -> list:
@@ -47,6 +62,10 @@ def controls(params: dict) -> list:
                group="ZMP feedback (eqs. 27.40-27.45)"),
         select("joint", "compensating joint", [("ankle", "stance ankle (q4)"), ("hip", "stance hip (q6)")],
                "ankle", group="ZMP feedback (eqs. 27.40-27.45)"),
+        select("reading", "reading of eqs. 27.43-27.45", _READING_OPTIONS, "measured",
+               group="ZMP feedback (eqs. 27.40-27.45)",
+               help="which Δq̈ enters eq. 27.43, whether the compensating joint keeps its own "
+                    "law, and which realisation of the time-optimal law runs"),
         slider("time", "show the figures at $t$", 0.0, 0.75, 0.1, step=0.005, unit="s", group="view"),
         checkbox("trace", "draw the ZMP's path", True, group="view"),
     ]
@@ -68,20 +87,83 @@ def presets(params: dict) -> list:
 
 
 @functools.lru_cache(maxsize=24)
-def _run(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, joint: str):
+def _run(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, joint: str,
+         reading: str = "measured"):
+    opts = dict(READINGS[reading])
+    if not fb:  # the local-only run shares the law; the other options concern the feedback
+        opts = {"law": opts["law"]}
     return simulate_half_step(omega_max=omega, disturbance={"q15": disturbance}, zmp_feedback=fb,
-                              k_zmp=k_zmp, compensating_joint=joint, force_feedback=force)
+                              k_zmp=k_zmp, compensating_joint=joint, force_feedback=force, **opts)
 
 
 def _runs(values: dict, progress=None) -> dict:
     key = (round(values["omega"], 4), round(values["disturbance"], 4), bool(values["force"]))
+    reading = values.get("reading", "measured")
     out = {}
     for i, (name, fb) in enumerate((("local", False), ("zmpfb", True))):
         report(progress, 0.5 * i, f"simulating: {_NAMES[name]}")
         kz = round(values["k_zmp"], 4) if fb else 0.0
-        out[name] = _run(*key, fb, kz, values["joint"] if fb else "ankle")
+        out[name] = _run(*key, fb, kz, values["joint"] if fb else "ankle", reading)
     report(progress, 1.0, "done")
     return out
+
+
+@functools.lru_cache(maxsize=1)
+def _curves() -> dict:
+    return stored_curves()
+
+
+def _curve_plot(values: dict) -> Plot:
+    """k_ZMP → mean |ΔZMP| (cm, solid) and max |Δq4| (rad, dotted, right axis) at Ω = 3, 5, 7
+    for the chosen reading (ankle compensating, Δq15(0) = 0.2 rad); tipped runs as red × on the
+    axis; the seed's claim as a star."""
+    data = _curves()["hand-made"]
+    reading = values.get("reading", "measured")
+    curves = data["readings"][reading]["curves"]
+    traces = []
+    for om, pts in curves.items():
+        col = _OMEGA_COL.get(om, "#444")
+        ok = [p for p in pts if not p["tipped"]]
+        traces.append({"x": [p["k_zmp"] for p in ok], "y": [100 * p["mean_zmp_deviation"] for p in ok],
+                       "type": "scatter", "mode": "lines+markers", "name": f"mean |ΔZMP|, Ω = {om}",
+                       "line": {"color": col, "width": 3}, "marker": {"size": 7}})
+        traces.append({"x": [p["k_zmp"] for p in ok], "y": [p["ankle_drift"] for p in ok],
+                       "type": "scatter", "mode": "lines", "name": f"ankle max |Δq4|, Ω = {om}",
+                       "line": {"color": col, "width": 2, "dash": "dot"}, "yaxis": "y2"})
+        tip = [p for p in pts if p["tipped"]]
+        if tip:
+            traces.append({"x": [p["k_zmp"] for p in tip], "y": [0.0] * len(tip), "type": "scatter",
+                           "mode": "markers", "name": f"tips over, Ω = {om}",
+                           "marker": {"color": col, "size": 11, "symbol": "x",
+                                      "line": {"color": "#c0392b", "width": 2}},
+                           "text": [f"tips over the {p['tip_edge']} at {p['tip_time']:.3f} s" for p in tip],
+                           "hoverinfo": "text"})
+    traces.append({"x": [SEED_CLAIM["k_zmp"]], "y": [100 * SEED_CLAIM["mean_zmp_deviation"]],
+                   "type": "scatter", "mode": "markers+text", "name": "seed 000: about 1 cm at k = 0.5, "
+                   "ankle not affected much", "text": ["seed: ≈ 1 cm"], "textposition": "top center",
+                   "marker": {"color": "#e6a700", "size": 18, "symbol": "star",
+                              "line": {"color": "#7a5a00", "width": 1}}})
+    om_now = f"{values['omega']:g}"
+    k_now = round(values["k_zmp"], 4)
+    if om_now in curves and values.get("joint", "ankle") == "ankle" and \
+            abs(values["disturbance"] - 0.2) < 1e-9 and values.get("force", True):
+        hit = [p for p in curves[om_now] if abs(p["k_zmp"] - k_now) < 1e-9]
+        if hit:
+            y = 0.0 if hit[0]["tipped"] else 100 * hit[0]["mean_zmp_deviation"]
+            traces.append({"x": [k_now], "y": [y], "type": "scatter", "mode": "markers",
+                           "name": "the runs above (this k, Ω)",
+                           "marker": {"color": "rgba(0,0,0,0)", "size": 20,
+                                      "line": {"color": "#000", "width": 2}}})
+    return Plot("curve", traces, {
+        "title": {"text": "The gain k_ZMP: ZMP held vs ankle moved (reading: " + reading + ")"},
+        "xaxis": {"title": {"text": "k_ZMP"}, "range": [-0.03, 1.03]},
+        "yaxis": {"title": {"text": "mean |ZMP − nominal| [cm]"}, "rangemode": "tozero"},
+        "yaxis2": {"title": {"text": "ankle max |Δq4| [rad]"}, "overlaying": "y", "side": "right",
+                   "rangemode": "tozero", "showgrid": False},
+        "shapes": [{"type": "line", "xref": "paper", "x0": 0, "x1": 1, "y0": 1.0, "y1": 1.0,
+                    "line": {"color": "#e6a700", "dash": "dash", "width": 1}}],
+        "legend": {"orientation": "h", "y": -0.3}, "height": 440,
+    })
 
 
 def _figure(name: str, r, t: float, trace: bool, biped) -> list:
@@ -210,5 +292,5 @@ def update(values: dict, params: dict, progress=None) -> Output:
         LegendItem(_COL["local"], "local control only (left figure, plots)"),
         LegendItem(_COL["zmpfb"], "with ZMP feedback (right figure, plots)"),
     ]
-    return Output(scene=cmds, camera=camera, numbers=numbers, plots=_plots(runs, t), legend=legend,
-                  message=msg)
+    return Output(scene=cmds, camera=camera, numbers=numbers,
+                  plots=_plots(runs, t) + [_curve_plot(values)], legend=legend, message=msg)

@@ -45,6 +45,7 @@ __all__ = [
     "switch_time",
     "TimeOptimalTrajectory",
     "time_optimal_trajectory",
+    "sampled_trajectory",
 ]
 
 
@@ -236,3 +237,34 @@ def _proximate(a, b, om, bandwidth, margin=0.9):
     far = -np.sign(a) * (np.sqrt(2 * margin * om * absa) - om / kv)
     v_ref = np.where(absa <= om / kp, -(kp / kv) * a, far)
     return np.clip(kv * (v_ref - b), -om, om)
+
+
+def sampled_trajectory(alpha: float, beta: float, omega: float, law: str = "bang-bang",
+                       dt: float = 1e-3, t_end: float = 1.0, bandwidth: float = 25.0):
+    """The double integrator Δq̈ = u (eq. 27.32) under a *sampled* law: u is computed from the
+    state every ``dt`` (s) and held (zero-order hold; exact integration in between), as a
+    controller does. ``law``: ``"bang-bang"`` (eq. 27.33 literally: once the state reaches the
+    origin's neighbourhood it switches ±Ω at every sample — chattering of amplitude ~Ω dt²)
+    or ``"proximate"`` (:func:`proximate_time_optimal_control`, ``bandwidth`` rad/s).
+    Returns ``(t (N,), dq (N,), dq_dot (N,), u (N,))`` (u[k] held on [t_k, t_k+1))."""
+    a = float(_finite("dq", alpha))
+    b = float(_finite("dq_dot", beta))
+    om = float(_omega(omega))
+    if law not in ("bang-bang", "proximate"):
+        raise InvalidInputError('the law is "bang-bang" or "proximate"', law=law)
+    if not (np.isfinite(dt) and 1e-5 <= dt <= 0.1 and np.isfinite(t_end) and 0 < t_end <= 20
+            and t_end / dt <= 200_000):
+        raise InvalidInputError("the sampling needs 1e-5 ≤ dt ≤ 0.1 s and 0 < t_end ≤ 20 s",
+                                dt=dt, t_end=t_end)
+    n = int(round(t_end / dt)) + 1
+    q, v, u = np.empty(n), np.empty(n), np.empty(n)
+    q[0], v[0] = a, b
+    for k in range(n):
+        if law == "bang-bang":
+            u[k] = float(time_optimal_control(q[k], v[k], om))
+        else:
+            u[k] = float(_proximate(np.array(q[k]), np.array(v[k]), om, bandwidth))
+        if k + 1 < n:
+            q[k + 1] = q[k] + v[k] * dt + 0.5 * u[k] * dt * dt
+            v[k + 1] = v[k] + u[k] * dt
+    return np.arange(n) * dt, q, v, u
