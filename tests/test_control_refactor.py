@@ -39,9 +39,12 @@ def test_the_split_simulation_reproduces_the_former_one(kw):
 
 def test_the_intended_change_no_flat_foot_samples_after_tipping():
     """The former function went on integrating the flat-foot model after the ZMP had reached the
-    heel when ``stop_on_tip=False`` (meaningless samples); the new one never does."""
+    heel when ``stop_on_tip=False`` (the ZMP then far beyond the heel: meaningless samples). The
+    new one switches to the mechanism rotating about the heel (tests/test_control_tipping.py);
+    up to the tip both agree."""
     old = legacy.simulate_half_step(zmp_feedback=False, omega_max=7.0, stop_on_tip=False)
     new = simulate_half_step(zmp_feedback=False, omega_max=7.0, stop_on_tip=False)
     assert old.tipped and len(old.t) == 751 and np.min(old.margin) < -0.05
     k = int(round(old.tip_time / 1e-3))
     np.testing.assert_allclose(new.q[: k + 1], old.q[: k + 1], atol=1e-12)
+    assert np.min(new.margin) > -1e-9  # the centre of pressure never leaves the sole

@@ -83,6 +83,10 @@ class StanceFootSensing:
         """Measure at the full pinocchio state (``qp``, ``vp``, ``ap``); ``sensors_nominal`` (3,)
         the nominal readings R°_A, R°_B, R°_C (N) for eq. 27.39."""
         force, moment = self.biped.ground_wrench_pin(qp, vp, ap, self._data)
+        return self.reading(force, moment, sensors_nominal)
+
+    def reading(self, force: np.ndarray, moment: np.ndarray, sensors_nominal: np.ndarray) -> Reading:
+        """The measurement from a ground wrench (``force``, ``moment`` about O, world)."""
         fz, mx, my = float(force[2]), float(moment[0]), float(moment[1])
         Rs = self._S_inv @ np.array((fz, mx, my))
         if fz > 0:

@@ -56,6 +56,7 @@ from screwzmp.control.measurement import StanceFootSensing, sensor_forces
 from screwzmp.control.nominal import NominalHalfStep, nominal_half_step
 from screwzmp.control.plant import HalfStepPlant, half_step_plant
 from screwzmp.control.settings import ACTUATED_JOINTS, COMPENSATING_JOINTS, HalfStepSettings
+from screwzmp.control.tipping import EDGE_JOINT, FALL_ANGLE, edge_plant
 from screwzmp.errors import InvalidInputError
 from screwzmp.progress import report
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout
@@ -87,7 +88,11 @@ class SimulationResult:
     ``d_inputs`` their deviations; ``zmp_input`` (N,) Δu_ZMP (V); ``sensors`` (N, 3) R_A, R_B,
     R_C (N); ``normal_force`` (N,); ``friction_ratio`` (N,) |f_xy|/f_z the contact must sustain
     (the foot is assumed not to slip: compare with the friction coefficient); ``tipped``,
-    ``tip_time``, ``tip_edge``; ``parameters`` (dict).
+    ``tip_time``, ``tip_edge``; ``parameters`` (dict). With ``stop_on_tip=False`` the run goes
+    on after the tip with the foot rotating about that edge: ``foot_angle`` (N,) its rotation φ
+    (rad, 0 while flat; also added to the hinge's column q2 or q1 of ``q``, ``dq`` — a rotation
+    about the edge, not about O), ``after_tip`` why that phase ended; the ZMP then sits on the
+    edge (margin ≈ 0).
     """
 
     t: np.ndarray
@@ -115,6 +120,8 @@ class SimulationResult:
     tip_edge: str | None
     parameters: dict = field(default_factory=dict)
     joints: tuple = ACTUATED_JOINTS
+    foot_angle: np.ndarray | None = None
+    after_tip: str | None = None
 
     def summary(self) -> dict:
         """The figures the seed talks about: peak |Δq| of q4, q6, q15, their final values,
@@ -142,7 +149,7 @@ class SimulationResult:
             "t", "q", "dq", "dq_dot", "v", "a", "zmp", "zmp_nominal", "zmp_deviation",
             "zmp_measured_deviation", "margin", "currents", "inputs", "torques", "d_currents",
             "d_inputs", "zmp_input", "sensors", "normal_force", "friction_ratio", "tipped",
-            "tip_time", "tip_edge", "parameters")}
+            "tip_time", "tip_edge", "parameters", "foot_angle", "after_tip")}
         d["joints"] = list(self.joints)
         d["summary"] = self.summary()
         return d
@@ -277,14 +284,80 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
         if k % step_report == 0:
             report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
 
+    foot = np.zeros(N + 1)
+    after_tip = None
+    if tipped and not st.stop_on_tip and edge in EDGE_JOINT:
+        last, after_tip = _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, last, X, A, u_o, zmp,
+                                       zmp_meas, uz_o, sens_o, force_o, foot, progress)
     m = last + 1
     Xs = X[:m]
     Q, V, I = Xs[:, :n], Xs[:, n:2 * n], Xs[:, 2 * n:]
     tq = plant.joint_torque(V, I, A[:m])
     res = _result(plant, nom, st, nominal, sensing, m, Q, V, A, I, u_o, tq, zmp, zmp_meas,
                   uz_o, sens_o, force_o, tipped, t_tip, edge)
+    res.foot_angle = foot[:m]
+    res.after_tip = after_tip
+    if after_tip is not None:
+        j = plant.biped.index(EDGE_JOINT[edge][0])
+        res.q[:, j] += res.foot_angle
+        res.dq[:, j] += res.foot_angle
     report(progress, 1.0, "tipped" if tipped else "done")
     return res
+
+
+def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp_meas, uz_o,
+                 sens_o, force_o, foot, progress) -> tuple[int, str]:
+    """Go on from the tip sample ``k0`` (flat-foot state ``x``) with the mechanism rotating about
+    ``edge`` (:mod:`~screwzmp.control.tipping`), same controller; fill the outputs in place.
+    Returns (last sample, why the edge phase ended)."""
+    ep = edge_plant(plant, edge)
+    ed = ep.new_data()
+    y = ep.flat_state(x)
+    n = plant.n
+    N = len(nom.t) - 1
+    deriv = ep.derivative_bu
+    b3 = plant.b3
+    xn = np.hstack((nom.q_p, nom.v_p, nom.current))
+    why = "the half-step ended with the foot on its edge"
+    k = k0
+    for k in range(k0, N + 1):
+        if k > k0 and ep.lift_sign * y[0] < 0:
+            why = f"the foot landed flat again at t = {nom.t[k]:.3f} s (an impact: the model ends)"
+            k -= 1
+            break
+        if abs(y[0]) > FALL_ANGLE:
+            why = f"the foot turned beyond {FALL_ANGLE} rad at t = {nom.t[k]:.3f} s: the biped falls"
+            k -= 1
+            break
+        a9, P = ep.measure(ed, y)
+        force, moment = ep.ground_wrench(ed, y, a9)
+        r = sensing.reading(force, moment, nom.sensors[k])
+        if not r.fz > 0:
+            why = f"the foot left the ground at t = {nom.t[k]:.3f} s"
+            k -= 1
+            break
+        xs = np.concatenate((y[1:9], y[10:18], y[18:]))
+        X[k], A[k], foot[k] = xs, a9[1:], y[0]
+        zmp[k, :2] = r.zmp
+        zmp_meas[k] = r.measured_deviation
+        sens_o[k] = r.sensors
+        force_o[k] = r.force
+        if k == N:
+            u_o[k] = nom.input[k]
+            break
+        dx = xs - xn[k]
+        du, uz = ctrl(xs[:n], dx[:n], dx[n:2 * n], dx[2 * n:], P - nom.torque[k], r.fz,
+                      r.measured_deviation, nom.zmp[k])
+        u = nom.input[k] + du
+        u_o[k], uz_o[k] = u, uz
+        bu = b3 * u
+        y = rk4_step(lambda z: deriv(ed, z, bu), y, st.dt)
+        if not math.isfinite(y @ y):
+            raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
+        if k % max(1, N // 20) == 0:
+            report(progress, k / N, f"on the {edge}: t = {nom.t[k]:.3f} s")
+    u_o[k] = nom.input[k] if k == N else u_o[k]
+    return k, why
 
 
 def _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp, zmp_meas, uz_o,
