@@ -20,14 +20,19 @@ __all__ = ["rk4_step"]
 
 
 def rk4_step(f: Callable[[np.ndarray], np.ndarray], x: np.ndarray, h: float,
-             k1: np.ndarray | None = None) -> np.ndarray:
+             k1: np.ndarray | None = None, f_mid: Callable | None = None,
+             f_end: Callable | None = None) -> np.ndarray:
     """One classical Runge-Kutta step of ``ẋ = f(x)`` (the input held inside ``f``) from ``x``
     over ``h``: ``x + h/6 (k1 + 2 k2 + 2 k3 + k4)``. ``k1 = f(x)`` may be passed when it is
-    already known (the simulation measures it at the sample instant)."""
+    already known (the simulation measures it at the sample instant). For a right-hand side
+    that depends on time, ``f`` is the one at the step's start, ``f_mid`` at its middle (stages
+    2 and 3) and ``f_end`` at its end (stage 4)."""
+    f_mid = f if f_mid is None else f_mid
+    f_end = f if f_end is None else f_end
     if k1 is None:
         k1 = f(x)
     h2 = 0.5 * h
-    k2 = f(x + h2 * k1)
-    k3 = f(x + h2 * k2)
-    k4 = f(x + h * k3)
+    k2 = f_mid(x + h2 * k1)
+    k3 = f_mid(x + h2 * k2)
+    k4 = f_end(x + h * k3)
     return x + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)

@@ -32,7 +32,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["NominalHalfStep", "nominal_half_step"]
+__all__ = ["NominalHalfStep", "nominal_half_step", "SynthesisedHalfStep", "synthesised_half_step"]
 
 _G = 9.81
 
@@ -136,3 +136,56 @@ def nominal_half_step(T: float = 0.75, X: float = 0.08, swing: float = 0.3) -> N
             J[:, k] = (mean_zmp(*(x + dx)) - r) / 1e-5
         x = x - np.linalg.solve(J, r)
     return NominalHalfStep(T, float(x[0]), float(x[1]), X, 0.1, swing, 0.5, 0.3)
+
+
+class SynthesisedHalfStep:
+    """The nominal half-step of the 20-link biped synthesised by the semi-inverse method
+    (seed 000, 27.2; :func:`screwzmp.synthesis.synthesize`), as a smooth function of time.
+
+    The synthesis gives (q, q̇, q̈) on its sample grid; between samples each joint is the quintic
+    Hermite polynomial matching all three at both ends (scipy's ``BPoly.from_derivatives``), so
+    the nominal is C² and reproduces the synthesised samples exactly. ``T`` (s); ``__call__(t)``
+    → (q, v, a) (N, 20) seed order; ``result`` the :class:`~screwzmp.synthesis.semi_inverse.
+    SynthesisResult`; ``describe()`` plain data. Unlike the hand-made nominal it moves joints the
+    seed leaves out of its subsystem modelling (the frontal ankle q3, hip q8, q9, q14: the lateral
+    sway): the simulation prescribes them (ideal servos) instead of locking them.
+    """
+
+    def __init__(self, result, law: str, step_length: float):
+        from scipy.interpolate import BPoly
+
+        self.result = result
+        self.law = law
+        self.step_length = float(step_length)
+        t = np.asarray(result.t, float)
+        self.T = float(t[-1])
+        self.n = result.q.shape[1]
+        self._poly = [BPoly.from_derivatives(t, np.stack([result.q[:, j], result.v[:, j], result.a[:, j]], axis=1))
+                      for j in range(self.n)]
+
+    def __call__(self, t):
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.T)
+        q = np.stack([p(t) for p in self._poly], axis=1)
+        v = np.stack([p(t, 1) for p in self._poly], axis=1)
+        a = np.stack([p(t, 2) for p in self._poly], axis=1)
+        return q, v, a
+
+    def describe(self) -> dict:
+        r = self.result
+        return {"kind": "synthesised", "title": f"semi-inverse synthesis (seed 27.2), ZMP law {self.law}, "
+                f"step {self.step_length:g} m", "T": self.T, "law": self.law,
+                "step_length": self.step_length, "samples": int(len(r.t)),
+                "max_zmp_error": float(np.max(r.zmp_error))}
+
+
+@lru_cache(maxsize=4)
+def synthesised_half_step(law: str = "I", step_length: float = 0.4, T: float = 0.75,
+                          rate: float = 200.0) -> SynthesisedHalfStep:
+    """The 20-link half-step of duration ``T`` (s) synthesised with ZMP law ``law`` (Fig. 27.16)
+    and step length ``step_length`` (m), sampled at ``rate`` (1/s) and interpolated (cached: a
+    synthesis takes seconds)."""
+    from screwzmp.models import load_biped
+    from screwzmp.synthesis import synthesize
+
+    res = synthesize(load_biped("vukobratovic20"), law, step_length=step_length, half_step=T, rate=rate)
+    return SynthesisedHalfStep(res, law, step_length)

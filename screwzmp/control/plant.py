@@ -25,11 +25,12 @@ from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv as _dposv
 
 from screwzmp.control.actuators import ACTUATOR_OF_JOINT_20LINK, DcActuator
 from screwzmp.errors import ModelError
 
-__all__ = ["HalfStepPlant", "half_step_plant", "ACTUATED"]
+__all__ = ["HalfStepPlant", "half_step_plant", "PrescribedPlant", "ACTUATED"]
 
 #: The actuated joints of Table 27.3 (the simulation's output order).
 ACTUATED = ("q4", "q5", "q6", "q11", "q12", "q13", "q15", "q16")
@@ -101,7 +102,13 @@ class HalfStepPlant:
         """(16, 16) ``[[-diag B_m, diag K_t], [diag a32, diag a33]]`` acting on (q̇; i)."""
         return self._W
 
-    def measure(self, data: pin.Data, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    time_varying = False
+
+    def rhs(self, data: pin.Data, x: np.ndarray, bu: np.ndarray, j: int = 0) -> np.ndarray:
+        """:meth:`derivative_bu` (the time index ``j`` is not needed: the locks are constant)."""
+        return self.derivative_bu(data, x, bu)
+
+    def measure(self, data: pin.Data, x: np.ndarray, j: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """(q̈ (8,), P (8,)) at state ``x`` (24,): :meth:`acceleration` and :meth:`joint_torque`
         in one pass."""
         n = self.n
@@ -167,3 +174,75 @@ def half_step_plant(locked: tuple) -> HalfStepPlant:
         a32=np.array([a.a32 for a in acts]), a33=np.array([a.a33 for a in acts]),
         b3=np.array([a.b3 for a in acts]), to_output=to_output, from_output=from_output,
     )
+
+
+class PrescribedPlant:
+    """The plant of :class:`HalfStepPlant` when the nominal *moves* joints the seed leaves out of
+    its subsystem modelling (the synthesised gait's lateral sway: q3, q8, q9, q14): those joints
+    follow the nominal exactly (ideal servos), the eight actuated ones are free.
+
+    Dynamics on the full 20-link model (armature J_m on the actuated joints): with the
+    prescribed accelerations a_p and the free ones a_f, ``M_ff a_f = τ_f - (M_fp a_p + h)_f``,
+    where ``(M_fp a_p + h)`` is pinocchio's RNEA at (q, q̇, a_f = 0, a_p) and M from CRBA — the
+    standard hybrid (mixed forward/inverse) dynamics. The prescribed motion is sampled once on
+    the half-sample grid ``t_j = j Δt/2`` (the RK4 stages' times). Other attributes as
+    :class:`HalfStepPlant` (``base``); the controller's two-body model uses ``base.rmodel``
+    (the prescribed joints at their t = 0 values — a model of the controller, not of the
+    plant)."""
+
+    time_varying = True
+
+    def __init__(self, base: HalfStepPlant, nominal, dt: float, N: int):
+        self.base = base
+        b = base.biped
+        fm = b.model.copy()
+        arm = np.zeros(fm.nv)
+        arm[base.full_index] = base.Jm
+        fm.armature = arm
+        self.model = fm
+        t = np.arange(2 * N + 1) * (0.5 * dt)
+        q, v, a = nominal(t)
+        self.Qp, self.Vp, self.Ap = b.to_pin(q), b.to_pin(v), b.to_pin(a)
+        fi = base.full_index
+        self.Ap[:, fi] = 0.0
+        self._fi = fi
+        self._ix = np.ix_(fi, fi)
+
+    def __getattr__(self, name):  # the constant parts: joints, motors, W, rmodel, …
+        return getattr(self.base, name)
+
+    def new_data(self) -> pin.Data:
+        return self.model.createData()
+
+    def _accel(self, data, x, tau, j):
+        n = self.base.n
+        fi = self._fi
+        Q = self.Qp[j].copy()
+        V = self.Vp[j].copy()
+        Q[fi] = x[:n]
+        V[fi] = x[n:2 * n]
+        h = pin.rnea(self.model, data, Q, V, self.Ap[j])[fi]
+        M = pin.crba(self.model, data, Q)[self._ix]
+        _, a, info = _dposv(M, tau - h)    # Cholesky solve (M_ff is symmetric positive definite)
+        if info != 0:  # pragma: no cover - a mass matrix is positive definite
+            raise ModelError("the actuated joints' mass matrix is not positive definite")
+        return a
+
+    def rhs(self, data, x, bu, j) -> np.ndarray:
+        """ẋ (24,) at half-grid time index ``j`` with ``b3 u`` held."""
+        n = self.base.n
+        w = self.base.W @ x[n:]
+        return np.concatenate((x[n:2 * n], self._accel(data, x, w[:n], j), w[n:] + bu))
+
+    def measure(self, data, x, j=0):
+        n = self.base.n
+        w = self.base.W @ x[n:]
+        a = self._accel(data, x, w[:n], j)
+        return a, w[:n] - self.base.Jm * a
+
+    def full_state(self, j, q, v, a):
+        """Full pinocchio (q, v, a) at half-grid index ``j`` with the actuated ones given."""
+        fi = self._fi
+        Q, V, A = self.Qp[j].copy(), self.Vp[j].copy(), self.Ap[j].copy()
+        Q[fi], V[fi], A[fi] = q, v, a
+        return Q, V, A

@@ -54,7 +54,7 @@ from screwzmp.control.controller import HalfStepController
 from screwzmp.control.integrator import rk4_step
 from screwzmp.control.measurement import StanceFootSensing, sensor_forces
 from screwzmp.control.nominal import NominalHalfStep, nominal_half_step
-from screwzmp.control.plant import HalfStepPlant, half_step_plant
+from screwzmp.control.plant import HalfStepPlant, PrescribedPlant, half_step_plant
 from screwzmp.control.settings import ACTUATED_JOINTS, COMPENSATING_JOINTS, HalfStepSettings
 from screwzmp.control.tipping import EDGE_JOINT, FALL_ANGLE, edge_plant
 from screwzmp.errors import InvalidInputError
@@ -218,6 +218,12 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     n = plant.n
     N = len(nom.t) - 1
     dt = st.dt
+    others = np.setdiff1d(np.arange(plant.biped.n), plant.seed_index)
+    if np.max(np.ptp(nom.q[:, others], axis=0)) > 1e-9:
+        # the nominal moves joints outside Table 27.3 (the synthesised gait's lateral sway):
+        # prescribe them instead of locking them
+        plant = PrescribedPlant(plant, nominal, dt, N)
+    tv = plant.time_varying
 
     # ---- initial state (plant order): disturbed angles, nominal velocities and currents ------
     q0 = nom.q_p[0].copy()
@@ -244,6 +250,7 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     last = N
     step_report = max(1, N // 20)
     deriv = plant.derivative_bu
+    rhs = plant.rhs
     W_arm = plant.W[n:]          # (8, 16): a32 q̇ + a33 i from (q̇; i)
     b3 = plant.b3
     read = sensing.read
@@ -252,9 +259,12 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
         X[k] = x
         q, v = x[:n], x[n:2 * n]
         # -- measure: acceleration, joint torques, ground wrench, ZMP, sensors -----------------
-        a, P = plant.measure(rd, x)
+        a, P = plant.measure(rd, x, 2 * k)
         A[k] = a
-        qf[fi], vf[fi], af[fi] = q, v, a
+        if tv:
+            qf, vf, af = plant.full_state(2 * k, q, v, a)
+        else:
+            qf[fi], vf[fi], af[fi] = q, v, a
         r = read(qf, vf, af, nom.sensors[k])
         zmp[k, :2] = r.zmp
         zmp_meas[k] = r.measured_deviation
@@ -278,7 +288,12 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
         # -- integrate one sample (RK4, zero-order hold; k1 is the measured derivative) ----------
         bu = b3 * u
         k1 = np.concatenate((v, a, W_arm @ x[n:] + bu))
-        x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
+        if tv:
+            j = 2 * k
+            x = rk4_step(lambda y: rhs(rd, y, bu, j), x, dt, k1, lambda y: rhs(rd, y, bu, j + 1),
+                         lambda y: rhs(rd, y, bu, j + 2))
+        else:
+            x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
         if not math.isfinite(x @ x):
             raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
         if k % step_report == 0:
@@ -310,6 +325,8 @@ def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp
     """Go on from the tip sample ``k0`` (flat-foot state ``x``) with the mechanism rotating about
     ``edge`` (:mod:`~screwzmp.control.tipping`), same controller; fill the outputs in place.
     Returns (last sample, why the edge phase ended)."""
+    if plant.time_varying:  # after the tip, the prescribed joints stay where they were
+        plant = half_step_plant(tuple(float(v) for v in nom.q[k0]))
     ep = edge_plant(plant, edge)
     ed = ep.new_data()
     y = ep.flat_state(x)
