@@ -55,6 +55,19 @@ def test_simulate_tipping_and_decimation(client):
     assert d["t"][-1] == pytest.approx(d["tip_time"])
 
 
+def test_simulate_after_the_tip_and_the_readings(client):
+    r = client.post("/api/control/simulate", json={"omega_max": 7.0, "zmp_feedback": False,
+                                                   "stop_on_tip": False, "every": 10})
+    d = r.json()
+    assert r.status_code == 200 and d["tipped"] and d["t"][-1] > d["tip_time"] + 0.1
+    assert max(d["foot_angle"]) > 1e-3 and "landed" in d["after_tip"]
+    r = client.post("/api/control/simulate", json={"omega_max": 3.0, "acceleration": "commanded",
+                                                   "local_on_compensating": False, "every": 50})
+    p = r.json()["parameters"]
+    assert r.status_code == 200 and p["acceleration"] == "commanded" and not p["local_on_compensating"]
+    assert client.post("/api/control/simulate", json={"acceleration": "guess"}).status_code == 422
+
+
 @pytest.mark.parametrize("body", [
     {"omega_max": 1e6}, {"k_zmp": -0.5}, {"compensating_joint": "knee"},
     {"disturbance": {"q3": 0.1}}, {"model": "vukobratovic14"}, {"omega_max": "fast"},

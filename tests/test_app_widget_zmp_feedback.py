@@ -64,3 +64,15 @@ def test_route(client):
     assert n["tipped_fb"] is None and n["mean_dev_fb"] < 1.0  # cm
     r = client.post("/api/widgets/zmp_feedback", json={"values": {"joint": "knee"}, "params": {}})
     assert r.status_code == 422
+
+
+def test_the_synthesised_nominal_is_a_choice():
+    """Around the synthesised gait (ZMP under the ankle, 6 cm from the heel) local control alone
+    tips at once; the gain curve is the synthesised one."""
+    w = get_widget("zmp_feedback")
+    out = w.update(w.validate({"omega": 3.0, "k_zmp": 1.0, "nominal": "synthesised"}, {}), {})
+    n = _numbers(out)
+    assert n["tipped_local"] is not None and n["tipped_local"] < 0.02
+    assert n["tipped_fb"] is None and n["mean_dev_fb"] < 0.5  # cm
+    curve = {p.id: p for p in out.plots}["curve"]
+    assert "synthesised nominal" in curve.layout["title"]["text"]

@@ -58,3 +58,15 @@ def test_the_seed_disturbance_around_the_synthesised_gait(nominal):
     strong = simulate_half_step(omega_max=3.0, k_zmp=1.0, nominal=nominal)
     s = strong.summary()
     assert not strong.tipped and s["mean_zmp_deviation"] < 0.005 and 0.1 < s["ankle_drift"] < 0.2
+
+
+def test_the_stored_curve_of_the_synthesised_nominal_is_the_simulation_s(nominal):
+    from screwzmp.control.curves import K_ZMP_GRID, curve_point, stored_curves
+
+    data = stored_curves()["synthesised"]
+    assert data["nominal"]["kind"] == "synthesised"
+    for om, k in ((3.0, 0.9), (5.0, 1.0)):
+        stored = data["readings"]["measured"]["curves"][f"{om:g}"][list(K_ZMP_GRID).index(k)]
+        fresh = curve_point("measured", om, k, nominal)
+        assert stored["tipped"] == fresh["tipped"]
+        assert stored["mean_zmp_deviation"] == pytest.approx(fresh["mean_zmp_deviation"], rel=1e-6)

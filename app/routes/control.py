@@ -23,6 +23,7 @@ from pydantic import Field
 from app.jobs import run_with_job
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict
+from screwzmp.control.nominal import synthesised_half_step
 from screwzmp.errors import InvalidInputError
 from screwzmp.control import (
     ACTUATED_JOINTS,
@@ -83,7 +84,17 @@ class SimulateIn(Strict):
     force_feedback: bool = Field(default=True, description="the k4 ΔP term of eq. 27.37")
     compensating_bandwidth: Finite = Field(
         default=3.0, description="linear-zone bandwidth of the compensating joint's own law (rad/s)")
-    stop_on_tip: bool = Field(default=True)
+    acceleration: Literal["measured", "commanded"] = Field(
+        default="measured", description="the Δq̈ of eq. 27.43: 'measured' (backward difference) or "
+        "'commanded' (the local law's u*)")
+    local_on_compensating: bool = Field(
+        default=True, description="keep the local law Δu of eq. 27.37 on the compensating joint "
+        "(false: eqs. 27.44-27.45 with Δu^k = 0)")
+    nominal: Literal["hand-made", "synthesised"] = Field(
+        default="hand-made", description="the nominal half-step: the hand-made one or the 20-link "
+        "gait synthesised by the semi-inverse method (law I, 0.4 m; its first use takes seconds)")
+    stop_on_tip: bool = Field(default=True, description="end the run when the ZMP reaches an edge "
+                              "of the sole (false: go on with the foot rotating about that edge)")
     every: int = Field(default=1, ge=1, le=100, description="return every k-th sample (1 ms each)")
 
 
@@ -95,7 +106,9 @@ def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
         omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
         compensating_joint=body.compensating_joint, T=body.T, law=body.law,
         force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
-        stop_on_tip=body.stop_on_tip,
+        stop_on_tip=body.stop_on_tip, acceleration=body.acceleration,
+        local_on_compensating=body.local_on_compensating,
+        nominal=synthesised_half_step() if body.nominal == "synthesised" else None,
     )
     d = res.as_dict()
     k = body.every
@@ -106,5 +119,6 @@ def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
             if isinstance(val, np.ndarray) and val.shape[:1] == (n,):
                 d[key] = val[idx]
     d["margin"] = np.where(np.isfinite(d["margin"]), d["margin"], -1.0)
+    d["friction_ratio"] = np.where(np.isfinite(d["friction_ratio"]), d["friction_ratio"], -1.0)
     d["sole"] = d["parameters"]["sole"]
     return NumpyJSONResponse(d)

@@ -33,6 +33,7 @@ import numpy as np
 from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.control import READINGS, simulate_half_step
 from screwzmp.control.curves import SEED_CLAIM, stored_curves
+from screwzmp.control.nominal import synthesised_half_step
 from screwzmp.progress import report
 
 TITLE = "Keeping the ZMP on the sole: local control vs ZMP feedback"
@@ -62,6 +63,12 @@ def controls(params: dict) -> list:
                group="ZMP feedback (eqs. 27.40-27.45)"),
         select("joint", "compensating joint", [("ankle", "stance ankle (q4)"), ("hip", "stance hip (q6)")],
                "ankle", group="ZMP feedback (eqs. 27.40-27.45)"),
+        select("nominal", "nominal half-step", [
+            ("hand-made", "hand-made (inverted-pendulum hip)"),
+            ("synthesised", "synthesised by the semi-inverse method (law I, 0.4 m)"),
+        ], "hand-made", group="local control (eq. 27.37)",
+            help="the synthesised gait keeps the ZMP under the ankle, 6 cm from the heel; its "
+                 "first use runs the synthesis (some seconds)"),
         select("reading", "reading of eqs. 27.43-27.45", _READING_OPTIONS, "measured",
                group="ZMP feedback (eqs. 27.40-27.45)",
                help="which Δq̈ enters eq. 27.43, whether the compensating joint keeps its own "
@@ -88,22 +95,27 @@ def presets(params: dict) -> list:
 
 @functools.lru_cache(maxsize=24)
 def _run(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, joint: str,
-         reading: str = "measured"):
+         reading: str = "measured", nominal: str = "hand-made"):
     opts = dict(READINGS[reading])
     if not fb:  # the local-only run shares the law; the other options concern the feedback
         opts = {"law": opts["law"]}
+    nom = synthesised_half_step() if nominal == "synthesised" else None
     return simulate_half_step(omega_max=omega, disturbance={"q15": disturbance}, zmp_feedback=fb,
-                              k_zmp=k_zmp, compensating_joint=joint, force_feedback=force, **opts)
+                              k_zmp=k_zmp, compensating_joint=joint, force_feedback=force,
+                              nominal=nom, **opts)
 
 
 def _runs(values: dict, progress=None) -> dict:
     key = (round(values["omega"], 4), round(values["disturbance"], 4), bool(values["force"]))
     reading = values.get("reading", "measured")
+    nominal = values.get("nominal", "hand-made")
     out = {}
+    if nominal == "synthesised":
+        report(progress, 0.0, "synthesising the 20-link half-step (semi-inverse method)")
     for i, (name, fb) in enumerate((("local", False), ("zmpfb", True))):
         report(progress, 0.5 * i, f"simulating: {_NAMES[name]}")
         kz = round(values["k_zmp"], 4) if fb else 0.0
-        out[name] = _run(*key, fb, kz, values["joint"] if fb else "ankle", reading)
+        out[name] = _run(*key, fb, kz, values["joint"] if fb else "ankle", reading, nominal)
     report(progress, 1.0, "done")
     return out
 
@@ -117,7 +129,9 @@ def _curve_plot(values: dict) -> Plot:
     """k_ZMP → mean |ΔZMP| (cm, solid) and max |Δq4| (rad, dotted, right axis) at Ω = 3, 5, 7
     for the chosen reading (ankle compensating, Δq15(0) = 0.2 rad); tipped runs as red × on the
     axis; the seed's claim as a star."""
-    data = _curves()["hand-made"]
+    stored = _curves()
+    nominal = values.get("nominal", "hand-made")
+    data = stored.get(nominal, stored["hand-made"])
     reading = values.get("reading", "measured")
     curves = data["readings"][reading]["curves"]
     traces = []
@@ -155,7 +169,8 @@ def _curve_plot(values: dict) -> Plot:
                            "marker": {"color": "rgba(0,0,0,0)", "size": 20,
                                       "line": {"color": "#000", "width": 2}}})
     return Plot("curve", traces, {
-        "title": {"text": "The gain k_ZMP: ZMP held vs ankle moved (reading: " + reading + ")"},
+        "title": {"text": f"The gain k_ZMP: ZMP held vs ankle moved (reading: {reading}; "
+                          f"{nominal} nominal)"},
         "xaxis": {"title": {"text": "k_ZMP"}, "range": [-0.03, 1.03]},
         "yaxis": {"title": {"text": "mean |ZMP − nominal| [cm]"}, "rangemode": "tozero"},
         "yaxis2": {"title": {"text": "ankle max |Δq4| [rad]", "standoff": 8}, "overlaying": "y",
