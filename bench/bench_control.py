@@ -43,6 +43,24 @@ def _best_cpu(fn, repeat: int = 7) -> float:
     return best
 
 
+def _speedup_over_former(repeat: int = 5) -> float | None:
+    """CPU time of the former implementation / the new one, runs interleaved (best of each)."""
+    try:
+        from tests import legacy_half_step as legacy
+    except ImportError:  # pragma: no cover - bench run outside the repository
+        return None
+    legacy.simulate_half_step()
+    new, old = float("inf"), float("inf")
+    for _ in range(repeat):
+        c0 = time.process_time()
+        simulate_half_step()
+        new = min(new, time.process_time() - c0)
+        c0 = time.process_time()
+        legacy.simulate_half_step()
+        old = min(old, time.process_time() - c0)
+    return old / new
+
+
 def _curve_rows() -> list[dict]:
     data = k_zmp_curves()
     rows = []
@@ -77,6 +95,7 @@ def main() -> list[dict]:
     cpu = _best_cpu(lambda: simulate_half_step())
     load1 = _loadavg()
     wall_local = best_of(lambda: simulate_half_step(omega_max=3.0, zmp_feedback=False), 5)
+    speedup = _speedup_over_former()
     rows = [
         {
             "name": "control: 0.75 s half-step, ZMP feedback (simulated / wall time)",
@@ -86,6 +105,15 @@ def main() -> list[dict]:
             "note": f"{wall * 1e3:.0f} ms wall for {T:.2f} s simulated, {len(r.t) - 1} RK4 steps "
                     f"of 1 ms; load average {load0}-{load1} (2 cores); from CPU time: "
                     f"{T / cpu:.1f}x ({cpu * 1e3:.0f} ms)",
+        },
+        {
+            "name": "control: the half-step against the former single-function simulation "
+                    "(CPU time, interleaved, same run)",
+            "ratio": speedup,
+            "target": None,
+            "ok": True,
+            "note": "tests/legacy_half_step.py (the code before issue 13's split) / the new code; "
+                    "the former one ran 3-8x real time depending on load",
         },
         {
             "name": "control: 0.75 s half-step, local control only (simulated / wall time)",
