@@ -101,6 +101,9 @@ class SimulateIn(Strict):
 @router.post("/api/control/simulate")
 def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
     """Simulate the disturbed half-step of seed example 27.3.3 (see the module text)."""
+    if body.nominal == "synthesised" and abs(body.T - 0.75) > 1e-12:
+        raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave T at 0.75",
+                                T=body.T)
     res = run_with_job(
         job, simulate_half_step, model=body.model, disturbance=body.disturbance,
         omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
