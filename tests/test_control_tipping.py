@@ -48,16 +48,41 @@ def test_after_the_heel_is_reached_the_foot_rocks_on_it_and_lands_again():
     k = len(flat.t) - 1
     assert r.tipped and r.tip_edge == "heel" and r.tip_time == flat.tip_time
     np.testing.assert_allclose(r.q[:k], flat.q[:k], atol=1e-12)
-    after = slice(k, len(r.t))
+    land = k + 1 + int(np.argmax(r.foot_angle[k + 1:] == 0.0))
+    first = slice(k, land)
+    assert land - k > 100
     # on the heel: the centre of pressure on the heel line, the ground pushes, the toe lifts
-    np.testing.assert_allclose(r.zmp[after, 0], -b.sole["heel"], atol=1e-9)
-    assert np.all(r.normal_force[after] > 0)
-    assert np.all(r.foot_angle[after] >= 0) and np.max(r.foot_angle) > 1e-3
+    np.testing.assert_allclose(r.zmp[first, 0], -b.sole["heel"], atol=1e-9)
+    assert np.all(r.normal_force[first] > 0)
+    assert np.all(r.foot_angle[first] >= 0) and np.max(r.foot_angle) > 1e-3
     assert np.all(r.foot_angle[:k] == 0)
-    # q2 carries the rotation about the heel; the simulation ended when it came back to 0
-    np.testing.assert_array_equal(r.q[:, 1], r.foot_angle)
-    assert "landed flat again" in r.after_tip
-    assert len(r.t) > k + 100
+    # q2 carries the rotation about the heel
+    np.testing.assert_array_equal(r.q[first, 1], r.foot_angle[first])
+    # it lands flat again (plastic impact) and the half-step goes on; the CoP never leaves the sole
+    assert r.after_tip.startswith("on the heel from") and "landed flat again" in r.after_tip
+    assert len(r.t) == 751 and np.min(r.margin) > -1e-9
+
+
+def test_the_landing_impulse_acts_through_the_hinge_only():
+    """Plastic landing: φ̇⁺ = 0 and M Δv is along the hinge's direction (the ground's impulse
+    acts through the hinge alone), so the kinetic energy drops."""
+    from screwzmp.control.simulation import _plastic_landing
+
+    pl = plant_for(nominal_half_step())
+    ep = edge_plant(pl, "heel")
+    d = ep.new_data()
+    rng = np.random.default_rng(4)
+    y = np.r_[0.0, pl.q_locked[pl.full_index] + rng.normal(scale=0.05, size=8), -0.3,
+              rng.normal(size=8), rng.normal(size=8)]
+    x = _plastic_landing(ep, d, y)
+    v_minus = y[9:18]
+    v_plus = np.r_[0.0, x[8:16]]
+    M = pin.crba(ep.rmodel, d, y[:9])
+    impulse = M @ (v_plus - v_minus)
+    np.testing.assert_allclose(impulse[1:], 0.0, atol=1e-9)
+    assert v_plus @ M @ v_plus < v_minus @ M @ v_minus
+    np.testing.assert_array_equal(x[:8], y[1:9])
+    np.testing.assert_array_equal(x[16:], y[18:])
 
 
 def test_the_hinge_model_conserves_energy_without_motors():

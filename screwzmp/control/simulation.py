@@ -49,6 +49,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from screwzmp.control.controller import HalfStepController
 from screwzmp.control.integrator import rk4_step
@@ -255,55 +256,73 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     b3 = plant.b3
     read = sensing.read
 
-    for k in range(N + 1):
-        X[k] = x
-        q, v = x[:n], x[n:2 * n]
-        # -- measure: acceleration, joint torques, ground wrench, ZMP, sensors -----------------
-        a, P = plant.measure(rd, x, 2 * k)
-        A[k] = a
-        if tv:
-            qf, vf, af = plant.full_state(2 * k, q, v, a)
-        else:
-            qf[fi], vf[fi], af[fi] = q, v, a
-        r = read(qf, vf, af, nom.sensors[k])
-        zmp[k, :2] = r.zmp
-        zmp_meas[k] = r.measured_deviation
-        sens_o[k] = r.sensors
-        force_o[k] = r.force
-        if r.margin <= 0:
-            tipped, t_tip, edge = True, float(nom.t[k]), sensing.edge(r.zmp, r.fz)
-            last = k
-            u_o[k] = nom.input[k]
-            break
-        if k == N:
-            u_o[k] = nom.input[k]
-            break
-        # -- control (eq. 27.37 + 27.45) ---------------------------------------------------------
-        dx = x - xn[k]
-        du, uz = ctrl(q, dx[:n], dx[n:2 * n], dx[2 * n:], P - nom.torque[k],
-                      r.fz, r.measured_deviation, nom.zmp[k])
-        u = nom.input[k] + du
-        u_o[k] = u
-        uz_o[k] = uz
-        # -- integrate one sample (RK4, zero-order hold; k1 is the measured derivative) ----------
-        bu = b3 * u
-        k1 = np.concatenate((v, a, W_arm @ x[n:] + bu))
-        if tv:
-            j = 2 * k
-            x = rk4_step(lambda y: rhs(rd, y, bu, j), x, dt, k1, lambda y: rhs(rd, y, bu, j + 1),
-                         lambda y: rhs(rd, y, bu, j + 2))
-        else:
-            x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
-        if not math.isfinite(x @ x):
-            raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
-        if k % step_report == 0:
-            report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
+    def flat(k_start, x):
+        """The flat-foot phase from sample ``k_start``: (last sample, edge reached or None)."""
+        for k in range(k_start, N + 1):
+            X[k] = x
+            q, v = x[:n], x[n:2 * n]
+            # -- measure: acceleration, joint torques, ground wrench, ZMP, sensors -----------------
+            a, P = plant.measure(rd, x, 2 * k)
+            A[k] = a
+            if tv:
+                Qf, Vf, Af = plant.full_state(2 * k, q, v, a)
+            else:
+                qf[fi], vf[fi], af[fi] = q, v, a
+                Qf, Vf, Af = qf, vf, af
+            r = read(Qf, Vf, Af, nom.sensors[k])
+            zmp[k, :2] = r.zmp
+            zmp_meas[k] = r.measured_deviation
+            sens_o[k] = r.sensors
+            force_o[k] = r.force
+            if r.margin <= 0:
+                u_o[k] = nom.input[k]
+                return k, sensing.edge(r.zmp, r.fz), x
+            if k == N:
+                u_o[k] = nom.input[k]
+                return k, None, x
+            # -- control (eq. 27.37 + 27.45) ---------------------------------------------------------
+            dx = x - xn[k]
+            du, uz = ctrl(q, dx[:n], dx[n:2 * n], dx[2 * n:], P - nom.torque[k],
+                          r.fz, r.measured_deviation, nom.zmp[k])
+            u = nom.input[k] + du
+            u_o[k] = u
+            uz_o[k] = uz
+            # -- integrate one sample (RK4, zero-order hold; k1 is the measured derivative) ----------
+            bu = b3 * u
+            k1 = np.concatenate((v, a, W_arm @ x[n:] + bu))
+            if tv:
+                j = 2 * k
+                x = rk4_step(lambda y: rhs(rd, y, bu, j), x, dt, k1, lambda y: rhs(rd, y, bu, j + 1),
+                             lambda y: rhs(rd, y, bu, j + 2))
+            else:
+                x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
+            if not math.isfinite(x @ x):
+                raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
+            if k % step_report == 0:
+                report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
+        return N, None, x  # pragma: no cover - the loop returns
 
     foot = np.zeros(N + 1)
-    after_tip = None
-    if tipped and not st.stop_on_tip and edge in EDGE_JOINT:
-        last, after_tip = _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, last, X, A, u_o, zmp,
-                                       zmp_meas, uz_o, sens_o, force_o, foot, progress)
+    foot_joint = np.full(N + 1, -1)
+    events = []
+    k_start = 0
+    while True:
+        last, reached, x = flat(k_start, x)
+        if reached is None:
+            break
+        if not tipped:
+            tipped, t_tip, edge = True, float(nom.t[last]), reached
+        if st.stop_on_tip or reached not in EDGE_JOINT:
+            break
+        k_edge = last
+        last, why, landed = _on_the_edge(plant, reached, sensing, nom, ctrl, st, x, last, X, A, u_o,
+                                         zmp, zmp_meas, uz_o, sens_o, force_o, foot, progress)
+        foot_joint[k_edge:last + 1] = plant.biped.index(EDGE_JOINT[reached][0])
+        events.append(f"on the {reached} from {nom.t[k_edge]:.3f} s: {why}")
+        if landed is None or last >= N:
+            break
+        x, k_start = landed, last + 1
+    after_tip = "; ".join(events) if events else None
     m = last + 1
     Xs = X[:m]
     Q, V, I = Xs[:, :n], Xs[:, n:2 * n], Xs[:, 2 * n:]
@@ -312,10 +331,9 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
                   uz_o, sens_o, force_o, tipped, t_tip, edge)
     res.foot_angle = foot[:m]
     res.after_tip = after_tip
-    if after_tip is not None:
-        j = plant.biped.index(EDGE_JOINT[edge][0])
-        res.q[:, j] += res.foot_angle
-        res.dq[:, j] += res.foot_angle
+    on = np.nonzero(foot_joint[:m] >= 0)[0]
+    res.q[on, foot_joint[on]] += foot[on]
+    res.dq[on, foot_joint[on]] += foot[on]
     report(progress, 1.0, "tipped" if tipped else "done")
     return res
 
@@ -324,7 +342,8 @@ def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp
                  sens_o, force_o, foot, progress) -> tuple[int, str]:
     """Go on from the tip sample ``k0`` (flat-foot state ``x``) with the mechanism rotating about
     ``edge`` (:mod:`~screwzmp.control.tipping`), same controller; fill the outputs in place.
-    Returns (last sample, why the edge phase ended)."""
+    Returns (last sample, why the edge phase ended, the flat-foot state after a landing or
+    None)."""
     if plant.time_varying:  # after the tip, the prescribed joints stay where they were
         plant = half_step_plant(tuple(float(v) for v in nom.q[k0]))
     ep = edge_plant(plant, edge)
@@ -336,10 +355,13 @@ def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp
     b3 = plant.b3
     xn = np.hstack((nom.q_p, nom.v_p, nom.current))
     why = "the half-step ended with the foot on its edge"
+    landed = None
     k = k0
     for k in range(k0, N + 1):
         if k > k0 and ep.lift_sign * y[0] < 0:
-            why = f"the foot landed flat again at t = {nom.t[k]:.3f} s (an impact: the model ends)"
+            why = (f"the foot landed flat again at t = {nom.t[k]:.3f} s (plastic impact, "
+                   "flat foot again)")
+            landed = _plastic_landing(ep, ed, y)
             k -= 1
             break
         if abs(y[0]) > FALL_ANGLE:
@@ -351,6 +373,11 @@ def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp
         r = sensing.reading(force, moment, nom.sensors[k])
         if not r.fz > 0:
             why = f"the foot left the ground at t = {nom.t[k]:.3f} s"
+            k -= 1
+            break
+        if r.margin < -1e-9:
+            why = (f"the centre of pressure left the {edge} at a corner at t = {nom.t[k]:.3f} s: "
+                   "the foot would turn about that corner (not modelled, the run ends)")
             k -= 1
             break
         xs = np.concatenate((y[1:9], y[10:18], y[18:]))
@@ -374,7 +401,18 @@ def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp
         if k % max(1, N // 20) == 0:
             report(progress, k / N, f"on the {edge}: t = {nom.t[k]:.3f} s")
     u_o[k] = nom.input[k] if k == N else u_o[k]
-    return k, why
+    return k, why, landed
+
+
+def _plastic_landing(ep, data, y) -> np.ndarray:
+    """The flat-foot state (24,) just after the sole slaps back onto the ground: a plastic
+    impact that stops the hinge (φ̇⁺ = 0) with the impulse the ground gives through it; the
+    velocities jump by ``Δv = -M⁻¹ e₀ φ̇⁻ / (M⁻¹)₀₀`` (M the edge model's mass matrix with the
+    rotors, e₀ the hinge's direction), angles and currents are continuous (φ → 0)."""
+    M = pin.crba(ep.rmodel, data, y[:9])
+    w = np.linalg.solve(M, np.eye(9)[0])
+    v = y[9:18] - w * (y[9] / w[0])
+    return np.concatenate((y[1:9], v[1:], y[18:]))
 
 
 def _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp, zmp_meas, uz_o,
