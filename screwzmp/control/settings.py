@@ -88,7 +88,9 @@ class HalfStepSettings:
     (soft: a stiff local loop would refuse the accelerations the ZMP feedback asks of it);
     ``force_feedback`` the k4 ΔP term of eq. 27.37; ``layout`` the sole sensors;
     ``stop_on_tip``: True ends the run when the ZMP reaches an edge; False goes on with the
-    mechanism rotating about that edge (:mod:`~screwzmp.control.tipping`).
+    mechanism rotating about that edge (:mod:`~screwzmp.control.tipping`), flat again after it
+    lands (plastic impact), until the half-step ends, the foot turns beyond 0.35 rad, lifts off
+    or its centre of pressure reaches a corner.
     """
 
     model: str = "vukobratovic20"

@@ -13,7 +13,8 @@ The model
   rotate about that edge (seed Figs. 27.3b, 27.4). The simulation reports ``tipped``, the time
   and the edge, and the flat-foot model stops there (a flat-foot model beyond that instant
   would be pretending); with ``stop_on_tip=False`` the run goes on with the mechanism rotating
-  about that edge (:mod:`~screwzmp.control.tipping`).
+  about that edge (:mod:`~screwzmp.control.tipping`) and, when the sole slaps back onto the
+  ground (a plastic impact through the hinge), flat-footed again — as many times as it happens.
 * **Actuators**: the eight joints of Table 27.3 (stance ankle q4, knee q5, hip q6; swing hip
   q11, knee q12, ankle q13; trunk q16, q15) are driven by the DC motors M1/M2 of eq. 27.34
   (:mod:`~screwzmp.control.actuators`): each adds its reflected rotor inertia to the mass matrix

@@ -12,7 +12,10 @@ know that the foot turns; it reads the sensors as before).
 
 The hinge is unilateral: the ground can only push. The edge phase ends when
 
-* φ comes back to 0 — the foot lands flat again (an impact this model does not describe);
+* φ comes back to 0 — the foot lands flat again (the simulation applies a plastic impact
+  through the hinge, :func:`screwzmp.control.simulation._plastic_landing`, and goes on with the
+  flat-foot model);
+* the centre of pressure reaches an end of the edge — the foot would turn about a corner;
 * |φ| exceeds :data:`FALL_ANGLE` — the biped is falling;
 * the normal force is no longer positive — the foot leaves the ground;
 * or the half-step ends.
