@@ -64,6 +64,7 @@ class HalfStepController:
         self.k3 = np.array([g.k3 for g in gains])
         self.k4 = np.array([g.k4 for g in gains]) if st.force_feedback else np.zeros(n)
         self.d = np.array([g.d for g in gains])
+        self.inv_d = 1.0 / self.d
         self.kc = plant.index(st.compensating_joint_name)
         # seed 27.3.3: Ω_max is varied "for i = 4 (ankle) and i = 15 (trunk)"; others: omega_other
         om = np.full(n, st.omega_max if st.omega_other is None else st.omega_other)
@@ -112,7 +113,7 @@ class HalfStepController:
         vertical reaction; ``measured_deviation`` (2,) eq. 27.39's (Δx, Δy) (m); ``zmp_point``
         (3,) the nominal ZMP O. Keeps Δq̇ for the next sample's backward difference."""
         ustar = self.command(dq, dqd)
-        du = self.k2 * dqd + self.k3 * di + self.k4 * dP + ustar / self.d
+        du = self.k2 * dqd + self.k3 * di + self.k4 * dP + ustar * self.inv_d
         kc = self.kc
         if not self.local_on_k:
             du[kc] = 0.0
