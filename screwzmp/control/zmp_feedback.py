@@ -55,6 +55,7 @@ __all__ = [
     "zmp_moment",
     "zmp_correction_torque",
     "zmp_input",
+    "two_body_gain",
 ]
 
 
@@ -104,16 +105,45 @@ def two_body_model(axis, joint_point, mass, com, inertia_about_com, zmp_point) -
     m = float(mass)
     if not (np.isfinite(m) and m > 0):
         raise InvalidInputError("the upper body's mass must be positive", mass=mass)
+    J, kappa, ell, L = _two_body(a, pk, m, c, Ic, o)
+    cos_pa = kappa / (m * ell * L) if ell * L > 1e-15 else 1.0
+    return TwoBodyModel(m, J, ell, L, cos_pa, kappa, a, pk, c, o)
+
+
+def _two_body(a, pk, m, c, Ic, o):
+    """(J_k*, κ, ℓ, L) for a unit axis ``a`` (3,) through ``pk``, upper body of mass ``m`` with
+    mass centre ``c`` and inertia ``Ic`` about it, O = ``o`` (the math of :func:`two_body_model`)."""
     r_kc = c - pk
     r_ok = pk - o
     rkc_p = r_kc - (r_kc @ a) * a   # components in the plane normal to the axis
     rok_p = r_ok - (r_ok @ a) * a
     ell2, L2 = float(rkc_p @ rkc_p), float(rok_p @ rok_p)
-    ell, L = ell2**0.5, L2**0.5
     J = float(a @ Ic @ a) + m * ell2  # parallel axes: J_k* = J_C + m ℓ²
     kappa = m * float(rok_p @ rkc_p)
-    cos_pa = kappa / (m * ell * L) if ell * L > 1e-15 else 1.0
-    return TwoBodyModel(m, J, ell, L, cos_pa, kappa, a, pk, c, o)
+    return J, kappa, ell2**0.5, L2**0.5
+
+
+def two_body_gain(axis, joint_point, mass, com, inertia_about_com, zmp_point) -> tuple[float, float]:
+    """``(1/(1 + κ/J_k*), J_k*)`` of :func:`two_body_model` without its checks or its record: the
+    gain of eq. 27.40 and the upper body's inertia about the axis (unit ``axis`` expected), for
+    inner loops. The same formulas in plain floats (tests hold it equal to two_body_model)."""
+    a0, a1, a2 = np.asarray(axis, float).tolist()
+    p0, p1, p2 = np.asarray(joint_point, float).tolist()
+    c0, c1, c2 = np.asarray(com, float).tolist()
+    o0, o1, o2 = np.asarray(zmp_point, float).tolist()
+    (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = np.asarray(inertia_about_com, float).tolist()
+    m = float(mass)
+    r0, r1, r2 = c0 - p0, c1 - p1, c2 - p2           # r_kC
+    s0, s1, s2 = p0 - o0, p1 - o1, p2 - o2           # r_Ok
+    ra = r0 * a0 + r1 * a1 + r2 * a2
+    sa = s0 * a0 + s1 * a1 + s2 * a2
+    r0, r1, r2 = r0 - ra * a0, r1 - ra * a1, r2 - ra * a2   # in the plane normal to the axis
+    s0, s1, s2 = s0 - sa * a0, s1 - sa * a1, s2 - sa * a2
+    Ja = (a0 * (i00 * a0 + i01 * a1 + i02 * a2) + a1 * (i10 * a0 + i11 * a1 + i12 * a2)
+          + a2 * (i20 * a0 + i21 * a1 + i22 * a2))
+    J = Ja + m * (r0 * r0 + r1 * r1 + r2 * r2)        # parallel axes: J_k* = J_C + m ℓ²
+    kappa = m * (s0 * r0 + s1 * r1 + s2 * r2)
+    return 1.0 / (1.0 + kappa / J), J
 
 
 def zmp_moment(axis, Rz, dp) -> np.ndarray:
@@ -140,8 +170,9 @@ def zmp_input(actuator: DcActuator, dt: float, dq_dot, dq_ddot, di, dP, dP_zmp, 
     eq. 27.40), ``du`` (V, the local input of eq. 27.37), ``J_star`` (kg·m²), ``k_zmp`` the gain.
     """
     a = actuator
-    qdd_T = np.asarray(dq_ddot, float) + np.asarray(dP_zmp, float) / J_star          # 27.43
-    i_star = (qdd_T - a.a22 * dq_dot - a.f2 * (np.asarray(dP, float) + dP_zmp)) / a.a23  # 27.42
+    # plain arithmetic: floats stay floats (the simulation's inner loop), arrays broadcast
+    qdd_T = dq_ddot + dP_zmp / J_star                                   # 27.43
+    i_star = (qdd_T - a.a22 * dq_dot - a.f2 * (dP + dP_zmp)) / a.a23    # 27.42
     di_dt = (i_star - di) / dt
-    u_needed = (di_dt - a.a32 * np.asarray(dq_dot, float) - a.a33 * np.asarray(di, float)) / a.b3
-    return k_zmp * (u_needed - np.asarray(du, float))                               # 27.45
+    u_needed = (di_dt - a.a32 * dq_dot - a.a33 * di) / a.b3
+    return k_zmp * (u_needed - du)                                      # 27.45
