@@ -1,0 +1,51 @@
+"""Gait-lab trials in C3D format: upload one, get each force plate's CoP, ground reaction force
+and free moment and the whole-body ZMP, lab frame, SI units (see :mod:`screwzmp.gaitlab`).
+
+The computation is :func:`screwzmp.gaitlab.analyse_c3d`, a plain function of the file's bytes
+(so it can run in a worker process); this module only reads the upload and bounds it.
+"""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, File, Query, UploadFile
+
+from app.jsonresp import NumpyJSONResponse
+from screwzmp.errors import RecordingFormatError
+from screwzmp.gaitlab import BUNDLED_C3D, MAX_ANALOG_SAMPLES, MAX_C3D_BYTES, analyse_c3d
+
+router = APIRouter(tags=["recordings"])
+
+_STEP = Query(1, ge=1, le=1000, description="keep one analog sample in `step` (rate = analog rate / step)")
+_MIN_FZ = Query(50.0, ge=0.0, le=1e5, description="a plate counts as loaded above this normal force (N)")
+
+
+@router.post("/api/recordings/c3d")
+def recording_c3d(
+    file: UploadFile = File(..., description="a C3D file with force platforms of type 2 or 4"),
+    step: int = _STEP,
+    min_fz: float = _MIN_FZ,
+    markers: bool = Query(False, description="also answer the marker positions (m, lab frame)"),
+) -> NumpyJSONResponse:
+    """Upload a C3D trial (multipart, at most 32 MB and 200 000 analog samples). Answer:
+    ``{"rate", "time", "plates": [{"corners", "cop", "force", "free_moment", ...}], "zmp",
+    "double_support", "markers": {"labels", "rate"}}`` — lab frame, m, N, N·m; ``null`` where
+    no plate is loaded (normal force ≤ ``min_fz``). 422 with a sentence for a file that is not
+    C3D, has no force platform or has inconsistent FORCE_PLATFORM parameters."""
+    data = file.file.read(MAX_C3D_BYTES + 1)
+    if len(data) > MAX_C3D_BYTES:
+        raise RecordingFormatError(
+            f"the file is larger than {MAX_C3D_BYTES // (1024 * 1024)} MB; upload a shorter trial",
+            limit=MAX_C3D_BYTES)
+    return NumpyJSONResponse(analyse_c3d(data, step=step, min_fz=min_fz, markers=markers,
+                                         max_samples=MAX_ANALOG_SAMPLES))
+
+
+@router.get("/api/recordings/c3d/{name}")
+def bundled_c3d(name: str, step: int = _STEP, min_fz: float = _MIN_FZ,
+                markers: bool = Query(False)) -> NumpyJSONResponse:
+    """The same analysis of a trial shipped with the library (``Gait``: a walk over two AMTI
+    plates, BMClab, CC BY 4.0)."""
+    if name not in BUNDLED_C3D:
+        raise RecordingFormatError(f"no bundled C3D trial {name!r}; available: {sorted(BUNDLED_C3D)}",
+                                   name=name)
+    return NumpyJSONResponse(analyse_c3d(BUNDLED_C3D[name], step=step, min_fz=min_fz, markers=markers))
