@@ -12,7 +12,7 @@ def test_list_models(client):
     r = client.get("/api/models")
     assert r.status_code == 200
     models = {m["name"]: m for m in r.json()["models"]}
-    assert set(models) == {"vukobratovic14", "vukobratovic20"}
+    assert {"vukobratovic14", "vukobratovic20"} <= set(models)
     assert models["vukobratovic14"]["total_mass"] == pytest.approx(70.53)
     assert models["vukobratovic20"]["n"] == 20
 
@@ -125,3 +125,58 @@ def test_ground_pulls_is_422(client):
     a[3] = 400.0
     r = client.post("/api/models/vukobratovic14/zmp", json={"q": q, "a": a})
     assert r.status_code == 422 and "pull" in r.json()["detail"]
+
+
+def test_humanoids_are_listed(client):
+    models = {m["name"]: m for m in client.get("/api/models").json()["models"]}
+    assert models["talos"]["kind"] == "humanoid" and models["g1"]["kind"] == "humanoid"
+    assert models["vukobratovic14"]["kind"] == "biped"
+    assert models["talos"]["total_mass"] == pytest.approx(90.27, abs=0.01)
+    assert "leg_left_4_joint" in models["talos"]["joint_names"]
+    d = client.get("/api/models/talos").json()
+    assert d["reference"]["name"] == "half_sitting" and len(d["soles"]["left"]["patch"]) >= 4
+    assert client.get("/api/models/g1/urdf").text.lstrip().startswith("<")
+
+
+def test_humanoid_zmp_by_joint_name(client):
+    from screwzmp.humanoids import load_humanoid
+    from screwzmp.humanoids.postures import lean
+
+    h = load_humanoid("talos")
+    q = lean(h, 0.08)
+    joints = {n: float(q[h._jq[n]]) for n in h.joint_names}
+    rpy = __import__("pinocchio").rpy.matrixToRpy(
+        __import__("pinocchio").Quaternion(q[3:7]).matrix()).tolist()
+    body = {"joints": joints, "base": {"position": q[:3].tolist(), "rpy": rpy}}
+    r = client.post("/api/models/talos/zmp", json=body)
+    assert r.status_code == 200, r.text
+    d = r.json()
+    ref = h.zmp(q)
+    np.testing.assert_allclose(d["zmp"], ref.zmp, atol=1e-9)
+    np.testing.assert_allclose(d["ground_wrench"]["moment"], d["ground_wrench_centroidal"]["moment"], atol=1e-8)
+    assert d["support"]["mode"] == "double" and d["inside"] is True and d["margin"] > 0
+    # on one foot (the right one lifted) with a push: single support, an IZMP
+    body = {"joints": {"leg_right_3_joint": -0.9, "leg_right_4_joint": 1.4},
+            "pushes": [{"link": "torso_2_link", "force": [0, -80, 0], "point": [0, 0, 1.3]}]}
+    d = client.post("/api/models/talos/zmp", json=body).json()
+    assert d["support"]["mode"] == "single" and d["soles_on_ground"] == {"left": True, "right": False}
+    assert d["izmp"] is True and d["unbalanced_moment"] > 0
+    assert set(d["joint_torques"]) == set(h.joint_names)
+
+
+@pytest.mark.parametrize("body, needle", [
+    ({"joints": {"knee": 1.0}}, "no joint 'knee'"),
+    ({"joints": {"leg_left_4_joint": 9.0}}, "outside the joint's range"),
+    ({"joints": {}, "base": {"position": [0, 0, 2.0]}}, "no sole"),
+    ({"joints": {}, "contact": "left", "base": {"position": [0, 0, 1.2]}}, "off the ground"),
+    ({"q": [0.0] * 14}, "humanoid"),
+])
+def test_humanoid_bad_state_is_422(client, body, needle):
+    r = client.post("/api/models/talos/zmp", json=body)
+    assert r.status_code == 422, r.text
+    assert needle in r.json()["detail"]
+
+
+def test_biped_given_joint_names_is_422(client):
+    r = client.post("/api/models/vukobratovic14/zmp", json={"joints": {"q3": 0.1}})
+    assert r.status_code == 422 and "seed biped" in r.json()["detail"]

@@ -11,6 +11,10 @@
 * ``POST /api/models/{name}/dynamics`` — ``P = H q̈ + h`` (seed eq. 27.27), ``H``, ``h``.
 * ``POST /api/models/{name}/static`` — static balance of a posture (CoM projection in the polygon).
 
+Real humanoids (Talos, Unitree G1 from example-robot-data) are listed beside the seed's bipeds;
+``GET /api/models/{name}``, ``.../urdf`` and ``POST .../zmp`` take them too, with the state by
+joint name (see :mod:`app.routes.humanoid_state`).
+
 Units SI; world frame: origin on the ground under the stance (right) ankle, x forward, y left,
 z up. Wrong lengths, NaN, unknown models or links answer 422 with a sentence.
 """
@@ -25,7 +29,9 @@ from fastapi.responses import Response
 from pydantic import Field, StrictInt, StrictStr
 
 from app.jsonresp import NumpyJSONResponse
+from app.routes.humanoid_state import HumanoidStateIn, humanoid_summary, humanoid_zmp_answer
 from app.schemas import Finite, Strict, Vec3
+from screwzmp.humanoids import HUMANOIDS, load_humanoid
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped
 from screwzmp.models.support import static_equilibrium
@@ -101,36 +107,55 @@ def _array(x, b, what):
 
 @router.get("/api/models")
 def list_models():
-    """The seed's biped models."""
+    """The seed's biped models (kind "biped") and the real humanoids (kind "humanoid")."""
     out = []
     for name in BIPED_NAMES:
         b = load_biped(name)
-        out.append({"name": name, "title": b.table.title, "n": b.n, "joint_names": list(b.joint_names),
+        out.append({"name": name, "kind": "biped", "title": b.table.title, "n": b.n,
+                    "joint_names": list(b.joint_names),
                     "total_mass": b.total_mass, "sole": b.sole, "roles": b.roles,
                     "url": f"/api/models/{name}"})
+    out += [humanoid_summary(name) for name in HUMANOIDS]
     return NumpyJSONResponse({"models": out})
 
 
 @router.get("/api/models/{name}")
 def get_model(name: str):
-    """Joints, links, mass, sole and topology of one model."""
+    """Joints, links, mass, sole and topology of one model (a humanoid: joint names and
+    limits, reference posture, sole contact patches)."""
+    if name in HUMANOIDS:
+        return NumpyJSONResponse(load_humanoid(name).describe())
     return NumpyJSONResponse(load_biped(name).describe())
 
 
 @router.get("/api/models/{name}/urdf", response_class=Response)
 def get_urdf(name: str) -> Response:
-    """The model's URDF (generated from the seed table)."""
+    """The model's URDF (generated from the seed table; a humanoid's as example-robot-data
+    ships it)."""
     from screwzmp.models.urdf import urdf_text
 
+    if name in HUMANOIDS:
+        return Response(load_humanoid(name).source_urdf.read_text(), media_type="application/xml")
     b = load_biped(name)
     return Response(urdf_text(b.table), media_type="application/xml")
 
 
 @router.post("/api/models/{name}/zmp")
-def model_zmp(name: str, body: ZmpStateIn):
+def model_zmp(name: str, body: Union[ZmpStateIn, HumanoidStateIn]):
     """The ZMP of the mechanism in the state (q, v, a) (seed eqs. 27.2-27.7) and its support
     analysis: inside → CoP = ZMP; outside → imaginary ZMP, CoP on the nearest edge,
-    unbalanced moment R_z·d."""
+    unbalanced moment R_z·d. A seed biped takes ``{"q", "v", "a"}`` in seed numbering; a
+    humanoid (Talos, G1) takes ``{"joints": {name: rad}, "base": {...}, ...}``."""
+    from screwzmp.errors import InvalidInputError
+
+    if name in HUMANOIDS:
+        if not isinstance(body, HumanoidStateIn):
+            raise InvalidInputError(f"{name} is a humanoid: give its state by joint name, "
+                                    '{"joints": {"leg_left_4_joint": 0.9}, "base": {...}}')
+        return NumpyJSONResponse(humanoid_zmp_answer(name, body))
+    if not isinstance(body, ZmpStateIn):
+        raise InvalidInputError(f"{name} is a seed biped: give its state as "
+                                '{"q": [q1, ..., qn]} in seed numbering (radians)')
     b = load_biped(name)
     ground = None if body.ground is None else Plane(body.ground.point, body.ground.normal)
     r = b.zmp(body.q, body.v, body.a, ground=ground,

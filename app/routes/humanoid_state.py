@@ -1,0 +1,101 @@
+"""Request bodies and answers of the real humanoids (Talos, G1) for the model routes.
+
+The routes themselves are those of :mod:`app.routes.models` (``GET /api/models``,
+``GET /api/models/{name}``, ``GET /api/models/{name}/urdf``, ``POST /api/models/{name}/zmp``):
+they dispatch here when ``name`` is a humanoid of :data:`screwzmp.humanoids.HUMANOIDS`. The
+state is given **by joint name** (radians; joints left out keep the reference posture, Talos'
+``half_sitting``), with the base pose (default: as in the reference, lowered onto the floor) and
+optionally joint rates, base velocity and acceleration in world axes, pushes, and the contact.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Optional
+
+import numpy as np
+from pydantic import Field
+
+from app.schemas import Finite, Strict, Vec3
+from screwzmp.humanoids import load_humanoid
+
+__all__ = ["HumanoidStateIn", "humanoid_zmp_answer", "humanoid_summary"]
+
+Vec4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
+JointMap = Annotated[dict[str, Finite], Field(max_length=64)]
+
+
+class BaseIn(Strict):
+    position: Optional[Vec3] = Field(default=None, description="base origin (m, world); default: the "
+                                     "reference posture's, lowered so the lowest sole is on z = 0")
+    rpy: Optional[Vec3] = Field(default=None, description="roll, pitch, yaw (rad), R = Rz Ry Rx")
+    quaternion: Optional[Vec4] = Field(default=None, description="(x, y, z, w), instead of rpy")
+
+
+class TwistIn(Strict):
+    linear: Vec3 = Field(default=[0.0, 0.0, 0.0], description="of the base origin, world axes (m/s or m/s²)")
+    angular: Vec3 = Field(default=[0.0, 0.0, 0.0], description="world axes (rad/s or rad/s²)")
+
+
+class PushIn(Strict):
+    link: str = Field(description='a link of the robot, e.g. "torso_2_link"')
+    force: Vec3 = Field(description="force (N), world axes")
+    point: Vec3 = Field(description="point of application (m), world")
+
+
+class HumanoidStateIn(Strict):
+    joints: JointMap = Field(default_factory=dict, description="joint angles by name (rad)")
+    base: BaseIn = Field(default_factory=BaseIn)
+    velocities: JointMap = Field(default_factory=dict, description="joint rates by name (rad/s)")
+    accelerations: JointMap = Field(default_factory=dict, description="joint accelerations (rad/s²)")
+    base_velocity: TwistIn = Field(default_factory=TwistIn)
+    base_acceleration: TwistIn = Field(default_factory=TwistIn)
+    contact: Literal["auto", "left", "right", "double"] = Field(
+        default="auto", description="auto: the soles lying on the floor; left/right: single support")
+    pushes: list[PushIn] = Field(default_factory=list, max_length=16)
+
+
+def humanoid_summary(name: str) -> dict:
+    h = load_humanoid(name)
+    return {"name": name, "kind": "humanoid", "title": h.spec.title, "n": len(h.joint_names),
+            "nq": h.nq, "nv": h.nv, "joint_names": list(h.joint_names), "total_mass": h.total_mass,
+            "url": f"/api/models/{name}"}
+
+
+def humanoid_zmp_answer(name: str, body: HumanoidStateIn) -> dict:
+    """The ZMP of the humanoid in the state of ``body``: both routes' ground wrench, the ZMP,
+    the CoP or imaginary ZMP against the support polygon, margin, unbalanced moment, joint
+    torques by name, and the configuration q that was used."""
+    from screwzmp.models import push
+
+    h = load_humanoid(name)
+    b = body.base
+    q = h.configuration(body.joints, b.position, b.rpy, b.quaternion)
+    v = h.velocity(body.velocities, body.base_velocity.linear, body.base_velocity.angular, q=q)
+    a = h.acceleration(body.accelerations, body.base_acceleration.linear,
+                       body.base_acceleration.angular, q=q, v=v)
+    ext = [push(p.link, p.force, p.point) for p in body.pushes] or None
+    r = h.zmp(q, v, a, contact=body.contact, external=ext)
+    w2 = h.ground_wrench_centroidal(q, v, a, external=ext)
+    tau = r.torques
+    asm = r.assessment
+    poly = r.support
+    return {
+        "model": name,
+        "zmp": r.zmp, "inside": asm.inside, "izmp": asm.izmp, "cop": asm.cop,
+        "margin": asm.margin, "distance_outside": asm.distance_outside,
+        "unbalanced_moment": asm.unbalanced_moment,
+        "unbalanced_moment_vector": asm.unbalanced_moment_vector,
+        "ground_wrench": {"force": r.ground_wrench.force, "moment": r.ground_wrench.moment,
+                          "about": [0.0, 0.0, 0.0], "route": "pin.rnea, base wrench"},
+        "ground_wrench_centroidal": {"force": w2.force, "moment": w2.moment, "about": [0.0, 0.0, 0.0],
+                                     "route": "rate of centroidal momentum − gravity"},
+        "normal_force": r.normal_force, "com": r.com,
+        "support": poly.to_dict(), "soles_on_ground": h.soles_on_ground(q),
+        "joint_torques": {n: float(tau[h._jv[n]]) for n in h.joint_names},
+        "q": q, "state": "q = (base position, base quaternion x y z w, joints in joint_names order)",
+        "joint_names": list(h.joint_names),
+    }
+
+
+def as_arrays(d: dict) -> dict:
+    return {k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v) for k, v in d.items()}
