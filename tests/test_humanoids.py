@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 
 from screwzmp.errors import InvalidInputError, ModelError, ScrewZmpError
 from screwzmp.humanoids import HUMANOIDS, load_humanoid
-from screwzmp.humanoids.postures import lean, plant, squat, squat_motion
+from screwzmp.humanoids.postures import lean, one_foot, plant, squat, squat_motion
 from screwzmp.models import push
 from screwzmp.zmp import explicit_zmp
 
@@ -164,3 +164,15 @@ def test_acceleration_in_world_axes(talos):
     w = talos.ground_wrench(q, v, a)
     np.testing.assert_allclose(w.force, 0.0, atol=1e-9)
     np.testing.assert_allclose(w.moment, 0.0, atol=1e-8)
+
+
+def test_postures_on_every_robot(robot):
+    """Squat and lean keep both soles planted; one_foot lifts the right one (both robots)."""
+    for q in (squat(robot, 0.4), lean(robot, 0.05)):
+        assert robot.soles_on_ground(q, tol=2e-3) == {"left": True, "right": True}
+    assert robot.com(squat(robot, 0.4))[2] < robot.com(robot.reference)[2] - 0.005
+    x = [robot.zmp(lean(robot, a)).zmp[0] for a in (0.0, 0.05)]
+    assert x[1] > x[0] + 0.01
+    q = one_foot(robot, 0.5)
+    assert robot.soles_on_ground(q) == {"left": True, "right": False}
+    assert robot.support_polygon(q).mode == "single"

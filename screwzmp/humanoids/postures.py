@@ -15,8 +15,10 @@
 * Push: an external force on the torso in any posture,
   :func:`screwzmp.models.push("torso_2_link", force, point) <screwzmp.models.push>`.
 
-These are written for the robots whose leg joints follow Talos' naming
-(``leg_{left,right}_{3,4,5}_joint`` = hip pitch, knee, ankle pitch).
+* :func:`one_foot` — the right foot lifted (hip flexed, knee bent), standing on the left.
+
+The leg joints are the spec's ``pitch_joints`` (Talos: ``leg_{left,right}_{3,4,5}_joint``,
+G1: ``{left,right}_{hip_pitch,knee,ankle_pitch}_joint``).
 """
 
 from __future__ import annotations
@@ -29,11 +31,16 @@ import pinocchio as pin
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.humanoids.humanoid import Humanoid
 
-__all__ = ["plant", "squat", "lean", "squat_motion", "PITCH_JOINTS"]
+__all__ = ["plant", "squat", "lean", "squat_motion", "one_foot", "pitch_joints"]
 
-#: hip pitch, knee, ankle pitch of each leg (Talos).
-PITCH_JOINTS = {side: (f"leg_{side}_3_joint", f"leg_{side}_4_joint", f"leg_{side}_5_joint")
-                for side in ("left", "right")}
+
+def pitch_joints(h: Humanoid) -> dict:
+    """Per leg, its (hip pitch, knee, ankle pitch) joint names."""
+    pj = h.spec.pitch_joints
+    if not pj:
+        raise ModelError(f"{h.name} does not say which of its joints are the hips, knees and "
+                         "ankles", model=h.name)
+    return pj
 
 
 def plant(h: Humanoid, q: Any, side: str = "left", reference: Any = None) -> np.ndarray:
@@ -52,17 +59,11 @@ def plant(h: Humanoid, q: Any, side: str = "left", reference: Any = None) -> np.
     return q
 
 
-def _check(h: Humanoid):
-    missing = [j for js in PITCH_JOINTS.values() for j in js if j not in h.limits]
-    if missing:
-        raise ModelError(f"{h.name} has no joint {missing[0]}: squat and lean are written for "
-                         "Talos' leg joints", joint=missing[0])
-
-
-def _offsets(h: Humanoid, d_hip: float, d_knee: float, d_ankle: float) -> np.ndarray:
-    _check(h)
+def _offsets(h: Humanoid, d_hip: float, d_knee: float, d_ankle: float,
+             sides=("left", "right")) -> np.ndarray:
     q = h.reference.copy()
-    for side, (hip, knee, ankle) in PITCH_JOINTS.items():
+    for side in sides:
+        hip, knee, ankle = pitch_joints(h)[side]
         for j, d in ((hip, d_hip), (knee, d_knee), (ankle, d_ankle)):
             i = h._jq[j]
             x = q[i] + d
@@ -84,6 +85,12 @@ def lean(h: Humanoid, angle: float) -> np.ndarray:
     """The body above the ankles turned forward by ``angle`` rad about the ankle axes (the
     ankle pitch joints turn about +y, so leaning forward *decreases* their angle)."""
     return _offsets(h, 0.0, 0.0, -float(angle))
+
+
+def one_foot(h: Humanoid, lift: float = 0.5) -> np.ndarray:
+    """Standing on the left foot: the right hip flexed by ``lift`` rad and the right knee bent
+    by 1.6 ``lift`` (the right sole comes off the floor)."""
+    return _offsets(h, -float(lift), 1.6 * float(lift), 0.0, sides=("right",))
 
 
 def squat_motion(h: Humanoid, depth: float = 0.4, period: float = 2.0, n: int = 201):

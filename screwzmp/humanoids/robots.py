@@ -31,7 +31,9 @@ class HumanoidSpec:
     the SRDF reference configuration (``None``: pinocchio's neutral posture); ``soles``:
     ``{"left": (frame, parent_frame, offset_xyz), "right": ...}`` — ``parent_frame`` None means
     ``frame`` is already in the URDF, else the sole frame is added at ``offset_xyz`` (m) in
-    ``parent_frame``; ``foot_links``: the links whose collision geometry touches the ground.
+    ``parent_frame``; ``foot_links``: the links whose collision geometry touches the ground;
+    ``pitch_joints``: per leg, its (hip pitch, knee, ankle pitch) joints, all turning about the
+    robot's y axis, knee flexion positive (used by :mod:`screwzmp.humanoids.postures`).
     """
 
     name: str
@@ -42,6 +44,7 @@ class HumanoidSpec:
     soles: dict
     foot_links: dict
     source: str
+    pitch_joints: dict = field(default_factory=dict)
     notes: dict = field(default_factory=dict)
 
 
@@ -55,6 +58,8 @@ HUMANOIDS: dict[str, HumanoidSpec] = {
         soles={"left": ("left_sole_link", None, None), "right": ("right_sole_link", None, None)},
         foot_links={"left": "leg_left_6_link", "right": "leg_right_6_link"},
         source="example-robot-data: talos_data (PAL Robotics, Apache-2.0)",
+        pitch_joints={s: (f"leg_{s}_3_joint", f"leg_{s}_4_joint", f"leg_{s}_5_joint")
+                      for s in ("left", "right")},
     ),
     "g1": HumanoidSpec(
         name="g1",
@@ -66,6 +71,8 @@ HUMANOIDS: dict[str, HumanoidSpec] = {
                "right": ("right_sole", "right_ankle_roll_link", (0.0, 0.0, -0.035))},
         foot_links={"left": "left_ankle_roll_link", "right": "right_ankle_roll_link"},
         source="example-robot-data: g1_description (Unitree, BSD-3-Clause)",
+        pitch_joints={s: (f"{s}_hip_pitch_joint", f"{s}_knee_joint", f"{s}_ankle_pitch_joint")
+                      for s in ("left", "right")},
     ),
 }
 

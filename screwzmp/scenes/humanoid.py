@@ -1,0 +1,127 @@
+"""A real humanoid (:class:`screwzmp.humanoids.Humanoid`) posed in 3D, with its ZMP analysis.
+
+The robot is drawn from its URDF visuals like the seed's bipeds (:mod:`screwzmp.scenes.biped`:
+one node per link, ``path/<link>/v<i>``, placed by forward kinematics), except that the visual
+meshes of example-robot-data are large (Talos: 159 000 triangles, G1: 290 000), too much for a
+browser scene. They are decimated with trimesh's quadric decimation (``fast-simplification``)
+to a total budget of triangles shared in proportion to each mesh's size (default 40 000), once
+per robot and cached on disk beside the resolved URDF. The shapes stay recognisable; the
+dynamics never use them.
+
+:func:`humanoid_zmp_scene` adds the analysis of a :class:`~screwzmp.models.ZmpResult`: the
+support polygon (green), the soles' contact patches, the ZMP (blue) or imaginary ZMP (pink),
+the CoP (orange), the CoM and its plumb line, and the ground reaction wrench as a screw.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import pathlib
+
+import meshcat.geometry as g
+import numpy as np
+
+from screwzmp.scenes.biped import biped_posture, com_marker, urdf_visuals
+from screwzmp.scenes.ground import cop_marker, izmp_marker, polyline, support_polygon, zmp_marker
+from screwzmp.scenes.primitives import child, material, mesh, place, show
+from screwzmp.scenes.style import COLORS, Scale
+from screwzmp.scenes.wrench import wrench_glyph
+
+__all__ = ["humanoid", "humanoid_posture", "humanoid_zmp_scene", "view_meshes", "FACE_BUDGET"]
+
+FACE_BUDGET = 40_000
+
+
+@functools.lru_cache(maxsize=8)
+def _decimated(urdf_path: str, budget: int) -> dict:
+    """``{(link, i): (vertices (V, 3) float32, faces (F, 3) uint32)}`` for every mesh visual,
+    decimated to ``budget`` triangles in all; cached in an .npz beside the URDF."""
+    import trimesh
+
+    visuals = [v for v in urdf_visuals_cached(urdf_path) if v[2] == "mesh"]
+    key = hashlib.sha1(f"{urdf_path}:{budget}:1".encode()).hexdigest()[:12]
+    cache = pathlib.Path(urdf_path).with_suffix(f".view-{key}.npz")
+    if cache.exists():
+        try:
+            z = np.load(cache)
+            return {(str(z[f"l{k}"]), int(z[f"i{k}"])): (z[f"v{k}"], z[f"f{k}"])
+                    for k in range(int(z["n"]))}
+        except Exception:  # a damaged cache is rebuilt
+            pass
+    meshes = []
+    for link, i, _, (fn, sc), *_ in visuals:
+        m = trimesh.load(fn, force="mesh")
+        meshes.append((link, i, np.asarray(m.vertices) * np.asarray(sc), np.asarray(m.faces)))
+    total = sum(len(f) for *_, f in meshes) or 1
+    out, arrays = {}, {"n": np.array(len(meshes))}
+    for k, (link, i, V, F) in enumerate(meshes):
+        target = max(60, int(budget * len(F) / total))
+        if len(F) > target:
+            m = trimesh.Trimesh(V, F, process=False).simplify_quadric_decimation(face_count=target)
+            V, F = np.asarray(m.vertices), np.asarray(m.faces)
+        V, F = V.astype(np.float32), F.astype(np.uint32)
+        out[(link, i)] = (V, F)
+        arrays.update({f"l{k}": np.array(link), f"i{k}": np.array(i), f"v{k}": V, f"f{k}": F})
+    tmp = cache.with_suffix(".tmp.npz")
+    np.savez(tmp, **arrays)
+    tmp.replace(cache)
+    return out
+
+
+class _PathModel:
+    def __init__(self, p):
+        self.urdf_path = p
+
+
+def urdf_visuals_cached(urdf_path: str) -> tuple:
+    return urdf_visuals(_PathModel(urdf_path))
+
+
+def view_meshes(h, budget: int = FACE_BUDGET) -> dict:
+    """The decimated visual meshes of humanoid ``h`` (see the module doc)."""
+    return _decimated(str(h.urdf_path), int(budget))
+
+
+def humanoid(path: str, h, q=None, opacity: float = 1.0, budget: int = FACE_BUDGET) -> list:
+    """Commands drawing humanoid ``h`` under ``path`` in configuration ``q`` (pinocchio's
+    ``q``, nq; default its reference posture)."""
+    from screwzmp.scenes.biped import _geometry
+
+    dec = view_meshes(h, budget)
+    cmds = []
+    for link, i, kind, params, origin, c, alpha in urdf_visuals(h):
+        p = child(path, f"{link}/v{i}")
+        if kind == "mesh":
+            V, F = dec[(link, i)]
+            geom, intrinsic = g.TriangularMeshGeometry(V, F), np.eye(4)
+        else:
+            geom, intrinsic = _geometry(kind, params)
+        cmds.append(mesh(p, geom, material(c, alpha * opacity, kind="phong")))
+        cmds.append(place(p, origin @ intrinsic))
+    return cmds + humanoid_posture(path, h, h.reference if q is None else q)
+
+
+def humanoid_posture(path: str, h, q) -> list:
+    """Only the link placements at ``q`` (one ``set_transform`` per link)."""
+    return biped_posture(path, h, q)
+
+
+def humanoid_zmp_scene(path: str, h, q, result, scale: Scale | None = None) -> list:
+    """The analysis of ``result`` (``h.zmp(q, ...)``) around the posed robot (module doc)."""
+    W = result.ground_wrench
+    s = scale or Scale(newton=0.5 / max(h.total_mass * 9.81, 1.0), newton_metre=0.02, width=0.012)
+    cmds = support_polygon(child(path, "support"), result.support)
+    for side, pts in h.sole_points(q).items():
+        tp = child(path, f"patch/{side}")
+        cmds += polyline(tp, np.vstack([pts, pts[:1]]) + [0, 0, 0.003],
+                         COLORS["left"] if side == "left" else COLORS["right"])
+    a = result.assessment
+    inside = bool(a.inside)
+    cmds += zmp_marker(child(path, "zmp"), result.zmp if inside else np.zeros(3), visible=inside)
+    cmds += izmp_marker(child(path, "izmp"), result.zmp if not inside else np.zeros(3), visible=not inside)
+    cmds += cop_marker(child(path, "cop"), a.cop)
+    cmds += com_marker(child(path, "com"), result.com)
+    wp = child(path, "ground_wrench")
+    cmds += wrench_glyph(wp, W, s, near=a.cop if not inside else result.zmp)
+    return cmds
