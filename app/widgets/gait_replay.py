@@ -134,7 +134,8 @@ def _plots(t, rs, body, i) -> list:
                    "mode": "markers", "name": "ZMP now", "marker": {"size": 10, "color": css(COLORS["zmp"])}})
     f3 = Plot("top", tv, {
         "title": {"text": "Top view of the plates (lab x, y in m)"},
-        "xaxis": {"title": {"text": "x [m]"}}, "yaxis": {"title": {"text": "y [m]"}, "scaleanchor": "x"},
+        "xaxis": {"title": {"text": "x [m]"}, "range": [-0.45, 1.05]},
+        "yaxis": {"title": {"text": "y [m]"}, "range": [-0.7, 0.7], "scaleanchor": "x"},
         "legend": {"orientation": "h", "y": -0.3}, "height": 360})
     return [f1, f2, f3]
 
@@ -155,7 +156,7 @@ def update(values: dict, params: dict) -> Output:
     i = int(np.clip(round(values["t"] * t.analog_rate), 0, len(t) - 1))
     scene = trial_scene("walk", t, rs, body, i, show_markers=values["markers"],
                         show_trails=values["trails"])
-    scene += scenes.reference_scale("reference", GAIT_SCALE, origin=[-0.2, -0.9, 0.0])
+    scene += scenes.reference_scale("reference", GAIT_SCALE, origin=[-0.1, 0.65, 0.0], length=0.4)
     numbers = [Number("time", "time $t$", float(t.time[i]), "s", 3)]
     loaded = []
     for k, r in enumerate(rs):
@@ -184,6 +185,6 @@ def update(values: dict, params: dict) -> Output:
               LegendItem(css(COLORS["zmp"]), "ZMP of the whole body and its path"),
               LegendItem("#444", "markers on the subject")]
     cam = scenes.viewer_style(grid=False) + scenes.camera_frame(
-        [[-0.4, -1.0, 0.0], [1.3, 0.8, 1.5]], direction=(0.2, -1.0, 0.45))
+        [[-0.3, -0.6, 0.0], [0.95, 0.6, 1.5]], direction=(0.35, -1.0, 0.4), margin=0.8)
     return Output(scene=scene, numbers=numbers, plots=_plots(t, rs, body, i), legend=legend,
                   message=f"t = {t.time[i]:.2f} s — {phase}.", camera=cam)

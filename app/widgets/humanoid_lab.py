@@ -130,13 +130,14 @@ def _top(h, q, r) -> Plot:
 def update(values: dict, params: dict) -> Output:
     h = load_humanoid(values["robot"])
     q, v, a = _state(h, values)
-    robot = humanoid("robot", h, q)
+    robot = scenes.ground_plane("floor", None, size=1.4, grid=0.1) + humanoid("robot", h, q)
     f = np.array([values["push_x"], values["push_y"], 0.0])
     torso = _torso(h)
     point = h.frame_placement(q, torso).translation + np.array([0.0, 0.0, 0.25])
     ext = [push(torso, f, point)] if np.any(f) else None
-    cam = scenes.viewer_style() + scenes.camera_frame(
-        [[-0.4, -0.5, 0.0], [0.4, 0.5, 1.6]], direction=(1.0, -0.9, 0.45))
+    top = 1.6 if h.name == "talos" else 1.3
+    cam = scenes.viewer_style(grid=False) + scenes.camera_frame(
+        [[-0.3, -0.35, 0.0], [0.3, 0.35, top]], direction=(1.0, -0.8, 0.35), margin=1.1)
     try:
         r = h.zmp(q, v, a, contact="auto", external=ext)
     except ScrewZmpError as exc:

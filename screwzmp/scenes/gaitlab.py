@@ -34,7 +34,7 @@ __all__ = ["GAIT_SCALE", "trial_scene", "plates_floor", "marker_cloud", "MARKER_
            "FOOT_COLORS"]
 
 #: 1 mm of arrow per newton (800 N → 0.8 m), 50 mm between the discs per N·m.
-GAIT_SCALE = Scale(newton=0.001, newton_metre=0.05, width=0.012)
+GAIT_SCALE = Scale(newton=0.001, newton_metre=0.05, width=0.02)
 MARKER_COLOR = 0x444444
 FOOT_COLORS = (COLORS["right"], COLORS["left"])  # plate 1, plate 2 (whoever steps on them)
 
@@ -52,7 +52,7 @@ def plates_floor(path: str, trial) -> list:
     return cmds
 
 
-def marker_cloud(path: str, trial, frame: int, radius: float = 0.012) -> list:
+def marker_cloud(path: str, trial, frame: int, radius: float = 0.018) -> list:
     """Every marker at video frame ``frame`` (hidden where it is missing)."""
     cmds = []
     X = trial.markers[frame]
