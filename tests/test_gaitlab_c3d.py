@@ -192,6 +192,9 @@ def test_not_c3d(tmp_path):
     bad = bytearray(GAIT.read_bytes()[:600])  # a valid header, then nothing
     with pytest.raises(RecordingFormatError):
         read_c3d(bytes(bad))
+    # cut in the data: ezc3d would fill the missing frames with zeros
+    with pytest.raises(RecordingFormatError, match="truncated"):
+        read_c3d(GAIT.read_bytes()[:300_000])
 
 
 def test_no_platform(tmp_path):

@@ -232,10 +232,35 @@ def read_c3d(src: Any, *, max_bytes: int = MAX_C3D_BYTES,
         except Exception as e:  # ezc3d raises RuntimeError/IOError with C++ messages
             raise _err(f"ezc3d could not read this C3D file ({str(e)[:200]}); it is damaged or "
                        "not a C3D file", reason=str(e)[:200]) from None
+        _check_complete(c, path)
     finally:
         if temporary:
             os.unlink(path)
     return _trial(c, source, max_samples)
+
+
+def _check_complete(c: Any, path: str) -> None:
+    """A truncated file is read by ezc3d without complaint (it keeps the frames it found and
+    rewrites its header). So compare the frame count the file's own header announces (C3D
+    header words 4-5 (bytes 6-9): first and last frame, in the byte order of the processor type stored in
+    the parameter section's 4th byte: 84 Intel / 85 DEC little-endian, 86 MIPS big-endian)
+    with the frames ezc3d read."""
+    import struct
+
+    with open(path, "rb") as fh:
+        head = fh.read(512)
+        fh.seek(max(head[0] - 1, 0) * 512)
+        ph = fh.read(4)
+    if len(head) < 10 or len(ph) < 4:
+        raise _err("the C3D file is truncated: it ends inside its header")
+    order = ">" if ph[3] == 86 else "<"
+    first, last = struct.unpack(order + "HH", head[6:10])
+    announced = int(last) - int(first) + 1
+    h = c["header"]["points"]
+    got = int(h["last_frame"]) - int(h["first_frame"]) + 1
+    if announced > 0 and got < announced:
+        raise _err(f"the C3D file is truncated: its header announces {announced} frames but "
+                   f"only {got} are in the file", announced=announced, frames=got)
 
 
 def _trial(c: Any, source: str, max_samples: int) -> C3dTrial:
