@@ -12,7 +12,8 @@
 * The gain curve k_ZMP → (mean ZMP deviation, ankle drift) at Ω_max = 3, 5, 7 for each reading of
   eqs. 27.43-27.45 (:mod:`screwzmp.control.curves`), against the seed's "about 1 cm at
   k_ZMP = 0.5, ankle not affected much": one row per reading and Ω (no target; the figures are
-  the result). ``python -m bench control`` prints them.
+  the result), for the hand-made and the synthesised nominal. ``python -m bench control``
+  prints them.
 """
 
 from __future__ import annotations
@@ -61,8 +62,8 @@ def _speedup_over_former(repeat: int = 5) -> float | None:
     return old / new
 
 
-def _curve_rows() -> list[dict]:
-    data = k_zmp_curves()
+def _curve_rows(nominal=None, label: str = "hand-made") -> list[dict]:
+    data = k_zmp_curves(nominal=nominal)
     rows = []
     for name, r in data["readings"].items():
         for om, pts in r["curves"].items():
@@ -74,7 +75,7 @@ def _curve_rows() -> list[dict]:
                     cells.append(f"k={p['k_zmp']:g}: {100 * p['mean_zmp_deviation']:.2f} cm, "
                                  f"ankle {p['ankle_drift']:.3f} rad")
             rows.append({
-                "name": f"control: k_ZMP curve, reading '{name}', Ω = {om} rad/s² "
+                "name": f"control: k_ZMP curve, {label} nominal, reading '{name}', Ω = {om} rad/s² "
                         "(mean |ΔZMP|, max |Δq4|)",
                 "ratio": None, "target": None, "ok": True,
                 "note": "; ".join(cells) + f" — seed: {SEED_CLAIM['text']}",
@@ -130,7 +131,9 @@ def main() -> list[dict]:
             "note": f"{cold * 1e3:.0f} ms wall, once per process",
         },
     ]
-    return rows + _curve_rows()
+    from screwzmp.control.nominal import synthesised_half_step
+
+    return rows + _curve_rows() + _curve_rows(synthesised_half_step(), "synthesised")
 
 
 if __name__ == "__main__":
