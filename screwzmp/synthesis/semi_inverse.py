@@ -34,7 +34,8 @@ and the world is mirrored (y → −y), so the sagittal angle repeats and the fr
 sign: ``q9(T/2) = q9(0)``, ``q̇9(T/2) = q̇9(0)``, ``q10(T/2) = −q10(0)``, ``q̇10(T/2) = −q̇10(0)``
 (the prescribed legs meet their conditions by construction). It is solved by **multiple
 shooting**: the half-step is cut at the law's jumps (the ODE's right-hand side jumps there)
-and into pieces of at most 0.15 s; each piece is integrated by classical RK4 on a grid that
+and into pieces of at most 0.05 s (all pieces are integrated at once, so short pieces mean few
+sequential steps); each piece is integrated by classical RK4 on a grid that
 contains every output sample (step ≤ 5 ms), all pieces and their finite-difference
 perturbations at once (one vectorised batch); Newton's method on the matching and repeatability
 conditions converges in a few iterations. If it does not — or the trunk would have to lean by
@@ -67,7 +68,8 @@ REPEAT_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
 ZMP_TOLERANCE = 1e-3
 #: Largest number of output samples of one half-step (keeps a request's cost bounded).
 MAX_SAMPLES = 1500
-_MAX_PIECE = 0.15
+#: Longest shooting piece [s]: 0.05 s (15 pieces a half-step, ten RK4 steps each, all at once).
+_MAX_PIECE = 0.05
 #: Largest RK4 step [s] (5 ms: the trunk angles differ from 1.25 ms steps by < 1e-7 rad).
 _MAX_STEP = 0.005
 _MAX_TRUNK = np.deg2rad(80.0)
@@ -326,7 +328,7 @@ class ShootingGrid:
     """Multiple-shooting pieces and their RK4 grids over ``[0, T]``.
 
     ``cuts`` (K+1,) piece boundaries [s] (the law's jumps, the phase boundary and pieces of at
-    most 0.15 s); ``tg`` (K, J+1) RK4 nodes per piece, padded with zero-length steps (identity
+    most 0.05 s); ``tg`` (K, J+1) RK4 nodes per piece, padded with zero-length steps (identity
     steps of RK4); ``h`` (K, J) step sizes; ``tm`` (K, J) midpoints; ``pieces`` the unpadded node
     arrays. Every output sample and every cut is a node."""
 
