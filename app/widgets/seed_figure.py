@@ -1,6 +1,6 @@
 """A figure of the seeds, redrawn from the library (placed where a lesson cites it).
 
-params: ``figure`` (required), one of :data:`FIGURES`:
+params: ``figure`` (default ``"001-fig2"``), one of :data:`FIGURES`:
 
 * seed 001: ``"001-fig1a"`` (a screw and its pitch), ``"001-fig2"`` (a wrench with its reference
   scale: |F| = 35 N, |M| = 2.4 N·m, λ = −0.07 m), ``"001-fig3a"`` / ``"001-fig3b"`` (a pure force,
@@ -44,7 +44,7 @@ _TITLES = {
 
 
 def _names(params: dict) -> list[str]:
-    names = params.get("figures") or [params.get("figure")]
+    names = params.get("figures") or [params.get("figure", "001-fig2")]   # default: Fig. 2
     if not isinstance(names, list) or not names or any(n not in FIGURES for n in names):
         raise InvalidInputError(f"seed_figure needs params.figure (or a list params.figures) from {', '.join(FIGURES)}",
                                 figure=params.get("figure"), figures=params.get("figures"))

@@ -214,16 +214,18 @@ def _points_constrained(p: np.ndarray, fa: Foot, fb: Foot) -> tuple[np.ndarray, 
     Na, ca = fa.halfplanes()
     Nb, cb = fb.halfplanes()
     cands = []
-    if fa.contains(p, 1e-12):
+    # (a ZMP within 0.1 µm of a sole — in the hull, a rounding error off that sole — counts as on it:
+    # the other foot's share would be below 1e-6 and its pressure centre ill-defined)
+    if fa.contains(p, 1e-7):
         cands.append((float((p - A) @ (p - A)), p.copy(), B.copy(), 1.0))
-    if fb.contains(p, 1e-12):
+    if fb.contains(p, 1e-7):
         cands.append((float((p - B) @ (p - B)), A.copy(), p.copy(), 0.0))
     # a strictly feasible start: u ∈ λ·sole_a, p − u ∈ (1 − λ)·sole_b, largest common slack t
     A_ub = np.vstack([np.column_stack([Na, -ca, np.ones(4)]), np.column_stack([-Nb, cb, np.ones(4)])])
     b_ub = np.concatenate([np.zeros(4), cb - Nb @ p])
     lp = linprog(c=[0, 0, 0, -1.0], A_ub=A_ub, b_ub=b_ub,
-                 bounds=[(None, None), (None, None), (1e-6, 1 - 1e-6), (None, 1.0)], method="highs")
-    if lp.success and lp.x[3] >= -1e-9:
+                 bounds=[(None, None), (None, None), (0.0, 1.0), (None, 1.0)], method="highs")
+    if lp.success and lp.x[3] >= -1e-9 and 1e-9 < lp.x[2] < 1 - 1e-9:
         from scipy.optimize import minimize
 
         def cost(x):
