@@ -67,7 +67,7 @@ class GainRefinement:
 
 
 def refine_gains(A_opens: Sequence[np.ndarray], B_list, K: Sequence[np.ndarray], which: int,
-                 maxiter: int = 800) -> GainRefinement:
+                 maxiter: int = 400) -> GainRefinement:
     """Refine the gains of subsystem ``which`` (0-based) by minimising the spectral abscissa of
     the full closed loops ``A_o - Σ B_i k_iᵀ E_i`` (max over the nominal states ``A_opens``),
     every other gain fixed. Nelder-Mead on relative changes ``k = k_0 + x·(|k_0| + ε)``."""
