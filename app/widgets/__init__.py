@@ -66,6 +66,13 @@ class Control:
     select / steps: ``options`` = list of (value, label) and ``value`` (str);
     checkbox: ``value`` (bool). ``label`` may contain ``$math$``; ``group`` puts controls
     under a common heading.
+
+    ``play`` (sliders; seconds, 0 = none): the slider is a time axis and gets a play / pause
+    button. Playing moves it from its value to ``max`` in ``play * (max - value) / (max - min)``
+    seconds of wall-clock time (each new value is sent when the previous update has been
+    answered, so a slow widget shows fewer frames, never a backlog), and the learner can scrub
+    it by hand at any time. The widget draws its 3D scene and its plots' time cursor for the
+    slider's value, so both move together. Opt in with ``slider(..., play=3.0)``.
     """
 
     id: str
@@ -79,6 +86,7 @@ class Control:
     options: list[tuple[str, str]] = field(default_factory=list)
     group: str = ""
     help: str = ""
+    play: float = 0.0
 
     def validate(self, raw: Any) -> Any:
         if self.kind == "slider":
@@ -104,10 +112,10 @@ class Control:
         raise InvalidInputError(f"unknown control kind {self.kind!r}")
 
 
-def slider(id, label, lo, hi, value, step=None, unit="", group="", help="") -> Control:
+def slider(id, label, lo, hi, value, step=None, unit="", group="", help="", play: float = 0.0) -> Control:
     step = step if step is not None else (hi - lo) / 100.0
     return Control(id, "slider", label, float(value), float(lo), float(hi), float(step), unit,
-                   group=group, help=help)
+                   group=group, help=help, play=float(play))
 
 
 def select(id, label, options, value, group="", help="") -> Control:
@@ -166,7 +174,9 @@ class Output:
     ``visible=False`` parts are fine (a glyph hides the parts a case does not use) as long as
     they depend on the values only. ``camera``: commands sent only on a page's first update
     (the camera, the viewer's grid/background: paths outside ``/meshcat``), so that a learner
-    who orbits the view keeps it; ``message``:
+    who orbits the view keeps it; ``frame``: a name for what the camera is framed on (e.g.
+    ``"step 4"``): when it differs from the page's previous update, ``camera`` is sent again
+    (the view re-frames when the step changes, not when a slider moves); ``message``:
     one sentence of status (may contain $math$); ``error``: a sentence shown in red when the
     situation has no answer although the drawing is still meaningful (e.g. "DEC1 does not
     apply: the axes do not meet").
@@ -179,6 +189,7 @@ class Output:
     message: str = ""
     error: str = ""
     camera: list = field(default_factory=list)
+    frame: str = ""
 
 
 @dataclass
