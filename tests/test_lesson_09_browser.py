@@ -36,7 +36,7 @@ def _pick(page, inst, preset):
 
 
 def test_lesson_9_model_law_1_not_proven_with_conditioning(page):
-    page.goto(f"/lessons/{SLUG}")
+    page.goto(f"/lessons/{SLUG}", timeout=180000)  # the first lesson render warms every lesson
     for inst in ("region", "test"):
         page.wait_for_selector(f'[data-instance="{inst}"][data-updated]', timeout=120000)
     region_numbers = page.locator('[data-instance="region"] .widget-numbers').inner_text()
