@@ -43,6 +43,9 @@ def lessons_dir() -> pathlib.Path:
     env = os.environ.get("SCREWZMP_LESSONS_DIR")
     if env:
         return pathlib.Path(env)
+    packaged = pathlib.Path(__file__).resolve().parent / "lessons_data"  # in a wheel (setup.py)
+    if packaged.is_dir():
+        return packaged
     return pathlib.Path(__file__).resolve().parents[1] / "lessons"
 
 

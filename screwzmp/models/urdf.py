@@ -39,7 +39,10 @@ from screwzmp.models.tables import R0, BipedTable, read_table
 
 __all__ = ["URDF_DIR", "BIPED_NAMES", "urdf_text", "write_urdf", "sole_placements", "main"]
 
-URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
+#: The committed URDFs: the repository's ``urdf/`` folder, installed inside the package as
+#: ``screwzmp/data/urdf`` (see setup.py).
+_PACKAGED_URDF = Path(__file__).resolve().parents[1] / "data" / "urdf"
+URDF_DIR = _PACKAGED_URDF if _PACKAGED_URDF.is_dir() else Path(__file__).resolve().parents[2] / "urdf"
 BIPED_NAMES = ("vukobratovic14", "vukobratovic20")
 
 _MATERIALS = {
