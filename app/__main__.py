@@ -11,7 +11,7 @@ def main() -> None:
     host = os.environ.get("SCREWZMP_HOST", "127.0.0.1")
     port = int(os.environ.get("SCREWZMP_PORT", "8000"))
     print(f"screwzmp: serving on http://{host}:{port}  (API docs at /docs)")
-    uvicorn.run("app.main:app", host=host, port=port, log_level="info")
+    uvicorn.run(f"{__package__}.main:app", host=host, port=port, log_level="info")
 
 
 if __name__ == "__main__":

@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from app.formula import FormulaError, diagnose, equivalent, parse_formula
-from app.mathtext import escape, render_inline, tex
+from .formula import FormulaError, diagnose, equivalent, parse_formula
+from .mathtext import escape, render_inline, tex
 
 __all__ = ["Exercise", "CheckResult", "KINDS", "exercise_from_spec"]
 

@@ -24,9 +24,9 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.exercises import Exercise, ExerciseSpecError, exercise_from_spec
-from app.mathtext import MathError, escape, render_inline, render_markdown
-from app.widgets import get_widget
+from .exercises import Exercise, ExerciseSpecError, exercise_from_spec
+from .mathtext import MathError, escape, render_inline, render_markdown
+from .widgets import get_widget
 from screwzmp.errors import InvalidInputError
 
 __all__ = ["Lesson", "LessonError", "lessons_dir", "all_lessons", "get_lesson", "render_body"]

@@ -16,8 +16,8 @@ import pkgutil
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 
-import app.routes as routes_pkg
-from app.jsonresp import NumpyJSONResponse, to_jsonable
+from . import routes as routes_pkg
+from .jsonresp import NumpyJSONResponse, to_jsonable
 from screwzmp import __version__
 from screwzmp.errors import ScrewZmpError
 

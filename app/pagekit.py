@@ -7,7 +7,7 @@ script ``/static/js/scene.js`` come with the scene hub. No CDN.
 
 from __future__ import annotations
 
-from app.mathtext import escape
+from .mathtext import escape
 
 __all__ = ["page"]
 

@@ -6,7 +6,7 @@ How it works
     ``ScrewzmpScene.attach(element, pageId)`` in ``/static/js/scene.js``). Server code draws
     into that page's scene in one of two ways::
 
-        from app.scene_hub import hub
+        from .scene_hub import hub
         from screwzmp import scenes
         hub.render(page_id, scenes.wrench_glyph("wrench", w, scale))   # declarative (widgets)
         hub.send(page_id, scenes.camera_frame(points))                  # incremental

@@ -20,9 +20,9 @@ import numpy as np
 from fastapi import APIRouter, Query
 from pydantic import Field
 
-from app.jobs import run_with_job
-from app.jsonresp import NumpyJSONResponse
-from app.schemas import Finite, Strict
+from ..jobs import run_with_job
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Strict
 from screwzmp.control.nominal import synthesised_half_step
 from screwzmp.errors import InvalidInputError
 from screwzmp.control import (

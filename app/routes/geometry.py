@@ -15,8 +15,8 @@ import pinocchio as pin
 from fastapi import APIRouter, File, Query, UploadFile
 from pydantic import Field
 
-from app.jsonresp import NumpyJSONResponse
-from app.schemas import Finite, Strict, Vec3
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Strict, Vec3
 from screwzmp.errors import InvalidInputError, RecordingFormatError
 from screwzmp.geometry import RULES, Line, Plane, Screw, Wrench
 from screwzmp.zmp import (

@@ -15,7 +15,7 @@ from typing import Annotated, Literal, Optional
 import numpy as np
 from pydantic import Field
 
-from app.schemas import Finite, Strict, Vec3
+from ..schemas import Finite, Strict, Vec3
 from screwzmp.humanoids import load_humanoid
 
 __all__ = ["HumanoidStateIn", "humanoid_zmp_answer", "humanoid_summary"]

@@ -11,7 +11,7 @@ import json
 from fastapi import APIRouter
 from fastapi.responses import StreamingResponse
 
-from app.jobs import registry
+from ..jobs import registry
 
 router = APIRouter(tags=["jobs"])
 

@@ -20,14 +20,14 @@ from fastapi import APIRouter, Query
 from fastapi.responses import HTMLResponse
 from pydantic import Field
 
-from app.exercises import CheckResult
-from app.jobs import run_with_job
-from app.jsonresp import NumpyJSONResponse
-from app.lessons import all_lessons, get_lesson, goals_html, render_body
-from app.mathtext import escape, render_inline
-from app.pagekit import page
-from app.schemas import Finite, Strict
-from app.widgets import Output, get_widget, registry
+from ..exercises import CheckResult
+from ..jobs import run_with_job
+from ..jsonresp import NumpyJSONResponse
+from ..lessons import all_lessons, get_lesson, goals_html, render_body
+from ..mathtext import escape, render_inline
+from ..pagekit import page
+from ..schemas import Finite, Strict
+from ..widgets import Output, get_widget, registry
 from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError
 
 router = APIRouter(tags=["lessons"])
@@ -35,7 +35,7 @@ router = APIRouter(tags=["lessons"])
 
 def _hub():
     try:
-        from app.scene_hub import hub
+        from ..scene_hub import hub
     except ImportError:  # the scene hub is not there: the page still gets numbers and plots
         return None
     return hub

@@ -28,9 +28,9 @@ from fastapi import APIRouter
 from fastapi.responses import Response
 from pydantic import Field, StrictInt, StrictStr
 
-from app.jsonresp import NumpyJSONResponse
-from app.routes.humanoid_state import HumanoidStateIn, humanoid_summary, humanoid_zmp_answer
-from app.schemas import Finite, Strict, Vec3
+from ..jsonresp import NumpyJSONResponse
+from .humanoid_state import HumanoidStateIn, humanoid_summary, humanoid_zmp_answer
+from ..schemas import Finite, Strict, Vec3
 from screwzmp.humanoids import HUMANOIDS, load_humanoid
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped

@@ -23,9 +23,9 @@ from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html, get_swagge
 from fastapi.responses import FileResponse, HTMLResponse, Response
 from fastapi.staticfiles import StaticFiles
 
-from app.lessons import all_lessons
-from app.mathtext import escape, render_inline
-from app.pagekit import page
+from ..lessons import all_lessons
+from ..mathtext import escape, render_inline
+from ..pagekit import page
 
 router = APIRouter(tags=["pages"])
 

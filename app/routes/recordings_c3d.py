@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter, File, Query, UploadFile
 
-from app.jsonresp import NumpyJSONResponse
+from ..jsonresp import NumpyJSONResponse
 from screwzmp.errors import RecordingFormatError
 from screwzmp.gaitlab import BUNDLED_C3D, MAX_ANALOG_SAMPLES, MAX_C3D_BYTES, analyse_c3d
 

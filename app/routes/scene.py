@@ -27,8 +27,8 @@ from pydantic import Field
 
 import numpy as np
 
-from app.scene_hub import check_page_id, hub
-from app.schemas import Finite, Strict, Vec3
+from ..scene_hub import check_page_id, hub
+from ..schemas import Finite, Strict, Vec3
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry.wrench import Wrench

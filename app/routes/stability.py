@@ -30,9 +30,9 @@ import numpy as np
 from fastapi import APIRouter, Query
 from pydantic import Field
 
-from app.jobs import run_with_job
-from app.jsonresp import NumpyJSONResponse
-from app.schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
+from ..jobs import run_with_job
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
 from screwzmp.errors import InvalidInputError
 from screwzmp.stability import (
     aggregation_test,

@@ -31,9 +31,9 @@ from typing import Literal, Optional, Union
 from fastapi import APIRouter
 from pydantic import Field
 
-from app.jobs import run_with_job
-from app.jsonresp import NumpyJSONResponse
-from app.schemas import Finite, Strict, Vec2, Vec3
+from ..jobs import run_with_job
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Strict, Vec2, Vec3
 from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
 from screwzmp.progress import report

@@ -30,7 +30,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, select, slider
+from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.stability import aggregation_test, largest_proven_levels
 from screwzmp.stability import seed_example as se
 

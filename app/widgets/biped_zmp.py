@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, select, slider
+from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.errors import ScrewZmpError
 from screwzmp.models import load_biped, push
 from screwzmp.models.postures import planted_accelerations, step_posture

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.models.lipm import recover
 from screwzmp.scenes.lipm import CAPTURE_COLOR, lipm_scene
 

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, checkbox, select, slider
+from . import LegendItem, Number, Output, checkbox, select, slider
 from screwzmp.errors import DecompositionError, ScrewZmpError
 from screwzmp.geometry import Screw, Wrench
 from screwzmp.geometry import decomposition as dec

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, checkbox, slider
+from . import LegendItem, Number, Output, Plot, checkbox, slider
 from screwzmp.errors import ScrewZmpError
 
 TITLE = "Double support: sharing the reaction between the feet"

@@ -18,7 +18,7 @@ import functools
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, select
+from . import LegendItem, Number, Output, Plot, select
 from screwzmp.geometry import Plane
 from screwzmp.zmp import BUNDLED, bundled_recording
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, select, slider
+from . import LegendItem, Number, Output, select, slider
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import HUMAN_LAYOUT, SOLE, explicit_zmp, sensor_cop, three_sensor_deviation, three_sensor_zmp
 

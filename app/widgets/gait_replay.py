@@ -19,7 +19,7 @@ import functools
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, checkbox, slider
+from . import LegendItem, Number, Output, Plot, checkbox, slider
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.gaitlab import BUNDLED_C3D, read_c3d, trial_reactions, whole_body_zmp

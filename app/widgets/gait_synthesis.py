@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.progress import report
 
 TITLE = "Synthesising a gait: the trunk compensates, the ZMP follows the law"

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp import scenes
 from screwzmp.errors import ScrewZmpError
 from screwzmp.humanoids import HUMANOIDS, load_humanoid

@@ -28,7 +28,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import expm
 
-from app.widgets import LegendItem, Number, Output, Plot, select, slider
+from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.stability import seed_example as se
 
 TITLE = "A decoupled subsystem and its Lyapunov region"

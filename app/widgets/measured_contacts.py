@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, select, slider
+from . import LegendItem, Number, Output, select, slider
 from screwzmp.errors import ScrewZmpError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import SOLE, center_of_pressure, double_support_zmp, explicit_zmp, zmp_from_contacts

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, checkbox, select
+from . import LegendItem, Number, Output, checkbox, select
 from screwzmp.errors import InvalidInputError
 
 TITLE = "A figure of the seeds, redrawn"

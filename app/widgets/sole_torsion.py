@@ -24,7 +24,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, slider
+from . import LegendItem, Number, Output, Plot, slider
 from screwzmp.errors import ScrewZmpError
 
 TITLE = "Twisting the foot: friction about the normal"

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, select, slider
+from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.control import switching_curve, time_optimal_trajectory
 from screwzmp.control.time_optimal import sampled_trajectory
 

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, checkbox, slider
+from . import LegendItem, Number, Output, checkbox, slider
 from screwzmp.geometry import Wrench
 
 TITLE = "Wrench explorer"

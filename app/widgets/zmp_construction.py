@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, slider, steps
+from . import LegendItem, Number, Output, Plot, slider, steps
 from screwzmp.errors import ScrewZmpError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import construct_zmp, construct_zmp_many, explicit_zmp, zmp_many

@@ -30,7 +30,7 @@ import functools
 
 import numpy as np
 
-from app.widgets import LegendItem, Number, Output, Plot, checkbox, select, slider
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.control import READINGS, simulate_half_step
 from screwzmp.control.curves import SEED_CLAIM, stored_curves
 from screwzmp.control.nominal import synthesised_half_step

@@ -1,0 +1,163 @@
+"""The package installs anywhere: a wheel built from the repository, installed in a fresh virtual
+environment outside it, serves the whole course with ``screwzmp serve``; no generic top-level
+``app`` module; inside ``app/`` no absolute ``app.`` import (it is installed as ``screwzmp.app``).
+
+The fresh venv gets the wheel with ``--no-deps --no-index``. Its dependencies (pinocchio,
+example-robot-data's 400 MB of meshes, ...) come from the environment running the tests: a
+``.pth`` line adds this interpreter's site-packages *after* the venv's own (a path line in a
+``.pth`` file does not run that directory's own ``.pth`` files, so the editable install of the
+repository stays out; cmeel's hook that finds pinocchio is run explicitly). A full install from
+the registry takes > 10 minutes on a loaded machine; set ``SCREWZMP_WHEEL_FULL_INSTALL=1`` to
+install the dependencies from the index instead (CI with a fast registry).
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import pathlib
+import re
+import signal
+import site
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+import venv
+import zipfile
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _app_modules():
+    return sorted((ROOT / "app").rglob("*.py"))
+
+
+def test_no_absolute_app_imports_inside_app():
+    """Every import of the app by the app is relative (``from .widgets import ...``), so the
+    same files work as ``app`` (the repository) and as ``screwzmp.app`` (a wheel)."""
+    bad = []
+    for path in _app_modules():
+        tree = ast.parse(path.read_text(), str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and (
+                    node.module == "app" or node.module.startswith("app.")):
+                bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: from {node.module} import ...")
+            elif isinstance(node, ast.Import):
+                for a in node.names:
+                    if a.name == "app" or a.name.startswith("app."):
+                        bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: import {a.name}")
+            elif isinstance(node, ast.Constant) and isinstance(node.value, str) and re.fullmatch(
+                    r"app(\.[A-Za-z_]\w*)+(:\w+)?", node.value):
+                bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: the string {node.value!r}")
+    assert not bad, "absolute imports of the app inside app/ (use relative imports):\n" + "\n".join(bad)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _get(url: str, timeout: float = 120.0) -> tuple[int, bytes]:
+    with urllib.request.urlopen(url, timeout=timeout) as r:
+        return r.status, r.read()
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> pathlib.Path:
+    out = tmp_path_factory.mktemp("dist")
+    # with this environment's setuptools and wheel (dev dependencies): no download
+    subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation",
+                    "-q", "-w", str(out)], check=True, cwd=out, timeout=600, capture_output=True)
+    (whl,) = out.glob("screwzmp-*.whl")
+    return whl
+
+
+def test_wheel_contents(wheel):
+    names = zipfile.ZipFile(wheel).namelist()
+    tops = {n.split("/")[0] for n in names}
+    assert "app" not in tops and not any(n.startswith("app/") for n in names)
+    assert {t for t in tops if not t.endswith(".dist-info")} == {"screwzmp"}
+    lessons = sorted(p.name for p in ROOT.glob("lessons/[0-9]*-*.md"))
+    packaged = sorted(n.rsplit("/", 1)[1] for n in names if n.startswith("screwzmp/app/lessons_data/")
+                      and re.match(r".*/\d+-.*\.md$", n))
+    assert packaged == lessons
+    for f in ROOT.glob("urdf/*.urdf"):
+        assert f"screwzmp/data/urdf/{f.name}" in names
+    for f in (ROOT / "app" / "static").rglob("*"):
+        if f.is_file():
+            assert "screwzmp/app/static/" + f.relative_to(ROOT / "app" / "static").as_posix() in names
+    for sub in (p.parent for p in (ROOT / "screwzmp").rglob("__init__.py")):
+        assert sub.relative_to(ROOT).as_posix() + "/__init__.py" in names
+    entry = [n for n in names if n.endswith("entry_points.txt")][0]
+    assert "screwzmp = screwzmp.app.cli:main" in zipfile.ZipFile(wheel).read(entry).decode()
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(1800)  # a fresh process renders every lesson once (the compute blocks run)
+def test_wheel_in_a_fresh_venv_serves_every_lesson(wheel, tmp_path):
+    env_dir = tmp_path / "venv"
+    venv.EnvBuilder(with_pip=True, clear=True).create(env_dir)
+    py = env_dir / "bin" / "python"
+    full = os.environ.get("SCREWZMP_WHEEL_FULL_INSTALL") == "1"
+    cmd = [str(py), "-m", "pip", "install", "-q", str(wheel)]
+    if not full:
+        cmd[4:4] = ["--no-deps", "--no-index"]
+    subprocess.run(cmd, check=True, cwd=tmp_path, timeout=3000 if full else 600)
+    sp = pathlib.Path(subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                                     check=True, capture_output=True, text=True).stdout.strip())
+    assert not (sp / "app").exists() and not (sp / "app.py").exists()
+    assert (sp / "screwzmp" / "app" / "lessons_data").is_dir()
+    if not full:
+        ours = [p for p in site.getsitepackages() if pathlib.Path(p).is_dir()]
+        lines = ours + (["import cmeel_pth"] if any((pathlib.Path(p) / "cmeel_pth.py").exists() for p in ours) else [])
+        (sp / "zz_test_dependencies.pth").write_text("\n".join(lines) + "\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "SCREWZMP_LESSONS_DIR")}
+    where = subprocess.run([str(py), "-c", "import screwzmp, screwzmp.app.main, importlib.util as u; "
+                            "from screwzmp.models import load_biped; from screwzmp.app.lessons import lessons_dir; "
+                            "print(screwzmp.__file__); print(u.find_spec('app')); "
+                            "print(load_biped('vukobratovic14').urdf_path); print(lessons_dir())"],
+                           check=True, capture_output=True, text=True, cwd=tmp_path, env=env, timeout=600)
+    lib, app_spec, urdf, lessons = where.stdout.split()[-4:]
+    assert pathlib.Path(lib).is_relative_to(env_dir), lib  # the wheel's copy, not the repository
+    assert app_spec == "None"  # no top-level app
+    assert pathlib.Path(urdf).is_relative_to(sp) and pathlib.Path(lessons).is_relative_to(sp)
+    port = _free_port()
+    exe = env_dir / "bin" / "screwzmp"
+    proc = subprocess.Popen([str(exe), "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
+                            cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 300
+        while True:
+            try:
+                status, index = _get(base + "/", timeout=60)
+                break
+            except OSError:
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    out = proc.stdout.read().decode(errors="replace") if proc.poll() is not None else ""
+                    pytest.fail(f"screwzmp serve did not answer: {out[-2000:]}")
+                time.sleep(0.5)
+        assert status == 200
+        slugs = [p.stem for p in sorted(ROOT.glob("lessons/[0-9]*-*.md"))]
+        html = index.decode()
+        for slug in slugs:
+            assert f"/lessons/{slug}" in html
+            status, body = _get(f"{base}/lessons/{slug}")
+            assert status == 200 and b'class="lesson' in body and b"widget" in body, slug
+        for path in ("/static/js/course.js", "/static/js/scene.js", "/api/models",
+                     "/api/models/vukobratovic14/urdf", "/api/recordings/c3d/Gait?step=100"):
+            status, body = _get(base + path)
+            assert status == 200 and body, path
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(30)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(30)
