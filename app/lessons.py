@@ -24,9 +24,9 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.exercises import Exercise, ExerciseSpecError, exercise_from_spec
-from app.mathtext import MathError, escape, render_inline, render_markdown
-from app.widgets import get_widget
+from .exercises import Exercise, ExerciseSpecError, exercise_from_spec
+from .mathtext import MathError, escape, render_inline, render_markdown
+from .widgets import get_widget
 from screwzmp.errors import InvalidInputError
 
 __all__ = ["Lesson", "LessonError", "lessons_dir", "all_lessons", "get_lesson", "render_body"]
@@ -43,6 +43,9 @@ def lessons_dir() -> pathlib.Path:
     env = os.environ.get("SCREWZMP_LESSONS_DIR")
     if env:
         return pathlib.Path(env)
+    packaged = pathlib.Path(__file__).resolve().parent / "lessons_data"  # in a wheel (setup.py)
+    if packaged.is_dir():
+        return packaged
     return pathlib.Path(__file__).resolve().parents[1] / "lessons"
 
 
