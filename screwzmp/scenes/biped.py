@@ -19,6 +19,7 @@ played by the viewer).
 
 from __future__ import annotations
 
+import os
 import meshcat.geometry as g
 import meshcat.transformations as tf
 import numpy as np
@@ -26,7 +27,7 @@ from meshcat.animation import Animation, AnimationClip, js_position, js_quaterni
 from meshcat.commands import SetAnimation
 
 from screwzmp.errors import InvalidInputError, ModelError
-from screwzmp.scenes.primitives import child, cylinder, material, mesh, node, place, segment_matrix, vec3
+from screwzmp.scenes.primitives import Frozen, child, cylinder, material, mesh, node, place, segment_matrix, vec3
 from screwzmp.scenes.style import COLORS
 from screwzmp.scenes.ground import point_marker
 from screwzmp.models.visuals import urdf_visuals
@@ -55,15 +56,42 @@ def _geometry(kind: str, params) -> tuple[g.Geometry, np.ndarray]:
 def biped(path: str, model, q=None, opacity: float = 1.0, color: int | None = None) -> list:
     """Commands drawing ``model`` from its URDF under ``path``, in posture ``q`` (seed
     numbering, radians; default the upright ``q = 0``). ``color`` overrides the URDF colours;
-    ``opacity`` < 1 makes the figure translucent (to see a ZMP construction through it)."""
+    ``opacity`` < 1 makes the figure translucent (to see a ZMP construction through it).
+
+    The figure's objects do not depend on ``q``: for a model with a URDF file they are built and
+    lowered once per (file, path, opacity, colour) and the same :class:`~screwzmp.scenes.
+    primitives.Frozen` commands are returned on every call, so a redraw costs the posture only
+    (the scene hub recognises them at once)."""
+    urdf = getattr(model, "urdf_path", None)
+    if urdf is not None and os.path.isfile(str(urdf)):
+        cmds = list(_figure_cached(os.path.abspath(str(urdf)), str(path), float(opacity), color, model))
+    else:
+        cmds = _figure(path, model, opacity, color)
+    q = np.zeros(model.n) if q is None else q
+    return cmds + biped_posture(path, model, q)
+
+
+def _figure(path, model, opacity, color) -> list:
     cmds = []
     for link, i, kind, params, origin, c, alpha in urdf_visuals(model):
         geom, intrinsic = _geometry(kind, params)
         p = child(path, f"{link}/v{i}")
         cmds.append(mesh(p, geom, material(c if color is None else color, alpha * opacity, kind="phong")))
         cmds.append(place(p, origin @ intrinsic))
-    q = np.zeros(model.n) if q is None else q
-    return cmds + biped_posture(path, model, q)
+    return cmds
+
+
+_FIGURES: dict = {}
+
+
+def _figure_cached(urdf: str, path: str, opacity: float, color, model) -> tuple:
+    key = (urdf, path, opacity, color)
+    hit = _FIGURES.get(key)
+    if hit is None:
+        if len(_FIGURES) >= 32:
+            _FIGURES.pop(next(iter(_FIGURES)))
+        hit = _FIGURES[key] = tuple(Frozen(c) for c in _figure(path, model, opacity, color))
+    return hit
 
 
 def _visual_links(model) -> list[str]:

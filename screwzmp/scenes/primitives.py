@@ -47,11 +47,26 @@ __all__ = [
     "cylinder",
     "arrow_parts",
     "disc_parts",
+    "Frozen",
 ]
 
 _RADIAL = 32  # radial segments of cylinders and discs
 
 _NAMESPACE = uuid.UUID("6f1f7e5e-6c3a-4f43-9c1a-2b7d3c5e9a10")
+
+
+class Frozen:
+    """A meshcat command lowered once, for commands repeated identically on every redraw (a
+    biped's meshes): ``lower()`` returns the same dict every time, which the scene hub
+    recognises as unchanged without comparing it. Treat the dict as read-only."""
+
+    __slots__ = ("data",)
+
+    def __init__(self, cmd) -> None:
+        self.data = cmd.lower()
+
+    def lower(self) -> dict:
+        return self.data
 
 
 def node(path: str | Path) -> Path:

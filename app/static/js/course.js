@@ -119,6 +119,28 @@
     height: 320,
   };
 
+  // A plot title wider than the plot is cut off by plotly: break it into lines that fit
+  // (about 7.5 px per character at plotly's title size) and make room above the plot.
+  function fitTitle(layout, width) {
+    const t = layout.title;
+    const text = typeof t === "string" ? t : t && t.text;
+    if (!text || text.includes("<br>")) return;
+    const size = (t && t.font && t.font.size) || 17;
+    const perLine = Math.max(20, Math.floor((width - 60) / (0.5 * size)));
+    if (text.length <= perLine) return;
+    const words = text.split(" ");
+    const lines = [""];
+    for (const w of words) {
+      const cur = lines[lines.length - 1];
+      if (cur && (cur + " " + w).length > perLine) lines.push(w);
+      else lines[lines.length - 1] = cur ? cur + " " + w : w;
+    }
+    layout.title = Object.assign({}, typeof t === "string" ? {} : t, { text: lines.join("<br>") });
+    const m = Object.assign({ t: 50 }, layout.margin || {});
+    m.t = Math.max(m.t || 0, 24 + lines.length * size * 1.25);
+    layout.margin = m;
+  }
+
   function renderPlots(box, plots) {
     if (!window.Plotly) return;
     const seen = new Set();
@@ -132,6 +154,7 @@
         box.appendChild(div);
       }
       const layout = Object.assign({}, PLOT_LAYOUT, p.layout || {});
+      fitTitle(layout, box.clientWidth || 700);
       Plotly.react(div, p.data, layout, { displayModeBar: false, responsive: true });
     });
     box.querySelectorAll("[data-plot]").forEach((d) => {
