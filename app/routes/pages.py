@@ -19,7 +19,7 @@ from functools import lru_cache
 
 import plotly
 from fastapi import APIRouter, FastAPI, Request
-from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html, get_swagger_ui_oauth2_redirect_html
+from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_oauth2_redirect_html
 from fastapi.responses import FileResponse, HTMLResponse, Response
 from fastapi.staticfiles import StaticFiles
 
@@ -99,13 +99,22 @@ def _openapi_url(request: Request) -> str:
 
 @router.get("/docs", response_class=HTMLResponse, include_in_schema=False)
 def swagger_ui(request: Request) -> HTMLResponse:
-    """Swagger UI for the REST API, every asset from this app."""
-    return get_swagger_ui_html(
-        openapi_url=_openapi_url(request), title="screwzmp — REST API",
-        swagger_js_url=f"{DOCS_URL}/swagger-ui-bundle.js", swagger_css_url=f"{DOCS_URL}/swagger-ui.css",
-        swagger_favicon_url=f"{DOCS_URL}/favicon.png", oauth2_redirect_url="/docs/oauth2-redirect",
-        swagger_ui_parameters={"validatorUrl": None},
-    )
+    """Swagger UI for the REST API, every asset from this app, no inline script (its start-up
+    is ``/static/js/docs.js``)."""
+    spec = escape(_openapi_url(request))
+    return HTMLResponse(f"""<!doctype html>
+<html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>screwzmp — REST API</title>
+<link rel="stylesheet" href="{DOCS_URL}/swagger-ui.css">
+<link rel="icon" href="{DOCS_URL}/favicon.png">
+</head><body>
+<p style="font:14px system-ui,sans-serif;margin:8px 16px"><a href="/">← the lessons</a> ·
+<a href="/redoc">the same as ReDoc</a></p>
+<div id="swagger-ui" data-openapi="{spec}"></div>
+<script src="{DOCS_URL}/swagger-ui-bundle.js"></script>
+<script src="/static/js/docs.js"></script>
+</body></html>""")
 
 
 @router.get("/docs/oauth2-redirect", response_class=HTMLResponse, include_in_schema=False)
