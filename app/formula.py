@@ -31,6 +31,7 @@ from typing import Iterable, Mapping, Sequence
 
 import sympy as sp
 
+from app.limits import TimeLimitExceeded, cpu_time_limit
 from screwzmp.errors import InvalidInputError
 
 __all__ = ["FormulaError", "parse_formula", "equivalent", "diagnose", "Equivalence"]
@@ -40,6 +41,11 @@ MAX_NODES = 200
 MAX_EXPONENT = 12
 MAX_NUMBER = 1e12
 MAX_SIMPLIFY_OPS = 60  # larger differences are judged by the numeric test alone
+#: CPU seconds ``simplify`` may spend on one comparison (it is only reported, never decisive:
+#: ``m_x/f_z + tanh(f_x)**12 - ((exp(f_x)-exp(-f_x))/(exp(f_x)+exp(-f_x)))**12`` costs it minutes)
+SIMPLIFY_SECONDS = 0.3
+#: off the main thread no CPU limit can be armed: simplify then only tries small differences
+MAX_UNLIMITED_SIMPLIFY_OPS = 12
 
 _FUNCTIONS = {
     "sin": sp.sin,
@@ -281,18 +287,26 @@ def equivalent(
     interval), evaluated in double precision, with relative tolerance 1e-7; at least 4 points
     must be comparable (both real and finite). The symbolic test ``simplify(given - expected)
     == 0`` is reported alongside (skipped for differences of more than ``MAX_SIMPLIFY_OPS``
-    operations, which could take simplify a long time).
+    operations, and given up after ``SIMPLIFY_SECONDS`` of CPU time: ``symbolic`` is then
+    False, "not proven", never "different").
     """
     domain = dict(domain or {})
     symbols = sorted(given.free_symbols | expected.free_symbols, key=lambda s: s.name)
     pairs = _numeric_pairs(given, expected, symbols, domain)
     numeric_equal = len(pairs) >= 4 and all(_close(x, y) for x, y in pairs)
     symbolic = False
-    if numeric_equal and sp.count_ops(given - expected) <= MAX_SIMPLIFY_OPS:
-        try:
-            symbolic = sp.simplify(given - expected) == 0
-        except Exception:  # pragma: no cover - simplify can fail on odd input
-            symbolic = False
+    ops = sp.count_ops(given - expected) if numeric_equal else MAX_SIMPLIFY_OPS + 1
+    if ops <= MAX_SIMPLIFY_OPS:
+        with cpu_time_limit(SIMPLIFY_SECONDS) as token:
+            if token is not None or ops <= MAX_UNLIMITED_SIMPLIFY_OPS:
+                try:
+                    symbolic = sp.simplify(given - expected) == 0
+                except TimeLimitExceeded as exc:
+                    if exc.token is not token:
+                        raise  # an enclosing limit (the whole check's): not ours to swallow
+                    symbolic = False  # undecided symbolically; the numeric test stands
+                except Exception:  # pragma: no cover - simplify can fail on odd input
+                    symbolic = False
     return Equivalence(equal=numeric_equal, symbolic=bool(symbolic), points=len(pairs))
 
 

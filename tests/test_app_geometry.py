@@ -172,5 +172,8 @@ def test_routes_are_plain_def_so_they_run_in_the_thread_pool():
         for route in router.routes:
             if route.path in EVENT_LOOP_ROUTES:
                 continue
-            assert not inspect.iscoroutinefunction(route.endpoint), route.path
+            if inspect.iscoroutinefunction(route.endpoint):
+                # a heavy route: it only awaits its computation in a worker process (app.heavy)
+                assert "run_heavy(" in inspect.getsource(route.endpoint), route.path
+                continue
 

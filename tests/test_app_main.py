@@ -39,24 +39,24 @@ def test_non_finite_floats_become_null():
     assert to_jsonable({"a": np.float64("nan"), "b": np.int64(3)}) == {"a": None, "b": 3}
 
 
-def test_job_progress_and_cancel(client):
-    from app.jobs import progress_callback, registry
+def test_job_progress_and_cancel_in_process(client):
+    """The in-process job API (library callers): progress, cancel, event stream."""
+    from app.jobs import ANY_OWNER, progress_callback, registry
     from screwzmp.errors import Cancelled
 
     cb = progress_callback("t-1")
     cb(0.5, "half way")
-    assert client.get("/api/jobs/t-1").json()["fraction"] == 0.5
-    assert client.delete("/api/jobs/t-1").json()["id"] == "t-1"
+    assert registry.get("t-1").fraction == 0.5
+    assert registry.cancel("t-1")["id"] == "t-1"
     with pytest.raises(Cancelled):
         cb(0.6, "more")
     assert client.get("/api/jobs/bad id!").status_code == 422
-    registry.update("t-1", state="done")
-    events = client.get("/api/jobs/t-1/events").text
-    assert events.startswith("data: ") and '"state": "done"' in events
+    registry.update("t-1", ANY_OWNER, state="done")
+    assert registry.get("t-1").state == "done"
 
 
 def test_a_finished_job_id_can_be_reused():
-    from app.jobs import progress_callback, registry, run_with_job
+    from app.jobs import ANY_OWNER, progress_callback, registry, run_with_job
     from screwzmp.errors import Cancelled
 
     def work(progress=None):
@@ -67,9 +67,10 @@ def test_a_finished_job_id_can_be_reused():
     registry.cancel("reuse-1")
     with pytest.raises(Cancelled):
         cb(0.1, "x")
-    registry.update("reuse-1", state="cancelled")
+    registry.update("reuse-1", ANY_OWNER, state="cancelled")
     assert run_with_job("reuse-1", work) == 42  # the old cancel does not leak into a new run
     assert registry.get("reuse-1").state == "done"
     registry.cancel("fresh-1")  # cancelled before it ever started: the run is refused
     with pytest.raises(Cancelled):
         run_with_job("fresh-1", work)
+

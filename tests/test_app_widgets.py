@@ -106,29 +106,19 @@ def test_zmp_widget_says_when_the_zmp_does_not_exist(client):
 
 
 def test_long_widget_reports_progress_through_jobs(client, monkeypatch):
-    """A widget whose update() takes ``progress`` is run with app.jobs: the job ends 'done'."""
-    import types
+    """A widget whose update() takes ``progress`` runs in a worker process with app.jobs: the job
+    ends 'done' with fraction 1, and the numbers were computed in another process."""
+    import os
 
     from app import widgets as W
-    from screwzmp.progress import report
+    from tests import slow_widget as mod
 
-    mod = types.ModuleType("slow_demo")
-    seen = []
-
-    def controls(params):
-        return [W.slider("n", "n", 1, 10, 3, step=1)]
-
-    def update(values, params, progress=None):
-        for i in range(int(values["n"])):
-            report(progress, (i + 1) / values["n"], f"step {i + 1}")
-            seen.append(i)
-        return W.Output(numbers=[W.Number("n", "n", values["n"])])
-
-    mod.controls, mod.update = controls, update
-    widget = W.Widget("slow_demo", "slow", mod, controls, update, long=True, has_client=False)
+    widget = W.Widget("slow_demo", "slow", mod, mod.controls, mod.update, long=True, has_client=False)
     monkeypatch.setitem(W.registry(), "slow_demo", widget)
     r = client.post("/api/widgets/slow_demo?job=slow-1", json={"values": {"n": 4}})
-    assert r.status_code == 200 and seen == [0, 1, 2, 3]
+    assert r.status_code == 200, r.text
+    nums = {n["id"]: n["value"] for n in r.json()["numbers"]}
+    assert nums["n"] == 4 and nums["pid"] != os.getpid()
     job = client.get("/api/jobs/slow-1").json()
     assert job["state"] == "done" and job["fraction"] == 1.0
     # cancelled before it starts: 422 "cancelled", never a 500

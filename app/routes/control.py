@@ -17,10 +17,10 @@ from __future__ import annotations
 from typing import Literal, Optional
 
 import numpy as np
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Request
 from pydantic import Field
 
-from app.jobs import run_with_job
+from app.heavy import run_heavy
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict
 from screwzmp.errors import InvalidInputError
@@ -88,10 +88,16 @@ class SimulateIn(Strict):
 
 
 @router.post("/api/control/simulate")
-def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
-    """Simulate the disturbed half-step of seed example 27.3.3 (see the module text)."""
-    res = run_with_job(
-        job, simulate_half_step, model=body.model, disturbance=body.disturbance,
+async def simulate(body: SimulateIn, request: Request, job: Optional[str] = Query(default=None)):
+    """Simulate the disturbed half-step of seed example 27.3.3 (see the module text); runs in
+    a worker process."""
+    return await run_heavy(request, "app.routes.control:simulate_task", body, job=job)
+
+
+def simulate_task(body: SimulateIn, progress=None) -> bytes:
+    """The worker's part of POST /api/control/simulate: the answer as JSON bytes."""
+    res = simulate_half_step(
+        progress=progress, model=body.model, disturbance=body.disturbance,
         omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
         compensating_joint=body.compensating_joint, T=body.T, law=body.law,
         force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
@@ -107,4 +113,4 @@ def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
                 d[key] = val[idx]
     d["margin"] = np.where(np.isfinite(d["margin"]), d["margin"], -1.0)
     d["sole"] = d["parameters"]["sole"]
-    return NumpyJSONResponse(d)
+    return NumpyJSONResponse(d).body

@@ -12,9 +12,10 @@ from typing import Literal, Optional, Union
 
 import numpy as np
 import pinocchio as pin
-from fastapi import APIRouter, File, Query, UploadFile
+from fastapi import APIRouter, File, Query, Request, UploadFile
 from pydantic import Field
 
+from app.heavy import json_body, run_heavy, validate_json
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict, Vec3
 from screwzmp.errors import InvalidInputError, RecordingFormatError
@@ -37,6 +38,9 @@ router = APIRouter(tags=["geometry"])
 
 _ORIGIN = [0.0, 0.0, 0.0]
 MAX_UPLOAD = 20 * 1024 * 1024
+#: body limits of the routes that take large bodies (bytes); the app's default is 256 KiB
+MAX_BATCH_BODY = 16 * 1024 * 1024
+MAX_UPLOAD_BODY = MAX_UPLOAD + 64 * 1024  # the file and its multipart envelope
 
 
 # -- request bodies ---------------------------------------------------------------------------
@@ -196,13 +200,19 @@ async def zmp(body: ZmpIn):
     })
 
 
-@router.post("/api/zmp/contacts")
-def zmp_contacts(body: ContactsIn):
-    """Seed 002 (A), (B): the ZMP at height p_z from N forces and moments measured at points."""
+@router.post("/api/zmp/contacts", max_body_size=MAX_BATCH_BODY, openapi_extra=json_body(ContactsIn))
+async def zmp_contacts(request: Request):
+    """Seed 002 (A), (B): the ZMP at height p_z from N forces and moments measured at points
+    (up to 10,000 contacts; validated and computed in a worker process)."""
+    return await run_heavy(request, "app.routes.geometry:zmp_contacts_task", await request.body())
+
+
+def zmp_contacts_task(raw: bytes, progress=None) -> bytes:
+    body = validate_json(ContactsIn, raw)
     P = np.array([c.point for c in body.contacts])
     F = np.array([c.force for c in body.contacts])
     T = np.array([c.moment for c in body.contacts])
-    return _finite({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)})
+    return _finite({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)}).body
 
 
 @router.post("/api/zmp/double-support")
@@ -218,9 +228,16 @@ def zmp_sensor(body: SensorIn):
     return _finite({"cop": sensor_cop(body.force, body.moment, dz=body.dz)})
 
 
-@router.post("/api/zmp/sensor/batch")
-def zmp_sensor_batch(body: SensorBatchIn):
-    """Batch form of ``/api/zmp/sensor``; samples with |Fz| ≤ 1 N are ``null``."""
+@router.post("/api/zmp/sensor/batch", max_body_size=MAX_BATCH_BODY, openapi_extra=json_body(SensorBatchIn))
+async def zmp_sensor_batch(request: Request):
+    """Batch form of ``/api/zmp/sensor`` (up to 200,000 samples; validated and computed in a
+    worker process); samples with |Fz| ≤ 1 N are ``null``."""
+    return await run_heavy(request, "app.routes.geometry:zmp_sensor_batch_task", await request.body())
+
+
+def zmp_sensor_batch_task(raw: bytes, progress=None) -> bytes:
+    rows = (3, 200000, [[0.0, 0.0, 1.0]])
+    body = validate_json(SensorBatchIn, raw, arrays={"forces": rows, "moments": rows})
     if len(body.forces) != len(body.moments):
         raise InvalidInputError("forces and moments must have the same number of rows")
     cop = sensor_cop(body.forces, body.moments, dz=body.dz, min_fz=1.0, invalid="nan")
@@ -231,7 +248,7 @@ def zmp_sensor_batch(body: SensorBatchIn):
         raise InvalidInputError(
             f"sample {i}: the centre of pressure overflows (the values are too large for "
             "floating-point numbers); use SI values of a realistic size", sample=i)
-    return NumpyJSONResponse({"cop": cop})
+    return NumpyJSONResponse({"cop": cop}).body
 
 
 @router.post("/api/zmp/three-sensors")
@@ -278,20 +295,27 @@ def _cop_answer(rec, dz: float, step: int):
     return out
 
 
-@router.post("/api/recordings/cop")
-def recording_cop(
+@router.post("/api/recordings/cop", max_body_size=MAX_UPLOAD_BODY)
+async def recording_cop(
+    request: Request,
     file: UploadFile = File(..., description="tab-separated (BDS) or CSV with Fx..Mz columns"),
     dz: float = Query(0.0, description="sensor origin above the surface along its z (m)"),
     step: int = Query(1, ge=1, le=1000, description="return every step-th sample"),
-) -> NumpyJSONResponse:
-    """Upload a recording; answer the library's CoP series (m, plate axes) and, if the file has
-    COPx/COPy columns, the lab's and the largest difference."""
+):
+    """Upload a recording (at most 20 MB: a larger body is refused before it is stored); answer
+    the library's CoP series (m, plate axes) and, if the file has COPx/COPy columns, the lab's
+    and the largest difference. Parsed and computed in a worker process."""
     if not math.isfinite(dz):
         raise InvalidInputError("dz must be a finite number")
-    data = file.file.read(MAX_UPLOAD + 1)
+    data = await file.read(MAX_UPLOAD + 1)
     if len(data) > MAX_UPLOAD:
         raise RecordingFormatError("the file is larger than 20 MB; upload a shorter recording")
-    return NumpyJSONResponse(_cop_answer(load_recording(data, dz=dz), dz, step))
+    return await run_heavy(request, "app.routes.geometry:recording_cop_task", (data, dz, step))
+
+
+def recording_cop_task(args, progress=None) -> bytes:
+    data, dz, step = args
+    return NumpyJSONResponse(_cop_answer(load_recording(data, dz=dz), dz, step)).body
 
 
 @router.get("/api/recordings/bundled/{name}")

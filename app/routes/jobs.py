@@ -1,54 +1,83 @@
 """``/api/jobs``: progress (JSON or server-sent events) and cancellation of long computations.
 
-See :mod:`app.jobs` for the protocol.
+See :mod:`app.jobs` for the protocol. A job is visible only to the client that started it:
+another client gets 404 for the same id.
 """
 
 from __future__ import annotations
 
-import asyncio
 import json
 
-from fastapi import APIRouter
-from fastapi.responses import StreamingResponse
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse, StreamingResponse
 
-from app.jobs import registry
+from app.clients import client_id
+from app.jobs import check_id, registry
 
 router = APIRouter(tags=["jobs"])
 
-_PENDING_TICKS = 600  # 60 s: a job that has not started by then ends its event stream
+_WAIT_FOR_START = 60.0  # s an event stream waits for a job that has not started
+_STREAM_FOR = 600.0  # s an event stream lasts at most
+_MAX_STREAMS = 4000  # event streams waiting at once (per server process)
 
 
-@router.get("/api/jobs/{job_id}")
-def job_status(job_id: str) -> dict:
+def _not_found(job_id: str) -> JSONResponse:
+    return JSONResponse(status_code=404, content={
+        "detail": f"there is no job {job_id!r} of yours (it was never started, or it ended more "
+                  "than 10 minutes ago)", "error": "not_found"})
+
+
+@router.get("/api/jobs/{job_id}", responses={404: {"description": "no such job of this client"}})
+def job_status(job_id: str, request: Request):
     """The job's progress: ``{"id", "fraction" (0-1), "message", "state"}``."""
-    return registry.get(job_id).snapshot()
+    job = registry.find(job_id, client_id(request))
+    return _not_found(job_id) if job is None else job.snapshot()
 
 
 @router.delete("/api/jobs/{job_id}")
-def job_cancel(job_id: str) -> dict:
-    """Ask the job to stop; the long route then answers 422 "cancelled"."""
-    return registry.cancel(job_id).snapshot()
+def job_cancel(job_id: str, request: Request) -> dict:
+    """Ask the job to stop; the long route then answers 422 "cancelled". A job that has not
+    started yet is refused when it starts (within 60 s)."""
+    return registry.cancel(job_id, client_id(request))
 
 
 @router.get("/api/jobs/{job_id}/events")
-async def job_events(job_id: str) -> StreamingResponse:
-    """Server-sent events with the job's progress until it ends (or 10 minutes pass; a job
-    that has not started within 60 s ends its stream)."""
-    registry.check_id(job_id)
+async def job_events(job_id: str, request: Request):
+    """Server-sent events with the job's progress until it ends (or 10 minutes pass); the
+    stream waits up to 60 s for a job that has not started yet."""
+    check_id(job_id)
+    owner = client_id(request)
+    if registry.waiting() >= _MAX_STREAMS:
+        from app.workers import ServerBusy
+
+        raise ServerBusy("too many progress streams are open; try again", retry_after=5)
 
     async def stream():
-        last = None
-        for tick in range(6000):
-            snap = registry.get(job_id).snapshot()
+        import asyncio
+
+        loop = asyncio.get_running_loop()
+        t0 = loop.time()
+        last, version = None, -1
+        while True:
+            job = registry.find(job_id, owner)
+            if job is None:
+                if loop.time() - t0 > _WAIT_FOR_START:
+                    msg = {"id": job_id, "fraction": 0.0, "message": "no computation started",
+                           "state": "pending"}
+                    yield f"data: {json.dumps(msg)}\n\n"
+                    return
+                await registry.wait_change(job_id, owner, -1, 1.0)
+                continue
+            snap = job.snapshot()
             if snap != last:
                 yield f"data: {json.dumps(snap)}\n\n"
                 last = snap
             if snap["state"] in ("done", "failed", "cancelled"):
                 return
-            if snap["state"] == "pending" and tick >= _PENDING_TICKS:
-                # no computation ever started under this id: do not hold the stream open
-                yield f"data: {json.dumps({**snap, 'message': 'no computation started'})}\n\n"
+            if loop.time() - t0 > _STREAM_FOR:
                 return
-            await asyncio.sleep(0.1)
+            version = job.version
+            await registry.wait_change(job_id, owner, version, 5.0)
 
-    return StreamingResponse(stream(), media_type="text/event-stream")
+    return StreamingResponse(stream(), media_type="text/event-stream",
+                             headers={"cache-control": "no-store"})

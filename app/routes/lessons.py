@@ -16,13 +16,16 @@ from __future__ import annotations
 import time
 from typing import Any, Optional, Union
 
-from fastapi import APIRouter, Query
-from fastapi.responses import HTMLResponse
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import HTMLResponse, Response
 from pydantic import Field
+from starlette.concurrency import run_in_threadpool
 
 from app.exercises import CheckResult
-from app.jobs import run_with_job
+from app.heavy import run_heavy
 from app.jsonresp import NumpyJSONResponse
+from app.settings import settings
+from app.workers import TaskTimeLimit, render_json
 from app.lessons import all_lessons, get_lesson, goals_html, render_body
 from app.mathtext import escape, render_inline
 from app.pagekit import page
@@ -99,19 +102,49 @@ class CheckOut(Strict):
     echo: Optional[str] = None
 
 
-@router.post("/api/lessons/{slug}/exercises/{exercise}/check", response_model=CheckOut)
-def check_exercise(slug: str, exercise: str, body: AnswerIn) -> dict:
-    """Check an answer on the server. Wrong answers are answered 200 with a hint."""
+def _exercise(slug: str, exercise: str):
     lesson = get_lesson(slug)
     ex = lesson.exercises.get(exercise)
     if ex is None:
         raise InvalidInputError(
             f"lesson {slug!r} has no exercise {exercise!r}", known=sorted(lesson.exercises)
         )
+    return ex
+
+
+def check_task(args, progress=None) -> bytes:
+    """The worker's part of a formula check (sympy): the CheckOut answer as JSON bytes."""
+    slug, exercise, answer = args
+    result: CheckResult = _exercise(slug, exercise).check(answer)
+    return render_json(result.as_dict())
+
+
+#: the answer when a formula check runs out of its CPU time (settings.formula_limit)
+UNDECIDED = {
+    "correct": False,
+    "message": "I could not decide whether this formula is right in the time a check may take.",
+    "hint": "Try a simpler form of it: expand fewer powers, or cancel what cancels.",
+    "distance": None,
+    "echo": None,
+}
+
+
+@router.post("/api/lessons/{slug}/exercises/{exercise}/check", response_model=CheckOut)
+async def check_exercise(slug: str, exercise: str, body: AnswerIn, request: Request):
+    """Check an answer on the server. Wrong answers are answered 200 with a hint. A formula is
+    checked in a worker process within ~1 s of CPU time; beyond it the answer says the check
+    could not decide (``correct: false``) and asks for a simpler form."""
+    ex = _exercise(slug, exercise)
     if isinstance(body.answer, str) and len(body.answer) > 2000:
         raise InvalidInputError("the answer is too long")
-    result: CheckResult = ex.check(body.answer)
-    return result.as_dict()
+    if ex.kind != "formula" or not isinstance(body.answer, str):
+        return ex.check(body.answer).as_dict()  # numbers and choices: microseconds
+    try:
+        raw = await run_heavy(request, "app.routes.lessons:check_task", (slug, exercise, body.answer),
+                              cpu_limit=settings.formula_limit, raw=True)
+    except TaskTimeLimit:
+        return UNDECIDED
+    return Response(raw, media_type="application/json")
 
 
 @router.get("/api/widgets")
@@ -161,8 +194,110 @@ def _number_json(n) -> dict:
             "digits": n.digits}
 
 
+def widget_task(args, progress=None):
+    """The worker's part of a long widget's update: ``("ok", Output)`` or ``("refusal",
+    Output, message, kind)`` when the library says this state has no answer."""
+    name, module, values, params = args
+    widget = _widget_by_module(name, module)
+    try:
+        return ("ok", widget.update(values, params, progress=progress))
+    except Cancelled:
+        raise
+    except ScrewZmpError as exc:
+        out, error, kind = _refusal(exc)
+        return ("refusal", out, error, kind)
+
+
+def _widget_by_module(name: str, module: str):
+    """The widget ``name`` (a widget whose module is not in the registry, e.g. a test's, is
+    loaded from its module)."""
+    w = registry().get(name)
+    if w is not None and w.module.__name__ == module:
+        return w
+    import importlib
+    import inspect
+
+    from app.widgets import Widget
+
+    mod = importlib.import_module(module)
+    return Widget(name, getattr(mod, "TITLE", name), mod, mod.controls, mod.update,
+                  long="progress" in inspect.signature(mod.update).parameters, has_client=False)
+
+
 @router.post("/api/widgets/{name}", response_model=None)
-def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=None)) -> dict:
+async def widget_update(name: str, body: WidgetIn, request: Request, job: Optional[str] = Query(default=None)):
+    """Recompute a widget for the given control values.
+
+    Returns ``numbers``, ``plots`` (plotly figures), ``legend``, ``message`` and ``error`` (a
+    sentence when the library says the situation has no answer, e.g. the ZMP does not exist);
+    the scene commands are pushed to ``page``'s scene. A long widget (gait synthesis, ...)
+    computes in a worker process; a quick one in a thread of the server.
+    """
+    widget = get_widget(name)
+    if not widget.long:
+        return await run_in_threadpool(_widget_update, name, body, job)
+    t0 = time.perf_counter()
+    values, params = await run_in_threadpool(_widget_values, widget, name, body)
+    res = await run_heavy(request, "app.routes.lessons:widget_task",
+                          (name, widget.module.__name__, values, params), job=job, raw=True)
+    if res[0] == "ok":
+        out, error, kind = res[1], None, None
+    else:
+        _, out, error, kind = res
+    return await run_in_threadpool(_widget_answer, name, body, values, out, error, kind, t0)
+
+
+def _widget_values(widget, name: str, body: WidgetIn):
+    """The validated control values and the params (the lesson's, or the body's)."""
+    params, trusted = body.params, not body.params
+    if body.lesson is not None or body.instance is not None:
+        lesson = get_lesson(body.lesson or "")
+        use = lesson.widgets.get(body.instance or "")
+        if use is None or use.type != name:
+            raise InvalidInputError(
+                f"lesson {lesson.slug!r} has no {name!r} widget called {body.instance!r}",
+                known=sorted(lesson.widgets),
+            )
+        params, trusted = use.params, True
+    try:
+        return widget.validate(body.values, params), params
+    except ScrewZmpError:
+        raise
+    except (TypeError, ValueError, KeyError, AttributeError, IndexError) as exc:
+        if trusted:
+            raise
+        raise InvalidInputError(
+            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
+            params=sorted(params),
+        ) from None
+
+
+def _widget_answer(name, body, values, out, error, kind, t0):
+    if out.error and error is None:
+        error, kind = out.error, "no_answer"
+    commands = (out.camera if body.seq is None or body.seq <= 1 else []) + out.scene
+    pushed = 0
+    if body.page and commands:
+        hub = _hub()
+        if hub is not None:
+            pushed = hub.send(body.page, commands)
+    return NumpyJSONResponse({
+        "widget": name,
+        "seq": body.seq,
+        "values": values,
+        "numbers": [_number_json(n) for n in out.numbers],
+        "plots": [{"id": p.id, "data": p.data, "layout": p.layout} for p in out.plots],
+        "legend": [{"color": li.color, "label": render_inline(li.label)} for li in out.legend],
+        "message": render_inline(out.message) if out.message else "",
+        "error": render_inline(error) if error else None,
+        "error_kind": kind,
+        "scene_commands": len(commands),
+        "scene_forwarded": pushed,
+        "server_ms": (time.perf_counter() - t0) * 1e3,
+    })
+
+
+def _widget_update(name: str, body: WidgetIn, job: Optional[str] = None) -> dict:
     """Recompute a widget for the given control values.
 
     Returns ``numbers``, ``plots`` (plotly figures), ``legend``, ``message`` and ``error`` (a
@@ -199,10 +334,7 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
         raise unsuitable(exc) from None
     error = kind = None
     try:
-        if widget.long:
-            out: Output = run_with_job(job, widget.update, values, params)
-        else:
-            out = widget.update(values, params)
+        out = widget.update(values, params)
     except Cancelled:
         raise
     except ScrewZmpError as exc:  # "no answer here" (the ZMP does not exist, ...): not a failure

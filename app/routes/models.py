@@ -20,10 +20,11 @@ from __future__ import annotations
 from typing import Literal, Optional, Union
 
 import numpy as np
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from fastapi.responses import Response
 from pydantic import Field, StrictInt, StrictStr
 
+from app.heavy import json_body, run_heavy, validate_json
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict, Vec3
 from screwzmp.geometry import Plane, Wrench
@@ -141,10 +142,19 @@ def model_zmp(name: str, body: ZmpStateIn):
     return NumpyJSONResponse(out)
 
 
-@router.post("/api/models/{name}/zmp/trajectory")
-def model_zmp_trajectory(name: str, body: TrajectoryIn):
-    """ZMPs along a trajectory ((N, n) arrays) judged against one support polygon; samples
-    without a ZMP (the ground would pull) are null with valid = false."""
+@router.post("/api/models/{name}/zmp/trajectory", max_body_size=32 * 1024 * 1024,
+             openapi_extra=json_body(TrajectoryIn))
+async def model_zmp_trajectory(name: str, request: Request):
+    """ZMPs along a trajectory ((N, n) arrays, N ≤ 20,000) judged against one support polygon;
+    samples without a ZMP (the ground would pull) are null with valid = false. Validated and
+    computed in a worker process."""
+    return await run_heavy(request, "app.routes.models:zmp_trajectory_task", (name, await request.body()))
+
+
+def zmp_trajectory_task(args, progress=None) -> bytes:
+    name, raw = args
+    rows = (None, 20000, [[0.0]])
+    body = validate_json(TrajectoryIn, raw, arrays={"q": rows, "v": rows, "a": rows})
     b = load_biped(name)
     Q = _array(body.q, b, "q")
     support = body.support.mode
@@ -159,7 +169,7 @@ def model_zmp_trajectory(name: str, body: TrajectoryIn):
     return NumpyJSONResponse({"model": name, "zmp": r.zmp, "valid": r.valid, "normal_force": r.normal_force,
             "forces": r.forces, "moments": r.moments, "margin": r.margin, "inside": r.inside,
             "cop": r.cop, "unbalanced_moment": r.unbalanced_moment,
-            "support": r.support.to_dict() if r.support is not None else None})
+            "support": r.support.to_dict() if r.support is not None else None}).body
 
 
 @router.post("/api/models/{name}/dynamics")

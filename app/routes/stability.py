@@ -21,10 +21,10 @@ from __future__ import annotations
 from typing import Literal, Optional, Union
 
 import numpy as np
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Request
 from pydantic import Field
 
-from app.jobs import run_with_job
+from app.heavy import run_heavy
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
 from screwzmp.errors import InvalidInputError
@@ -155,12 +155,17 @@ def _analyse(body: AnalyseIn, progress=None):
     )
 
 
+def analyse_task(body: AnalyseIn, progress=None) -> bytes:
+    """The worker's part of POST /api/stability/analyse: the answer as JSON bytes."""
+    return NumpyJSONResponse(_analyse(body, progress).as_dict()).body
+
+
 @router.post("/api/stability/analyse")
-def analyse_route(body: AnalyseIn, job: Optional[str] = Query(default=None)):
+async def analyse_route(body: AnalyseIn, request: Request, job: Optional[str] = Query(default=None)):
     """The full stability analysis of the nine-DOF sagittal biped (seed 27.4.3 from first
     principles): per law the decoupled subsystems (poles, Π, H, V_io), ξ, G, G·V_o, β, the
-    verdict, and the eigenvalue check of the linearised closed loop."""
-    return NumpyJSONResponse(run_with_job(job, lambda progress=None: _analyse(body, progress)).as_dict())
+    verdict, and the eigenvalue check of the linearised closed loop. Runs in a worker process."""
+    return await run_heavy(request, "app.routes.stability:analyse_task", body, job=job)
 
 
 @router.get("/api/stability/seed-example")

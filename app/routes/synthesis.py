@@ -23,10 +23,10 @@ from __future__ import annotations
 
 from typing import Literal, Optional, Union
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from pydantic import Field
 
-from app.jobs import run_with_job
+from app.heavy import run_heavy
 from app.jsonresp import NumpyJSONResponse
 from app.schemas import Finite, Strict, Vec2, Vec3
 from screwzmp.models import load_biped
@@ -122,10 +122,16 @@ def _run(body: SynthesisIn, progress=None) -> dict:
     return out
 
 
+def synthesis_task(body: SynthesisIn, progress=None) -> bytes:
+    """The worker's part of POST /api/synthesis (:mod:`app.heavy`): the answer as JSON bytes."""
+    return NumpyJSONResponse(_run(body, progress)).body
+
+
 @router.post("/api/synthesis")
-def synthesis(body: SynthesisIn, job: Optional[str] = None):
-    """Semi-inverse synthesis of a half-step (and/or preview control), with progress."""
-    return NumpyJSONResponse(run_with_job(job, _run, body))
+async def synthesis(body: SynthesisIn, request: Request, job: Optional[str] = None):
+    """Semi-inverse synthesis of a half-step (and/or preview control), with progress; runs in
+    a worker process."""
+    return await run_heavy(request, "app.routes.synthesis:synthesis_task", body, job=job)
 
 
 @router.post("/api/double-support")

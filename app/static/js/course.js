@@ -47,12 +47,22 @@
     return s;
   }
 
-  async function postJSON(url, body) {
-    const r = await fetch(url, {
-      method: "POST",
-      headers: { "content-type": "application/json" },
-      body: JSON.stringify(body),
-    });
+  // A busy server answers 503 with Retry-After (its queue of heavy work is full): say so through
+  // onBusy(seconds) and send the same request again after that many seconds (plus a random
+  // second, so that a class does not come back all at once), up to 30 times.
+  async function postJSON(url, body, onBusy) {
+    let r;
+    for (let attempt = 0; ; attempt++) {
+      r = await fetch(url, {
+        method: "POST",
+        headers: { "content-type": "application/json" },
+        body: JSON.stringify(body),
+      });
+      if (r.status !== 503 || attempt >= 30) break;
+      const wait = Math.min(30, Math.max(1, Number(r.headers.get("retry-after")) || 2));
+      if (onBusy) onBusy(wait);
+      await new Promise((resolve) => setTimeout(resolve, (wait + Math.random()) * 1000));
+    }
     let data = null;
     try { data = await r.json(); } catch (e) { data = null; }
     return { ok: r.ok, status: r.status, data };
@@ -210,7 +220,10 @@
       }
       el.classList.add("busy");
       try {
-        const r = await postJSON(url, body);
+        const r = await postJSON(url, body, (s) => {
+          status.classList.remove("error");
+          status.textContent = `The server is busy with other learners' computations: trying again in ${s} s…`;
+        });
         if (r.ok && r.data) {
           renderNumbers(el.querySelector(".widget-numbers"), r.data.numbers);
           renderPlots(el.querySelector(".widget-plots"), r.data.plots);
@@ -385,7 +398,8 @@
       }
       fb.className = "feedback checking";
       fb.textContent = "checking…";
-      const r = await postJSON(`/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(id)}/check`, { answer });
+      const r = await postJSON(`/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(id)}/check`, { answer },
+        (s) => { fb.textContent = `The server is busy: checking again in ${s} s…`; });
       if (!r.ok || !r.data) {
         fb.className = "feedback wrong";
         fb.textContent = (r.data && r.data.detail) || `the server answered ${r.status}`;

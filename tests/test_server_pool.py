@@ -1,0 +1,123 @@
+"""The heavy-work pool (app.workers): results from other processes, progress across the process
+boundary, cancellation that always takes (cooperative, else a kill), CPU-time limits (soft by
+SIGPROF, hard by the watchdog), and admission control."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import time
+
+import pytest
+
+from app.workers import Pool, ServerBusy, TaskError, TaskTimeLimit
+from screwzmp.errors import Cancelled
+
+T = "tests.pool_tasks:"
+
+
+@pytest.fixture(scope="module")
+def pool():
+    p = Pool(2, cpu_limit=5.0, queue_limit=2, per_owner=3, kill_after=0.5, preload=("tests.pool_tasks",))
+    p.start()
+    assert p.wait_ready(60)
+    yield p
+    p.close()
+
+
+def run(coro):
+    return asyncio.run(coro)
+
+
+def test_result_progress_and_errors_cross_the_process_boundary(pool):
+    async def main():
+        seen = []
+        h = await pool.run(T + "steps", 5, owner="a", on_progress=lambda f, m: seen.append((f, m)))
+        pid = await h.result()
+        await asyncio.sleep(0.05)
+        return pid, seen
+
+    pid, seen = run(main())
+    assert pid != os.getpid()
+    assert seen and seen[-1] == (1.0, "step 5")
+    assert [f for f, _ in seen] == sorted(f for f, _ in seen)
+
+    async def bad():
+        return await (await pool.run(T + "refuse", [1, 2], owner="a")).result()
+
+    with pytest.raises(TaskError) as ei:
+        run(bad())
+    assert ei.value.status == 422 and b"the payload is wrong" in ei.value.body
+
+
+def test_cancel_stops_a_running_task_at_its_next_report(pool):
+    async def main():
+        seen = []
+        h = await pool.run(T + "steps", 10_000, owner="b", on_progress=lambda f, m: seen.append(f))
+        while not seen:
+            await asyncio.sleep(0.01)
+        t0 = time.monotonic()
+        h.cancel("cancelled")
+        with pytest.raises(Cancelled):
+            await h.result()
+        return time.monotonic() - t0, pool.stats["killed"]
+
+    dt, killed_before = run(main())
+    assert dt < 0.5  # the next progress call raised: no kill needed
+    assert pool.stats["killed"] == killed_before
+
+
+def test_cancel_of_a_task_stuck_in_c_kills_its_worker_and_a_new_one_takes_over(pool):
+    async def main():
+        h = await pool.run(T + "spin_in_c", None, owner="c")
+        await asyncio.sleep(0.3)
+        t0 = time.monotonic()
+        h.cancel("cancelled")
+        with pytest.raises(Cancelled):
+            await h.result()
+        dt = time.monotonic() - t0
+        pid = await (await pool.run(T + "echo", 1, owner="c")).result()
+        return dt, pid
+
+    killed = pool.stats["killed"]
+    dt, res = run(main())
+    assert dt < pool.kill_after + 1.0 and pool.stats["killed"] == killed + 1
+    assert res["payload"] == 1
+    assert pool.wait_ready(60) and pool.load()["workers"] == 2
+
+
+def test_cpu_limit_soft_and_hard(pool):
+    async def main(fn, limit):
+        t0 = time.monotonic()
+        with pytest.raises(TaskTimeLimit) as ei:
+            await (await pool.run(T + fn, None, owner="d", cpu_limit=limit)).result()
+        return time.monotonic() - t0, ei.value.seconds
+
+    killed = pool.stats["killed"]
+    dt, secs = run(main("spin_python", 0.3))  # interrupted by SIGPROF: the worker lives on
+    assert secs == 0.3 and pool.stats["killed"] == killed
+    dt, secs = run(main("swallow_time_limit", 0.3))  # 'except Exception' does not swallow it
+    assert pool.stats["killed"] == killed
+    dt, secs = run(main("spin_in_c", 0.3))  # one C call: the watchdog kills it past limit + 2 s
+    assert pool.stats["killed"] == killed + 1
+    assert pool.wait_ready(60)
+
+
+def test_admission_per_owner_and_per_server(pool):
+    async def main():
+        handles = [await pool.run(T + "steps", 10_000, owner="e") for _ in range(3)]
+        with pytest.raises(ServerBusy):  # this page already has 3
+            await pool.run(T + "steps", 1, owner="e")
+        # 2 running + 1 queued of e; one more queued (limit 2) from f, then the queue is full
+        handles.append(await pool.run(T + "steps", 1, owner="f"))
+        with pytest.raises(ServerBusy) as ei:
+            await pool.run(T + "steps", 1, owner="g")
+        assert ei.value.retry_after >= 1
+        for h in reversed(handles):  # the queued ones first: none of them may start
+            h.cancel()
+        for h in handles:
+            with pytest.raises(Cancelled):
+                await h.result()
+        return await (await pool.run(T + "echo", 2, owner="g")).result()
+
+    assert run(main())["payload"] == 2
