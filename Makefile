@@ -1,10 +1,12 @@
-# The two commands of the README: `make serve` and `make test`. Both create .venv/ when missing.
+# The two commands of the README: `make serve` (WORKERS=4 for several server processes) and `make test`. Both create .venv/ when missing.
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
+# server processes (each with its own heavy-work pool; see app/multiworker.py and app/settings.py)
+WORKERS ?= 1
 
 .PHONY: serve test bench install clean
 
@@ -17,7 +19,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 serve: $(STAMP)
-	SCREWZMP_HOST=$(HOST) SCREWZMP_PORT=$(PORT) $(PY) -m app
+	SCREWZMP_HOST=$(HOST) SCREWZMP_PORT=$(PORT) SCREWZMP_WORKERS=$(WORKERS) $(PY) -m app
 
 test: $(STAMP)
 	$(PY) -m pytest $(PYTEST_ARGS)

@@ -1,17 +1,34 @@
-"""``python -m app``: serve the app with uvicorn on SCREWZMP_HOST:SCREWZMP_PORT (127.0.0.1:8000)."""
+"""``python -m app``: serve the app with uvicorn on SCREWZMP_HOST:SCREWZMP_PORT (127.0.0.1:8000).
+
+With ``SCREWZMP_WORKERS=N`` (``make serve WORKERS=N``) N server processes share the port behind
+a front that keeps every browser on one of them (:mod:`app.multiworker`). Every server process
+runs its heavy work in ``SCREWZMP_POOL`` worker processes (:mod:`app.workers`; see
+:mod:`app.settings` for every limit).
+"""
 
 from __future__ import annotations
 
-import os
-
 import uvicorn
+
+from app.settings import settings
+
+
+def uvicorn_options() -> dict:
+    """uvicorn's settings for one server process: idle keep-alive connections closed after 5 s,
+    at most 2000 connections at once (beyond: 503), a request head of at most 16 KiB."""
+    return dict(host=settings.host, port=settings.port, log_level="info", timeout_keep_alive=5,
+                limit_concurrency=2000, h11_max_incomplete_event_size=16 * 1024,
+                timeout_graceful_shutdown=10)
 
 
 def main() -> None:
-    host = os.environ.get("SCREWZMP_HOST", "127.0.0.1")
-    port = int(os.environ.get("SCREWZMP_PORT", "8000"))
-    print(f"screwzmp: serving on http://{host}:{port}  (API docs at /docs)")
-    uvicorn.run("app.main:app", host=host, port=port, log_level="info")
+    if settings.workers > 1:
+        from app.multiworker import main as front
+
+        front(settings.workers, settings.host, settings.port)
+        return
+    print(f"screwzmp: serving on http://{settings.host}:{settings.port}  (API docs at /docs)")
+    uvicorn.run("app.main:app", **uvicorn_options())
 
 
 if __name__ == "__main__":

@@ -21,6 +21,8 @@ instead of code. Defaults suit ``make serve`` on a laptop or a small classroom s
 ``SCREWZMP_ALLOWED_HOSTS``      comma-separated Host names accepted when serving beyond
                                 loopback (default: none besides loopback names)
 ``SCREWZMP_BODY_TIMEOUT``       seconds a client may take to send a request body (20)
+``SCREWZMP_PRELOAD``            1 (default): a heavy-work process imports the library and
+                                reads the lessons before it takes work; 0: on first use
 ==============================  ===========================================================
 """
 
@@ -59,6 +61,7 @@ class Settings:
     per_client: int = 3
     allowed_hosts: tuple[str, ...] = field(default_factory=tuple)
     body_timeout: float = 20.0
+    preload: bool = True
 
     @classmethod
     def from_env(cls) -> "Settings":
@@ -80,6 +83,7 @@ class Settings:
             per_client=max(1, _int("SCREWZMP_PER_CLIENT", 3)),
             allowed_hosts=hosts,
             body_timeout=_float("SCREWZMP_BODY_TIMEOUT", 20.0),
+            preload=os.environ.get("SCREWZMP_PRELOAD", "1").strip() not in ("0", "false", "no"),
         )
 
 

@@ -560,7 +560,8 @@ def get_pool():
                                    queue_limit=settings.queue_limit, per_owner=settings.per_client)
             else:
                 _pool = Pool(settings.pool, cpu_limit=settings.cpu_limit,
-                             queue_limit=settings.queue_limit, per_owner=settings.per_client)
+                             queue_limit=settings.queue_limit, per_owner=settings.per_client,
+                             preload=PRELOAD if settings.preload else ())
         return _pool
 
 

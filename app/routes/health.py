@@ -14,8 +14,17 @@ router = APIRouter(tags=["health"])
 
 @router.get("/api/health")
 def health() -> dict:
-    """Liveness and versions."""
+    """Liveness and versions; ``server``: this server process's index (several with
+    SCREWZMP_WORKERS) and its heavy-work queue (workers, running, queued)."""
+    from app.clients import worker_index
+    from app.workers import get_pool
+
+    try:
+        load = get_pool().load()
+    except Exception:  # the task queue is unreachable: the app itself is up
+        load = {"error": "the task queue does not answer"}
     return {
+        "server": {"process": worker_index(), "heavy": load},
         "status": "ok",
         "screwzmp": __version__,
         "numpy": np.__version__,

@@ -273,80 +273,7 @@ def _widget_values(widget, name: str, body: WidgetIn):
 
 
 def _widget_answer(name, body, values, out, error, kind, t0):
-    if out.error and error is None:
-        error, kind = out.error, "no_answer"
-    commands = (out.camera if body.seq is None or body.seq <= 1 else []) + out.scene
-    pushed = 0
-    if body.page and commands:
-        hub = _hub()
-        if hub is not None:
-            pushed = hub.send(body.page, commands)
-    return NumpyJSONResponse({
-        "widget": name,
-        "seq": body.seq,
-        "values": values,
-        "numbers": [_number_json(n) for n in out.numbers],
-        "plots": [{"id": p.id, "data": p.data, "layout": p.layout} for p in out.plots],
-        "legend": [{"color": li.color, "label": render_inline(li.label)} for li in out.legend],
-        "message": render_inline(out.message) if out.message else "",
-        "error": render_inline(error) if error else None,
-        "error_kind": kind,
-        "scene_commands": len(commands),
-        "scene_forwarded": pushed,
-        "server_ms": (time.perf_counter() - t0) * 1e3,
-    })
-
-
-def _widget_update(name: str, body: WidgetIn, job: Optional[str] = None) -> dict:
-    """Recompute a widget for the given control values.
-
-    Returns ``numbers``, ``plots`` (plotly figures), ``legend``, ``message`` and ``error`` (a
-    sentence when the library says the situation has no answer, e.g. the ZMP does not exist);
-    the scene commands are pushed to ``page``'s scene.
-    """
-    t0 = time.perf_counter()
-    widget = get_widget(name)
-    params, trusted = body.params, not body.params
-    if body.lesson is not None or body.instance is not None:
-        lesson = get_lesson(body.lesson or "")
-        use = lesson.widgets.get(body.instance or "")
-        if use is None or use.type != name:
-            raise InvalidInputError(
-                f"lesson {lesson.slug!r} has no {name!r} widget called {body.instance!r}",
-                known=sorted(lesson.widgets),
-            )
-        params, trusted = use.params, True
-    bad_params = (TypeError, ValueError, KeyError, AttributeError, IndexError)
-
-    def unsuitable(exc: Exception) -> InvalidInputError:
-        return InvalidInputError(
-            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
-            params=sorted(params),
-        )
-
-    try:
-        values = widget.validate(body.values, params)  # a bad value: 422 with the control's name
-    except ScrewZmpError:
-        raise
-    except bad_params as exc:
-        if trusted:
-            raise  # the lesson's own settings fail: a bug (500, logged)
-        raise unsuitable(exc) from None
-    error = kind = None
-    try:
-        out = widget.update(values, params)
-    except Cancelled:
-        raise
-    except ScrewZmpError as exc:  # "no answer here" (the ZMP does not exist, ...): not a failure
-        out, error, kind = _refusal(exc)
-    except bad_params as exc:
-        if trusted:
-            raise
-        raise unsuitable(exc) from None
-        out, error, kind = Output(), exc.message, exc.kind
-        partial = getattr(exc, "scene", None)
-        if partial:
-            out.scene = partial
+    """The JSON answer of a widget update, after pushing its scene to the page."""
     if out.error and error is None:
         error, kind = out.error, "no_answer"
     camera = out.camera if body.seq is None or body.seq <= 1 else []
@@ -375,3 +302,26 @@ def _widget_update(name: str, body: WidgetIn, job: Optional[str] = None) -> dict
         "scene_forwarded": pushed,
         "server_ms": (time.perf_counter() - t0) * 1e3,
     })
+
+
+def _widget_update(name: str, body: WidgetIn, job: Optional[str] = None) -> dict:
+    """A quick widget's update, in a thread of the server (see :func:`widget_update`)."""
+    t0 = time.perf_counter()
+    widget = get_widget(name)
+    values, params = _widget_values(widget, name, body)
+    trusted = not body.params or body.lesson is not None or body.instance is not None
+    error = kind = None
+    try:
+        out = widget.update(values, params)
+    except Cancelled:
+        raise
+    except ScrewZmpError as exc:  # "no answer here" (the ZMP does not exist, ...): not a failure
+        out, error, kind = _refusal(exc)
+    except (TypeError, ValueError, KeyError, AttributeError, IndexError) as exc:
+        if trusted:
+            raise  # the lesson's own settings fail: a bug (500, logged)
+        raise InvalidInputError(
+            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
+            params=sorted(params),
+        ) from None
+    return _widget_answer(name, body, values, out, error, kind, t0)
