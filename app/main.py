@@ -133,7 +133,6 @@ def create_app() -> FastAPI:
             "radians; every 6-vector states its order: Plücker `(m; f)` or pinocchio `[f; τ]`."
         ),
         default_response_class=NumpyJSONResponse,
-        max_body_size=MAX_BODY,
         lifespan=_lifespan,
     )
 
@@ -190,8 +189,8 @@ def create_app() -> FastAPI:
     for mod in sorted(pkgutil.iter_modules(routes_pkg.__path__), key=lambda m: m.name):
         module = importlib.import_module(f"{routes_pkg.__name__}.{mod.name}")
         router = getattr(module, "router", None)
-        if router is not None:
-            application.include_router(router)
+        if router is not None:  # the default body limit (a route may set its own, larger)
+            application.include_router(router, max_body_size=MAX_BODY)
         setup = getattr(module, "setup", None)
         if callable(setup):  # e.g. static mounts
             setup(application)

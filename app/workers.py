@@ -363,7 +363,8 @@ class Pool:
     def load(self) -> dict:
         """Queued and running task counts (for /api/health)."""
         with self._lock:
-            return {"workers": len(self._workers), "running": sum(w.task is not None for w in self._workers),
+            return {"workers": len(self._workers), "ready": sum(w.ready.is_set() for w in self._workers),
+                    "running": sum(w.task is not None for w in self._workers),
                     "queued": len(self._queue), "queue_limit": self.queue_limit}
 
     def _dispatch_locked(self) -> None:

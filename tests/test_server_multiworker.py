@@ -103,10 +103,9 @@ def test_a_page_stays_on_its_process(two_workers):
     answer, got = asyncio.run(scene_and_widget())
     assert answer["scene_forwarded"] > 0 and got == answer["scene_forwarded"]
 
-    # a job started on one connection is followed from another (a formula check's job-less
-    # heavy task would do too; a tiny batch with a job id is the cheapest heavy route)
+    # a job started on one connection is followed from another (a short simulation)
     req = urllib.request.Request(base + "/api/control/simulate?job=mw-job-1",
-                                 data=json.dumps({"T": 0.02, "every": 10}).encode(),
+                                 data=json.dumps({"T": 0.2, "every": 10}).encode(),
                                  headers={"content-type": "application/json"})
     assert opener.open(req, timeout=120).status == 200
     assert json.loads(opener.open(base + "/api/jobs/mw-job-1").read())["state"] == "done"
