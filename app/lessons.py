@@ -342,7 +342,7 @@ def render_widget(lesson: Lesson, use: WidgetUse) -> str:
   <h3 class="widget-title">{escape(widget.title)}</h3>
   {caption}
   <div class="widget-body">
-    <form class="widget-controls" autocomplete="off" onsubmit="return false">{controls_html}</form>
+    <form class="widget-controls" autocomplete="off">{controls_html}</form>
     <div class="widget-view">
       <div class="scene" data-scene="{escape(use.id)}"></div>
       <ul class="legend" aria-label="legend"></ul>

@@ -178,6 +178,8 @@
     const inst = el.dataset.instance;
     const params = JSON.parse(el.dataset.params || "{}");
     const form = el.querySelector(".widget-controls");
+    // (no inline onsubmit: the Content-Security-Policy allows no inline script)
+    form.addEventListener("submit", (ev) => ev.preventDefault());
     const sceneEl = el.querySelector(".scene");
     const status = el.querySelector(".widget-status");
     const pageId = uid().slice(0, 24) + "-" + inst;
