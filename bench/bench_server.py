@@ -74,8 +74,11 @@ def _tree_rss_cpu(pid: int) -> tuple[float, float]:
     return rss / 2**20, cpu
 
 
-async def _http(port, method, path, body=b"", headers=None, timeout=120.0, read=True):
-    """One request on a fresh connection: (status, seconds, response headers, body)."""
+async def _http(port, method, path, body=b"", headers=None, timeout=120.0, read=True, send_limit=None):
+    """One request on a fresh connection: (status, seconds, response headers, body). A server
+    that refuses a body may close the connection while it is sent: what it answered before
+    counts (status 0 if nothing). ``send_limit``: send at most that many body bytes (a huge
+    body announced by Content-Length), then read the answer."""
     t0 = time.monotonic()
     reader, writer = await asyncio.open_connection("127.0.0.1", port)
     try:
@@ -86,14 +89,23 @@ async def _http(port, method, path, body=b"", headers=None, timeout=120.0, read=
             if "Content-Length" not in (headers or {}):
                 head += f"Content-Length: {len(body)}\r\n"
         writer.write(head.encode() + b"\r\n")
+        raw = b""
         if body:
             try:
-                for i in range(0, len(body), 1 << 20):
+                for i in range(0, len(body) if send_limit is None else min(len(body), send_limit), 1 << 20):
                     writer.write(body[i:i + (1 << 20)])
                     await asyncio.wait_for(writer.drain(), timeout)
             except (ConnectionError, asyncio.TimeoutError):
                 pass
-        raw = await asyncio.wait_for(reader.read(), timeout) if read else b""
+        if read:
+            try:
+                while True:
+                    chunk = await asyncio.wait_for(reader.read(1 << 16), timeout)
+                    if not chunk:
+                        break
+                    raw += chunk
+            except (ConnectionError, asyncio.TimeoutError):
+                pass
     finally:
         writer.close()
     status = int(raw[9:12]) if raw[:5] == b"HTTP/" else 0
@@ -177,14 +189,15 @@ async def phase_hostile(port) -> list[dict]:
          f'{{"forces": {rows}, "moments": {rows}}}'.encode(), J),
         ("500k unknown keys to /api/zmp", "POST", "/api/zmp",
          ("{" + ",".join(f'"k{i}":1' for i in range(500_000)) + "}").encode(), J),
-        ("50 MB JSON array to /api/zmp", "POST", "/api/zmp", b"[" + b"1," * (25 * 2**20) + b"1]", J),
+        ("50 MB JSON array to /api/zmp", "POST", "/api/zmp", b"[" + b"1," * (25 * 2**20) + b"1]",
+         {**J, "Content-Length": str(50 * 2**20 + 1)}),
         ("140 MB CSV upload (Content-Length) to /api/recordings/cop", "POST", "/api/recordings/cop",
          b"x" * (4 * 2**20), {"Content-Type": "multipart/form-data; boundary=zz",
                               "Content-Length": str(140 * 2**20)}),
     ]
     for name, method, path, body, headers in hostile:
         load = _load()
-        st, dt, h, b = await _http(port, method, path, body, headers, timeout=30)
+        st, dt, h, b = await _http(port, method, path, body, headers, timeout=30, send_limit=8 * 2**20)
         results.append({"name": f"hostile: {name}", "value": round(dt, 3), "target": "answered < 2 s",
                         "ok": dt < 2.0 and 0 < st < 500, "note": f"HTTP {st}, {len(b)} bytes; load {load}"})
     # 5000 lookups of ids nobody started: 404s, nothing kept
@@ -379,8 +392,14 @@ def main() -> list[dict]:
     learners = int(os.environ.get("SCREWZMP_BENCH_LEARNERS", "200"))
     class_s = float(os.environ.get("SCREWZMP_BENCH_CLASS_SECONDS", "60"))
     results = []
+
+    def show(rs):  # as they come (the whole run takes minutes)
+        for r in rs:
+            print("   ... " + json.dumps(r), file=sys.stderr, flush=True)
+        return rs
+
     if "scale" in phases:
-        results += phase_scale()
+        results += show(phase_scale())
     if not {"light", "hostile", "class"} & set(phases):
         return results
     port = _free_port()
@@ -404,11 +423,11 @@ def main() -> list[dict]:
             out = []
             await _paced(port, "POST", "/api/zmp", ZMP_BODY, 10, 2.0, 5.0)  # warm-up
             if "light" in phases:
-                out += await phase_light(port)
+                out += show(await phase_light(port))
             if "hostile" in phases:
-                out += await phase_hostile(port)
+                out += show(await phase_hostile(port))
             if "class" in phases:
-                out += await phase_class(port, server.pid, learners, class_s)
+                out += show(await phase_class(port, server.pid, learners, class_s))
             return out
 
         results += asyncio.run(run_all())
