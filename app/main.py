@@ -134,6 +134,8 @@ def create_app() -> FastAPI:
         ),
         default_response_class=NumpyJSONResponse,
         lifespan=_lifespan,
+        docs_url=None,  # /docs and /redoc are served offline by app.routes.pages
+        redoc_url=None,
     )
 
     @application.exception_handler(ScrewZmpError)

@@ -63,7 +63,9 @@ def serve_worker(index: int, ctl_fd: int) -> None:  # pragma: no cover - a child
     """Run the app in this process, serving the connections the front hands over on ``ctl_fd``."""
     import uvicorn
 
-    from app.__main__ import uvicorn_options
+    import importlib
+
+    uvicorn_options = importlib.import_module(f"{__package__}.__main__").uvicorn_options
 
     os.environ["SCREWZMP_WORKER_INDEX"] = str(index)
     ctl = socket.socket(fileno=ctl_fd)
@@ -105,7 +107,7 @@ def serve_worker(index: int, ctl_fd: int) -> None:  # pragma: no cover - a child
 
             loop.add_reader(ctl.fileno(), readable)
 
-    config = uvicorn.Config("app.main:app", **uvicorn_options())
+    config = uvicorn.Config(f"{__package__}.main:app", **uvicorn_options())
     HandedServer(config).run()
 
 
@@ -121,7 +123,8 @@ class Front:
     def spawn(self, k: int) -> None:
         mine, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         env = dict(os.environ, SCREWZMP_WORKER_INDEX=str(k))
-        proc = subprocess.Popen([sys.executable, "-m", "app.multiworker", "serve", str(k), str(theirs.fileno())],
+        proc = subprocess.Popen([sys.executable, "-m", f"{__package__}.multiworker", "serve", str(k),
+                                 str(theirs.fileno())],
                                 pass_fds=[theirs.fileno()], env=env)
         theirs.close()
         mine.setblocking(True)

@@ -117,7 +117,7 @@ class BipedSceneIn(Strict):
     trajectory: TrajectoryIn | None = None
 
 
-@router.post("/api/scene/{page_id}/biped")
+@router.post("/api/scene/{page_id}/biped", max_body_size=4 * 1024 * 1024)  # trajectories: 2000 x n
 def draw_biped(page_id: str, body: BipedSceneIn) -> dict:
     """Replace a page's scene by a biped of seed 000 from its URDF, in posture ``q``, optionally
     animated along ``trajectory``, with the ground, support polygon and centre of mass."""
