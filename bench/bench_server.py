@@ -40,6 +40,8 @@ sys.path.insert(0, ROOT)
 
 from bench.bench_app import ZMP_BODY, _client, _free_port, _request  # noqa: E402
 
+#: requests per second per paced client (SCREWZMP_BENCH_RATE; 5 is a learner dragging a slider)
+RATE = float(os.environ.get("SCREWZMP_BENCH_RATE", "5"))
 SYNTH = json.dumps({"model": "vukobratovic14", "zmp_law": "II"}).encode()
 TANH = ("m_x/f_z + tanh(f_x)**12 - ((exp(f_x)-exp(-f_x))/(exp(f_x)+exp(-f_x)))**12 + tanh(f_y)**12"
         " - ((exp(f_y)-exp(-f_y))/(exp(f_y)+exp(-f_y)))**12")
@@ -140,20 +142,20 @@ async def _heavy_driver(port, n, stop: asyncio.Event, done: list):
 async def phase_light(port) -> list[dict]:
     out = []
     base_z, base_h = await asyncio.gather(
-        _paced(port, "POST", "/api/zmp", ZMP_BODY, 20, 10.0, 5.0),
-        _paced(port, "GET", "/api/health", None, 20, 10.0, 5.0))
+        _paced(port, "POST", "/api/zmp", ZMP_BODY, 20, 10.0, RATE),
+        _paced(port, "GET", "/api/health", None, 20, 10.0, RATE))
     load_base = _load()
     stop, done = asyncio.Event(), []
     driver = asyncio.ensure_future(_heavy_driver(port, 4, stop, done))
     await asyncio.sleep(3.0)  # the four are running
     (z, ez), (h, eh) = await asyncio.gather(
-        _paced(port, "POST", "/api/zmp", ZMP_BODY, 20, 20.0, 5.0),
-        _paced(port, "GET", "/api/health", None, 20, 20.0, 5.0))
+        _paced(port, "POST", "/api/zmp", ZMP_BODY, 20, 20.0, RATE),
+        _paced(port, "GET", "/api/health", None, 20, 20.0, RATE))
     load_heavy = _load()
     stop.set()
     await driver
     ok_synth = sum(1 for s, _ in done if s == 200)
-    note = (f"20+20 paced clients x 5 req/s; {len(done)} syntheses ended meanwhile ({ok_synth} x 200, "
+    note = (f"20+20 paced clients x {RATE:g} req/s; {len(done)} syntheses ended meanwhile ({ok_synth} x 200, "
             f"mean {sum(d for _, d in done) / max(1, len(done)):.1f} s each); alone: zmp p95 "
             f"{_q(base_z[0], .95):.1f} ms, health p99 {_q(base_h[0], .99):.1f} ms (load {load_base}); "
             f"under heavy: load {load_heavy}")
