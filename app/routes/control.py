@@ -17,10 +17,10 @@ from __future__ import annotations
 from typing import Literal, Optional
 
 import numpy as np
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Request
 from pydantic import Field
 
-from ..jobs import run_with_job
+from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
 from ..schemas import Finite, Strict
 from screwzmp.control.nominal import synthesised_half_step
@@ -99,13 +99,19 @@ class SimulateIn(Strict):
 
 
 @router.post("/api/control/simulate")
-def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
-    """Simulate the disturbed half-step of seed example 27.3.3 (see the module text)."""
+async def simulate(body: SimulateIn, request: Request, job: Optional[str] = Query(default=None)):
+    """Simulate the disturbed half-step of seed example 27.3.3 (see the module text); runs in
+    a worker process."""
     if body.nominal == "synthesised" and abs(body.T - 0.75) > 1e-12:
         raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave T at 0.75",
                                 T=body.T)
-    res = run_with_job(
-        job, simulate_half_step, model=body.model, disturbance=body.disturbance,
+    return await run_heavy(request, "app.routes.control:simulate_task", body, job=job)
+
+
+def simulate_task(body: SimulateIn, progress=None) -> bytes:
+    """The worker's part of POST /api/control/simulate: the answer as JSON bytes."""
+    res = simulate_half_step(
+        progress=progress, model=body.model, disturbance=body.disturbance,
         omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
         compensating_joint=body.compensating_joint, T=body.T, law=body.law,
         force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
@@ -124,4 +130,4 @@ def simulate(body: SimulateIn, job: Optional[str] = Query(default=None)):
     d["margin"] = np.where(np.isfinite(d["margin"]), d["margin"], -1.0)
     d["friction_ratio"] = np.where(np.isfinite(d["friction_ratio"]), d["friction_ratio"], -1.0)
     d["sole"] = d["parameters"]["sole"]
-    return NumpyJSONResponse(d)
+    return NumpyJSONResponse(d).body

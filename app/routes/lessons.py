@@ -16,13 +16,16 @@ from __future__ import annotations
 import time
 from typing import Any, Optional, Union
 
-from fastapi import APIRouter, Query
-from fastapi.responses import HTMLResponse
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import HTMLResponse, Response
 from pydantic import Field
+from starlette.concurrency import run_in_threadpool
 
 from ..exercises import CheckResult
-from ..jobs import run_with_job
+from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
+from ..settings import settings
+from ..workers import TaskTimeLimit, render_json
 from ..lessons import all_lessons, get_lesson, goals_html, render_body
 from ..mathtext import escape, render_inline
 from ..pagekit import page
@@ -99,19 +102,49 @@ class CheckOut(Strict):
     echo: Optional[str] = None
 
 
-@router.post("/api/lessons/{slug}/exercises/{exercise}/check", response_model=CheckOut)
-def check_exercise(slug: str, exercise: str, body: AnswerIn) -> dict:
-    """Check an answer on the server. Wrong answers are answered 200 with a hint."""
+def _exercise(slug: str, exercise: str):
     lesson = get_lesson(slug)
     ex = lesson.exercises.get(exercise)
     if ex is None:
         raise InvalidInputError(
             f"lesson {slug!r} has no exercise {exercise!r}", known=sorted(lesson.exercises)
         )
+    return ex
+
+
+def check_task(args, progress=None) -> bytes:
+    """The worker's part of a formula check (sympy): the CheckOut answer as JSON bytes."""
+    slug, exercise, answer = args
+    result: CheckResult = _exercise(slug, exercise).check(answer)
+    return render_json(result.as_dict())
+
+
+#: the answer when a formula check runs out of its CPU time (settings.formula_limit)
+UNDECIDED = {
+    "correct": False,
+    "message": "I could not decide whether this formula is right in the time a check may take.",
+    "hint": "Try a simpler form of it: expand fewer powers, or cancel what cancels.",
+    "distance": None,
+    "echo": None,
+}
+
+
+@router.post("/api/lessons/{slug}/exercises/{exercise}/check", response_model=CheckOut)
+async def check_exercise(slug: str, exercise: str, body: AnswerIn, request: Request):
+    """Check an answer on the server. Wrong answers are answered 200 with a hint. A formula is
+    checked in a worker process within ~1 s of CPU time; beyond it the answer says the check
+    could not decide (``correct: false``) and asks for a simpler form."""
+    ex = _exercise(slug, exercise)
     if isinstance(body.answer, str) and len(body.answer) > 2000:
         raise InvalidInputError("the answer is too long")
-    result: CheckResult = ex.check(body.answer)
-    return result.as_dict()
+    if ex.kind != "formula" or not isinstance(body.answer, str):
+        return ex.check(body.answer).as_dict()  # numbers and choices: microseconds
+    try:
+        raw = await run_heavy(request, "app.routes.lessons:check_task", (slug, exercise, body.answer),
+                              cpu_limit=settings.formula_limit, raw=True)
+    except TaskTimeLimit:
+        return UNDECIDED
+    return Response(raw, media_type="application/json")
 
 
 @router.get("/api/widgets")
@@ -161,16 +194,61 @@ def _number_json(n) -> dict:
             "digits": n.digits}
 
 
+def widget_task(args, progress=None):
+    """The worker's part of a long widget's update: ``("ok", Output)`` or ``("refusal",
+    Output, message, kind)`` when the library says this state has no answer."""
+    name, module, values, params = args
+    widget = _widget_by_module(name, module)
+    try:
+        return ("ok", widget.update(values, params, progress=progress))
+    except Cancelled:
+        raise
+    except ScrewZmpError as exc:
+        out, error, kind = _refusal(exc)
+        return ("refusal", out, error, kind)
+
+
+def _widget_by_module(name: str, module: str):
+    """The widget ``name`` (a widget whose module is not in the registry, e.g. a test's, is
+    loaded from its module)."""
+    w = registry().get(name)
+    if w is not None and w.module.__name__ == module:
+        return w
+    import importlib
+    import inspect
+
+    from ..widgets import Widget
+
+    mod = importlib.import_module(module)
+    return Widget(name, getattr(mod, "TITLE", name), mod, mod.controls, mod.update,
+                  long="progress" in inspect.signature(mod.update).parameters, has_client=False)
+
+
 @router.post("/api/widgets/{name}", response_model=None)
-def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=None)) -> dict:
+async def widget_update(name: str, body: WidgetIn, request: Request, job: Optional[str] = Query(default=None)):
     """Recompute a widget for the given control values.
 
     Returns ``numbers``, ``plots`` (plotly figures), ``legend``, ``message`` and ``error`` (a
     sentence when the library says the situation has no answer, e.g. the ZMP does not exist);
-    the scene commands are pushed to ``page``'s scene.
+    the scene commands are pushed to ``page``'s scene. A long widget (gait synthesis, ...)
+    computes in a worker process; a quick one in a thread of the server.
     """
-    t0 = time.perf_counter()
     widget = get_widget(name)
+    if not widget.long:
+        return await run_in_threadpool(_widget_update, name, body, job)
+    t0 = time.perf_counter()
+    values, params = await run_in_threadpool(_widget_values, widget, name, body)
+    res = await run_heavy(request, "app.routes.lessons:widget_task",
+                          (name, widget.module.__name__, values, params), job=job, raw=True)
+    if res[0] == "ok":
+        out, error, kind = res[1], None, None
+    else:
+        _, out, error, kind = res
+    return await run_in_threadpool(_widget_answer, name, body, values, out, error, kind, t0)
+
+
+def _widget_values(widget, name: str, body: WidgetIn):
+    """The validated control values and the params (the lesson's, or the body's)."""
     params, trusted = body.params, not body.params
     if body.lesson is not None or body.instance is not None:
         lesson = get_lesson(body.lesson or "")
@@ -181,40 +259,21 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
                 known=sorted(lesson.widgets),
             )
         params, trusted = use.params, True
-    bad_params = (TypeError, ValueError, KeyError, AttributeError, IndexError)
-
-    def unsuitable(exc: Exception) -> InvalidInputError:
-        return InvalidInputError(
-            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
-            params=sorted(params),
-        )
-
     try:
-        values = widget.validate(body.values, params)  # a bad value: 422 with the control's name
+        return widget.validate(body.values, params), params
     except ScrewZmpError:
         raise
-    except bad_params as exc:
-        if trusted:
-            raise  # the lesson's own settings fail: a bug (500, logged)
-        raise unsuitable(exc) from None
-    error = kind = None
-    try:
-        if widget.long:
-            out: Output = run_with_job(job, widget.update, values, params)
-        else:
-            out = widget.update(values, params)
-    except Cancelled:
-        raise
-    except ScrewZmpError as exc:  # "no answer here" (the ZMP does not exist, ...): not a failure
-        out, error, kind = _refusal(exc)
-    except bad_params as exc:
+    except (TypeError, ValueError, KeyError, AttributeError, IndexError) as exc:
         if trusted:
             raise
-        raise unsuitable(exc) from None
-        out, error, kind = Output(), exc.message, exc.kind
-        partial = getattr(exc, "scene", None)
-        if partial:
-            out.scene = partial
+        raise InvalidInputError(
+            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
+            params=sorted(params),
+        ) from None
+
+
+def _widget_answer(name, body, values, out, error, kind, t0):
+    """The JSON answer of a widget update, after pushing its scene to the page."""
     if out.error and error is None:
         error, kind = out.error, "no_answer"
     first = body.seq is None or body.seq <= 1
@@ -245,3 +304,26 @@ def widget_update(name: str, body: WidgetIn, job: Optional[str] = Query(default=
         "scene_forwarded": pushed,
         "server_ms": (time.perf_counter() - t0) * 1e3,
     })
+
+
+def _widget_update(name: str, body: WidgetIn, job: Optional[str] = None) -> dict:
+    """A quick widget's update, in a thread of the server (see :func:`widget_update`)."""
+    t0 = time.perf_counter()
+    widget = get_widget(name)
+    values, params = _widget_values(widget, name, body)
+    trusted = not body.params or body.lesson is not None or body.instance is not None
+    error = kind = None
+    try:
+        out = widget.update(values, params)
+    except Cancelled:
+        raise
+    except ScrewZmpError as exc:  # "no answer here" (the ZMP does not exist, ...): not a failure
+        out, error, kind = _refusal(exc)
+    except (TypeError, ValueError, KeyError, AttributeError, IndexError) as exc:
+        if trusted:
+            raise  # the lesson's own settings fail: a bug (500, logged)
+        raise InvalidInputError(
+            f"the params given do not suit widget {name!r} ({type(exc).__name__}: {exc})",
+            params=sorted(params),
+        ) from None
+    return _widget_answer(name, body, values, out, error, kind, t0)
