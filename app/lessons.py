@@ -83,6 +83,12 @@ class Lesson:
     python: str
     rest: list[RestSnippet]
     seed: str = ""
+    minutes: int = 0  # the time a learner needs, about (front matter ``minutes``)
+    prerequisites: list[str] = field(default_factory=list)  # lesson slugs or plain Markdown
+
+    def prerequisite_lessons(self) -> list[str]:
+        """The prerequisites that name a lesson (by slug)."""
+        return [p for p in self.prerequisites if _SLUG.match(p)]
 
     def index_entry(self) -> dict:
         return {
@@ -94,6 +100,8 @@ class Lesson:
             "exercises": list(self.exercises),
             "widgets": [w.type for w in self.widgets.values()],
             "url": f"/lessons/{self.slug}",
+            "minutes": self.minutes,
+            "prerequisites": self.prerequisites,
         }
 
     def public(self) -> dict:
@@ -119,7 +127,8 @@ def _split_front_matter(text: str, where: str) -> tuple[dict, str]:
     raise LessonError(f"{where}: the front matter has no closing '+++' line")
 
 
-_TOP_KEYS = {"title", "summary", "goals", "widgets", "exercises", "python", "rest", "seed"}
+_TOP_KEYS = {"title", "summary", "goals", "widgets", "exercises", "python", "rest", "seed",
+             "minutes", "prerequisites"}
 
 
 def parse_lesson(path: pathlib.Path) -> Lesson:
@@ -153,11 +162,18 @@ def parse_lesson(path: pathlib.Path) -> Lesson:
             params["values"] = initial
         widgets[wid] = WidgetUse(wid, spec["type"], params, spec.get("caption", ""))
     exercises = {}
+    types = {wid: w.type for wid, w in widgets.items()}
     for eid, spec in meta.get("exercises", {}).items():
         try:
-            exercises[eid] = exercise_from_spec(eid, spec, where)
+            exercises[eid] = exercise_from_spec(eid, spec, where, types)
         except ExerciseSpecError as exc:
             raise LessonError(str(exc)) from None
+    minutes = meta.get("minutes", 0)
+    if isinstance(minutes, bool) or not isinstance(minutes, int) or not 0 <= minutes <= 600:
+        raise LessonError(f"{where}: minutes is a whole number of minutes (about how long the lesson takes)")
+    prereq = meta.get("prerequisites", [])
+    if not isinstance(prereq, list) or not all(isinstance(p, str) and p for p in prereq):
+        raise LessonError(f"{where}: prerequisites is a list of lesson slugs or short texts")
     rest = []
     for r in meta.get("rest", []):
         body_json = r.get("json")
@@ -178,6 +194,10 @@ def parse_lesson(path: pathlib.Path) -> Lesson:
         table = {"widget": widgets, "exercise": exercises}.get(kind)
         if table is not None and name not in table:
             raise LessonError(f"{where}: '::: {kind} {name}' refers to nothing declared")
+    # exercises are numbered in the order the body places them: "3.2" = lesson 3, the second
+    order = [n for k, n in _DIRECTIVE.findall(body) if k == "exercise"]
+    for k, eid in enumerate(dict.fromkeys(order), start=1):
+        exercises[eid].number = f"{int(m.group(1))}.{k}"
     lesson = Lesson(
         slug=path.stem,
         number=int(m.group(1)),
@@ -191,6 +211,8 @@ def parse_lesson(path: pathlib.Path) -> Lesson:
         python=meta.get("python", {}).get("code", "").strip("\n"),
         rest=rest,
         seed=meta.get("seed", ""),
+        minutes=minutes,
+        prerequisites=list(prereq),
     )
     try:
         render_body(lesson)  # math errors surface at load time
@@ -355,6 +377,51 @@ def render_widget(lesson: Lesson, use: WidgetUse) -> str:
 </section>"""
 
 
+_KIND_BADGE = {"design": "design task", "formula": "derivation"}
+
+
+def _design_inputs(lesson: Lesson, ex: Exercise) -> str:
+    widget = get_widget(ex.widget_type)
+    use = lesson.widgets[ex.widget]
+    ctrls = widget.control_map(use.params)
+    initial = use.params.get("values", {})
+    out = []
+    for fid in ex.fields:
+        c = ctrls[fid]
+        label = render_inline(c.label)
+        value = initial.get(fid, c.value)
+        if c.kind == "slider":
+            unit = f'<span class="unit">{escape(c.unit)}</span>' if c.unit else ""
+            out.append(
+                f'<label class="design-field" data-field="{escape(fid)}"><span>{label}</span>'
+                f'<input type="number" name="{escape(fid)}" min="{c.min}" max="{c.max}" step="{c.step}" '
+                f'value="{_slider_text(value, c.step)}">{unit}</label>')
+        elif c.kind in ("select", "steps"):
+            opts = "".join(
+                f'<option value="{escape(v)}"{" selected" if v == value else ""}>{escape(lab)}</option>'
+                for v, lab in c.options)
+            out.append(f'<label class="design-field" data-field="{escape(fid)}"><span>{label}</span>'
+                       f'<select name="{escape(fid)}">{opts}</select></label>')
+        else:  # checkbox
+            out.append(f'<label class="design-field" data-field="{escape(fid)}"><input type="checkbox" '
+                       f'name="{escape(fid)}"{" checked" if value else ""}><span>{label}</span></label>')
+    fixed = ""
+    if ex.fixed:
+        items = []
+        for k, v in ex.fixed.items():
+            c = ctrls[k]
+            shown = dict(c.options).get(v, v) if c.options else v
+            if isinstance(shown, bool):
+                shown = "on" if shown else "off"
+            unit = f" {c.unit}" if getattr(c, "unit", "") and not c.options else ""
+            items.append(f"{render_inline(c.label)} = {escape(str(shown))}{escape(unit)}")
+        fixed = (f'<p class="design-fixed">The lab\'s other settings for this task: {"; ".join(items)}.'
+                 f' <button type="button" class="design-setup">Set the lab up for this task</button></p>')
+    return (f'<div class="design-fields" data-widget="{escape(ex.widget)}" '
+            f'data-fixed="{escape(json.dumps(ex.fixed))}">' + "".join(out) +
+            f'<button type="button" class="design-take">Take the values from the lab</button></div>' + fixed)
+
+
 def render_exercise(lesson: Lesson, ex: Exercise) -> str:
     eid = escape(ex.id)
     unit = f'<span class="unit">{render_inline(ex.unit)}</span>' if ex.unit else ""
@@ -383,18 +450,48 @@ def render_exercise(lesson: Lesson, ex: Exercise) -> str:
             f'<label class="choice"><input type="radio" name="answer" value="{i}"><span>{render_inline(c)}</span></label>'
             for i, c in enumerate(ex.choices)
         )
+    elif ex.kind == "design":
+        inputs = _design_inputs(lesson, ex)
     else:  # pragma: no cover - validated at load
         raise LessonError(f"unknown exercise kind {ex.kind}")
+    badge = _KIND_BADGE.get(ex.kind)
+    badge_html = f' <span class="exercise-kind">{badge}</span>' if badge else ""
+    title = f" — {render_inline(ex.title)}" if ex.title else ""
+    number = f"Exercise {escape(ex.number)}" if ex.number else "Exercise"
     return f"""
-<section class="exercise" id="exercise-{eid}" data-lesson="{escape(lesson.slug)}" data-exercise="{eid}" data-kind="{ex.kind}">
-  <h3 class="exercise-title">Exercise <span class="done-mark" aria-label="done">✓</span></h3>
+<section class="exercise" id="exercise-{eid}" data-lesson="{escape(lesson.slug)}" data-exercise="{eid}" data-kind="{ex.kind}"
+  data-solution-after="{ex.solution_after}">
+  <h3 class="exercise-title"><span class="exercise-number">{number}</span>{title}{badge_html} <span class="done-mark" aria-label="done">✓</span></h3>
   <div class="prompt">{render_markdown(ex.prompt)}</div>
   <form class="answer" autocomplete="off">
     <div class="inputs">{inputs}</div>
     <button type="submit">Check</button>
   </form>
   <div class="feedback" role="status" aria-live="polite"></div>
+  <div class="solution-box"><button type="button" class="show-solution" hidden>Show the solution</button>
+  <div class="solution" hidden></div></div>
 </section>"""
+
+
+def meta_html(lesson: Lesson, link: bool = True) -> str:
+    """"About 40 min · Before this: lesson 1 (…)": the time estimate and the prerequisites."""
+    parts = []
+    if lesson.minutes:
+        parts.append(f'<span class="minutes">about {lesson.minutes} min</span>')
+    if lesson.prerequisites:
+        titles = {l.slug: l for l in all_lessons()} if lesson.prerequisite_lessons() else {}
+        items = []
+        for p in lesson.prerequisites:
+            other = titles.get(p)
+            if other is not None:
+                text = f"lesson {other.number} ({escape(other.title)})"
+                items.append(f'<a href="/lessons/{escape(p)}">{text}</a>' if link else text)
+            else:
+                items.append(render_inline(p))
+        parts.append('<span class="prerequisites">before this: ' + ", ".join(items) + "</span>")
+    if not parts:
+        return ""
+    return '<p class="lesson-meta">' + " · ".join(parts) + "</p>"
 
 
 def render_snippets(lesson: Lesson) -> str:

@@ -33,7 +33,7 @@ def test_vector_names_the_wrong_components():
     e = ex("vector", answer=[0.0, 7.5, 0.0], tolerance=0.01, labels=["x", "y", "z"])
     assert e.check([0, 7.5, 0]).correct
     assert "wrong sign" in e.check([0, -7.5, 0]).hint
-    assert "y" in e.check([0, 7.0, 0]).hint
+    assert "Still wrong: y." in e.check([0, 7.0, 0]).message
     assert not e.check([0, 7.5]).correct  # wrong length: a hint, not an error
 
 
@@ -46,7 +46,12 @@ def test_point_by_distance_with_geometric_hints():
     assert "swapped" in e.check([0.02, 0.15, 0.0]).hint
     assert "x has the wrong sign" in e.check([-0.15, 0.02, 0.0]).hint
     far = e.check([0.3, 0.3, 0.0])
-    assert not far.correct and "away" in far.hint and far.distance > 0.3
+    assert not far.correct and far.distance is None          # a wrong answer never says how far
+    assert "x and y" in far.message and "other coordinate is right" in far.message
+    assert "0.2" not in far.message and "away" not in far.message
+    near = e.check([0.153, 0.023, 0.0])                        # 4.2 mm: within 5 tolerances
+    assert not near.correct and "Close" in near.message
+    assert "every coordinate" in e.check([0.3, 0.3, 0.3]).message
 
 
 def test_formula_equivalence_and_hints():
@@ -57,7 +62,7 @@ def test_formula_equivalence_and_hints():
     assert "z_y" in e.check("m_x/f_z").hint
     assert "sign" in e.check("m_y/f_z").hint
     r = e.check("import os")
-    assert not r.correct and r.hint
+    assert not r.correct and not r.counts and "could not read" in r.message
     assert e.check("-m_y/f_z").echo.startswith("<math")
 
 
@@ -76,7 +81,7 @@ def test_compute_blocks_take_answers_from_the_library():
         "wrong = [-0.05, 0.02, 0.0]\n"),
         mistakes=[{"answer_var": "wrong", "hint": "sign"}])
     assert e.check([0.05, 0.02, 0.0]).correct
-    assert e.check([-0.05, 0.02, 0.0]).hint.startswith("sign (You are 0.1 m away")
+    assert e.check([-0.05, 0.02, 0.0]).hint == "sign"
 
 
 def test_public_description_never_holds_the_answer():
@@ -98,3 +103,78 @@ def test_public_description_never_holds_the_answer():
 def test_bad_specs_are_refused(spec, msg):
     with pytest.raises(ExerciseSpecError, match=msg):
         exercise_from_spec("e", spec, "t.md")
+
+
+def test_hints_escalate_and_the_mistake_specific_hint_stays():
+    e = ex("numeric", answer=0.15, tolerance=0.001, explanation="because",
+           hints=["nudge", "more", "nearly the answer"],
+           mistakes=[{"answer": 6.6667, "hint": "that is |f|/|m|"}])
+    r1, r2, r3, r4 = (e.check(0.3, n) for n in (1, 2, 3, 4))
+    assert (r1.hint, r1.level) == ("nudge", 1) and not r1.solution_available
+    assert (r2.hint, r2.level) == ("more", 2) and not r2.solution_available
+    assert (r3.hint, r3.level) == ("nearly the answer", 3) and not r3.solution_available
+    assert r4.level == 3 and r4.solution_available and e.solution_after == 4
+    # a recognised mistake: its own hint alone first, then with the ladder's rung
+    m1, m2 = e.check(6.667, 1), e.check(6.667, 2)
+    assert m1.hint == "that is |f|/|m|" and m1.level == 0
+    assert "|f|/|m|" in m2.hint and "more" in m2.hint and m2.level == 2
+    # unreadable input is not an attempt
+    bad = e.check("abc", 3)
+    assert not bad.counts and bad.hint is None and not bad.solution_available
+    # the right answer: the explanation, never a ladder
+    ok = e.check(0.15, 7)
+    assert ok.correct and "because" in ok.message and ok.level == 0
+
+
+def test_a_single_hint_is_a_ladder_of_one_and_the_solution_follows():
+    e = ex("numeric", answer=0.15, hint="only", unit="m")
+    assert e.check(0.3, 1).hint == "only" and e.check(0.3, 5).hint == "only"
+    assert e.solution_after == 2 and not e.check(0.3, 1).solution_available
+    assert e.check(0.3, 2).solution_available
+    assert "0.15" in e.solution_html()
+
+
+def test_solutions_show_the_answer_of_every_kind():
+    assert "0.2" in ex("vector", answer=[0.0, 0.2], labels=["a", "b"]).solution_html()
+    assert "<math" in ex("formula", answer="m_x/f_z", variables=["m_x", "f_z"]).solution_html()
+    assert "second" in ex("choice", answer=1, choices=["first", "second"]).solution_html()
+    assert ex("numeric", answer=1, solution="Do *this*.").solution_html().startswith("<p>Do <em>this</em>")
+
+
+def _design(**kw):
+    spec = dict(kind="design", prompt="p", widget="lab", fields=["push_x", "push_y"],
+                fixed={"support": "single", "lift": 0.05, "trunk_roll": 0.8},
+                check="app.design_checks:push_to_edge", goal={"tol": 0.005},
+                solution_values={"push_x": 80.0, "push_y": 0.0}, hints=["a", "b"])
+    spec.update(kw)
+    return exercise_from_spec("d", spec, "t.md", {"lab": "biped_zmp"})
+
+
+def test_design_tasks_compute_the_outcome_of_the_learners_design():
+    e = _design()
+    right = e.check({"push_x": 80.0, "push_y": 0.0}, 1)
+    assert right.correct and right.criteria and all(c["met"] for c in right.criteria)
+    wrong = e.check({"push_x": 0.0, "push_y": 0.0}, 1)
+    assert not wrong.correct and wrong.criteria[0]["met"] is False
+    assert "Nobody pushes" in wrong.hint                      # the check's own diagnosis
+    assert "a" in e.check({"push_x": 0.0, "push_y": 0.0}, 2).hint.split()  # and the ladder's rung
+    # out of the control's range, or not the task's fields: not an attempt, a reason
+    r = e.check({"push_x": 900.0, "push_y": 0.0}, 1)
+    assert not r.correct and not r.counts and "push_x" in r.message
+    assert not e.check({"push_x": 1.0}, 1).counts
+    assert not e.check({"push_x": 1.0, "push_y": 0, "lift": 0.0}, 1).counts
+    assert "One design" in e.solution_html() and "80" in e.solution_html()
+    assert "answer" not in e.public()
+
+
+@pytest.mark.parametrize("kw,msg", [
+    (dict(widget="nope"), "does not declare"),
+    (dict(fields=["nope"]), "no control"),
+    (dict(check="app.design_checks:nope"), "does not exist"),
+    (dict(solution_values={"push_x": 80.0}), "every field"),
+    (dict(solution_values={"push_x": 9000.0, "push_y": 0.0}), "solution_values"),
+    (dict(fixed={"push_x": 1.0}), "both a field and fixed"),
+])
+def test_bad_design_specs_are_refused(kw, msg):
+    with pytest.raises(ExerciseSpecError, match=msg):
+        _design(**kw)

@@ -3,9 +3,13 @@
 * ``GET /lessons/{slug}`` — a lesson page (HTML).
 * ``GET /api/lessons`` — the lessons with their goals; ``GET /api/lessons/{slug}`` — one
   lesson's public description (exercises without their answers, widgets, snippets).
-* ``POST /api/lessons/{slug}/exercises/{exercise}/check`` — ``{"answer": ...}`` →
-  ``{"correct", "message", "hint", "distance", "echo"}`` (HTML strings). A wrong answer is a
-  normal 200 answer with a hint; only a malformed request is 422.
+* ``POST /api/lessons/{slug}/exercises/{exercise}/check`` — ``{"answer": ..., "attempt": n}``
+  → ``{"correct", "message", "hint", "level", "solution_available", "counts", "criteria",
+  "distance", "echo"}`` (HTML strings). A wrong answer is a normal 200 answer with a hint
+  that escalates with ``attempt`` (the learner's n-th try, counted by the page); only a
+  malformed request is 422. A design task's answer is ``{control id: value}``.
+* ``POST /api/lessons/{slug}/exercises/{exercise}/solution`` — ``{"attempts": n}`` → the
+  worked solution (HTML), once ``n`` wrong attempts reach the exercise's ``solution_after``.
 * ``GET /api/widgets`` — the widgets and their controls; ``POST /api/widgets/{name}`` —
   ``{"values", "params", "page"}`` → numbers, plots, legend, message; the scene commands go
   to the page's scene over its websocket (``page`` is the scene id the page attached).
@@ -23,7 +27,7 @@ from pydantic import Field
 from app.exercises import CheckResult
 from app.jobs import run_with_job
 from app.jsonresp import NumpyJSONResponse
-from app.lessons import all_lessons, get_lesson, goals_html, render_body
+from app.lessons import all_lessons, get_lesson, goals_html, meta_html, render_body
 from app.mathtext import escape, render_inline
 from app.pagekit import page
 from app.schemas import Finite, Strict
@@ -63,6 +67,7 @@ def lesson_page(slug: str) -> HTMLResponse:
 {nav}
 <h1><span class="num">Lesson {lesson.number}</span> {escape(lesson.title)}</h1>
 {summary}
+{meta_html(lesson)}
 <div class="goals-box"><h2>Goals</h2>{goals_html(lesson)}
 <p class="lesson-progress" data-total="{len(lesson.exercises)}"></p></div>
 {render_body(lesson)}
@@ -86,17 +91,39 @@ def lesson_detail(slug: str) -> dict:
 
 
 class AnswerIn(Strict):
-    answer: Union[Finite, list[Finite], str] = Field(
-        description="a number (numeric, choice index), a list of numbers (vector, point) or a formula"
+    answer: Union[Finite, list[Finite], str, dict[str, Union[bool, Finite, str]]] = Field(
+        description="a number (numeric, choice index), a list of numbers (vector, point), a "
+        "formula, or for a design task the values of its fields {control id: value}"
     )
+    attempt: Optional[int] = Field(
+        default=None, ge=1, le=10000,
+        description="the learner's attempt at this exercise, 1 for the first (the hints escalate "
+        "with it; counted by the page); default 1")
+
+
+class Criterion(Strict):
+    text: str
+    met: bool
 
 
 class CheckOut(Strict):
     correct: bool
     message: str
     hint: Optional[str] = None
-    distance: Optional[float] = None
+    distance: Optional[float] = Field(default=None, description="a right point's distance to the answer")
     echo: Optional[str] = None
+    level: int = Field(default=0, description="the rung of the hint ladder shown (0: none)")
+    solution_available: bool = Field(default=False, description="the solution may be asked for")
+    counts: bool = Field(default=True, description="false when the input could not be read (no attempt)")
+    criteria: Optional[list[Criterion]] = Field(default=None, description="design task: the goal's parts")
+
+
+class SolutionIn(Strict):
+    attempts: int = Field(ge=0, le=10000, description="the learner's wrong attempts so far")
+
+
+class SolutionOut(Strict):
+    solution: str
 
 
 @router.post("/api/lessons/{slug}/exercises/{exercise}/check", response_model=CheckOut)
@@ -110,8 +137,32 @@ def check_exercise(slug: str, exercise: str, body: AnswerIn) -> dict:
         )
     if isinstance(body.answer, str) and len(body.answer) > 2000:
         raise InvalidInputError("the answer is too long")
-    result: CheckResult = ex.check(body.answer)
+    if isinstance(body.answer, dict) and (len(body.answer) > 50 or any(
+            isinstance(v, str) and len(v) > 200 for v in body.answer.values())):
+        raise InvalidInputError("the answer is too long")
+    result: CheckResult = ex.check(body.answer, body.attempt)
     return result.as_dict()
+
+
+@router.post("/api/lessons/{slug}/exercises/{exercise}/solution", response_model=SolutionOut)
+def exercise_solution(slug: str, exercise: str, body: SolutionIn) -> dict:
+    """The worked solution, once the learner has tried as often as the hint ladder is long.
+
+    The count comes from the page (the learner's browser keeps it): the rule is a teaching
+    rule, not a lock — a learner who wants the answer can have it after ``solution_after``
+    attempts, and not before by accident."""
+    lesson = get_lesson(slug)
+    ex = lesson.exercises.get(exercise)
+    if ex is None:
+        raise InvalidInputError(
+            f"lesson {slug!r} has no exercise {exercise!r}", known=sorted(lesson.exercises)
+        )
+    need = ex.solution_after
+    if body.attempts < need:
+        raise InvalidInputError(
+            f"try this exercise {need - body.attempts} more time(s) first: the hints get more "
+            "specific with every attempt", attempts=body.attempts, needed=need)
+    return {"solution": ex.solution_html()}
 
 
 @router.get("/api/widgets")

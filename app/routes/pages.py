@@ -16,7 +16,7 @@ from fastapi import APIRouter, FastAPI
 from fastapi.responses import FileResponse, HTMLResponse
 from fastapi.staticfiles import StaticFiles
 
-from app.lessons import all_lessons
+from app.lessons import all_lessons, meta_html
 from app.mathtext import escape, render_inline
 from app.pagekit import page
 
@@ -36,7 +36,7 @@ def index() -> str:
         items.append(
             f'<li class="lesson-card" data-lesson="{escape(lesson.slug)}" data-exercises="{n_ex}">'
             f'<a href="/lessons/{escape(lesson.slug)}"><span class="num">{lesson.number}</span>'
-            f'<span class="title">{escape(lesson.title)}</span></a>{summary}'
+            f'<span class="title">{escape(lesson.title)}</span></a>{summary}{meta_html(lesson, link=False)}'
             f'<p class="goals-head">You will:</p><ul class="goals">{goals}</ul>'
             f'<p class="progress" data-total="{n_ex}">{n_ex} exercise{"s" if n_ex != 1 else ""}</p></li>'
         )

@@ -356,15 +356,106 @@
     });
   }
 
+  /* Escalating hints: the page counts the learner's wrong attempts per exercise (in
+   * localStorage, beside the progress: per browser, surviving a reload) and sends the number
+   * of this attempt with every check; the server picks the hint's rung from it and says when
+   * the solution may be shown. Nothing about the answer is stored here. */
+  const ATTEMPTS = "screwzmp.attempts.v1";
+  function loadAttempts() {
+    try { return JSON.parse(localStorage.getItem(ATTEMPTS) || "{}") || {}; }
+    catch (e) { return {}; }
+  }
+  function attemptsOf(lesson, id) { return ((loadAttempts()[lesson] || {})[id]) || 0; }
+  function setAttempts(lesson, id, n) {
+    const a = loadAttempts();
+    a[lesson] = a[lesson] || {};
+    a[lesson][id] = n;
+    localStorage.setItem(ATTEMPTS, JSON.stringify(a));
+  }
+
+  function widgetValue(w, id) {
+    // the current value of a widget control (by the widget's form names)
+    const form = w && w.querySelector(".widget-controls");
+    if (!form) return undefined;
+    const vals = controlValues(form);
+    return vals[id];
+  }
+
+  function designAnswer(ex) {
+    const out = {};
+    let bad = null;
+    ex.querySelectorAll(".design-field").forEach((lab) => {
+      const id = lab.dataset.field;
+      const inp = lab.querySelector("input, select");
+      if (inp.type === "checkbox") out[id] = inp.checked;
+      else if (inp.tagName === "SELECT") out[id] = inp.value;
+      else {
+        const v = parseNumber(inp.value);
+        if (isNaN(v)) bad = id;
+        out[id] = v;
+      }
+    });
+    return bad ? null : out;
+  }
+
+  function initDesign(ex) {
+    const box = ex.querySelector(".design-fields");
+    if (!box) return;
+    const widget = document.getElementById("widget-" + box.dataset.widget);
+    const fixed = JSON.parse(box.dataset.fixed || "{}");
+    const take = ex.querySelector(".design-take");
+    if (take) take.addEventListener("click", () => {
+      box.querySelectorAll(".design-field").forEach((lab) => {
+        const v = widgetValue(widget, lab.dataset.field);
+        if (v === undefined) return;
+        const inp = lab.querySelector("input, select");
+        if (inp.type === "checkbox") inp.checked = !!v;
+        else inp.value = String(v);
+      });
+    });
+    const setup = ex.querySelector(".design-setup");
+    if (setup) setup.addEventListener("click", () => {
+      if (!widget || !widget._setControl) return;
+      Object.keys(fixed).forEach((k) => widget._setControl(k, fixed[k]));
+      box.querySelectorAll(".design-field").forEach((lab) => {
+        const inp = lab.querySelector("input, select");
+        widget._setControl(lab.dataset.field, inp.type === "checkbox" ? inp.checked : inp.value);
+      });
+      widget._send();
+      widget.scrollIntoView({ behavior: "smooth", block: "start" });
+    });
+  }
+
   function initExercise(ex) {
     const lesson = ex.dataset.lesson;
     const id = ex.dataset.exercise;
     const kind = ex.dataset.kind;
     const form = ex.querySelector("form.answer");
     const fb = ex.querySelector(".feedback");
+    const showBtn = ex.querySelector(".show-solution");
+    const solBox = ex.querySelector(".solution");
+    const after = Number(ex.dataset.solutionAfter || 3);
     markDone(ex, !!(loadProgress()[lesson] || {})[id]);
     const pad = ex.querySelector(".point-pick");
     if (pad) initPick(ex, pad);
+    initDesign(ex);
+    if (showBtn) {
+      showBtn.hidden = attemptsOf(lesson, id) < after;
+      showBtn.addEventListener("click", async () => {
+        showBtn.disabled = true;
+        const r = await postJSON(`/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(id)}/solution`,
+          { attempts: attemptsOf(lesson, id) });
+        showBtn.disabled = false;
+        if (r.ok && r.data) {
+          solBox.innerHTML = "<h4>Solution</h4>" + r.data.solution;
+          solBox.hidden = false;
+          showBtn.hidden = true;
+        } else {
+          solBox.hidden = false;
+          solBox.textContent = (r.data && r.data.detail) || `the server answered ${r.status}`;
+        }
+      });
+    }
 
     form.addEventListener("submit", async (ev) => {
       ev.preventDefault();
@@ -382,21 +473,33 @@
         const r = form.querySelector("input[name=answer]:checked");
         if (!r) { fb.className = "feedback wrong"; fb.textContent = "Please pick one of the choices."; return; }
         answer = Number(r.value);
+      } else if (kind === "design") {
+        answer = designAnswer(ex);
+        if (!answer) { fb.className = "feedback wrong"; fb.textContent = "Please give every value as a number."; return; }
       }
+      const attempt = attemptsOf(lesson, id) + 1;
       fb.className = "feedback checking";
-      fb.textContent = "checking…";
-      const r = await postJSON(`/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(id)}/check`, { answer });
+      fb.textContent = kind === "design" ? "computing your design…" : "checking…";
+      const r = await postJSON(`/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(id)}/check`,
+        { answer, attempt });
       if (!r.ok || !r.data) {
         fb.className = "feedback wrong";
         fb.textContent = (r.data && r.data.detail) || `the server answered ${r.status}`;
         return;
       }
       const d = r.data;
+      if (!d.correct && d.counts) setAttempts(lesson, id, attempt);
       fb.className = "feedback " + (d.correct ? "right" : "wrong");
+      fb.dataset.level = String(d.level || 0);
       let html = `<strong>${d.message}</strong>`;
       if (d.echo) html += ` <span class="echo">You wrote ${d.echo}.</span>`;
-      if (d.hint) html += `<p class="hint">${d.hint}</p>`;
+      if (d.criteria) {
+        html += "<ul class=\"criteria\">" + d.criteria.map((c) =>
+          `<li class="${c.met ? "met" : "unmet"}"><span class="mark">${c.met ? "✓" : "✗"}</span> ${c.text}</li>`).join("") + "</ul>";
+      }
+      if (d.hint) html += `<p class="hint" data-level="${d.level || 0}">${d.hint}</p>`;
       fb.innerHTML = html;
+      if (showBtn && solBox.hidden) showBtn.hidden = !d.solution_available;
       if (d.correct) {
         saveDone(lesson, id);
         markDone(ex, true);
@@ -415,6 +518,7 @@
       reset.addEventListener("click", () => {
         if (!confirm("Forget which exercises you have done?")) return;
         localStorage.removeItem(STORE);
+        localStorage.removeItem(ATTEMPTS);
         location.reload();
       });
     }
