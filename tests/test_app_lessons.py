@@ -69,7 +69,18 @@ def test_lesson_rest_snippets_run(path, client):
         assert "curl" in r.curl()
 
 
-def _wrong(ex):
+def _right(ex):
+    """A right answer: the answer, or for a design task its known solution."""
+    return ex.solution_values if ex.kind == "design" else ex.answer
+
+
+def _wrong(ex, lesson=None):
+    if ex.kind == "design":  # the lab's starting state (the linter checks it misses the goal)
+        from app.widgets import get_widget
+
+        ctrls = get_widget(ex.widget_type).control_map({})
+        start = lesson.widgets[ex.widget].params.get("values", {}) if lesson else {}
+        return {f: start.get(f, ctrls[f].value) for f in ex.fields}
     if ex.kind == "numeric":
         a = float(ex.answer)
         return a + 10 * max(ex.tolerance, abs(a) * ex.rel_tolerance, 1e-3) + 1.234
@@ -87,16 +98,35 @@ def test_lesson_exercises_accept_right_reject_wrong(path, client):
     lesson = _lesson(path)
     for eid, ex in lesson.exercises.items():
         url = f"/api/lessons/{lesson.slug}/exercises/{eid}/check"
-        right = client.post(url, json={"answer": ex.answer})
+        right = client.post(url, json={"answer": _right(ex)})
         assert right.status_code == 200 and right.json()["correct"] is True, (eid, right.text)
-        wrong = client.post(url, json={"answer": _wrong(ex)})
+        wrong = client.post(url, json={"answer": _wrong(ex, lesson), "attempt": 1})
         body = wrong.json()
         assert wrong.status_code == 200 and body["correct"] is False, (eid, wrong.text)
         assert body["hint"], f"exercise {eid}: a wrong answer must get a hint"
+        assert body["distance"] is None, f"{eid}: a wrong answer must not say how far it is"
         for m in ex.mistakes:
             if "answer" in m:
                 r = client.post(url, json={"answer": m["answer"]}).json()
                 assert r["correct"] is False, f"{eid}: a listed mistake is accepted as right"
+        # the solution: refused before the ladder is through, given after
+        sol = f"/api/lessons/{lesson.slug}/exercises/{eid}/solution"
+        early = client.post(sol, json={"attempts": ex.solution_after - 1})
+        assert early.status_code == 422 and "more time" in early.json()["detail"]
+        late = client.post(sol, json={"attempts": ex.solution_after})
+        assert late.status_code == 200 and late.json()["solution"], (eid, late.text)
+
+
+def test_hints_escalate_through_the_api(client):
+    """The rungs change with the attempt, and the answer says when the solution may be shown."""
+    lesson = next(l for l in all_lessons() if l.number == 1)
+    ex = lesson.exercises["pitch"]
+    url = f"/api/lessons/{lesson.slug}/exercises/pitch/check"
+    rs = [client.post(url, json={"answer": 1.234, "attempt": n}).json() for n in (1, 2, 3)]
+    assert [r["level"] for r in rs] == [1, 2, 2]
+    assert rs[0]["hint"] != rs[1]["hint"]
+    assert [r["solution_available"] for r in rs] == [False, False, True] and ex.solution_after == 3
+    assert client.post(url, json={"answer": 1.0, "attempt": 0}).status_code == 422
 
 
 def test_bad_lesson_files_are_refused(tmp_path):
