@@ -22,12 +22,12 @@ Hints escalate. ``hints`` is a ladder, from a nudge to nearly the answer (``hint
 ladder of one). A wrong answer on the learner's attempt ``n`` (1, 2, …; the page counts them,
 see ``course.js``) gets:
 
-1. the mistake-specific hint, when the answer matches one of the lesson's ``mistakes`` or an
-   automatic diagnosis (wrong sign, a factor of 10 from a unit, swapped coordinates, the
-   reciprocal, a missing variable; for a design, the check's own diagnosis) — these stay at
-   every attempt;
-2. the ladder: attempt 1 gets ``hints[0]`` (only when no specific hint applies), attempt
-   ``n >= 2`` gets ``hints[min(n, len) - 1]`` as well;
+1. first the mistake-specific hint, when the answer matches one of the lesson's ``mistakes``
+   or an automatic diagnosis (wrong sign, a factor of 10 from a unit, swapped coordinates, the
+   reciprocal, a missing variable; for a design, the check's own diagnosis of that design) —
+   these stay, at every attempt;
+2. then the ladder's rung for this attempt, ``hints[min(n, len) - 1]``: a nudge first, more
+   with every attempt;
 3. from attempt ``solution_after = len(hints) + 1`` (at least 2) on, the answer says that the
    solution may be shown; :meth:`Exercise.solution_html` gives it (``solution`` text, or the
    answer itself) with the ``explanation``.
@@ -182,7 +182,7 @@ class Exercise:
         parts, level = [], 0
         if j.specific:
             parts.append(j.specific)
-        if ladder and (n >= 2 or not j.specific):
+        if ladder:
             level = min(n, len(ladder))
             rung = ladder[level - 1]
             if rung not in parts:

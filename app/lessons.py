@@ -394,7 +394,7 @@ def _design_inputs(lesson: Lesson, ex: Exercise) -> str:
             unit = f'<span class="unit">{escape(c.unit)}</span>' if c.unit else ""
             out.append(
                 f'<label class="design-field" data-field="{escape(fid)}"><span>{label}</span>'
-                f'<input type="number" name="{escape(fid)}" min="{c.min}" max="{c.max}" step="{c.step}" '
+                f'<input type="number" name="{escape(fid)}" min="{c.min}" max="{c.max}" step="any" '
                 f'value="{_slider_text(value, c.step)}">{unit}</label>')
         elif c.kind in ("select", "steps"):
             opts = "".join(

@@ -114,10 +114,10 @@ def test_hints_escalate_and_the_mistake_specific_hint_stays():
     assert (r2.hint, r2.level) == ("more", 2) and not r2.solution_available
     assert (r3.hint, r3.level) == ("nearly the answer", 3) and not r3.solution_available
     assert r4.level == 3 and r4.solution_available and e.solution_after == 4
-    # a recognised mistake: its own hint alone first, then with the ladder's rung
+    # a recognised mistake: its own hint first, then the ladder's rung, at every attempt
     m1, m2 = e.check(6.667, 1), e.check(6.667, 2)
-    assert m1.hint == "that is |f|/|m|" and m1.level == 0
-    assert "|f|/|m|" in m2.hint and "more" in m2.hint and m2.level == 2
+    assert m1.hint == "that is |f|/|m| nudge" and m1.level == 1
+    assert m2.hint == "that is |f|/|m| more" and m2.level == 2
     # unreadable input is not an attempt
     bad = e.check("abc", 3)
     assert not bad.counts and bad.hint is None and not bad.solution_available
@@ -157,7 +157,8 @@ def test_design_tasks_compute_the_outcome_of_the_learners_design():
     wrong = e.check({"push_x": 0.0, "push_y": 0.0}, 1)
     assert not wrong.correct and wrong.criteria[0]["met"] is False
     assert "Nobody pushes" in wrong.hint                      # the check's own diagnosis
-    assert "a" in e.check({"push_x": 0.0, "push_y": 0.0}, 2).hint.split()  # and the ladder's rung
+    assert wrong.hint.endswith(" a") and wrong.level == 1      # then the ladder's rung
+    assert e.check({"push_x": 0.0, "push_y": 0.0}, 2).hint.endswith(" b")
     # out of the control's range, or not the task's fields: not an attempt, a reason
     r = e.check({"push_x": 900.0, "push_y": 0.0}, 1)
     assert not r.correct and not r.counts and "push_x" in r.message
