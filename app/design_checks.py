@@ -212,9 +212,12 @@ def periodic_gait(values: dict, sagittal_max: float = 0.35, frontal_max: float =
         v.hint = "The frontal lean grows with the time the body spends over one foot: a shorter half-step."
     elif q9 > sagittal_max:
         q9min, q9max = float(np.min(r.q[:, 8])), float(np.max(r.q[:, 8]))
-        side = "forward ($q_9 < 0$)" if -q9min > q9max else "backward ($q_9 > 0$)"
-        v.hint = (f"The trunk swings furthest {side}. A law that moves the ZMP during the step "
-                  "asks less of the trunk at the moment it is hardest pressed; compare the laws.")
+        k = int(np.argmax(np.abs(r.q[:, 8])))
+        fwd = -q9min > q9max
+        v.hint = (f"The trunk leans furthest {'forward' if fwd else 'backward'} "
+                  f"($q_9 = {r.q[k, 8]:.2f}$ rad at $t = {r.t[k]:.2f}$ s). Compare what the laws of "
+                  "Fig. 27.16 do with the ZMP around that moment, and after it: the trunk must also "
+                  "come back to its start (27.19), so the whole law shapes the periodic solution.")
     return v
 
 

@@ -222,10 +222,15 @@ class Exercise:
             from app.widgets import get_widget
 
             ctrls = get_widget(self.widget_type).control_map({})
-            vals = ", ".join(
-                f"{render_inline(ctrls[k].label)} = {escape(_fmt_value(v))}"
-                + (f" {escape(ctrls[k].unit)}" if getattr(ctrls[k], "unit", "") else "")
-                for k, v in self.solution_values.items())
+            def shown(k, v):
+                c = ctrls[k]
+                if c.options:  # a menu: its label ("IV: the ZMP moves forward …")
+                    return render_inline(dict(c.options).get(v, str(v)))
+                unit = f" {escape(c.unit)}" if getattr(c, "unit", "") else ""
+                return escape(_fmt_value(v)) + unit
+
+            vals = ", ".join(f"{render_inline(ctrls[k].label)} = {shown(k, v)}"
+                             for k, v in self.solution_values.items())
             return f"One design that reaches the goal: {vals}."
         return ""  # pragma: no cover
 

@@ -410,13 +410,16 @@ def _design_inputs(lesson: Lesson, ex: Exercise) -> str:
         items = []
         for k, v in ex.fixed.items():
             c = ctrls[k]
+            if v == c.value:  # the lab starts there anyway: applied by the button, not listed
+                continue
             shown = dict(c.options).get(v, v) if c.options else v
             if isinstance(shown, bool):
                 shown = "on" if shown else "off"
             unit = f" {c.unit}" if getattr(c, "unit", "") and not c.options else ""
-            items.append(f"{render_inline(c.label)} = {escape(str(shown))}{escape(unit)}")
-        fixed = (f'<p class="design-fixed">The lab\'s other settings for this task: {"; ".join(items)}.'
-                 f' <button type="button" class="design-setup">Set the lab up for this task</button></p>')
+            items.append(f"{render_inline(c.label)} = {render_inline(str(shown))}{escape(unit)}")
+        listed = f'For this task the lab needs: {"; ".join(items)}. ' if items else ""
+        fixed = (f'<p class="design-fixed">{listed}'
+                 f'<button type="button" class="design-setup">Set the lab up for this task</button></p>')
     return (f'<div class="design-fields" data-widget="{escape(ex.widget)}" '
             f'data-fixed="{escape(json.dumps(ex.fixed))}">' + "".join(out) +
             f'<button type="button" class="design-take">Take the values from the lab</button></div>' + fixed)
@@ -477,7 +480,7 @@ def meta_html(lesson: Lesson, link: bool = True) -> str:
     """"About 40 min · Before this: lesson 1 (…)": the time estimate and the prerequisites."""
     parts = []
     if lesson.minutes:
-        parts.append(f'<span class="minutes">about {lesson.minutes} min</span>')
+        parts.append(f'<span class="minutes">About {lesson.minutes} min</span>')
     if lesson.prerequisites:
         titles = {l.slug: l for l in all_lessons()} if lesson.prerequisite_lessons() else {}
         items = []
@@ -488,7 +491,8 @@ def meta_html(lesson: Lesson, link: bool = True) -> str:
                 items.append(f'<a href="/lessons/{escape(p)}">{text}</a>' if link else text)
             else:
                 items.append(render_inline(p))
-        parts.append('<span class="prerequisites">before this: ' + ", ".join(items) + "</span>")
+        head = "before this" if parts else "Before this"
+        parts.append(f'<span class="prerequisites">{head}: ' + ", ".join(items) + "</span>")
     if not parts:
         return ""
     return '<p class="lesson-meta">' + " · ".join(parts) + "</p>"

@@ -222,13 +222,13 @@ def test_lesson_states_its_time_and_its_prerequisites(slug, client):
         assert other is not None, f"{lesson.path.name}: prerequisite {p!r} is no lesson"
         assert other.number < lesson.number, f"{lesson.path.name}: prerequisite {p!r} comes later"
     html = client.get(f"/lessons/{slug}").text
-    assert f"about {lesson.minutes} min" in html
+    assert f"About {lesson.minutes} min" in html
     for p in lesson.prerequisite_lessons():
         assert f'href="/lessons/{p}"' in html
     for ex in lesson.exercises.values():
         assert f"Exercise {ex.number}</span> — " in html
     card = client.get("/").text.split(f'data-lesson="{slug}"')[1].split("</li>")[0]
-    assert f"about {lesson.minutes} min" in card
+    assert f"About {lesson.minutes} min" in card
 
 
 def test_lessons_dir_is_the_one_linted():
