@@ -171,13 +171,13 @@ class Exercise:
         n = max(1, int(attempt or 1))
         j: _Judgement = getattr(self, f"_judge_{self.kind}")(given)
         if j.correct:
-            msg = "Right."
+            msg = "<strong>Right.</strong>"
             if self.explanation:
                 msg += " " + render_inline(self.explanation)
             return CheckResult(True, msg, distance=j.distance, echo=j.echo, criteria=j.criteria)
         if not j.counts:  # unreadable input: say why, no hint, no attempt
             return CheckResult(False, render_inline(j.detail), None, echo=j.echo, counts=False)
-        msg = "Not yet." + (" " + render_inline(j.detail) if j.detail else "")
+        msg = "<strong>Not yet.</strong>" + (" " + render_inline(j.detail) if j.detail else "")
         ladder = self.ladder
         parts, level = [], 0
         if j.specific:

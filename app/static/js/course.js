@@ -491,7 +491,7 @@
       if (!d.correct && d.counts) setAttempts(lesson, id, attempt);
       fb.className = "feedback " + (d.correct ? "right" : "wrong");
       fb.dataset.level = String(d.level || 0);
-      let html = `<strong>${d.message}</strong>`;
+      let html = `<span class="message">${d.message}</span>`;
       if (d.echo) html += ` <span class="echo">You wrote ${d.echo}.</span>`;
       if (d.criteria) {
         html += "<ul class=\"criteria\">" + d.criteria.map((c) =>
