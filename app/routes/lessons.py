@@ -3,9 +3,13 @@
 * ``GET /lessons/{slug}`` — a lesson page (HTML).
 * ``GET /api/lessons`` — the lessons with their goals; ``GET /api/lessons/{slug}`` — one
   lesson's public description (exercises without their answers, widgets, snippets).
-* ``POST /api/lessons/{slug}/exercises/{exercise}/check`` — ``{"answer": ...}`` →
-  ``{"correct", "message", "hint", "distance", "echo"}`` (HTML strings). A wrong answer is a
-  normal 200 answer with a hint; only a malformed request is 422.
+* ``POST /api/lessons/{slug}/exercises/{exercise}/check`` — ``{"answer": ..., "attempt": n}``
+  → ``{"correct", "message", "hint", "level", "solution_available", "counts", "criteria",
+  "distance", "echo"}`` (HTML strings). A wrong answer is a normal 200 answer with a hint
+  that escalates with ``attempt`` (the learner's n-th try, counted by the page); only a
+  malformed request is 422. A design task's answer is ``{control id: value}``.
+* ``POST /api/lessons/{slug}/exercises/{exercise}/solution`` — ``{"attempts": n}`` → the
+  worked solution (HTML), once ``n`` wrong attempts reach the exercise's ``solution_after``.
 * ``GET /api/widgets`` — the widgets and their controls; ``POST /api/widgets/{name}`` —
   ``{"values", "params", "page"}`` → numbers, plots, legend, message; the scene commands go
   to the page's scene over its websocket (``page`` is the scene id the page attached).
@@ -24,13 +28,13 @@ from starlette.concurrency import run_in_threadpool
 from ..exercises import CheckResult
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
-from ..settings import settings
-from ..workers import TaskTimeLimit, render_json
-from ..lessons import all_lessons, get_lesson, goals_html, render_body
+from ..lessons import all_lessons, get_lesson, goals_html, meta_html, render_body
 from ..mathtext import escape, render_inline
 from ..pagekit import page
 from ..schemas import Finite, Strict
+from ..settings import settings
 from ..widgets import Output, get_widget, registry
+from ..workers import TaskTimeLimit, render_json
 from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError
 
 router = APIRouter(tags=["lessons"])
@@ -66,6 +70,7 @@ def lesson_page(slug: str) -> HTMLResponse:
 {nav}
 <h1><span class="num">Lesson {lesson.number}</span> {escape(lesson.title)}</h1>
 {summary}
+{meta_html(lesson)}
 <div class="goals-box"><h2>Goals</h2>{goals_html(lesson)}
 <p class="lesson-progress" data-total="{len(lesson.exercises)}"></p></div>
 {render_body(lesson)}
@@ -89,17 +94,39 @@ def lesson_detail(slug: str) -> dict:
 
 
 class AnswerIn(Strict):
-    answer: Union[Finite, list[Finite], str] = Field(
-        description="a number (numeric, choice index), a list of numbers (vector, point) or a formula"
+    answer: Union[Finite, list[Finite], str, dict[str, Union[bool, Finite, str]]] = Field(
+        description="a number (numeric, choice index), a list of numbers (vector, point), a "
+        "formula, or for a design task the values of its fields {control id: value}"
     )
+    attempt: Optional[int] = Field(
+        default=None, ge=1, le=10000,
+        description="the learner's attempt at this exercise, 1 for the first (the hints escalate "
+        "with it; counted by the page); default 1")
+
+
+class Criterion(Strict):
+    text: str
+    met: bool
 
 
 class CheckOut(Strict):
     correct: bool
     message: str
     hint: Optional[str] = None
-    distance: Optional[float] = None
+    distance: Optional[float] = Field(default=None, description="a right point's distance to the answer")
     echo: Optional[str] = None
+    level: int = Field(default=0, description="the rung of the hint ladder shown (0: none)")
+    solution_available: bool = Field(default=False, description="the solution may be asked for")
+    counts: bool = Field(default=True, description="false when the input could not be read (no attempt)")
+    criteria: Optional[list[Criterion]] = Field(default=None, description="design task: the goal's parts")
+
+
+class SolutionIn(Strict):
+    attempts: int = Field(ge=0, le=10000, description="the learner's wrong attempts so far")
+
+
+class SolutionOut(Strict):
+    solution: str
 
 
 def _exercise(slug: str, exercise: str):
@@ -114,8 +141,8 @@ def _exercise(slug: str, exercise: str):
 
 def check_task(args, progress=None) -> bytes:
     """The worker's part of a formula check (sympy): the CheckOut answer as JSON bytes."""
-    slug, exercise, answer = args
-    result: CheckResult = _exercise(slug, exercise).check(answer)
+    slug, exercise, answer, attempt = args
+    result: CheckResult = _exercise(slug, exercise).check(answer, attempt)
     return render_json(result.as_dict())
 
 
@@ -126,6 +153,10 @@ UNDECIDED = {
     "hint": "Try a simpler form of it: expand fewer powers, or cancel what cancels.",
     "distance": None,
     "echo": None,
+    "level": 0,
+    "solution_available": False,
+    "counts": False,  # not the learner's mistake: the attempt is not counted
+    "criteria": None,
 }
 
 
@@ -137,14 +168,42 @@ async def check_exercise(slug: str, exercise: str, body: AnswerIn, request: Requ
     ex = _exercise(slug, exercise)
     if isinstance(body.answer, str) and len(body.answer) > 2000:
         raise InvalidInputError("the answer is too long")
-    if ex.kind != "formula" or not isinstance(body.answer, str):
-        return ex.check(body.answer).as_dict()  # numbers and choices: microseconds
+    if isinstance(body.answer, dict) and (len(body.answer) > 50 or any(
+            isinstance(v, str) and len(v) > 200 for v in body.answer.values())):
+        raise InvalidInputError("the answer is too long")
+    if ex.kind == "formula" and isinstance(body.answer, str):
+        limit = settings.formula_limit  # sympy: bounded to ~1 s, then "could not decide"
+    elif ex.kind == "design" and ex.heavy:
+        limit = None  # a synthesis or a simulation: the pool's own CPU limit
+    else:
+        return ex.check(body.answer, body.attempt).as_dict()  # numbers, choices: microseconds
     try:
-        raw = await run_heavy(request, "app.routes.lessons:check_task", (slug, exercise, body.answer),
-                              cpu_limit=settings.formula_limit, raw=True)
+        raw = await run_heavy(request, "app.routes.lessons:check_task",
+                              (slug, exercise, body.answer, body.attempt), cpu_limit=limit, raw=True)
     except TaskTimeLimit:
         return UNDECIDED
     return Response(raw, media_type="application/json")
+
+
+@router.post("/api/lessons/{slug}/exercises/{exercise}/solution", response_model=SolutionOut)
+def exercise_solution(slug: str, exercise: str, body: SolutionIn) -> dict:
+    """The worked solution, once the learner has tried as often as the hint ladder is long.
+
+    The count comes from the page (the learner's browser keeps it): the rule is a teaching
+    rule, not a lock — a learner who wants the answer can have it after ``solution_after``
+    attempts, and not before by accident."""
+    lesson = get_lesson(slug)
+    ex = lesson.exercises.get(exercise)
+    if ex is None:
+        raise InvalidInputError(
+            f"lesson {slug!r} has no exercise {exercise!r}", known=sorted(lesson.exercises)
+        )
+    need = ex.solution_after
+    if body.attempts < need:
+        raise InvalidInputError(
+            f"try this exercise {need - body.attempts} more time(s) first: the hints get more "
+            "specific with every attempt", attempts=body.attempts, needed=need)
+    return {"solution": ex.solution_html()}
 
 
 @router.get("/api/widgets")

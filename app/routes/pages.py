@@ -23,7 +23,7 @@ from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_oauth2_redirect_
 from fastapi.responses import FileResponse, HTMLResponse, Response
 from fastapi.staticfiles import StaticFiles
 
-from ..lessons import all_lessons
+from ..lessons import all_lessons, meta_html
 from ..mathtext import escape, render_inline
 from ..pagekit import page
 
@@ -68,7 +68,7 @@ def index() -> str:
         items.append(
             f'<li class="lesson-card" data-lesson="{escape(lesson.slug)}" data-exercises="{n_ex}">'
             f'<a href="/lessons/{escape(lesson.slug)}"><span class="num">{lesson.number}</span>'
-            f'<span class="title">{escape(lesson.title)}</span></a>{summary}'
+            f'<span class="title">{escape(lesson.title)}</span></a>{summary}{meta_html(lesson, link=False)}'
             f'<p class="goals-head">You will:</p><ul class="goals">{goals}</ul>'
             f'<p class="progress" data-total="{n_ex}">{n_ex} exercise{"s" if n_ex != 1 else ""}</p></li>'
         )
