@@ -67,22 +67,24 @@ __all__ = [
 
 log = logging.getLogger("screwzmp.app.workers")
 
+_APP = __package__ or "app"  # ``app``, or ``screwzmp.app`` from a wheel
+
 #: modules a worker imports before it says it is ready (so the first task does not pay for it)
 PRELOAD = (
     "numpy",
     "scipy.integrate",
     "pinocchio",
     "sympy",
-    "app.formula",
-    "app.exercises",
-    "app.routes.synthesis",
-    "app.routes.control",
-    "app.routes.stability",
-    "app.routes.geometry",
-    "app.routes.models",
-    "app.routes.lessons",
-    "app.widgets",
-    "app.lessons:all_lessons",  # "module:function": called once (parses every lesson file)
+    f"{_APP}.formula",
+    f"{_APP}.exercises",
+    f"{_APP}.routes.synthesis",
+    f"{_APP}.routes.control",
+    f"{_APP}.routes.stability",
+    f"{_APP}.routes.geometry",
+    f"{_APP}.routes.models",
+    f"{_APP}.routes.lessons",
+    f"{_APP}.widgets",
+    f"{_APP}.lessons:all_lessons",  # "module:function": called once (parses every lesson file)
 )
 _PROGRESS_EVERY = 0.05  # s between two progress messages of one task
 

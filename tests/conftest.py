@@ -61,7 +61,7 @@ def live_server():
     server = uvicorn.Server(config)
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
-    deadline = time.time() + 30
+    deadline = time.time() + 120  # importing the app (every lesson parsed) is slow on a loaded machine
     while not server.started:
         if time.time() > deadline:
             raise RuntimeError("the test server did not start")

@@ -17,6 +17,8 @@ import urllib.request
 
 import pytest
 
+from tests.async_helpers import run as run_in_thread
+
 from app.multiworker import pick_worker
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -100,7 +102,7 @@ def test_a_page_stays_on_its_process(two_workers):
                 pass
             return answer, got
 
-    answer, got = asyncio.run(scene_and_widget())
+    answer, got = run_in_thread(scene_and_widget())
     assert answer["scene_forwarded"] > 0 and got == answer["scene_forwarded"]
 
     # a job started on one connection is followed from another (a short simulation)

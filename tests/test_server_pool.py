@@ -10,6 +10,7 @@ import time
 
 import pytest
 
+from tests.async_helpers import run as run_in_thread
 from app.workers import Pool, ServerBusy, TaskError, TaskTimeLimit
 from screwzmp.errors import Cancelled
 
@@ -26,7 +27,7 @@ def pool():
 
 
 def run(coro):
-    return asyncio.run(coro)
+    return run_in_thread(coro)
 
 
 def test_result_progress_and_errors_cross_the_process_boundary(pool):

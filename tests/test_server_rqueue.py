@@ -19,6 +19,8 @@ import time
 
 import pytest
 
+from tests.async_helpers import run as run_in_thread
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -141,7 +143,7 @@ def test_two_workers_share_the_work_and_a_stuck_task_is_stopped(redis_url, rq_wo
         again = await (await q.run("tests.pool_tasks:echo", 3, owner="x")).result()
         return pids, dt, again
 
-    pids, dt, again = asyncio.run(main())
+    pids, dt, again = run_in_thread(main())
     assert len(set(pids)) == 2 and os.getpid() not in pids
     assert dt < 5 and q.stats["killed"] == 1
     assert again["payload"] == 3

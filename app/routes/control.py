@@ -105,7 +105,7 @@ async def simulate(body: SimulateIn, request: Request, job: Optional[str] = Quer
     if body.nominal == "synthesised" and abs(body.T - 0.75) > 1e-12:
         raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave T at 0.75",
                                 T=body.T)
-    return await run_heavy(request, "app.routes.control:simulate_task", body, job=job)
+    return await run_heavy(request, f"{__name__}:simulate_task", body, job=job)
 
 
 def simulate_task(body: SimulateIn, progress=None) -> bytes:

@@ -204,7 +204,7 @@ async def zmp(body: ZmpIn):
 async def zmp_contacts(request: Request):
     """Seed 002 (A), (B): the ZMP at height p_z from N forces and moments measured at points
     (up to 10,000 contacts; validated and computed in a worker process)."""
-    return await run_heavy(request, "app.routes.geometry:zmp_contacts_task", await request.body())
+    return await run_heavy(request, f"{__name__}:zmp_contacts_task", await request.body())
 
 
 def zmp_contacts_task(raw: bytes, progress=None) -> bytes:
@@ -232,7 +232,7 @@ def zmp_sensor(body: SensorIn):
 async def zmp_sensor_batch(request: Request):
     """Batch form of ``/api/zmp/sensor`` (up to 200,000 samples; validated and computed in a
     worker process); samples with |Fz| ≤ 1 N are ``null``."""
-    return await run_heavy(request, "app.routes.geometry:zmp_sensor_batch_task", await request.body())
+    return await run_heavy(request, f"{__name__}:zmp_sensor_batch_task", await request.body())
 
 
 def zmp_sensor_batch_task(raw: bytes, progress=None) -> bytes:
@@ -310,7 +310,7 @@ async def recording_cop(
     data = await file.read(MAX_UPLOAD + 1)
     if len(data) > MAX_UPLOAD:
         raise RecordingFormatError("the file is larger than 20 MB; upload a shorter recording")
-    return await run_heavy(request, "app.routes.geometry:recording_cop_task", (data, dz, step))
+    return await run_heavy(request, f"{__name__}:recording_cop_task", (data, dz, step))
 
 
 def recording_cop_task(args, progress=None) -> bytes:

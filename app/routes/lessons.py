@@ -178,7 +178,7 @@ async def check_exercise(slug: str, exercise: str, body: AnswerIn, request: Requ
     else:
         return ex.check(body.answer, body.attempt).as_dict()  # numbers, choices: microseconds
     try:
-        raw = await run_heavy(request, "app.routes.lessons:check_task",
+        raw = await run_heavy(request, f"{__name__}:check_task",
                               (slug, exercise, body.answer, body.attempt), cpu_limit=limit, raw=True)
     except TaskTimeLimit:
         return UNDECIDED
@@ -297,7 +297,7 @@ async def widget_update(name: str, body: WidgetIn, request: Request, job: Option
         return await run_in_threadpool(_widget_update, name, body, job)
     t0 = time.perf_counter()
     values, params = await run_in_threadpool(_widget_values, widget, name, body)
-    res = await run_heavy(request, "app.routes.lessons:widget_task",
+    res = await run_heavy(request, f"{__name__}:widget_task",
                           (name, widget.module.__name__, values, params), job=job, raw=True)
     if res[0] == "ok":
         out, error, kind = res[1], None, None

@@ -173,7 +173,7 @@ async def model_zmp_trajectory(name: str, request: Request):
     """ZMPs along a trajectory ((N, n) arrays, N ≤ 20,000) judged against one support polygon;
     samples without a ZMP (the ground would pull) are null with valid = false. Validated and
     computed in a worker process."""
-    return await run_heavy(request, "app.routes.models:zmp_trajectory_task", (name, await request.body()))
+    return await run_heavy(request, f"{__name__}:zmp_trajectory_task", (name, await request.body()))
 
 
 def zmp_trajectory_task(args, progress=None) -> bytes:

@@ -44,7 +44,7 @@ async def recording_c3d(
         raise RecordingFormatError(
             f"the file is larger than {MAX_C3D_BYTES // (1024 * 1024)} MB; upload a shorter trial",
             limit=MAX_C3D_BYTES)
-    return await run_heavy(request, "app.routes.recordings_c3d:c3d_task", (data, dict(
+    return await run_heavy(request, f"{__name__}:c3d_task", (data, dict(
         step=step, min_fz=min_fz, markers=markers, max_samples=MAX_ANALOG_SAMPLES)))
 
 
@@ -56,5 +56,5 @@ async def bundled_c3d(name: str, request: Request, step: int = _STEP, min_fz: fl
     if name not in BUNDLED_C3D:
         raise RecordingFormatError(f"no bundled C3D trial {name!r}; available: {sorted(BUNDLED_C3D)}",
                                    name=name)
-    return await run_heavy(request, "app.routes.recordings_c3d:c3d_task", (BUNDLED_C3D[name], dict(
+    return await run_heavy(request, f"{__name__}:c3d_task", (BUNDLED_C3D[name], dict(
         step=step, min_fz=min_fz, markers=markers)))

@@ -186,7 +186,7 @@ async def analyse_route(body: AnalyseIn, request: Request, job: Optional[str] = 
     """The full stability analysis of the nine-DOF sagittal biped (seed 27.4.3 from first
     principles): per law the decoupled subsystems (poles, Π, H, V_io), ξ, G, G·V_o, β, the
     verdict, and the eigenvalue check of the linearised closed loop. Runs in a worker process."""
-    return await run_heavy(request, "app.routes.stability:analyse_task", body, job=job)
+    return await run_heavy(request, f"{__name__}:analyse_task", body, job=job)
 
 
 @lru_cache(maxsize=1)

@@ -193,7 +193,7 @@ def synthesis_task(body: SynthesisIn, progress=None) -> bytes:
 async def synthesis(body: SynthesisIn, request: Request, job: Optional[str] = None):
     """Semi-inverse synthesis of a half-step (and/or preview control), with progress; runs in
     a worker process."""
-    return await run_heavy(request, "app.routes.synthesis:synthesis_task", body, job=job)
+    return await run_heavy(request, f"{__name__}:synthesis_task", body, job=job)
 
 
 @router.post("/api/double-support")

@@ -10,14 +10,16 @@ the scene functions stay pure.
 
 from __future__ import annotations
 
+import hashlib
 import os
+import pathlib
 from functools import lru_cache
 
 import numpy as np
 
 from screwzmp.errors import InvalidInputError, ModelError
 
-__all__ = ["urdf_visuals"]
+__all__ = ["decimated_meshes", "urdf_visuals"]
 
 _LINK_COLOR = 0xB0B7C3  # screwzmp.scenes.style COLORS["link"]
 
@@ -98,3 +100,43 @@ def urdf_visuals(model) -> tuple:
     if not hasattr(model, "urdf"):
         raise InvalidInputError("a biped model needs urdf() or urdf_path", model=repr(model))
     return _visuals_of_urdf(model.urdf(), os.getcwd())
+
+
+@lru_cache(maxsize=8)
+def decimated_meshes(urdf_path: str, budget: int) -> dict:
+    """``{(link, i): (vertices (V, 3) float32 in m, faces (F, 3) uint32)}`` for every mesh visual
+    of the URDF file ``urdf_path``, decimated (trimesh's quadric decimation) to ``budget``
+    triangles in all, shared in proportion to each mesh's size (at least 60 each). Cached in an
+    ``.npz`` beside the URDF (a damaged cache is rebuilt); for the large meshes of
+    example-robot-data's humanoids (Talos: 159 000 triangles) in a browser scene."""
+    import trimesh
+
+    meshes = [(link, i, params[0], params[1])
+              for link, i, kind, params, *_ in _visuals_of_file(os.path.abspath(urdf_path)) if kind == "mesh"]
+    key = hashlib.sha1(f"{urdf_path}:{budget}:1".encode()).hexdigest()[:12]
+    cache = pathlib.Path(urdf_path).with_suffix(f".view-{key}.npz")
+    if cache.exists():
+        try:
+            z = np.load(cache)
+            return {(str(z[f"l{k}"]), int(z[f"i{k}"])): (z[f"v{k}"], z[f"f{k}"])
+                    for k in range(int(z["n"]))}
+        except Exception:  # a damaged cache is rebuilt
+            pass
+    total = sum(len(F) for *_, F in meshes) or 1
+    out, arrays = {}, {"n": np.array(len(meshes))}
+    for k, (link, i, V, F) in enumerate(meshes):
+        target = max(60, int(budget * len(F) / total))
+        if len(F) > target:
+            m = trimesh.Trimesh(np.array(V, float), np.array(F, np.int64), process=False)  # writable copies
+            m = m.simplify_quadric_decimation(face_count=target)
+            V, F = np.asarray(m.vertices), np.asarray(m.faces)
+        V, F = np.asarray(V, np.float32), np.asarray(F, np.uint32)
+        out[(link, i)] = (V, F)
+        arrays.update({f"l{k}": np.array(link), f"i{k}": np.array(i), f"v{k}": V, f"f{k}": F})
+    tmp = cache.with_suffix(".tmp.npz")
+    try:
+        np.savez(tmp, **arrays)
+        tmp.replace(cache)
+    except OSError:  # a read-only folder: no cache, the next process decimates again
+        pass
+    return out

@@ -5,7 +5,8 @@ one node per link, ``path/<link>/v<i>``, placed by forward kinematics), except t
 meshes of example-robot-data are large (Talos: 159 000 triangles, G1: 290 000), too much for a
 browser scene. They are decimated with trimesh's quadric decimation (``fast-simplification``)
 to a total budget of triangles shared in proportion to each mesh's size (default 40 000), once
-per robot and cached on disk beside the resolved URDF. The shapes stay recognisable; the
+per robot and cached on disk beside the resolved URDF (the reading and the cache live in
+:mod:`screwzmp.models.visuals`: this module stays pure). The shapes stay recognisable; the
 dynamics never use them.
 
 :func:`humanoid_zmp_scene` adds the analysis of a :class:`~screwzmp.models.ZmpResult`: the
@@ -15,13 +16,10 @@ the CoP (orange), the CoM and its plumb line, and the ground reaction wrench as 
 
 from __future__ import annotations
 
-import functools
-import hashlib
-import pathlib
-
 import meshcat.geometry as g
 import numpy as np
 
+from screwzmp.models.visuals import decimated_meshes
 from screwzmp.scenes.biped import biped_posture, com_marker, urdf_visuals
 from screwzmp.scenes.ground import cop_marker, izmp_marker, polyline, support_polygon, zmp_marker
 from screwzmp.scenes.primitives import child, material, mesh, place, show
@@ -33,54 +31,10 @@ __all__ = ["humanoid", "humanoid_posture", "humanoid_zmp_scene", "view_meshes", 
 FACE_BUDGET = 40_000
 
 
-@functools.lru_cache(maxsize=8)
-def _decimated(urdf_path: str, budget: int) -> dict:
-    """``{(link, i): (vertices (V, 3) float32, faces (F, 3) uint32)}`` for every mesh visual,
-    decimated to ``budget`` triangles in all; cached in an .npz beside the URDF."""
-    import trimesh
-
-    visuals = [v for v in urdf_visuals_cached(urdf_path) if v[2] == "mesh"]
-    key = hashlib.sha1(f"{urdf_path}:{budget}:1".encode()).hexdigest()[:12]
-    cache = pathlib.Path(urdf_path).with_suffix(f".view-{key}.npz")
-    if cache.exists():
-        try:
-            z = np.load(cache)
-            return {(str(z[f"l{k}"]), int(z[f"i{k}"])): (z[f"v{k}"], z[f"f{k}"])
-                    for k in range(int(z["n"]))}
-        except Exception:  # a damaged cache is rebuilt
-            pass
-    meshes = []
-    for link, i, _, (fn, sc), *_ in visuals:
-        m = trimesh.load(fn, force="mesh")
-        meshes.append((link, i, np.asarray(m.vertices) * np.asarray(sc), np.asarray(m.faces)))
-    total = sum(len(f) for *_, f in meshes) or 1
-    out, arrays = {}, {"n": np.array(len(meshes))}
-    for k, (link, i, V, F) in enumerate(meshes):
-        target = max(60, int(budget * len(F) / total))
-        if len(F) > target:
-            m = trimesh.Trimesh(V, F, process=False).simplify_quadric_decimation(face_count=target)
-            V, F = np.asarray(m.vertices), np.asarray(m.faces)
-        V, F = V.astype(np.float32), F.astype(np.uint32)
-        out[(link, i)] = (V, F)
-        arrays.update({f"l{k}": np.array(link), f"i{k}": np.array(i), f"v{k}": V, f"f{k}": F})
-    tmp = cache.with_suffix(".tmp.npz")
-    np.savez(tmp, **arrays)
-    tmp.replace(cache)
-    return out
-
-
-class _PathModel:
-    def __init__(self, p):
-        self.urdf_path = p
-
-
-def urdf_visuals_cached(urdf_path: str) -> tuple:
-    return urdf_visuals(_PathModel(urdf_path))
-
-
 def view_meshes(h, budget: int = FACE_BUDGET) -> dict:
-    """The decimated visual meshes of humanoid ``h`` (see the module doc)."""
-    return _decimated(str(h.urdf_path), int(budget))
+    """The decimated visual meshes of humanoid ``h``:
+    :func:`screwzmp.models.visuals.decimated_meshes` (which reads and caches them)."""
+    return decimated_meshes(str(h.urdf_path), int(budget))
 
 
 def humanoid(path: str, h, q=None, opacity: float = 1.0, budget: int = FACE_BUDGET) -> list:

@@ -68,6 +68,11 @@ class Frozen:
     def lower(self) -> dict:
         return self.data
 
+    @property
+    def path(self) -> str:
+        """The scene path the command acts on (as the lowered command's ``"path"``)."""
+        return self.data.get("path", "")
+
 
 def node(path: str | Path) -> Path:
     """The meshcat :class:`~meshcat.path.Path` of ``path`` (relative paths go under
