@@ -36,6 +36,7 @@ __all__ = [
     "AggregationResult",
     "aggregation_matrix",
     "aggregation_test",
+    "best_proven_levels",
     "implied_level_constants",
     "largest_proven_levels",
     "PracticalStability",
@@ -302,3 +303,34 @@ def practical_stability(
         float(r0),
         bool(initial_inside and allowed_inside and final_inside),
     )
+
+
+def best_proven_levels(G, V0_max, margin: float = 0.05) -> np.ndarray | None:
+    """The levels ``V ≤ V0_max`` with ``G·V < 0`` that shrink the regions the least in the
+    worst subsystem: maximise t subject to ``t·V0_max ≤ V ≤ V0_max`` and
+    ``(G + δI)·V ≤ 0`` with ``δ = margin·|λ_P|`` (λ_P < 0 the Perron root of G), so that every
+    β_i ≥ δ > 0 (a linear programme, scipy ``linprog``). None when G is not Hurwitz (then no
+    levels pass) or the programme fails."""
+    from scipy.optimize import linprog
+
+    G = _as_matrix(G)
+    m = G.shape[0]
+    V0_max = _as_levels(V0_max, m)
+    lam = float(np.max(np.linalg.eigvals(G).real))
+    if lam >= 0:
+        return None
+    d = margin * abs(lam)
+    # work in u = V / V0_max (well scaled): variables (u_1..u_m, t); maximise t
+    Gs = (G + d * np.eye(m)) * V0_max[None, :]
+    A_ub = np.vstack([np.hstack([Gs, np.zeros((m, 1))]),
+                      np.hstack([-np.eye(m), np.ones((m, 1))])])
+    b_ub = np.zeros(2 * m)
+    c = np.zeros(m + 1)
+    c[-1] = -1.0
+    res = linprog(c, A_ub=A_ub, b_ub=b_ub, bounds=[(0.0, 1.0)] * m + [(0.0, 1.0)], method="highs")
+    if not res.success or res.x[-1] <= 0:
+        return None
+    V = res.x[:m] * V0_max
+    if np.any(V <= 0) or not np.all(G @ V < 0):
+        return None
+    return V

@@ -42,7 +42,7 @@ diagonal coupling is then zero at the nominal; every other state at its nominal)
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Sequence
 
 import numpy as np
@@ -56,6 +56,7 @@ from screwzmp.stability.aggregation import (
     AggregationResult,
     aggregation_matrix,
     aggregation_test,
+    best_proven_levels,
     largest_proven_levels,
 )
 from screwzmp.stability.coupling import (
@@ -83,6 +84,7 @@ from screwzmp.stability.lyapunov import (
 )
 from screwzmp.stability.lyapunov_choice import (
     choose_lyapunov_matrices,
+    refine_lyapunov_matrices,
     pair_obstructions,
     perron_root,
 )
@@ -131,6 +133,14 @@ MAX_DT, MAX_OMEGA, MAX_ZETA, MAX_K_ZMP, MAX_DEGREE = 1.0, 1e4, 1e3, 1e3, 1e4
 MIN_OMEGA, MIN_DEGREE, MIN_DEVIATION = 1e-3, 1e-2, 1e-6
 
 DECOMPOSITIONS = ("loaded", "seed", "block")
+
+#: the seed's decomposition: one subsystem per powered joint, the composite S8* (27.4.3)
+SEED_GROUPS = tuple((i,) for i in range(1, 9))
+#: the default decomposition: the composite S8* enlarged to the stance chain and the sagittal
+#: M2 joints (stance knee S1, stance hip S2, swing hip S3, trunk pitch S7), then the swing knee
+#: S4, the swing ankle S5 and the frontal trunk S6 on their own (the smallest grouping that the
+#: test can pass on the project's mechanism: see lesson 9)
+DEFAULT_GROUPS = ((1, 2, 3, 7, 8), (4,), (5,), (6,))
 GAIN_DESIGNS = ("full", "local")
 LYAPUNOV_CHOICES = ("optimised", "balanced", "modal")
 
@@ -177,6 +187,24 @@ def _check_deviations(deviations):
     return out
 
 
+def _check_groups(groups):
+    """A partition of the subsystems 1..8 into groups (each group one subsystem of the test)."""
+    if groups is None or (isinstance(groups, str) and groups == "seed"):
+        return SEED_GROUPS
+    if isinstance(groups, str) and groups == "default":
+        return DEFAULT_GROUPS
+    msg = ("groups is a partition of the subsystems 1..8 (e.g. [[1, 2, 3, 7, 8], [4], [5], [6]]), "
+           "'seed' (one per subsystem) or 'default'")
+    try:
+        out = tuple(tuple(int(k) for k in g) for g in groups)
+    except (TypeError, ValueError):
+        raise InvalidInputError(msg) from None
+    flat = sorted(k for g in out for k in g)
+    if flat != list(range(1, 9)) or any(not g for g in out):
+        raise InvalidInputError(msg, groups=[list(g) for g in out])
+    return tuple(tuple(sorted(g)) for g in out)
+
+
 @dataclass(frozen=True)
 class AnalysisParameters:
     """The validated inputs of :func:`analyse` (SI, radians; see its docstring for each).
@@ -199,7 +227,8 @@ class AnalysisParameters:
     k_zmp: float = 0.5
     d1: tuple[float, ...] | None = None
     d2: tuple[float, ...] | None = None
-    decomposition: str = "loaded"
+    decomposition: str = "block"
+    groups: tuple = DEFAULT_GROUPS
     gain_design: str = "full"
     powered_degree: float = 100.0
     subsystem_degrees: dict[int, float] | None = None
@@ -259,6 +288,7 @@ class AnalysisParameters:
         if p["input_limit"] is not None:
             p["input_limit"] = _positive("input_limit", p["input_limit"])
         p["deviations"] = tuple(_check_deviations(p["deviations"]))
+        p["groups"] = _check_groups(p["groups"])
         if p["decomposition"] != "seed" and (p["d1"] is not None or p["d2"] is not None):
             raise InvalidInputError(
                 "D1 and D2 shape the composite model of the 'seed' decomposition; the others "
@@ -277,6 +307,7 @@ class AnalysisParameters:
     def as_dict(self) -> dict:
         d = asdict(self)
         d["deviations"] = [list(x) if isinstance(x, tuple) else x for x in self.deviations]
+        d["groups"] = [list(g) for g in self.groups]
         return d
 
 
@@ -313,6 +344,7 @@ class SubsystemReport:
     condition_number_si: float = float("nan")
     lyapunov: str = ""
     scales: np.ndarray | None = None
+    V0_allowed: float = float("nan")
 
     @property
     def balanced_condition(self) -> float:  # the earlier name
@@ -344,6 +376,7 @@ class SubsystemReport:
             "rate": self.rate,
             "H": self.H,
             "V0": self.V0,
+            "V0_allowed": self.V0_allowed,
             "limited_by": self.limited_by,
             "condition_number": self.condition_number,
             "condition_number_si": self.condition_number_si,
@@ -374,6 +407,8 @@ class LawResult:
     linear_perron: float = float("nan")
     obstructions: list[dict] = field(default_factory=list)
     block_abscissa: list[float] = field(default_factory=list)
+    groups: list = field(default_factory=list)
+    permutation: np.ndarray | None = None
 
     @property
     def V0(self) -> np.ndarray:
@@ -419,6 +454,7 @@ class LawResult:
             "obstructions": self.obstructions,
             "condition_numbers": [s.condition_number for s in self.subsystems],
             "block_abscissa": self.block_abscissa,
+            "groups": self.groups,
         }
         if self.test is not None:
             d.update(self.test.as_dict())
@@ -486,6 +522,12 @@ class Model:
     D1: np.ndarray
     D2: np.ndarray
     locked_jac: list | None
+    groups: list = field(default_factory=list)
+
+    @property
+    def group_index(self) -> list[np.ndarray]:
+        """The positions in the 26-state vector of each group's states (members in order)."""
+        return [np.concatenate([np.arange(*self.blocks[r]) for r in g]) for g in self.groups]
 
     @property
     def mech(self) -> SagittalMechanism:
@@ -545,10 +587,14 @@ def build_model(params: AnalysisParameters, biped=None, nominal=None, progress=N
     subs.append(composite_subsystem(
         c0, f_n, D1, D2, mech.actuators[COMPOSITE_POWERED], joints=(UNPOWERED, COMPOSITE_POWERED),
         name=f"S8* {UNPOWERED} (unpowered) + {COMPOSITE_POWERED} (stance ankle)"))
+    groups = [[k - 1 for k in g] for g in params.groups]
     locked_jac = None
     if params.decomposition == "loaded":
-        locked_jac = [mech.jacobian(locked=[j for j in mech.active if j not in s.joints]) for s in subs]
-    return Model(biped, mechs, jac, J_locked, subs, pend, c0, f_n, D1, D2, locked_jac)
+        locked_jac = []
+        for g in groups:
+            mine = {j for r in g for j in subs[r].joints}
+            locked_jac.append(mech.jacobian(locked=[j for j in mech.active if j not in mine]))
+    return Model(biped, mechs, jac, J_locked, subs, pend, c0, f_n, D1, D2, locked_jac, groups)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -626,8 +672,8 @@ def open_loops(fb: Feedback, law: int) -> tuple[list[np.ndarray], list[np.ndarra
                           "(lower ω, ζ, k_ZMP or raise Δt)", law=law)
     locked = None
     if fb.model.locked_jac is not None:
-        locked = [fb.derivative(Jl.T, JPl.T, eye, law, zero).T[a:b, a:b]
-                  for (Jl, JPl), (a, b) in zip(fb.model.locked_jac, fb.model.blocks)]
+        locked = [fb.derivative(Jl.T, JPl.T, eye, law, zero).T[np.ix_(I, I)]
+                  for (Jl, JPl), I in zip(fb.model.locked_jac, fb.model.group_index)]
     return A_open, locked
 
 
@@ -710,17 +756,25 @@ def _scales(sub: Subsystem, dev, rate: float, a23: float) -> np.ndarray:
     return np.array([d, rate * d, rate**2 * d / abs(a23)])
 
 
-def _constraints(sub: Subsystem, A_cl, k, dev, params: AnalysisParameters, powered_joints):
-    """The limits of X_i (eqs. 27.83-27.85) as |cᵀΔx| ≤ bound."""
+def _constraints(members, A_cl, K, devs, params: AnalysisParameters, powered_joints):
+    """The limits of X_i (eqs. 27.83-27.85) of one subsystem of the test (a group of the
+    model's subsystems ``members``, their states stacked in order) as |cᵀΔx| ≤ bound."""
+    n = A_cl.shape[0]
     cons = []
-    for a_idx, dv, j in zip(sub.angle_index, np.atleast_1d(dev), sub.joints):
-        cons.append(Constraint(np.eye(sub.order)[a_idx], float(dv), f"|Δ{j}| ≤ {dv:g} rad"))
-    for a_idx, j in zip(sub.angle_index, sub.joints):
-        if j in powered_joints:  # powered joint: its closed-loop acceleration within Ω_max
-            cons.append(Constraint(A_cl[a_idx + 1], params.omega_max,
-                                   f"|Δq̈({j})| ≤ Ω_max = {params.omega_max:g} rad/s²"))
-    if params.input_limit is not None:
-        cons.append(Constraint(k, params.input_limit, f"|Δu| ≤ {params.input_limit:g} V"))
+    off = 0
+    for sub, k, dev in zip(members, K, devs):
+        for a_idx, dv, j in zip(sub.angle_index, np.atleast_1d(dev), sub.joints):
+            cons.append(Constraint(np.eye(n)[off + a_idx], float(dv), f"|Δ{j}| ≤ {dv:g} rad"))
+        for a_idx, j in zip(sub.angle_index, sub.joints):
+            if j in powered_joints:  # powered joint: its closed-loop acceleration within Ω_max
+                cons.append(Constraint(A_cl[off + a_idx + 1], params.omega_max,
+                                       f"|Δq̈({j})| ≤ Ω_max = {params.omega_max:g} rad/s²"))
+        if params.input_limit is not None:
+            c = np.zeros(n)
+            c[off:off + sub.order] = k
+            cons.append(Constraint(c, params.input_limit,
+                                   f"|Δu({sub.joints[-1]})| ≤ {params.input_limit:g} V"))
+        off += sub.order
     return cons
 
 
@@ -730,56 +784,95 @@ def _lyapunov(A_cl, sc, how: str) -> LyapunovFunction:
     return lyapunov_function(A_cl, G0=np.diag(1.0 / sc**2), scales=sc)
 
 
+def group_subsystem(model: Model, g: int) -> Subsystem:
+    """The subsystem of the test made of the model's subsystems in group ``g`` (their bare
+    models side by side: block-diagonal A, F, B; states, joints and angle positions stacked).
+    A group of one is that subsystem itself."""
+    members = [model.subs[r] for r in model.groups[g]]
+    if len(members) == 1:
+        return members[0]
+    offs = np.cumsum([0] + [s.order for s in members])[:-1]
+    short = "+".join(s.name.split()[0] for s in members)
+    joints = tuple(j for s in members for j in s.joints)
+    return Subsystem(
+        f"{short} (" + ", ".join(joints) + ")",
+        block_diag(*[s.A for s in members]),
+        block_diag(*[s.F for s in members]),
+        block_diag(*[s.B[:, None] for s in members]),
+        tuple(x for s in members for x in s.states),
+        joints,
+        tuple(int(o + a) for o, s in zip(offs, members) for a in s.angle_index),
+        composite=any(s.composite for s in members),
+    )
+
+
 def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int,
                 rng: np.random.Generator, progress=None, frac=(0.2, 1.0)) -> LawResult:
-    """Step 5: the aggregation test of one law and the eigenvalue check (module text)."""
+    """Step 5: the aggregation test of one law and the eigenvalue check (module text).
+
+    The subsystems of the test are the groups of ``params.groups`` (the seed's eight, or
+    groups of them); their states are stacked group after group (the permutation ``perm`` of
+    the 26-state vector), the local gains stay those of the model's eight subsystems."""
     f0, f1 = frac
     mech = model.mech
-    blocks = model.blocks
     A_open, A_locked = open_loops(fb, law)
     K, design = design_local_gains(model, params, A_open)
     K_local = local_feedback_matrix([s.B for s in model.subs], K)
     A_full = [A - K_local for A in A_open]
     max_re = float(max(spectral_abscissa(A) for A in A_full))
+    gidx = model.group_index
+    perm = np.concatenate(gidx)
+    sizes = [len(I) for I in gidx]
+    starts = np.cumsum([0] + sizes)
+    blocks = [(int(starts[g]), int(starts[g + 1])) for g in range(len(gidx))]
     # G_ii ≥ μ_H(Ã_i) + μ_H(C_ii) ≥ μ_H(A_ii) ≥ α(A_ii) for every H_i and every split: a diagonal
     # block of the full loop with α(A_ii) ≥ 0 makes row i fail whatever is chosen
-    blk_abs = [float(max(spectral_abscissa(A[a:b, a:b]) for A in A_full)) for a, b in blocks]
-    # decoupled closed loops
+    blk_abs = [float(max(spectral_abscissa(A[np.ix_(I, I)]) for A in A_full)) for I in gidx]
+    subs = [group_subsystem(model, g) for g in range(len(gidx))]
+    gains = [np.concatenate([K[r] for r in grp]) for grp in model.groups]
+    # decoupled closed loops of the subsystems of the test
     A_dec = []
-    for r, sub in enumerate(model.subs):
-        a, b = blocks[r]
+    for g, (grp, I) in enumerate(zip(model.groups, gidx)):
         if params.decomposition == "seed":
-            A_dec.append(closed_loop(sub.A, sub.B, K[r]))
+            A_dec.append(block_diag(*[closed_loop(model.subs[r].A, model.subs[r].B, K[r]) for r in grp]))
         elif params.decomposition == "loaded":
-            A_dec.append(A_locked[r] - np.outer(sub.B, K[r]))
+            A_dec.append(A_locked[g] - block_diag(*[np.outer(model.subs[r].B, K[r]) for r in grp]))
         else:
-            A_dec.append(A_full[0][a:b, a:b].copy())
+            A_dec.append(A_full[0][np.ix_(I, I)].copy())
     devs = params.deviations
     scales = []
-    for r, sub in enumerate(model.subs):
-        act = mech.actuators[sub.joints[-1]]
-        w = params.omega
-        if params.gain_design == "full" and not sub.composite and (r + 1) not in (params.gains or {}):
-            w = (params.subsystem_degrees or {}).get(r + 1, params.powered_degree)
-        scales.append(_scales(sub, devs[r], w, act.a23))
-    unstable = [(r, stability_degree(A)) for r, A in enumerate(A_dec) if stability_degree(A) <= 0]
+    for grp in model.groups:
+        sc = []
+        for r in grp:
+            sub = model.subs[r]
+            act = mech.actuators[sub.joints[-1]]
+            w = params.omega
+            if params.gain_design == "full" and not sub.composite and (r + 1) not in (params.gains or {}):
+                w = (params.subsystem_degrees or {}).get(r + 1, params.powered_degree)
+            sc.append(_scales(sub, devs[r], w, act.a23))
+        scales.append(np.concatenate(sc))
+    unstable = [(g, stability_degree(A)) for g, A in enumerate(A_dec) if stability_degree(A) <= 0]
     if unstable:
         reports = []
-        for r, sub in enumerate(model.subs):
-            poles = np.linalg.eigvals(A_dec[r])
-            Pi = stability_degree(A_dec[r])
-            reports.append(SubsystemReport(sub, K[r], A_dec[r], poles, Pi, Pi, None, float("nan"),
-                                           "unstable" if Pi <= 0 else "", scales=scales[r]))
-        r, Pi = unstable[0]
-        bad = (f"the decoupled subsystem {model.subs[r].name} is not exponentially stable "
+        for g, sub in enumerate(subs):
+            poles = np.linalg.eigvals(A_dec[g])
+            Pi = stability_degree(A_dec[g])
+            reports.append(SubsystemReport(sub, gains[g], A_dec[g], poles, Pi, Pi, None, float("nan"),
+                                           "unstable" if Pi <= 0 else "", scales=scales[g]))
+        g, Pi = unstable[0]
+        bad = (f"the decoupled subsystem {subs[g].name} is not exponentially stable "
                f"(max Re σ = {-Pi:.3g} 1/s)")
         return LawResult(law, LAWS[law], reports, None, None, None, max_re, False, bad, design,
-                         block_abscissa=blk_abs)
+                         block_abscissa=blk_abs, groups=[list(g) for g in params.groups],
+                         permutation=perm)
     A_dec_full = block_diag(*A_dec)
-    couplings = [A - A_dec_full for A in A_full]
+    A_full_p = [A[np.ix_(perm, perm)] for A in A_full]
+    couplings = [A - A_dec_full for A in A_full_p]
     # H_i (eq. 27.70), chosen to make the test strongest
     if params.lyapunov == "optimised":
         choice = choose_lyapunov_matrices(A_dec, couplings, blocks, scales)
+        report(progress, f0 + 0.1 * (f1 - f0), f"law {law}: tuning the Lyapunov matrices")
+        choice = refine_lyapunov_matrices(A_dec, couplings, blocks, scales, choice)
         lyap, labels, lmethod = choice.functions, choice.labels, choice.method
     else:
         lyap = [_lyapunov(A, s, params.lyapunov) for A, s in zip(A_dec, scales)]
@@ -787,13 +880,15 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
         lmethod = f"every H_i {labels[0]}"
     powered_joints = set(mech.powered)
     reports: list[SubsystemReport] = []
-    for r, sub in enumerate(model.subs):
-        V = lyap[r]
-        cons = _constraints(sub, A_dec[r], K[r], devs[r], params, powered_joints)
+    for g, sub in enumerate(subs):
+        V = lyap[g]
+        grp = model.groups[g]
+        cons = _constraints([model.subs[r] for r in grp], A_dec[g], [K[r] for r in grp],
+                            [devs[r] for r in grp], params, powered_joints)
         V0, lim = level_constant(V.H, cons)
         reports.append(SubsystemReport(
-            sub, K[r], A_dec[r], np.linalg.eigvals(A_dec[r]), V.pole_degree, V.rate, V.H, V0, lim,
-            scaled_condition(V.H, scales[r]), float(np.linalg.cond(V.H)), labels[r], scales[r]))
+            sub, gains[g], A_dec[g], np.linalg.eigvals(A_dec[g]), V.pole_degree, V.rate, V.H, V0, lim,
+            scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), labels[g], scales[g], V0))
     H_list = [s.H for s in reports]
     V0 = np.array([s.V0 for s in reports])
     # coupling, step 1: linear at every nominal
@@ -801,19 +896,21 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
     for C in couplings:
         xb = block_bounds(C, blocks, H_list)
         xi_lin = xb if xi_lin is None else np.maximum(xi_lin, xb)
-    # step 2: exact coupling at sampled states
+    # step 2: exact coupling at sampled states (in the largest allowed regions)
     corr = np.zeros(len(blocks))
     viol = 0
     if params.samples:
-        Xs = sample_region(blocks, H_list, V0, params.samples, rng)
+        Xp = sample_region(blocks, H_list, V0, params.samples, rng)
+        Xs = np.zeros_like(Xp)
+        Xs[:, perm] = Xp
         for km, mk in enumerate(model.mechs):
-            report(progress, f0 + 0.9 * (f1 - f0) * km / len(model.mechs),
+            report(progress, f0 + (0.2 + 0.7 * km / len(model.mechs)) * (f1 - f0),
                    f"law {law}: exact coupling at {params.samples} sampled states, nominal "
                    f"{km + 1}/{len(model.mechs)}")
             acc0, P0 = mk.nominal()
             acc, P = mk.accelerations_many(mk.x0 + Xs)
-            cs = fb.derivative(acc - acc0, P - P0, Xs, law, K_local) - Xs @ A_dec_full.T
-            ck, vk = sampled_correction(Xs, cs, blocks, H_list, xi_lin)
+            cs = fb.derivative(acc - acc0, P - P0, Xs, law, K_local)[:, perm] - Xp @ A_dec_full.T
+            ck, vk = sampled_correction(Xp, cs, blocks, H_list, xi_lin)
             corr = np.maximum(corr, ck)
             viol += vk
     xi = xi_lin + corr[:, None]
@@ -828,10 +925,20 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
     G = aggregation_matrix([s.rate for s in reports], xi)
     test = aggregation_test(G, V0)
     proven = None if test.stable else largest_proven_levels(G, V0)
+    if not test.stable and proven is not None:
+        # the test fails on the largest allowed regions but passes on smaller ones: the regions
+        # are shrunk (any {V_i ≤ c ≤ V_io} is still a valid region, eq. 27.71; the sampled ξ
+        # covered the larger ones) and the test is the one on the shrunk regions
+        best = best_proven_levels(G, V0)
+        best = proven if best is None else best
+        test = aggregation_test(G, best)
+        reports = [replace(s, V0=float(v), limited_by=s.limited_by + "; shrunk so that G·V_o < 0")
+                   for s, v in zip(reports, best)]
     G_lin = -np.diag([s.rate for s in reports]) + xi_lin
     obstr = pair_obstructions(G, [s.subsystem.name.split()[0] for s in reports])
     return LawResult(law, LAWS[law], reports, est, test, proven, max_re, True, "", design,
-                     lmethod, perron_root(G_lin), obstr[:5], blk_abs)
+                     lmethod, perron_root(G_lin), obstr[:5], blk_abs,
+                     [list(g) for g in params.groups], perm)
 
 
 def closed_loop_rhs(fb: Feedback, law: int, K: Sequence[np.ndarray], nominal: int = 0):

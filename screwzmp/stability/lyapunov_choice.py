@@ -39,7 +39,7 @@ from screwzmp.errors import ScrewZmpError, SolverError
 from screwzmp.stability.coupling import block_bounds
 from screwzmp.stability.lyapunov import LyapunovFunction, lyapunov_function, modal_lyapunov_function
 
-__all__ = ["LyapunovChoice", "choose_lyapunov_matrices", "perron_root", "pair_obstructions",
+__all__ = ["LyapunovChoice", "choose_lyapunov_matrices", "refine_lyapunov_matrices", "perron_root", "pair_obstructions",
            "linear_aggregation_matrix"]
 
 #: the candidate family of each H_i: (label, margin) for the balanced shifted solve; "modal"
@@ -179,3 +179,103 @@ def pair_obstructions(G, names: Sequence[str] | None = None) -> list[dict]:
                     out.append({"i": i + 1, "j": j + 1, "ratio": float(r), "names": [nm[i], nm[j]]})
     out.sort(key=lambda d: -d["ratio"])
     return out
+
+
+def _shifted_lyapunov(A_cl, scales, theta, gamma):
+    """H of eq. 27.70 with ``G_i = D⁻¹ diag(e^θ) D⁻¹ + 2γ H_i`` (D = diag(scales)), i.e. the
+    solution of ``(Ã + γI)ᵀ H + H (Ã + γI) = -D⁻¹ diag(e^θ) D⁻¹``, solved in z = x/s."""
+    from scipy.linalg import solve_continuous_lyapunov
+
+    d = np.asarray(scales, dtype=float)
+    n = d.size
+    Az = A_cl * d[None, :] / d[:, None]
+    Hz = solve_continuous_lyapunov((Az + gamma * np.eye(n)).T, -np.diag(np.exp(theta)))
+    Hz = 0.5 * (Hz + Hz.T)
+    return Hz / d[:, None] / d[None, :]
+
+
+def refine_lyapunov_matrices(A_dec: Sequence[np.ndarray], couplings: Sequence[np.ndarray], blocks,
+                             scales: Sequence[np.ndarray], start: LyapunovChoice, sweeps: int = 1,
+                             maxfev: int = 4000) -> LyapunovChoice:
+    """Refine the H_i of ``start`` to lower the Perron root of the linearised G further.
+
+    Each H_i is searched in the family of eq. 27.70 with ``G_i = D_i⁻¹ diag(e^{θ_i}) D_i⁻¹ +
+    2γ_i H_i`` (D_i the state scales; θ_i one log-weight per state, γ_i = Π_i/(1 + e^{-τ_i}) in
+    (0, Π_i)): Powell's method (scipy) on (θ_i, τ_i) minimises the Perron root of G, one
+    subsystem at a time, the others fixed (block coordinate descent, ``sweeps`` passes from
+    θ = 0, τ = 0; a subsystem keeps its ``start`` matrix unless the search does better). Every
+    evaluation is exact linear algebra; the certified rate of each H is recomputed from H
+    (not assumed), and ξ by the exact induced norms, as in :func:`linear_aggregation_matrix`."""
+    from scipy.optimize import minimize
+
+    from screwzmp.stability.lyapunov import LyapunovFunction, _certified_rate, stability_degree
+
+    m = len(blocks)
+    funcs = list(start.functions)
+    labels = list(start.labels)
+    Pis = [stability_degree(A) for A in A_dec]
+    Cs = [[[C[a:b, c:d] for C in couplings] for (c, d) in blocks] for (a, b) in blocks]
+
+    def factors(H):
+        L = np.linalg.cholesky(H)
+        return L, np.linalg.inv(L).T
+
+    fac = [factors(v.H) for v in funcs]
+    rates = [v.rate for v in funcs]
+
+    def entry(i, j, fi, fj, rate_i):
+        best = -np.inf
+        for Cij in Cs[i][j]:
+            M = fi[0].T @ Cij @ fj[1]
+            val = (np.linalg.eigvalsh(0.5 * (M + M.T)).max() if i == j
+                   else np.linalg.svd(M, compute_uv=False)[0])
+            best = max(best, float(val))
+        return best - rate_i if i == j else best
+
+    G = np.array([[entry(i, j, fac[i], fac[j], rates[i]) for j in range(m)] for i in range(m)])
+    best = perron_root(G)
+    first = best
+
+    def trial(i, H):
+        rate = _certified_rate(A_dec[i], H)
+        if not np.isfinite(rate) or rate <= 0:
+            return None
+        fi = factors(H)
+        T = G.copy()
+        for j in range(m):
+            T[i, j] = entry(i, j, fi, fi if j == i else fac[j], rate)
+            if j != i:
+                T[j, i] = entry(j, i, fac[j], fi, rates[j])
+        return T, rate, fi
+
+    for _ in range(max(1, int(sweeps))):
+        improved = False
+        for i in range(m):
+            n = A_dec[i].shape[0]
+
+            def H_of(x, i=i, n=n):
+                return _shifted_lyapunov(A_dec[i], scales[i], np.clip(x[:n], -30, 30),
+                                         Pis[i] / (1.0 + np.exp(-np.clip(x[n], -30, 30))))
+
+            def value(x):
+                try:
+                    out = trial(i, H_of(x))
+                except (np.linalg.LinAlgError, ValueError, ScrewZmpError):
+                    return 1e300
+                return 1e300 if out is None else perron_root(out[0])
+
+            res = minimize(value, np.zeros(n + 1), method="Powell",
+                           options={"maxfev": int(maxfev), "xtol": 1e-3, "ftol": 1e-7})
+            if res.fun < best - 1e-9 * max(1.0, abs(best)):
+                H = H_of(res.x)
+                T, rate, fi = trial(i, H)
+                G, best, improved = T, perron_root(T), True
+                fac[i], rates[i] = fi, rate
+                funcs[i] = LyapunovFunction(H, A_dec[i], Pis[i], rate, -(A_dec[i].T @ H + H @ A_dec[i]))
+                labels[i] = "tuned G_i (Powell on the Perron root)"
+        if not improved:
+            break
+    method = (start.method + "; then each H_i refined within eq. 27.70's family G_i = "
+              "D⁻¹diag(e^θ)D⁻¹ + 2γH_i (one weight per state and the shift γ < Π_i) by Powell's "
+              f"method on the Perron root of the linearised G ({first:.4g} → {best:.4g} 1/s)")
+    return LyapunovChoice(funcs, labels, start.perron_start, best, method)
