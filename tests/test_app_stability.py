@@ -72,7 +72,9 @@ def test_analyse_with_progress(client):
     assert [law["law"] for law in out["laws"]] == [1, 3]
     for law in out["laws"]:
         assert isinstance(law["stable"], bool) and "verdict" in law
-        assert len(law["subsystems"]) == 8 and len(law["V0"]) == 8
+        m = len(law["groups"])
+        assert len(law["subsystems"]) == m and len(law["V0"]) == m
+        assert sorted(k for g in law["groups"] for k in g) == list(range(1, 9))
         # cond(H_i) beside every verdict; β only when the test passes
         assert all(np.isfinite(s["condition_number"]) and s["condition_number"] >= 1
                    for s in law["subsystems"])

@@ -42,7 +42,7 @@ def test_composite_subsystem_from_the_model(result):
     # f̄_N = 1/H_NN of the 20-link model: 1/93.0 (the seed's own model: 0.01387 = 1/72.1)
     assert c["f_n"] == pytest.approx(1 / 93.02, rel=1e-3)
     assert c["c0"] == pytest.approx(c["dc0_locked"], rel=2e-3)
-    s8 = result.law(3).subsystems[7].subsystem
+    s8 = analyse(laws=[3], samples=0, groups="seed").law(3).subsystems[7].subsystem
     assert s8.composite and s8.A.shape == (5, 5) and s8.joints == ("q2", "q4")
     # D1 on the ankle state: rotating the ankle tips the body like the pendulum itself
     assert c["D1"][0] == pytest.approx(c["c0"], rel=0.2)
@@ -125,7 +125,8 @@ def test_lyapunov_matrices_solve_their_equations_and_regions_respect_the_limits(
         D = np.diag(s.scales)
         assert np.linalg.eigvalsh(D @ R @ D).max() <= 1e-7 * np.abs(D @ s.H @ D).max()
         assert np.isfinite(s.condition_number) and s.condition_number >= 1
-        dev = np.atleast_1d(se.DEVIATIONS_PRINTED[r])
+        dev = np.concatenate([np.atleast_1d(se.DEVIATIONS_PRINTED[k - 1]) for k in law.groups[r]])
+        assert len(dev) == len(s.subsystem.angle_index)
         for a_idx, d in zip(s.subsystem.angle_index, dev):
             assert s.reach[a_idx] <= d * (1 + 1e-9)
         assert s.as_dict()["condition_number"] == s.condition_number
@@ -140,14 +141,17 @@ def test_optimised_lyapunov_choice_is_no_worse_than_the_balanced_one():
 def test_smaller_allowed_deviation_shrinks_the_region():
     devs = list(se.DEVIATIONS_PRINTED)
     devs[0] = 0.0001  # S1 (stance knee) only a tenth of a milliradian: its region shrinks
-    small = analyse(laws=[3], samples=0, deviations=devs, lyapunov="balanced").law(3).subsystems[0]
-    big = analyse(laws=[3], samples=0, lyapunov="balanced").law(3).subsystems[0]
+    small = analyse(laws=[3], samples=0, deviations=devs, lyapunov="balanced",
+                    groups="seed", decomposition="loaded").law(3).subsystems[0]
+    big = analyse(laws=[3], samples=0, lyapunov="balanced", groups="seed",
+                  decomposition="loaded").law(3).subsystems[0]
     assert small.reach[0] <= 0.0001 * (1 + 1e-9) < big.reach[0]
     assert small.limited_by.startswith("|Δq5|")
 
 
 def test_seed_decomposition_with_the_seed_vectors():
-    r = analyse(laws=[3], samples=0, decomposition="seed", d1=se.COMPOSITE_D1, d2=se.COMPOSITE_D2)
+    r = analyse(laws=[3], samples=0, decomposition="seed", d1=se.COMPOSITE_D1, d2=se.COMPOSITE_D2,
+                groups="seed")
     s8 = r.law(3).subsystems[7].subsystem
     np.testing.assert_array_equal(s8.A[1, 2:], se.COMPOSITE_D1)
     np.testing.assert_array_equal(s8.A[3, :2], se.COMPOSITE_D2)

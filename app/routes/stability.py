@@ -7,7 +7,10 @@
   eq. 27.77), "shrinkage_rate" (β), "stable", "failing", "verdict"}``; plus ``"proven_levels"``:
   smaller regions that would pass when the given ones do not (or null).
 * ``POST /api/stability/analyse`` — the full analysis of the nine-DOF sagittal biped for the
-  three control laws of example 27.4.3 (``?job=<id>`` for progress and cancelling).
+  three control laws of example 27.4.3 (``?job=<id>`` for progress and cancelling). With ``{}``
+  it proves law 1 (and 2, 3) by G·V_o < 0 on the default decomposition (``groups``: the stance
+  chain S1+S2+S3+S7+S8* as one subsystem, then S4, S5, S6); ``"groups": "seed"`` gives the
+  seed's eight subsystems, which no H_i can make pass (S8*'s own block is unstable).
 * ``GET /api/stability/seed-example`` — the numbers printed in the seed's example (Table 27.4
   etc.) and what recomputing them gives, with the two readings of c_o* (0.882, 8.82) fitted to
   the printed H⁸ (``composite_readings``).
@@ -126,7 +129,14 @@ class AnalyseIn(Strict):
     k_zmp: Finite = Field(default=0.5)
     d1: Optional[Vec3] = Field(default=None, description="D1 of the composite (decomposition 'seed' only)")
     d2: Optional[Vec2] = Field(default=None, description="D2 of the composite (decomposition 'seed' only)")
-    decomposition: Literal["loaded", "seed", "block"] = "loaded"
+    decomposition: Literal["loaded", "seed", "block"] = Field(
+        default="block", description="the decoupled model of each subsystem: its block of the full "
+        "linearised loop ('block'), its exact model with the other joints locked ('loaded') or the "
+        "bare models of eqs. 27.47 and 27.55 ('seed')")
+    groups: Union[Literal["default", "seed"], list[list[Literal[1, 2, 3, 4, 5, 6, 7, 8]]]] = Field(
+        default="default", max_length=8, description="the subsystems of the test: 'default' (the "
+        "stance chain S1+S2+S3+S7+S8*, then S4, S5, S6), 'seed' (the eight of 27.4.3) or a partition "
+        "of 1..8")
     gain_design: Literal["full", "local"] = Field(
         default="full", description="local gains designed on the 26-state closed loop ('full') "
         "or each subsystem on its own model ('local')")
@@ -170,6 +180,7 @@ def _analyse(body: AnalyseIn, progress=None):
         d1=body.d1,
         d2=body.d2,
         decomposition=body.decomposition,
+        groups=body.groups,
         samples=body.samples,
         seed=body.seed,
         progress=progress,

@@ -88,7 +88,9 @@ def _model(law: int, sub: int, gain: float, region: float):
     else:
         devs[sub - 1] = devs[sub - 1] * region
         kw["subsystem_degrees"] = {sub: _P * gain}
-    r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, **kw)
+    # the seed's decomposition (one subsystem per joint, S8* the composite), as the plots show
+    r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, groups="seed",
+                decomposition="loaded", **kw)
     return r.law(law)
 
 

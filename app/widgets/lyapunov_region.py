@@ -84,7 +84,9 @@ def _analysis(law: int, sub: int, degree: float, dev: float, omega_max: float):
         devs[7] = (dev, devs[7][1])
     else:
         devs[sub - 1] = dev
-    r = analyse(laws=[law], powered_degree=degree, deviations=devs, omega_max=omega_max, samples=0)
+    # one subsystem per joint (the seed's decomposition): each subsystem's own region
+    r = analyse(laws=[law], powered_degree=degree, deviations=devs, omega_max=omega_max, samples=0,
+                groups="seed", decomposition="loaded")
     return r.law(law).subsystems[sub - 1]
 
 

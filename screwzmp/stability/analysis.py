@@ -871,8 +871,9 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
     # H_i (eq. 27.70), chosen to make the test strongest
     if params.lyapunov == "optimised":
         choice = choose_lyapunov_matrices(A_dec, couplings, blocks, scales)
-        report(progress, f0 + 0.1 * (f1 - f0), f"law {law}: tuning the Lyapunov matrices")
-        choice = refine_lyapunov_matrices(A_dec, couplings, blocks, scales, choice)
+        if max(blk_abs) < 0:  # otherwise some G_ii ≥ 0 whatever H_i: nothing to tune for
+            report(progress, f0 + 0.1 * (f1 - f0), f"law {law}: tuning the Lyapunov matrices")
+            choice = refine_lyapunov_matrices(A_dec, couplings, blocks, scales, choice)
         lyap, labels, lmethod = choice.functions, choice.labels, choice.method
     else:
         lyap = [_lyapunov(A, s, params.lyapunov) for A, s in zip(A_dec, scales)]
