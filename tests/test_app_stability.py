@@ -138,3 +138,21 @@ def test_delete_stops_a_running_analysis(client, monkeypatch):
 def test_analyse_huge_parameters_are_422_not_500(client, field):
     r = client.post("/api/stability/analyse", json={"laws": [1], "samples": 5, field: 1e308})
     assert r.status_code == 422 and "at most" in r.json()["detail"], r.text
+
+
+def test_default_analysis_proves_law_1(client):
+    """POST /api/stability/analyse with {} is the analysis that proves law 1 (issue 13)."""
+    r = client.post("/api/stability/analyse", json={})
+    assert r.status_code == 200
+    out = r.json()
+    law = next(x for x in out["laws"] if x["law"] == 1)
+    assert law["stable"] is True and law["shrinkage_rate"] > 0
+    assert all(v < 0 for v in law["GV0"])
+    assert law["groups"] == [[1, 2, 3, 7, 8], [4], [5], [6]]
+    assert out["parameters"]["decomposition"] == "block"
+    for s in law["subsystems"]:
+        assert s["condition_number"] >= 1 and max(s["poles_real"]) < 0
+        assert s["reach"] is not None and s["V0"] <= s["V0_allowed"] * (1 + 1e-12)
+    assert "asymptotically stable" in law["verdict"] and "cond(H_i)" in law["verdict"]
+    chain = law["subsystems"][0]
+    assert abs(chain["reach"]["Δq2"] - 0.01) < 1e-6  # the foot edge's allowed ±0.01 rad
