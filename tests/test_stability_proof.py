@@ -155,3 +155,19 @@ def test_the_ankle_ratio_windows_of_the_composite_do_not_overlap():
     assert held_hi < free_lo  # (1.0875, 1.1027) and (1.1050, 1.1840)
     np.testing.assert_allclose([held_lo, held_hi, free_lo, free_hi], [1.0875, 1.1027, 1.1050, 1.1840],
                                atol=2e-3)
+
+
+def test_a_group_with_the_composite_has_a_stable_block_iff_it_holds_the_stance_hip_and_trunk():
+    """Lesson 9: of the 128 groups of S8* with other subsystems, exactly those holding S2 (stance
+    hip) and S7 (trunk pitch) have a stable block of the full loop of law 1."""
+    import itertools
+
+    from screwzmp.stability.mechanism import _layout
+
+    _, A = _loop(1)
+    blocks = _layout().blocks
+    for r in range(8):
+        for S in itertools.combinations(range(7), r):
+            idx = np.concatenate([np.arange(*blocks[k]) for k in list(S) + [7]])
+            stable = np.max(np.linalg.eigvals(A[np.ix_(idx, idx)]).real) < 0
+            assert stable == (1 in S and 6 in S), S

@@ -26,18 +26,31 @@ steps, each with its equations:
    earlier per-subsystem design (the limited-acceleration law of eqs. 27.35-27.38 in its linear
    zone, ``u* = -ω² Δq - 2ζω Δq̇``; the composite's poles placed on its locked-rest model).
    Given ``gains`` override either.
-5. :func:`analyse_law` — **one law**: decoupled closed loops Ã_i and Π_i (27.64, 27.82), H_i
-   (27.70) chosen to make the test strongest (:mod:`screwzmp.stability.lyapunov_choice`), V_io
-   (27.71, 27.83-27.85), ξ (27.73, 27.80: exact induced norms of the linearised coupling, raised
-   where sampled exact states need it), G (27.75), the test G·V_o < 0 (27.74), β (27.77) only
-   when it passes, smaller regions that would pass, pairs that block any V_o, and the
-   **independent check**: the eigenvalues of the full 26-state linearised closed loop.
+5. :func:`analyse_law` — **one law**: the subsystems of the test (``groups``, below), their
+   decoupled closed loops Ã_i and Π_i (27.64, 27.82), H_i (27.70) chosen to make the test
+   strongest (:mod:`screwzmp.stability.lyapunov_choice`: the best of four shapes, then a Powell
+   search within eq. 27.70's family on the Perron root of G), V_io (27.71, 27.83-27.85), ξ
+   (27.73, 27.80: exact induced norms of the linearised coupling, raised where sampled exact
+   states need it), G (27.75), the test G·V_o < 0 (27.74) — when it fails on the largest
+   regions but G is Hurwitz, on the largest shrunk regions that pass (a linear programme) —,
+   β (27.77) only when it passes, pairs that block any V_o, and the **independent check**: the
+   eigenvalues of the full 26-state linearised closed loop.
 6. :func:`analysis_notes` — sentences for the report.
 
-Decompositions: ``"loaded"`` (default) — Ã_i is the exact linearised closed loop of subsystem i
-with every other joint locked; ``"seed"`` — Ã_i = A_i - b_i k_iᵀ of the bare models (27.47,
-27.55); ``"block"`` — Ã_i is subsystem i's diagonal block of the full linearised closed loop (its
-diagonal coupling is then zero at the nominal; every other state at its nominal).
+Subsystems of the test (``groups``): the seed's eight (``"seed"``: S1..S7 powered, S8* the
+composite) or groups of them, each group one subsystem with its members' states stacked. The
+default, ``((1, 2, 3, 7, 8), (4,), (5,), (6,))``, enlarges the composite to the stance chain and
+the sagittal M2 joints (stance knee, both hips, trunk pitch, foot edge, stance ankle) and keeps
+the swing knee, the swing ankle and the frontal trunk apart: on the project's mechanism the
+seed's S8* alone cannot pass (its block of the full loop is unstable: G_88 > 0 whatever H_8),
+nor any group of S8* that lacks the stance hip or the trunk pitch (its block is unstable too); this is the
+finest grouping found that passes — it proves laws 1, 2 and 3.
+
+Decompositions (the decoupled model of each subsystem of the test): ``"block"`` (default) — Ã_i
+is its diagonal block of the full linearised closed loop (every other state at its nominal; its
+diagonal coupling is then zero at the nominal); ``"loaded"`` — the exact linearised closed loop
+of its joints with every other joint locked; ``"seed"`` — Ã_i = A_i - b_i k_iᵀ of the bare
+models (27.47, 27.55). The local gains are those of the eight subsystems whatever the grouping.
 """
 
 from __future__ import annotations
@@ -974,6 +987,9 @@ def analysis_notes(model: Model, results: list[LawResult], params: AnalysisParam
         f"locked-rest linearisation gives ∂q̈_N/∂q_N = {model.J_locked[model.iN, model.mech.layout.q_idx[UNPOWERED]]:.3f} 1/s² "
         f"(pendulum formula: {c0:.3f})",
         "the test is sufficient, not necessary: 'not proven' is not 'unstable'",
+        "subsystems of the test: " + "; ".join("+".join(model.subs[r].name.split()[0] for r in g)
+                                               for g in model.groups)
+        + f" ({params.decomposition} decomposition)",
     ]
     for res in results:
         notes.append(f"law {res.law}: " + res.linearisation_verdict)
