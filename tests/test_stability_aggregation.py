@@ -89,3 +89,21 @@ def test_practical_stability_on_boxes():
     assert not late.final_inside and not late.practically_stable
     outside = practical_stability(res, H, [[1.5], [0.5]], [[2.0], [2.0]], [[0.1], [0.1]], tau_s=9)
     assert not outside.initial_inside
+
+
+def test_best_proven_levels_pass_fit_and_shrink_least():
+    """When G is Hurwitz but the largest regions fail, the linear programme's levels pass with a
+    margin, stay inside the largest ones and shrink the worst subsystem no more than the
+    Perron vector does; a non-Hurwitz G gives None."""
+    from screwzmp.stability.aggregation import best_proven_levels, largest_proven_levels
+
+    G = np.array([[-1.0, 50.0, 0.0], [0.001, -2.0, 0.5], [0.0, 0.1, -3.0]])
+    Vmax = np.array([1.0, 1.0, 1.0])
+    assert not aggregation_test(G, Vmax).stable
+    V = best_proven_levels(G, Vmax)
+    P = largest_proven_levels(G, Vmax)
+    assert V is not None and P is not None
+    assert np.all(G @ V < 0) and np.all(V <= Vmax * (1 + 1e-12)) and np.all(V > 0)
+    assert aggregation_test(G, V).stable and aggregation_test(G, V).shrinkage_rate > 0
+    assert np.min(V / Vmax) >= np.min(P / Vmax) * (1 - 1e-9)
+    assert best_proven_levels(np.array([[-1.0, 3.0], [3.0, -1.0]]), np.ones(2)) is None

@@ -117,3 +117,23 @@ def test_a_certified_region_holds_along_simulated_trajectories():
             x = expm(A * t) @ x0
             r = max(ch.functions[i](x[a:b]) / V0[i] for i, (a, b) in enumerate(blocks))
             assert r <= np.exp(-res.shrinkage_rate * t) * (1 + 1e-7)
+
+
+@pytest.mark.parametrize("c", [5.0, 200.0, 2000.0])
+def test_refined_matrices_give_the_g_they_claim_and_are_no_worse(c):
+    """The Powell refinement within eq. 27.70's family: its H_i certify the rates it puts in G
+    (recomputed fresh), its Perron root is the one it claims and never above the start's."""
+    from screwzmp.stability.lyapunov_choice import refine_lyapunov_matrices
+
+    A_dec, C, blocks, scales = _two_joint_system(c)
+    start = choose_lyapunov_matrices(A_dec, [C], blocks, scales)
+    ref = refine_lyapunov_matrices(A_dec, [C], blocks, scales, start, maxfev=600)
+    G = linear_aggregation_matrix(A_dec, [C], blocks, ref.functions)
+    assert perron_root(G) == pytest.approx(ref.perron, rel=1e-7, abs=1e-9)
+    assert ref.perron <= start.perron + 1e-12
+    for A, V in zip(A_dec, ref.functions):
+        R = A.T @ V.H + V.H @ A + 2 * V.rate * V.H
+        assert np.linalg.eigvalsh(0.5 * (R + R.T)).max() <= 1e-8 * np.abs(V.H).max()
+        assert 0 < V.rate <= V.pole_degree * (1 + 1e-9)
+    if ref.perron < 0:
+        assert np.linalg.eigvals(block_diag(*A_dec) + C).real.max() < 0

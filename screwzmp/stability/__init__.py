@@ -20,6 +20,7 @@ from screwzmp.stability.aggregation import (
     PracticalStability,
     aggregation_matrix,
     aggregation_test,
+    best_proven_levels,
     implied_level_constants,
     largest_proven_levels,
     practical_stability,
@@ -51,6 +52,7 @@ from screwzmp.stability.lyapunov_choice import (
     choose_lyapunov_matrices,
     pair_obstructions,
     perron_root,
+    refine_lyapunov_matrices,
 )
 from screwzmp.stability.mechanism import SagittalMechanism
 from screwzmp.stability.subsystems import (
@@ -68,6 +70,8 @@ __all__ = [
     "AnalysisParameters",
     "LyapunovChoice",
     "choose_lyapunov_matrices",
+    "refine_lyapunov_matrices",
+    "best_proven_levels",
     "modal_lyapunov_function",
     "pair_obstructions",
     "perron_root",
