@@ -5,12 +5,13 @@
   ``pin.crba`` + ``pin.nle`` on the same 20-DOF states (target: within 4x — the baseline has
   no 9×9 solve of the motor and unpowered-joint equations, which costs about as much as crba).
 * The full analysis of the three control laws with 200 sampled states (``analyse``, its
-  defaults: gains designed on the 26-state loop, H_i chosen on the Perron root of G): wall time
-  (target < 6 s), and one law with 150 samples as the lesson widget calls it on a slider move
-  (target < 2 s).
-* What the stronger test costs, in the same run: the default analysis against the same with
-  every H_i the balanced γ = 0.95 Π solve and the per-subsystem gain design (the previous
-  defaults), one law, no sampling (target ≤ 3×).
+  defaults: gains designed on the 26-state loop, the stance chain grouped, H_i chosen and tuned
+  on the Perron root of G): wall time (target < 6 s), and one law with 150 samples as the lesson
+  widget calls it on a slider move (the seed's eight subsystems; target < 2 s).
+* What the stronger test costs, in the same run: the default analysis (H_i chosen among four
+  shapes, then tuned by Powell's method on the Perron root of G — what proves law 1) against
+  the same with every H_i the balanced γ = 0.95 Π solve, one law, no sampling (target ≤ 8×;
+  the tuning is about 0.5 s per law).
 * The fit of the seed's composite to its printed H⁸ for one reading of c_o*
   (:func:`screwzmp.stability.seed_rereading.composite_reading`, target < 5 s).
 * The aggregation test on the seed's 8×8 G (``aggregation_test``): time per call (target < 1 ms).
@@ -58,9 +59,12 @@ def main() -> list[dict]:
     t_bare = _best(bare)
     ratio = t_ours / t_bare
     t_an = _best(lambda: analyse(samples=200), repeat=2)
-    t_widget = _best(lambda: analyse(laws=[1], samples=150), repeat=2)
+    t_widget = _best(lambda: analyse(laws=[1], samples=150, groups="seed", decomposition="loaded"),
+                     repeat=2)
     t_new = _best(lambda: analyse(laws=[1], samples=0), repeat=2)
-    t_old = _best(lambda: analyse(laws=[1], samples=0, lyapunov="balanced", gain_design="local"), repeat=2)
+    # the same default analysis with every H_i the balanced solve: what the choice and the Powell
+    # tuning of the H_i (which make the test prove law 1) cost
+    t_old = _best(lambda: analyse(laws=[1], samples=0, lyapunov="balanced"), repeat=2)
     from screwzmp.stability.seed_rereading import composite_reading
 
     t_fit = _best(lambda: composite_reading(0.882), repeat=1)
@@ -73,8 +77,8 @@ def main() -> list[dict]:
          "note": "seconds, wall time"},
         {"name": "analyse(law 1, 150 samples) — one widget update", "value": t_widget, "target": 2.0,
          "ok": t_widget <= 2.0, "note": "seconds, wall time"},
-        {"name": "full-loop design + H choice vs previous defaults (law 1, no sampling)",
-         "ratio": t_new / t_old, "target": 3.0, "ok": t_new / t_old <= 3.0,
+        {"name": "H_i chosen and tuned (the proof) vs balanced H_i (law 1, default groups, no sampling)",
+         "ratio": t_new / t_old, "target": 8.0, "ok": t_new / t_old <= 8.0,
          "note": f"{t_new:.2f} s vs {t_old:.2f} s"},
         {"name": "seed composite fitted to the printed H⁸ (one c_o*)", "value": t_fit, "target": 5.0,
          "ok": t_fit <= 5.0, "note": "seconds, 16 least-squares starts"},

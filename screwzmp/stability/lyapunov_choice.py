@@ -196,7 +196,7 @@ def _shifted_lyapunov(A_cl, scales, theta, gamma):
 
 def refine_lyapunov_matrices(A_dec: Sequence[np.ndarray], couplings: Sequence[np.ndarray], blocks,
                              scales: Sequence[np.ndarray], start: LyapunovChoice, sweeps: int = 1,
-                             maxfev: int = 4000) -> LyapunovChoice:
+                             maxfev: int = 800) -> LyapunovChoice:
     """Refine the H_i of ``start`` to lower the Perron root of the linearised G further.
 
     Each H_i is searched in the family of eq. 27.70 with ``G_i = D_i⁻¹ diag(e^{θ_i}) D_i⁻¹ +
