@@ -112,6 +112,8 @@ def test_seed_example_route(client):
         ({"subsystem_degrees": {"2": 1e9}}, "subsystem_degrees"),
         ({"deviations": [[0.1, 0.2]] + [0.1] * 6 + [[0.01, 0.07]]}, "first seven"),
         ({"deviations": [0.1] * 8}, "eighth"),
+        ({"groups": [[1, 2], [3]]}, "partition"),
+        ({"groups": [[1, 1, 2, 3, 4, 5, 6, 7, 8]]}, "partition"),
     ],
 )
 def test_analyse_refuses_with_a_sentence(client, body, word):

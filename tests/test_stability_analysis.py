@@ -176,7 +176,9 @@ def test_progress_and_cancel():
      {"deviations": [0.1] * 7 + [(0.1, -0.1)]}, {"gains": {9: [1, 2, 3]}},
      {"gains": {1: [1, 2]}}, {"decomposition": "other"}, {"samples": -1},
      {"gain_design": "magic"}, {"lyapunov": "best"}, {"powered_degree": -3},
-     {"subsystem_degrees": {8: 10.0}}, {"no_such_parameter": 1}],
+     {"subsystem_degrees": {8: 10.0}}, {"no_such_parameter": 1},
+     {"groups": [[1, 2, 3], [4, 5, 6, 7]]}, {"groups": [[1, 2, 3, 4, 5, 6, 7, 8], []]},
+     {"groups": "finest"}, {"groups": [["a"]]}],
 )
 def test_bad_input(kw):
     with pytest.raises(InvalidInputError):

@@ -993,6 +993,12 @@ def analysis_notes(model: Model, results: list[LawResult], params: AnalysisParam
     ]
     for res in results:
         notes.append(f"law {res.law}: " + res.linearisation_verdict)
+        if res.proven and any(s.V0 < s.V0_allowed * (1 - 1e-12) for s in res.subsystems):
+            notes.append(f"law {res.law}: the largest allowed regions fail the test but G is Hurwitz "
+                         f"(Perron root {float(np.max(np.linalg.eigvals(res.test.G).real)):.3g} 1/s): "
+                         "the regions of " + ", ".join(s.subsystem.name.split()[0] for s in res.subsystems
+                                                      if s.V0 < s.V0_allowed * (1 - 1e-12))
+                         + " were shrunk (a linear programme) until G·V_o < 0")
         conds = [s.condition_number for s in res.subsystems]
         if np.any(np.isfinite(conds)):
             worst = int(np.nanargmax(conds))
