@@ -68,3 +68,16 @@ def test_aggregation_widget_model_and_route(client):
     assert r.status_code == 422
     r = client.post("/api/widgets/lyapunov_region", json={"values": {"sub": "9"}, "params": {}})
     assert r.status_code == 422
+
+
+def test_aggregation_widget_grouped_model_proves_law_1():
+    """The analysis's default decomposition (the stance chain grouped): the test passes, β is
+    printed, every row's arrow points up, cond(H_i) of the four subsystems beside the verdict."""
+    w = get_widget("aggregation_test")
+    out = w.update(w.validate({"source": "grouped", "law": "1"}, {}), {})
+    n = _numbers(out)
+    assert n["proven"] == "yes" and n["rate"] > 0 and n["eig"] < 0
+    assert len(n["cond"]) == 4 and "cond(H_i)" in out.message and "NOT PROVEN" not in out.message
+    assert np.all(np.asarray(n["GV0"]) < 0) and np.all(np.asarray(n["block"]) < 0)
+    bars = next(p for p in out.plots if p.id == "beta")
+    assert bars.data[0]["x"][0].startswith("S1+S2+S3+S7+S8*")

@@ -61,3 +61,22 @@ def test_lesson_9_model_law_1_not_proven_with_conditioning(page):
     assert s8[5] == pytest.approx(ankle_z, abs=0.03) and s8[2] < ankle_z - 0.9
     _widget_shot(page, "test")
     assert page.console_errors == []
+
+
+def test_lesson_9_grouped_model_proves_law_1(page):
+    """The widget's third source, the analysis's default (the stance chain grouped): law 1 is
+    proven, β is printed, cond(H_i) of the four subsystems beside the verdict, S4's arrow up."""
+    page.goto(f"/lessons/{SLUG}", timeout=180000)
+    page.wait_for_selector('[data-instance="test"][data-updated]', timeout=120000)
+    _pick(page, "test", "grouped1")
+    status = page.locator('[data-instance="test"] .widget-status').inner_text()
+    assert "NOT PROVEN" not in status and "asymptotically stable" in status and "cond(H_i)" in status
+    numbers = page.locator('[data-instance="test"] .widget-numbers').inner_text()
+    assert "no result" not in numbers and "yes" in numbers
+    page.wait_for_timeout(1500)  # let the scene apply
+    s4 = page.evaluate(_BOX, ["test", ["rows", "beta2"]])
+    knee = page.evaluate(_BOX, ["test", ["rows", "q12"]])
+    knee_z = (knee[2] + knee[5]) / 2
+    assert s4[2] == pytest.approx(knee_z, abs=0.03) and s4[5] > knee_z + 0.05
+    screenshot(page, f"lesson-{SLUG}-test-grouped")
+    assert page.console_errors == []

@@ -9,11 +9,15 @@ Two sources for G and V_o:
   −G_ii (a stiffer or softer local loop: a larger or smaller Π_i) and its level V_io (a larger
   or smaller allowed deviation: the region X̃_i grows or shrinks).
 * ``model``: the same analysis from first principles on the project's nine-DOF sagittal biped
-  (:func:`screwzmp.stability.analyse` with its defaults: gains designed on the 26-state loop,
-  each H_i chosen to minimise the Perron root of G, 150 exact states sampled in X̃): the factor
-  scales the chosen subsystem's design degree p (S8*: the start poles of its design) and its
-  allowed deviation. The eigenvalues of the linearised closed loop say, independently, whether
-  the linearisation is stable; cond(H_i) (states in their own scales) is shown for every row.
+  with the seed's eight subsystems (:func:`screwzmp.stability.analyse`: gains designed on the
+  26-state loop, each decoupled model with the other joints locked, each H_i chosen to minimise
+  the Perron root of G, 150 exact states sampled in X̃): the factor scales the chosen
+  subsystem's design degree p (S8*: the start poles of its design) and its allowed deviation.
+  The eigenvalues of the linearised closed loop say, independently, whether the linearisation
+  is stable; cond(H_i) (states in their own scales) is shown for every row.
+* ``grouped``: the analysis's default — the same model with the stance chain
+  S1+S2+S3+S7+S8* as one subsystem and S4, S5, S6 apart, each H_i then tuned by Powell's method
+  (the decomposition that proves laws 1-3); the factors act on the same eight subsystems.
 
 Plot: β_i = −(G·V_o)_i / V_io per subsystem (green: row < 0, red: the row fails), on a signed
 log scale (the sign is kept: a failing row has β_i ≤ 0); the matrix G on a signed log scale
@@ -48,7 +52,8 @@ _BAD = "#d62728"
 def controls(params: dict) -> list:
     return [
         select("source", "G and $V_o$ from", [("seed", "the seed's Table 27.4"),
-                                                  ("model", "our 9-DOF model (first principles)")],
+                                                  ("model", "our 9-DOF model, the seed's 8 subsystems"),
+                                                  ("grouped", "our 9-DOF model, the stance chain grouped")],
                "seed", group="source"),
         select("law", "control law", [("1", "1: local + force + ZMP feedback"),
                                        ("2", "2: local + ZMP feedback"), ("3", "3: local only")],
@@ -68,6 +73,8 @@ def presets(params: dict) -> list:
         ("shrink", "the seed, law 3, composite region × 0.6: not proven",
          {"source": "seed", "law": "3", "sub": "8", "gain": 1.0, "region": 0.6}),
         ("model1", "our model, law 1", {"source": "model", "law": "1", "gain": 1.0, "region": 1.0}),
+        ("grouped1", "our model, law 1, the stance chain grouped: proven",
+         {"source": "grouped", "law": "1", "gain": 1.0, "region": 1.0}),
     ]
 
 
@@ -75,8 +82,14 @@ def presets(params: dict) -> list:
 _P = 100.0
 
 
+#: the subsystems of the grouped decomposition (labels, joints, arrow columns)
+_GROUPED = [("S1+S2+S3+S7+S8* stance chain", ("q5", "q6", "q11", "q15", "q2", "q4"), 0),
+            ("S4 swing knee", ("q12",), 1), ("S5 swing ankle", ("q13",), 1),
+            ("S6 trunk frontal", ("q16",), 2)]
+
+
 @lru_cache(maxsize=32)
-def _model(law: int, sub: int, gain: float, region: float):
+def _model(law: int, sub: int, gain: float, region: float, grouped: bool = False):
     from screwzmp.stability import analyse
 
     devs = list(se.DEVIATIONS_PRINTED)
@@ -88,9 +101,11 @@ def _model(law: int, sub: int, gain: float, region: float):
     else:
         devs[sub - 1] = devs[sub - 1] * region
         kw["subsystem_degrees"] = {sub: _P * gain}
-    # the seed's decomposition (one subsystem per joint, S8* the composite), as the plots show
-    r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, groups="seed",
-                decomposition="loaded", **kw)
+    if grouped:  # the analysis's default decomposition: the stance chain as one subsystem
+        r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, **kw)
+    else:  # the seed's decomposition (one subsystem per joint, S8* the composite)
+        r = analyse(laws=[law], deviations=devs, omega=omega, samples=150, groups="seed",
+                    decomposition="loaded", **kw)
     return r.law(law)
 
 
@@ -116,7 +131,7 @@ def update(values: dict, params: dict) -> Output:
         res = aggregation_test(G, V0)
         src = "the seed's Table 27.4"
     else:
-        lr = _model(law, sub, gain, region)
+        lr = _model(law, sub, gain, region, values["source"] == "grouped")
         numbers.append(Number("eig", "largest Re λ of the linearised closed loop",
                               lr.closed_loop_max_real, "1/s", 3))
         numbers.append(Number("cond", "cond($H_i$), states in their own scales",
@@ -137,10 +152,17 @@ def update(values: dict, params: dict) -> Output:
             raise InvalidInputError(lr.verdict + extra)
         res = lr.test
         G, V0 = res.G, res.V0
-        src = "our 9-DOF model"
+        src = "our 9-DOF model" + (", stance chain grouped" if values["source"] == "grouped" else "")
 
+    if values["source"] == "grouped":
+        labels = [lab for lab, _, _ in _GROUPED]
+        joints = [js for _, js, _ in _GROUPED]
+        columns = [c for _, _, c in _GROUPED]
+    else:
+        labels = [lab for _, lab in _SUBS]
+        joints = [js if isinstance(js, tuple) else (js,) for js in _JOINTS]
+        columns = (0, 0, 1, 1, 1, 2, 3, 0)  # stance leg, swing leg, trunk frontal, trunk sagittal
     colours = [_OK if g < 0 else _BAD for g in res.GV0]
-    labels = [lab for _, lab in _SUBS]
     bars = Plot("beta", [
         {"x": labels, "y": _signed_log(res.beta), "type": "bar", "marker": {"color": colours},
          "customdata": res.beta, "hovertemplate": "β_i = %{customdata:.4g} 1/s<extra></extra>",
@@ -181,20 +203,19 @@ def update(values: dict, params: dict) -> Output:
     pos = biped.joint_positions(q)
     cmds = list(scenes.biped("biped", biped, q, opacity=0.55))
     lengths = 0.12 * np.clip(res.beta / 50.0, -8.0, 8.0)  # 0.12 m per 50 1/s, capped at 400 1/s
-    columns = (0, 0, 1, 1, 1, 2, 3, 0)  # stance leg, swing leg, trunk frontal, trunk sagittal
     tails = []
-    for i, js in enumerate(_JOINTS):
+    for i, js in enumerate(joints):
         colour = 0x2CA02C if res.GV0[i] < 0 else 0xD62728
-        for j in (js if isinstance(js, tuple) else (js,)):
+        for j in js:
             cmds += scenes.point_marker(f"rows/{j}", pos[biped.index(j)], radius=0.03, color=colour)
         # an arrow in front of the figure at the subsystem's height: up = β_i > 0 (the row
         # passes), length ∝ β_i (0.12 m per 50 1/s, capped at ±400 1/s)
-        j = js[-1] if isinstance(js, tuple) else js
+        j = js[-1]
         tail = np.array([0.35 + 0.22 * columns[i], 0.0, pos[biped.index(j)][2]])
         tails.append(tail)
         cmds += scenes.arrow_glyph(f"rows/beta{i + 1}", tail, [0.0, 0.0, float(lengths[i])],
                                    width=0.05, color=colour)
-        cmds += scenes.label(f"rows/label{i + 1}", _SUBS[i][1].split()[0], tail + [0.06, 0.0, -0.04])
+        cmds += scenes.label(f"rows/label{i + 1}", labels[i].split()[0], tail + [0.06, 0.0, -0.04])
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
         np.vstack([scenes.biped_points(biped, q), np.array(tails) + [0.1, 0, 1.0],
                    np.array(tails) - [0, 0, 0.3]]), direction=(0.15, -1.0, 0.25), margin=1.05)
