@@ -72,7 +72,9 @@ def test_analyse_with_progress(client):
     assert [law["law"] for law in out["laws"]] == [1, 3]
     for law in out["laws"]:
         assert isinstance(law["stable"], bool) and "verdict" in law
-        assert len(law["subsystems"]) == 8 and len(law["V0"]) == 8
+        m = len(law["groups"])
+        assert len(law["subsystems"]) == m and len(law["V0"]) == m
+        assert sorted(k for g in law["groups"] for k in g) == list(range(1, 9))
         # cond(H_i) beside every verdict; β only when the test passes
         assert all(np.isfinite(s["condition_number"]) and s["condition_number"] >= 1
                    for s in law["subsystems"])
@@ -110,6 +112,8 @@ def test_seed_example_route(client):
         ({"subsystem_degrees": {"2": 1e9}}, "subsystem_degrees"),
         ({"deviations": [[0.1, 0.2]] + [0.1] * 6 + [[0.01, 0.07]]}, "first seven"),
         ({"deviations": [0.1] * 8}, "eighth"),
+        ({"groups": [[1, 2], [3]]}, "partition"),
+        ({"groups": [[1, 1, 2, 3, 4, 5, 6, 7, 8]]}, "partition"),
     ],
 )
 def test_analyse_refuses_with_a_sentence(client, body, word):
@@ -136,3 +140,21 @@ def test_delete_stops_a_running_analysis(client, monkeypatch):
 def test_analyse_huge_parameters_are_422_not_500(client, field):
     r = client.post("/api/stability/analyse", json={"laws": [1], "samples": 5, field: 1e308})
     assert r.status_code == 422 and "at most" in r.json()["detail"], r.text
+
+
+def test_default_analysis_proves_law_1(client):
+    """POST /api/stability/analyse with {} is the analysis that proves law 1 (issue 13)."""
+    r = client.post("/api/stability/analyse", json={})
+    assert r.status_code == 200
+    out = r.json()
+    law = next(x for x in out["laws"] if x["law"] == 1)
+    assert law["stable"] is True and law["shrinkage_rate"] > 0
+    assert all(v < 0 for v in law["GV0"])
+    assert law["groups"] == [[1, 2, 3, 7, 8], [4], [5], [6]]
+    assert out["parameters"]["decomposition"] == "block"
+    for s in law["subsystems"]:
+        assert s["condition_number"] >= 1 and max(s["poles_real"]) < 0
+        assert s["reach"] is not None and s["V0"] <= s["V0_allowed"] * (1 + 1e-12)
+    assert "asymptotically stable" in law["verdict"] and "cond(H_i)" in law["verdict"]
+    chain = law["subsystems"][0]
+    assert abs(chain["reach"]["Δq2"] - 0.01) < 1e-6  # the foot edge's allowed ±0.01 rad
