@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import LegendItem, Number, Output, Plot, checkbox, select, slider
+from screwzmp.errors import ScrewZmpError
 from screwzmp.progress import report
 
 TITLE = "Synthesising a gait: the trunk compensates, the ZMP follows the law"
@@ -137,6 +138,30 @@ def _on_sole(biped, z, foot, mirror) -> bool:
     return bool(-biped.sole["heel"] <= x <= biped.sole["toe"] and abs(y) <= 0.5 * biped.sole["width"])
 
 
+def _camera(S: float) -> list:
+    """The camera framing the whole walk of step length ``S`` (and the preview figure beside it)."""
+    from screwzmp import scenes
+
+    span = _STEPS * S
+    pts = np.array([[-0.7, -0.2 + min(0.0, _DY), 0.0], [span + 0.5, 0.5, 0.0], [-0.7, 0.1, 1.8],
+                    [span + 0.5, 0.1, 1.8]])
+    return scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
+        pts, direction=(0.25, -1.0, 0.3), margin=0.85)
+
+
+def _no_gait(b, S: float, why: str) -> Output:
+    """The answer when the library finds no gait for the chosen values: the model standing
+    upright on its first sole (so the view is not empty and shows which model it is), and the
+    library's sentence saying why, shown in red."""
+    from screwzmp import scenes
+    from screwzmp.scenes import COLORS, css
+
+    sole = np.asarray(b.table.sole.corners())[:, :2]
+    cmds = scenes.biped("semi/biped", b, None, opacity=0.9) + scenes.support_polygon("semi/sole0", sole)
+    return Output(scene=cmds, camera=_camera(S), error=f"No gait: {why}",
+                  legend=[LegendItem(css(COLORS["support"]), "the stance sole")])
+
+
 def _walk_scene(root: str, w, k: int, biped, color: str) -> list:
     """The walk at sample k: the figure on its stance foot (mirrored on the left foot), every
     sole of the walk, the law's ZMP, the motion's ZMP and its trace."""
@@ -245,7 +270,10 @@ def update(values: dict, params: dict, progress=None) -> Output:
     dsf = 0.2 if values.get("double", False) else 0.0
     b = load_biped(model)
     report(progress, 0.0, "semi-inverse synthesis (multiple shooting)")
-    semi = _cached("semi", law, S, T2, progress, 0.0, 0.75, model=model, synergy=synergy, dsf=dsf)
+    try:
+        semi = _cached("semi", law, S, T2, progress, 0.0, 0.75, model=model, synergy=synergy, dsf=dsf)
+    except ScrewZmpError as exc:  # no gait for these values: the figure stands, the sentence says why
+        return _no_gait(b, S, exc.message)
     w = walk(semi, _STEPS)
     prev = None
     note = ""
@@ -262,11 +290,7 @@ def update(values: dict, params: dict, progress=None) -> Output:
     if prev is not None:
         kp = int(np.argmin(np.abs(prev.t - min(t, T2))))
         cmds += _figure("prev", prev, kp, load_biped("vukobratovic14"), (0.0, _DY, 0.0), _COL["prev"])
-    span = _STEPS * S
-    pts = np.array([[-0.7, -0.2 + min(0.0, _DY), 0.0], [span + 0.5, 0.5, 0.0], [-0.7, 0.1, 1.8],
-                    [span + 0.5, 0.1, 1.8]])
-    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
-        pts, direction=(0.25, -1.0, 0.3), margin=0.85)
+    camera = _camera(S)
     it = semi.trunk[0] - 1
     vx = _hip_speed(b, semi.q[[0, -1]], semi.v[[0, -1]])
     mean = S / float(semi.t[-1])
