@@ -92,6 +92,17 @@ async def _http(port, method, path, body=b"", headers=None, timeout=120.0, read=
                 head += f"Content-Length: {len(body)}\r\n"
         writer.write(head.encode() + b"\r\n")
         raw = b""
+        if body and len(body) > (1 << 20):
+            # a large body: as a careful client does, give the server a moment to refuse it by
+            # its Content-Length before sending it (an early 413 is an answer; sending on would
+            # only make the closing connection reset and lose that answer)
+            await writer.drain()
+            try:
+                raw = await asyncio.wait_for(reader.read(1 << 16), 0.3)
+            except asyncio.TimeoutError:
+                raw = b""
+            if raw:
+                body = b""
         if body:
             try:
                 for i in range(0, len(body) if send_limit is None else min(len(body), send_limit), 1 << 20):
@@ -205,7 +216,13 @@ async def phase_hostile(port) -> list[dict]:
     # 5000 lookups of ids nobody started: 404s, nothing kept
     load = _load()
     t0 = time.monotonic()
-    codes = await asyncio.gather(*[_http(port, "GET", f"/api/jobs/nobody-{i}") for i in range(2000)])
+    gate = asyncio.Semaphore(50)  # 50 at a time: the point is what the registry keeps, not a flood
+
+    async def lookup(i):
+        async with gate:
+            return await _http(port, "GET", f"/api/jobs/nobody-{i}")
+
+    codes = await asyncio.gather(*[lookup(i) for i in range(2000)])
     dt = time.monotonic() - t0
     st, _, _, b = await _http(port, "GET", "/api/health")
     results.append({"name": "hostile: 2,000 GET /api/jobs/<unknown id>", "value": round(dt, 2),
