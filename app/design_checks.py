@@ -27,6 +27,7 @@ import numpy as np
 __all__ = [
     "Verdict", "screw_through_point", "lever_split", "zmp_at_origin", "push_to_edge",
     "load_cells", "periodic_gait", "weight_transfer", "feedback_design", "soft_composite",
+    "lean_into_push",
 ]
 
 
@@ -321,4 +322,40 @@ def soft_composite(values: dict, gain_max: float = 0.6, region_max: float = 2.0)
     if not res.stable and bad == [f"S{sub}"]:
         v.hint = (f"Only S{sub}'s own row fails: $-\\Pi_{sub} V_{{{sub}o}} + \\sum_j \\xi_{{{sub}j}} V_{{jo}}$. "
                   f"Which term does a larger $V_{{{sub}o}}$ grow, and which not?")
+    return v
+
+
+# -- lesson 10: lean a real humanoid into a push ----------------------------------------------
+
+
+def lean_into_push(values: dict, margin_min: float = 0.08) -> Verdict:
+    """Widget ``humanoid_lab``: the robot, its posture (squat, lean about the ankles, a foot
+    lifted), the squat in motion, the push on the torso (``app.widgets.humanoid_lab._state``,
+    ``_push``). Computes the ZMP of the free-flyer model (pinocchio RNEA; seed 000, 27.1,
+    :meth:`screwzmp.humanoids.Humanoid.zmp`) and its balance margin to the support polygon of
+    the soles on the floor. Goal: the ZMP inside with a margin of at least ``margin_min``."""
+    from .widgets.humanoid_lab import _push, _state
+    from screwzmp.humanoids import load_humanoid
+
+    h = load_humanoid(values["robot"])
+    q, vel, acc = _state(h, values)
+    _, f, ext = _push(h, q, values)
+    r = h.zmp(q, vel, acc, contact="auto", external=ext)
+    margin = float(r.margin)
+    where = "inside" if margin >= 0 else "outside"
+    v = Verdict().add(f"the ZMP is {abs(margin) * 100:.1f} cm {where} the edge of the support polygon "
+                      f"(goal: at least {margin_min * 100:g} cm inside)", margin >= margin_min)
+    if margin < margin_min:
+        xs = np.asarray(r.support.vertices, float)[:, 0]
+        x = float(r.zmp[0])
+        front, back = float(xs.max()) - x, x - float(xs.min())
+        where = (f"{abs(front) * 100:.1f} cm {'behind' if front >= 0 else 'beyond'} the front edge of "
+                 f"the polygon, {back * 100:.1f} cm ahead of its back edge")
+        if not np.any(f):
+            v.hint = "Nobody pushes: the task's push is missing (set the lab up for this task)."
+        elif front < back:
+            v.hint = (f"The ZMP is {where}: the push still carries it towards the toes. "
+                      "Lean further back (a negative lean).")
+        else:
+            v.hint = f"Now the ZMP is {where}: you leant back too far."
     return v

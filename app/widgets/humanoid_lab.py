@@ -90,6 +90,15 @@ def _state(h, values):
     return q, v, a
 
 
+def _push(h, q, values):
+    """The push of the lab on the torso: its point (0.25 m above the torso frame), its force and
+    the external-force list for :meth:`Humanoid.zmp` (None without a push)."""
+    f = np.array([values["push_x"], values["push_y"], 0.0])
+    torso = _torso(h)
+    point = h.frame_placement(q, torso).translation + np.array([0.0, 0.0, 0.25])
+    return point, f, ([push(torso, f, point)] if np.any(f) else None)
+
+
 def _lean_on(h, q, angle):
     q = q.copy()
     for side in ("left", "right"):
@@ -131,10 +140,7 @@ def update(values: dict, params: dict) -> Output:
     h = load_humanoid(values["robot"])
     q, v, a = _state(h, values)
     robot = scenes.ground_plane("floor", None, size=1.4, grid=0.1) + humanoid("robot", h, q)
-    f = np.array([values["push_x"], values["push_y"], 0.0])
-    torso = _torso(h)
-    point = h.frame_placement(q, torso).translation + np.array([0.0, 0.0, 0.25])
-    ext = [push(torso, f, point)] if np.any(f) else None
+    point, f, ext = _push(h, q, values)
     top = 1.6 if h.name == "talos" else 1.3
     cam = scenes.viewer_style(grid=False) + scenes.camera_frame(
         [[-0.3, -0.35, 0.0], [0.3, 0.35, top]], direction=(1.0, -0.8, 0.35), margin=1.1)
