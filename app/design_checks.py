@@ -193,7 +193,7 @@ def load_cells(values: dict, total=(690.0, 710.0), min_cell: float = 100.0,
 # -- lesson 6: a law and a half-step the trunk can follow -------------------------------------
 
 
-def periodic_gait(values: dict, sagittal_max: float = 0.35, frontal_max: float = 0.30) -> Verdict:
+def periodic_gait(values: dict, sagittal_max: float = 0.05, frontal_max: float = 0.25) -> Verdict:
     """Widget ``gait_synthesis``: ZMP law (Fig. 27.16), step length S, half-step T/2. Runs the
     semi-inverse synthesis (seed 000, eqs. 27.12-27.19; :func:`screwzmp.synthesis.synthesize`,
     about a second). Goal: a periodic gait exists (else the library's SolverError is the
