@@ -1,4 +1,5 @@
-"""The new exercises of issue 11 in headless Chromium: the design tasks and the derivations.
+"""The new exercises of issue 11 in headless Chromium: the design tasks and the derivations,
+and the exercises of the new content (capture point, sole torsion, a real walk) since the linter.
 
 For every one of them, as a learner sees it: a wrong answer gets the first rung of the hint
 ladder, a second wrong answer the escalated rung (a different hint); the "Show the solution"
@@ -25,14 +26,20 @@ pytestmark = pytest.mark.browser
 NEW = {
     "01-wrenches-and-screws": ["derive_pitch", "design_screw"],
     "02-decomposing-wrenches": ["design_lever"],
-    "03-zmp-by-construction": ["derive_plane", "design_tilt"],
-    "04-zmp-cop-and-the-imaginary-zmp": ["design_edge"],
+    "03-zmp-by-construction": ["derive_plane", "twist", "design_tilt"],
+    "04-zmp-cop-and-the-imaginary-zmp": ["ankle_limit", "warning", "design_edge"],
     "05-measuring-the-zmp": ["derive_depth", "design_cells"],
-    "06-synthesising-a-gait": ["design_gait"],
-    "07-double-support-and-friction": ["design_transfer"],
+    "06-synthesising-a-gait": ["lipm_derive", "capture", "design_gait"],
+    "07-double-support-and-friction": ["sum_vertical", "corners", "gait_mu", "gait_twist", "design_transfer"],
     "08-keeping-the-zmp-where-it-belongs": ["design_feedback"],
     "09-is-it-stable": ["derive_row", "design_soft"],
+    # the new content's exercises (capture point, sole torsion, a real walk), titled and laddered
+    "10-a-real-walk": ["depth_term", "tilt", "why_tilted", "double_zmp", "where_in_double", "lean_limit",
+                       "squat_force", "design_lean"],
 }
+
+#: the badge an exercise's title carries, by kind (the others have none)
+BADGE = {"design": "design task", "formula": "derivation"}
 
 
 def _lesson(slug):
@@ -47,8 +54,13 @@ def _plain(markdown: str) -> str:
 
 def _fill(page, ex, answer):
     box = page.locator(f"#exercise-{ex.id}")
-    if ex.kind == "formula":
+    if ex.kind in ("formula", "numeric"):
         box.locator("input[name=answer]").fill(str(answer))
+    elif ex.kind in ("vector", "point"):
+        for i, v in enumerate(answer):
+            box.locator(f"input[name=c{i}]").fill(repr(float(v)))
+    elif ex.kind == "choice":
+        box.locator(f'input[name=answer][value="{int(answer)}"]').check()
     elif ex.kind == "design":
         for fid, v in answer.items():
             field = box.locator(f'.design-field[data-field="{fid}"]')
@@ -57,7 +69,7 @@ def _fill(page, ex, answer):
                 sel.select_option(str(v))
             else:
                 field.locator("input").fill(repr(float(v)))
-    else:  # pragma: no cover - only the new kinds are tested here
+    else:  # pragma: no cover - every kind a lesson uses is handled above
         raise AssertionError(ex.kind)
 
 
@@ -87,7 +99,8 @@ def test_new_exercises_escalate_and_accept(page, slug):
         box.scroll_into_view_if_needed()
         title = box.locator(".exercise-title").inner_text()
         assert title.startswith(f"Exercise {ex.number} — "), title
-        assert ("design task" if ex.kind == "design" else "derivation") in title
+        badge = BADGE.get(ex.kind)
+        assert (badge in title) if badge else not any(b in title for b in BADGE.values()), title
         show = box.locator(".show-solution")
         solution = box.locator(".solution")
         assert show.is_hidden() and solution.is_hidden()

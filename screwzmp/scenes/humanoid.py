@@ -49,10 +49,9 @@ def _decimated(urdf_path: str, budget: int) -> dict:
                     for k in range(int(z["n"]))}
         except Exception:  # a damaged cache is rebuilt
             pass
-    meshes = []
-    for link, i, _, (fn, sc), *_ in visuals:
-        m = trimesh.load(fn, force="mesh")
-        meshes.append((link, i, np.asarray(m.vertices) * np.asarray(sc), np.asarray(m.faces)))
+    # screwzmp.models.visuals has read every mesh already: params = (vertices scaled, faces)
+    # (read-only arrays: copied, writable, for the decimation)
+    meshes = [(link, i, np.array(V, float), np.array(F, np.int64)) for link, i, _, (V, F), *_ in visuals]
     total = sum(len(f) for *_, f in meshes) or 1
     out, arrays = {}, {"n": np.array(len(meshes))}
     for k, (link, i, V, F) in enumerate(meshes):
