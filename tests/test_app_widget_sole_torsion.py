@@ -24,7 +24,7 @@ def test_corners_reach_the_analytic_limit_and_more_twist_spins():
     out = W.update(_vals("gait"), {})          # μ too small: said in red, the plots stay
     assert "spin" in out.error and out.scene and any(p.id == "range" for p in out.plots)
     nums = {n.id: n.value for n in out.numbers}
-    assert nums["least_mu"] > 1.0 and nums["range"][1] < 10.0
+    assert nums["least_mu"] > 0.4 and nums["range"][0] > -42.0   # the twist it needs is out of range
     with pytest.raises(InfeasibleError, match="off the sole"):
         W.update(W.validate({"zx": 0.18, "zy": 0.05, "fx": 0.0, "mn": 0.0}, {}) | {"zx": 0.25}, {})
 

@@ -52,8 +52,8 @@ def presets(params: dict) -> list:
                                                                    "fy": 0.0, "mn": 54.0, "mu": 0.6}),
         ("heel", "the ZMP at the heel: less lever", {"zx": -0.05, "zy": 0.0, "fz": 700.0, "fx": 0.0, "fy": 0.0,
                                                      "mn": 30.0, "mu": 0.6}),
-        ("gait", "the half-step of law I at t = 0.56 s (rounded): it spins", {"zx": 0.0, "zy": 0.0, "fz": 460.0, "fx": 270.0,
-                                                                     "fy": 30.0, "mn": -52.0, "mu": 0.6}),
+        ("gait", "the half-step of law I at t = 0.66 s (rounded), μ = 0.4: it spins",
+         {"zx": 0.0, "zy": 0.0, "fz": 930.0, "fx": 240.0, "fy": 90.0, "mn": -42.0, "mu": 0.4}),
     ]
 
 
