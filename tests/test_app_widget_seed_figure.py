@@ -14,6 +14,8 @@ W = get_widget("seed_figure")
 
 def _path(c):
     p = getattr(c, "path", None)
+    if p is None and hasattr(c, "lower"):  # a Frozen command (scenes.primitives): already lowered
+        p = c.lower().get("path")
     return p.lower() if hasattr(p, "lower") else ""
 
 

@@ -178,5 +178,5 @@ def scene_test_page(page: str = Query("scene-test", max_length=64)) -> str:
 <div id="view" data-page="{pid}"></div>
 <script src="{VIEWER_URL}"></script>
 <script src="{SCENE_JS_URL}"></script>
-<script>window.scene = ScrewzmpScene.attach(document.getElementById("view"), "{pid}");</script>
+<script src="/static/js/scene-test.js"></script>
 </body></html>"""
