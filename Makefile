@@ -1,4 +1,5 @@
-# The two commands of the README: `make serve` (WORKERS=4 for several server processes) and `make test`. Both create .venv/ when missing.
+# The two commands of the README: `make serve` (WORKERS=4 for several server processes) and `make test`
+# (ruff's lint, configured in pyproject.toml, then pytest). Both create .venv/ when missing.
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -22,6 +23,7 @@ serve: $(STAMP)
 	SCREWZMP_HOST=$(HOST) SCREWZMP_PORT=$(PORT) SCREWZMP_WORKERS=$(WORKERS) $(PY) -m app
 
 test: $(STAMP)
+	$(PY) -m ruff check .
 	$(PY) -m pytest $(PYTEST_ARGS)
 
 bench: $(STAMP)

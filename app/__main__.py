@@ -22,6 +22,8 @@ def uvicorn_options() -> dict:
 
 
 def main() -> None:
+    """Serve the app (``python -m app``): one uvicorn process, or the multi-worker front when
+    ``SCREWZMP_WORKERS`` > 1 (:mod:`app.multiworker`)."""
     if settings.workers > 1:
         from .multiworker import main as front
 

@@ -28,6 +28,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The ``screwzmp`` command line: parse ``argv`` (default ``sys.argv[1:]``), run the
+    subcommand, return the process exit code."""
     args = _parser().parse_args(argv)
     if args.command == "serve":
         import uvicorn

@@ -22,7 +22,7 @@ import secrets
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-__all__ = ["COOKIE", "HEADER", "client_id", "ClientCookieMiddleware", "worker_index", "new_token"]
+__all__ = ["COOKIE", "HEADER", "ClientCookieMiddleware", "client_id", "new_token", "worker_index"]
 
 COOKIE = "screwzmp_client"
 HEADER = "x-screwzmp-client"
@@ -36,6 +36,8 @@ def worker_index() -> int:
 
 
 def new_token() -> str:
+    """A fresh client token ``w<worker>-<22 url-safe characters>`` (the worker index tells
+    which server process issued it)."""
     return f"w{worker_index()}-{secrets.token_urlsafe(16)}"
 
 
@@ -77,6 +79,8 @@ class ClientCookieMiddleware:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """ASGI entry: read the client cookie of an HTTP or WebSocket request, or issue one on
+        the HTTP answer when it is missing."""
         if scope["type"] not in ("http", "websocket"):
             return await self.app(scope, receive, send)
         ident, from_cookie = _from_headers(scope)

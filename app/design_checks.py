@@ -25,8 +25,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = [
-    "Verdict", "screw_through_point", "lever_split", "zmp_at_origin", "push_to_edge",
-    "load_cells", "periodic_gait", "weight_transfer", "feedback_design", "soft_composite",
+    "Verdict",
+    "feedback_design",
+    "lever_split",
+    "load_cells",
+    "periodic_gait",
+    "push_to_edge",
+    "screw_through_point",
+    "soft_composite",
+    "weight_transfer",
+    "zmp_at_origin",
 ]
 
 
@@ -88,9 +96,10 @@ def lever_split(values: dict, first=(18.0, 20.0), min_gap: float = 0.3) -> Verdi
     (``app.widgets.decomposition.build``). Goal: DEC1 (seed 001) splits the force into two
     **pushing** forces (intensities > 0), the first between ``first[0]`` and ``first[1]`` N,
     on lines at least ``min_gap`` m apart."""
-    from .widgets.decomposition import build
     from screwzmp.geometry import Line
     from screwzmp.geometry.decomposition import dec1
+
+    from .widgets.decomposition import build
 
     w, s1, s2 = build(values)
     d = dec1(w, Line(s1.r, s1.omega), Line(s2.r, s2.omega))
@@ -116,9 +125,10 @@ def zmp_at_origin(values: dict, tol: float = 0.005) -> Verdict:
     about y (``ground_normal``), the wrench ``f``, ``m`` about the origin. Goal: the ZMP
     z = p₀ + n × m₀ / (n·f) (seed 001, eq. 15 in the ground's frame) lies within ``tol`` of the
     origin."""
-    from .widgets.zmp_construction import ground_normal
     from screwzmp.geometry import Plane, Wrench
     from screwzmp.zmp import explicit_zmp
+
+    from .widgets.zmp_construction import ground_normal
 
     n = ground_normal(values["alpha"], values["beta"])
     w = Wrench([values["fx"], values["fy"], values["fz"]], [values["mx"], values["my"], values["mz"]])
@@ -140,8 +150,9 @@ def push_to_edge(values: dict, tol: float = 0.005) -> Verdict:
     """Widget ``biped_zmp``: the posture, accelerations and the push of the lab
     (``app.widgets.biped_zmp._state``). Goal: the ZMP of the 14-link biped (seed 000,
     eqs. 27.2-27.7) lies on the edge of the support polygon, its signed margin within ``tol``."""
-    from .widgets.biped_zmp import _state
     from screwzmp.models import load_biped
+
+    from .widgets.biped_zmp import _state
 
     b = load_biped("vukobratovic14")
     q, a, f, _, ext = _state(b, values)
@@ -231,8 +242,9 @@ def weight_transfer(values: dict, share_b=(0.60, 0.65), across_min: float = 0.03
     :func:`screwzmp.synthesis.double_support.distribute`). Goal: foot b carries a share in
     ``share_b`` of R_z, the ZMP lies at least ``across_min`` to the left of the line AB, and
     both pressure centres stay at least ``inset`` inside their soles."""
-    from .widgets.double_support import _feet, _zmp
     from screwzmp.synthesis.double_support import distribute
+
+    from .widgets.double_support import _feet, _zmp
 
     fa, fb = _feet(values)
     p = _zmp(values, fa, fb)
@@ -299,9 +311,10 @@ def soft_composite(values: dict, gain_max: float = 0.6, region_max: float = 2.0)
     eqs. 27.74-27.77, :func:`screwzmp.stability.aggregation_test`). Goal: a loop at most
     ``gain_max`` × the seed's, a region at most ``region_max`` × the seed's, and the test proves
     stability (every row of G V_o < 0)."""
-    from .widgets.aggregation_test import _V_IMPLIED
     from screwzmp.stability import aggregation_test
     from screwzmp.stability import seed_example as se
+
+    from .widgets.aggregation_test import _V_IMPLIED
 
     law, sub = int(values["law"]), int(values["sub"])
     G = np.array(se.G_TABLE_27_4[law - 1], float)

@@ -53,7 +53,7 @@ import numpy as np
 from .formula import FormulaError, diagnose, equivalent, parse_formula
 from .mathtext import escape, render_inline, render_markdown, tex
 
-__all__ = ["Exercise", "CheckResult", "KINDS", "exercise_from_spec", "ExerciseSpecError"]
+__all__ = ["KINDS", "CheckResult", "Exercise", "ExerciseSpecError", "exercise_from_spec"]
 
 KINDS = ("numeric", "vector", "point", "formula", "choice", "design")
 NEAR = 5.0  # a point within NEAR tolerances of the answer is "close"
@@ -65,6 +65,10 @@ class ExerciseSpecError(ValueError):
 
 @dataclass
 class CheckResult:
+    """The verdict on one answer: ``correct``, the ``message`` shown (HTML), an optional
+    ``hint`` (HTML), the ``distance`` of a right point answer to the exact one, and the
+    ``echo`` of what was understood (a parsed formula, HTML)."""
+
     correct: bool
     message: str  # HTML
     hint: str | None = None  # HTML
@@ -76,6 +80,7 @@ class CheckResult:
     criteria: list | None = None  # design: [{"text": HTML, "met": bool}]
 
     def as_dict(self) -> dict:
+        """The verdict as the JSON body of ``POST /api/lessons/{slug}/exercises/{id}/check``."""
         return {
             "correct": self.correct,
             "message": self.message,
@@ -104,6 +109,10 @@ class _Judgement:
 
 @dataclass
 class Exercise:
+    """One exercise of a lesson, as its TOML block declares it (lessons/README.md): ``kind``
+    (numeric, vector, point, choice, formula, design), the ``prompt``, the ``answer`` and
+    its tolerance, hints and the solution shown after ``solution_after`` wrong attempts."""
+
     id: str
     kind: str
     prompt: str
@@ -136,6 +145,8 @@ class Exercise:
     # -- the ladder ------------------------------------------------------------------------
     @property
     def ladder(self) -> list[str]:
+        """The hints in the order they are revealed: ``hints`` when given, else the single
+        ``hint`` (or none)."""
         if self.hints:
             return list(self.hints)
         return [self.hint] if self.hint else []
@@ -147,11 +158,14 @@ class Exercise:
 
     @property
     def heading(self) -> str:
+        """"Exercise <number> — <title>" (the parts that exist)."""
         num = f"Exercise {self.number}" if self.number else "Exercise"
         return f"{num} — {self.title}" if self.title else num
 
     # -- public description (no answer!) -------------------------------------------------
     def public(self) -> dict:
+        """What a learner may see of the exercise (no answer, no solution): its id, kind, number,
+        title, prompt, unit and the kind's own fields (variables, choices, design fields)."""
         d = {"id": self.id, "kind": self.kind, "number": self.number, "title": self.title,
              "prompt": self.prompt, "unit": self.unit, "solution_after": self.solution_after}
         if self.kind == "formula":
@@ -381,8 +395,9 @@ class Exercise:
         """The widget's full control values for a submitted design: the widget's defaults, the
         task's ``fixed`` values, the learner's ``fields`` — validated by the widget's controls
         (a value out of range raises :class:`InvalidInputError` with the control's name)."""
-        from .widgets import get_widget
         from screwzmp.errors import InvalidInputError
+
+        from .widgets import get_widget
 
         if not isinstance(given, dict):
             raise InvalidInputError("a design is a set of values: {" + ", ".join(
@@ -398,6 +413,8 @@ class Exercise:
         return get_widget(self.widget_type).validate(values, {})
 
     def run_check(self, values: dict):
+        """Run a design task's checker on the learner's field ``values`` with the exercise's goal
+        as keyword arguments; returns the checker's verdict."""
         return _resolve(self.checker)(values, **self.goal)
 
     def _judge_design(self, given: Any) -> _Judgement:
@@ -520,8 +537,9 @@ def exercise_from_spec(ex_id: str, spec: dict, where: str, widgets: dict | None 
 
 
 def _validate_design(ex: Exercise, widgets: dict, where: str) -> None:
-    from .widgets import get_widget
     from screwzmp.errors import ScrewZmpError
+
+    from .widgets import get_widget
 
     name = f"{where}: design task {ex.id!r}"
     if ex.widget not in widgets:

@@ -31,10 +31,11 @@ from typing import Iterable, Mapping, Sequence
 
 import sympy as sp
 
-from .limits import TimeLimitExceeded, cpu_time_limit
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["FormulaError", "parse_formula", "equivalent", "diagnose", "Equivalence"]
+from .limits import TimeLimitExceeded, cpu_time_limit
+
+__all__ = ["Equivalence", "FormulaError", "diagnose", "equivalent", "parse_formula"]
 
 MAX_LENGTH = 400
 MAX_NODES = 200
@@ -184,6 +185,9 @@ class _Builder:
 
 @dataclass
 class Equivalence:
+    """Whether two formulas are equal: ``equal``; ``symbolic`` when sympy proved it
+    (``simplify(a - b) == 0``), else ``points`` numeric points agreed."""
+
     equal: bool
     symbolic: bool  # proven equal by simplify(a - b) == 0
     points: int  # number of numeric points compared
@@ -322,7 +326,8 @@ def diagnose(
     es = {s.name for s in expected.free_symbols}
     missing, extra = sorted(es - gs), sorted(gs - es)
     if equivalent(given, -expected, domain=domain).equal:
-        return "Your formula has the right size but the wrong sign: check the direction of a cross product or of an axis."
+        return ("Your formula has the right size but the wrong sign: check the direction of a cross product"
+                " or of an axis.")
     if given != 0 and equivalent(given, 1 / expected, domain=domain).equal:
         return "Your formula is upside down: it is the reciprocal of the answer."
     symbols = sorted(given.free_symbols | expected.free_symbols, key=lambda s: s.name)

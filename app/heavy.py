@@ -33,12 +33,13 @@ from fastapi import Request
 from fastapi.responses import Response
 from pydantic import BaseModel, ValidationError
 
+from screwzmp.errors import Cancelled
+
 from .clients import client_id
 from .jobs import registry
 from .workers import TaskError, TaskTimeLimit, WorkerLost, get_pool, render_json
-from screwzmp.errors import Cancelled
 
-__all__ = ["run_heavy", "json_body", "validate_json", "InvalidBody", "MAX_ERRORS", "ClientGone"]
+__all__ = ["MAX_ERRORS", "ClientGone", "InvalidBody", "json_body", "run_heavy", "validate_json"]
 
 #: a 422 lists at most this many validation errors (and says how many there were)
 MAX_ERRORS = 5
@@ -181,7 +182,8 @@ def _invalid(errors: list[dict], total: int):
     return TaskError(422, render_json(body), "invalid_request", body["detail"])
 
 
-def numeric_rows(value: Any, name: str, width: Optional[int], max_rows: int, errors: list[dict]) -> Optional[np.ndarray]:
+def numeric_rows(value: Any, name: str, width: Optional[int], max_rows: int,
+                 errors: list[dict]) -> Optional[np.ndarray]:
     """A JSON list of rows of numbers as an (N, width) float array, checked by type (a bool or a
     string is not a number), length and finiteness; problems are appended to ``errors`` (the
     first MAX_ERRORS only; the return is then None). ``width`` None: rows of any one length."""
@@ -231,7 +233,8 @@ def validate_json(model: type[BaseModel], raw: bytes, arrays: Optional[dict[str,
     try:
         data = json.loads(raw)
     except (ValueError, UnicodeDecodeError) as exc:
-        raise _invalid([{"loc": ("body",), "msg": f"JSON decode error: {exc}"[:200], "type": "json_invalid"}], 1) from None
+        raise _invalid([{"loc": ("body",), "msg": f"JSON decode error: {exc}"[:200], "type": "json_invalid"}],
+                       1) from None
     if not isinstance(data, dict):
         raise _invalid([{"loc": ("body",), "msg": "Input should be a JSON object", "type": "dict_type"}], 1)
     unknown = [k for k in data if k not in model.model_fields]

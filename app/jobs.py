@@ -39,7 +39,7 @@ from typing import Callable, Optional
 from screwzmp.errors import Cancelled, InvalidInputError
 from screwzmp.progress import ProgressCallback
 
-__all__ = ["Job", "JobRegistry", "registry", "progress_callback", "run_with_job", "check_id"]
+__all__ = ["Job", "JobRegistry", "check_id", "progress_callback", "registry", "run_with_job"]
 
 _ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 _TTL = 600.0
@@ -49,6 +49,8 @@ ANY_OWNER = "*"  # only for in-process callers (tests, library use): matches eve
 
 
 def check_id(job_id: str) -> str:
+    """``job_id`` when it is a valid job id (1 to 64 letters, digits, '-' or '_'), else
+    :class:`~screwzmp.errors.InvalidInputError`."""
     if not isinstance(job_id, str) or not _ID.match(job_id):
         raise InvalidInputError("a job id is 1 to 64 letters, digits, '-' or '_'", job=str(job_id)[:80])
     return job_id
@@ -56,6 +58,9 @@ def check_id(job_id: str) -> str:
 
 @dataclass
 class Job:
+    """A long computation the client follows by id: its ``owner``, progress ``fraction``
+    (0..1) and ``message``, and ``state`` (pending, running, done, failed or cancelled)."""
+
     id: str
     owner: str = ANY_OWNER
     fraction: float = 0.0
@@ -67,6 +72,7 @@ class Job:
     on_cancel: Optional[Callable[[], None]] = None
 
     def snapshot(self) -> dict:
+        """The job's progress as JSON: ``{id, fraction, message, state}``."""
         return {"id": self.id, "fraction": self.fraction, "message": self.message, "state": self.state}
 
 
@@ -96,6 +102,8 @@ class JobRegistry:
             return job
 
     def get(self, job_id: str, owner: str = ANY_OWNER) -> Job:
+        """The job ``job_id`` of ``owner``; :class:`~screwzmp.errors.InvalidInputError` when
+        there is none (never started, or ended more than 10 minutes ago)."""
         job = self.find(job_id, owner)
         if job is None:
             raise InvalidInputError(f"there is no job {job_id!r} of yours (it was never started, "
@@ -115,7 +123,8 @@ class JobRegistry:
         key = (owner, job_id)
         with self._lock:
             self._expire_locked()
-            if self._tombstones.pop(key, None) is not None or self._tombstones.pop((ANY_OWNER, job_id), None) is not None:
+            if self._tombstones.pop(key, None) is not None or self._tombstones.pop((ANY_OWNER, job_id),
+                                                                                   None) is not None:
                 raise Cancelled("the computation was cancelled before it started", job=job_id)
             old = self._jobs.get(key)
             if old is not None and old.state not in _FINISHED:
@@ -134,6 +143,8 @@ class JobRegistry:
             self._jobs.pop((owner, job_id), None)
 
     def update(self, job_id: str, owner: str = ANY_OWNER, **changes) -> None:
+        """Set fields of a running job (``fraction``, ``message``, ``state``) and wake its
+        waiters; an unknown (expired) job is ignored."""
         with self._lock:
             key = (owner, job_id)
             job = self._jobs.get(key)
@@ -201,6 +212,7 @@ class JobRegistry:
                         del self._waiters[key]
 
     def waiting(self) -> int:
+        """How many clients are waiting for a job's progress right now."""
         with self._lock:
             return sum(len(v) for v in self._waiters.values())
 

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from fastapi.responses import JSONResponse
 
-__all__ = ["to_jsonable", "NumpyJSONResponse"]
+__all__ = ["NumpyJSONResponse", "to_jsonable"]
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -52,6 +52,8 @@ class NumpyJSONResponse(JSONResponse):
     """The app's default response class (see :mod:`app.main`)."""
 
     def render(self, content: Any) -> bytes:
+        """``content`` as compact UTF-8 JSON, numpy arrays and scalars converted; NaN and
+        infinity are refused (``allow_nan=False``)."""
         return json.dumps(
             to_jsonable(content), ensure_ascii=False, allow_nan=False, separators=(",", ":")
         ).encode("utf-8")

@@ -24,12 +24,13 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
+from screwzmp.errors import InvalidInputError
+
 from .exercises import Exercise, ExerciseSpecError, exercise_from_spec
 from .mathtext import MathError, escape, render_inline, render_markdown
 from .widgets import get_widget
-from screwzmp.errors import InvalidInputError
 
-__all__ = ["Lesson", "LessonError", "lessons_dir", "all_lessons", "get_lesson", "render_body"]
+__all__ = ["Lesson", "LessonError", "all_lessons", "get_lesson", "lessons_dir", "render_body"]
 
 _DIRECTIVE = re.compile(r"^:::\s*(widget|exercise|snippets)\b\s*([A-Za-z0-9_-]*)\s*$", re.M)
 _SLUG = re.compile(r"^(\d+)-([a-z0-9-]+)$")
@@ -40,6 +41,8 @@ class LessonError(ValueError):
 
 
 def lessons_dir() -> pathlib.Path:
+    """The folder of the lesson Markdown files: ``$SCREWZMP_LESSONS_DIR`` when set, else
+    the wheel's ``lessons_data``, else the repository's ``lessons/``."""
     env = os.environ.get("SCREWZMP_LESSONS_DIR")
     if env:
         return pathlib.Path(env)
@@ -74,6 +77,9 @@ class WidgetUse:
 
 @dataclass
 class Lesson:
+    """One parsed lesson file ``NN-slug.md``: its front matter (title, summary, goals), the
+    rendered body and its widgets, exercises, Python snippets and REST examples."""
+
     slug: str
     number: int
     path: pathlib.Path
@@ -94,6 +100,8 @@ class Lesson:
         return [p for p in self.prerequisites if _SLUG.match(p)]
 
     def index_entry(self) -> dict:
+        """The lesson's line in ``GET /api/lessons``: slug, number, title, summary, goals, the
+        ids of its exercises, its widget types and its URL."""
         return {
             "slug": self.slug,
             "number": self.number,
@@ -108,6 +116,8 @@ class Lesson:
         }
 
     def public(self) -> dict:
+        """The lesson as ``GET /api/lessons/{slug}`` returns it: the index entry plus its public
+        exercises, widgets (type and params), Python snippets and REST examples."""
         d = self.index_entry()
         d["exercises"] = [e.public() for e in self.exercises.values()]
         d["widgets"] = [{"id": w.id, "type": w.type, "params": w.params} for w in self.widgets.values()]
@@ -247,6 +257,8 @@ def all_lessons() -> list[Lesson]:
 
 
 def get_lesson(slug: str) -> Lesson:
+    """The lesson ``slug`` (``NN-name``), parsed; :class:`~screwzmp.errors.InvalidInputError`
+    when there is no such file."""
     if not _SLUG.match(slug or ""):
         raise InvalidInputError(f"there is no lesson called {slug!r}", slug=slug)
     path = lessons_dir() / f"{slug}.md"
@@ -266,7 +278,8 @@ def _slider_text(value: float, step: float | None) -> str:
     import math
 
     step = step or 0.01
-    dec = max(0, min(4, math.ceil(-math.log10(step) - 1e-9) + (1 if step < 1 and abs(math.log10(step) % 1) > 1e-6 else 0)))
+    dec = max(0, min(4, math.ceil(-math.log10(step) - 1e-9)
+                     + (1 if step < 1 and abs(math.log10(step) % 1) > 1e-6 else 0)))
     return f"{round(value, dec):g}"
 
 
@@ -303,7 +316,8 @@ def _render_control(c) -> str:
         play = f' data-play="{float(getattr(c, "play", 0.0) or 0.0)}"' if getattr(c, "play", 0.0) else ""
         return (
             f'<label class="control slider{long}" data-control="{cid}"{play}><span class="control-label">{label}</span>'
-            f'<input type="range" name="{cid}" min="{c.min}" max="{_range_max(c.min, c.max, c.step)}" step="{c.step}" value="{c.value}">'
+            f'<input type="range" name="{cid}" min="{c.min}" max="{_range_max(c.min, c.max, c.step)}"'
+            f' step="{c.step}" value="{c.value}">'
             f'<output>{_slider_text(c.value, c.step)}</output>{unit}{help_html}</label>'
         )
     if c.kind == "select":
@@ -427,7 +441,7 @@ def _design_inputs(lesson: Lesson, ex: Exercise) -> str:
                  f'<button type="button" class="design-setup">Set the lab up for this task</button></p>')
     return (f'<div class="design-fields" data-widget="{escape(ex.widget)}" '
             f'data-fixed="{escape(json.dumps(ex.fixed))}">' + "".join(out) +
-            f'<button type="button" class="design-take">Take the values from the lab</button></div>' + fixed)
+            '<button type="button" class="design-take">Take the values from the lab</button></div>' + fixed)
 
 
 def render_exercise(lesson: Lesson, ex: Exercise) -> str:
@@ -455,7 +469,8 @@ def render_exercise(lesson: Lesson, ex: Exercise) -> str:
         )
     elif ex.kind == "choice":
         inputs = "".join(
-            f'<label class="choice"><input type="radio" name="answer" value="{i}"><span>{render_inline(c)}</span></label>'
+            f'<label class="choice"><input type="radio" name="answer" value="{i}">'
+            f'<span>{render_inline(c)}</span></label>'
             for i, c in enumerate(ex.choices)
         )
     elif ex.kind == "design":
@@ -466,10 +481,12 @@ def render_exercise(lesson: Lesson, ex: Exercise) -> str:
     badge_html = f' <span class="exercise-kind">{badge}</span>' if badge else ""
     title = f" — {render_inline(ex.title)}" if ex.title else ""
     number = f"Exercise {escape(ex.number)}" if ex.number else "Exercise"
+    data = f'data-lesson="{escape(lesson.slug)}" data-exercise="{eid}" data-kind="{ex.kind}"'
+    done = '<span class="done-mark" aria-label="done">✓</span>'
     return f"""
-<section class="exercise" id="exercise-{eid}" data-lesson="{escape(lesson.slug)}" data-exercise="{eid}" data-kind="{ex.kind}"
+<section class="exercise" id="exercise-{eid}" {data}
   data-solution-after="{ex.solution_after}">
-  <h3 class="exercise-title"><span class="exercise-number">{number}</span>{title}{badge_html} <span class="done-mark" aria-label="done">✓</span></h3>
+  <h3 class="exercise-title"><span class="exercise-number">{number}</span>{title}{badge_html} {done}</h3>
   <div class="prompt">{render_markdown(ex.prompt)}</div>
   <form class="answer" autocomplete="off">
     <div class="inputs">{inputs}</div>

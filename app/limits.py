@@ -21,7 +21,7 @@ import signal
 import threading
 from typing import Iterator
 
-__all__ = ["TimeLimitExceeded", "cpu_time_limit", "can_limit"]
+__all__ = ["TimeLimitExceeded", "can_limit", "cpu_time_limit"]
 
 
 class TimeLimitExceeded(BaseException):

@@ -27,14 +27,15 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from screwzmp import __version__
+from screwzmp.errors import ScrewZmpError
+
 from . import routes as routes_pkg
 from .clients import ClientCookieMiddleware
 from .heavy import ClientGone, validation_body
 from .jsonresp import NumpyJSONResponse, to_jsonable
 from .middleware import BodyTimeoutMiddleware, HostCheckMiddleware, SecurityHeadersMiddleware
 from .workers import ServerBusy, TaskTimeLimit, WorkerLost, get_pool
-from screwzmp import __version__
-from screwzmp.errors import ScrewZmpError
 
 __all__ = ["app", "create_app"]
 
@@ -118,12 +119,15 @@ def _openapi(application: FastAPI):
             if "422" in responses or op.get("requestBody") or op.get("parameters"):
                 responses["422"] = {"description": "The request is not valid, or the library says "
                                     "it has no answer (a sentence in `detail`)",
-                                    "content": {"application/json": {"schema": {"$ref": "#/components/schemas/ErrorAnswer"}}}}
+                                    "content": {"application/json": {
+                                        "schema": {"$ref": "#/components/schemas/ErrorAnswer"}}}}
     application.openapi_schema = schema
     return schema
 
 
 def create_app() -> FastAPI:
+    """Build the FastAPI application: middleware, error handlers, the API routers, the pages
+    and the OpenAPI schema with the common 422 answer."""
     application = FastAPI(
         title="screwzmp",
         version=__version__,

@@ -1,6 +1,6 @@
-"""Markdown with LaTeX math, rendered on the server to HTML + MathML (no JavaScript, offline).
+r"""Markdown with LaTeX math, rendered on the server to HTML + MathML (no JavaScript, offline).
 
-* ``$...$`` is inline math, ``$$...$$`` (may span lines) is display math; ``\\$`` is a dollar.
+* ``$...$`` is inline math, ``$$...$$`` (may span lines) is display math; ``\$`` is a dollar.
 * Math is cut out before Markdown runs (so ``_`` and ``*`` inside formulas are safe), converted
   with :mod:`latex2mathml` and put back. Chromium renders MathML natively.
 * Raw HTML in the Markdown is not passed through (``html=False``): lesson text cannot inject
@@ -19,10 +19,12 @@ import re
 import latex2mathml.converter
 from markdown_it import MarkdownIt
 
-__all__ = ["MathError", "tex", "render_markdown", "render_inline"]
+__all__ = ["MathError", "render_inline", "render_markdown", "tex"]
 
 
 class MathError(ValueError):
+    """A lesson's math (``$...$``) that cannot be rendered to MathML."""
+
     pass
 
 

@@ -27,7 +27,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from .settings import LOOPBACK_HOSTS, settings
 
-__all__ = ["SecurityHeadersMiddleware", "HostCheckMiddleware", "BodyTimeoutMiddleware", "CSP", "DOCS_CSP"]
+__all__ = ["CSP", "DOCS_CSP", "BodyTimeoutMiddleware", "HostCheckMiddleware", "SecurityHeadersMiddleware"]
 
 CSP = ("default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
        "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; "
@@ -45,12 +45,16 @@ _COMMON = [
 
 
 class SecurityHeadersMiddleware:
+    """Adds the security headers (CSP, nosniff, frame and referrer policies) to every HTTP
+    answer; the API docs pages get the looser CSP they need."""
+
     def __init__(self, app: ASGIApp) -> None:
         self.app = app
         self._headers = _COMMON + [(b"content-security-policy", CSP.encode())]
         self._docs_headers = _COMMON + [(b"content-security-policy", DOCS_CSP.encode())]
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """ASGI entry: pass the request on and add the headers to the answer's start message."""
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
         extra = self._docs_headers if scope.get("path", "").startswith(_DOCS) else self._headers
@@ -91,6 +95,7 @@ class HostCheckMiddleware:
         return self.enforce if self.enforce is not None else serving_beyond_loopback(settings.host)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """ASGI entry: let loopback and allowed hosts through, answer 400 to any other Host header."""
         if scope["type"] not in ("http", "websocket") or not self._active():
             return await self.app(scope, receive, send)
         host = _host_name(scope)
@@ -115,6 +120,8 @@ class BodyTimeoutMiddleware:
         self.timeout = timeout
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """ASGI entry: pass the request on, answering 408 when its body does not arrive within the
+        timeout."""
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
         timeout = self.timeout if self.timeout is not None else settings.body_timeout

@@ -43,7 +43,7 @@ import subprocess
 import sys
 import time
 
-__all__ = ["main", "serve_worker", "pick_worker"]
+__all__ = ["main", "pick_worker", "serve_worker"]
 
 _COOKIE = re.compile(rb"(?im)^cookie:.*?\bscrewzmp_client=w(\d+)-")
 _HEAD_LIMIT = 16 * 1024
@@ -61,9 +61,9 @@ def pick_worker(head: bytes, n: int, fallback: int) -> int:
 # -- a server process --------------------------------------------------------------------------------
 def serve_worker(index: int, ctl_fd: int) -> None:  # pragma: no cover - a child process
     """Run the app in this process, serving the connections the front hands over on ``ctl_fd``."""
-    import uvicorn
-
     import importlib
+
+    import uvicorn
 
     uvicorn_options = importlib.import_module(f"{__package__}.__main__").uvicorn_options
 
@@ -212,6 +212,8 @@ class Front:
 
 
 def main(n: int, host: str, port: int) -> None:
+    """Run the multi-worker front: ``n`` server processes behind one listening socket on
+    ``host:port`` (blocks until stopped)."""
     asyncio.run(Front(n, host, port).run())
 
 

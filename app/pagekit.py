@@ -13,6 +13,8 @@ __all__ = ["page"]
 
 
 def page(title: str, body: str, *, scripts: tuple[str, ...] = (), body_class: str = "") -> str:
+    """A whole HTML page (doctype, head with the course CSS, body) with ``title``, ``body``
+    and the deferred ``scripts``."""
     tags = "\n".join(f'<script src="{escape(s)}" defer></script>' for s in scripts)
     return f"""<!doctype html>
 <html lang="en">

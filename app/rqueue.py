@@ -38,7 +38,7 @@ from typing import Any, Callable, Optional
 
 from screwzmp.errors import Cancelled, ScrewZmpError
 
-__all__ = ["RedisQueue", "run_task", "QUEUE_NAME"]
+__all__ = ["QUEUE_NAME", "RedisQueue", "run_task"]
 
 QUEUE_NAME = "screwzmp"
 _EV = "screwzmp:ev:"
@@ -157,12 +157,15 @@ class RedisQueue:
 
     # life cycle: nothing to start here (the workers are separate processes)
     def start(self) -> "RedisQueue":
+        """Nothing to start (the RQ workers are separate processes); returns ``self``."""
         return self
 
     def wait_ready(self, timeout: float = 60.0) -> bool:
+        """Always ready (the queue is Redis); returns True."""
         return True
 
     def close(self) -> None:
+        """Nothing to close (each call opens its own Redis connection)."""
         pass
 
     def _redis(self):
@@ -173,6 +176,7 @@ class RedisQueue:
         return self._sync
 
     def load(self) -> dict:
+        """The queue's load: ``{backend: "rq", queued, queue_limit}``."""
         from rq import Queue
 
         return {"backend": "rq", "queued": Queue(QUEUE_NAME, connection=self._redis()).count,
@@ -180,6 +184,8 @@ class RedisQueue:
 
     async def run(self, fn: str, payload: Any, *, owner: str = "", cpu_limit: Optional[float] = None,
                   on_progress: Optional[Callable[[float, str], None]] = None) -> _Handle:
+        """Enqueue ``fn(payload)`` for an RQ worker and return a handle to await its answer;
+        :class:`~app.workers.ServerBusy` when ``owner`` or the queue is at its limit."""
         from .workers import ServerBusy
 
         if self._owners.get(owner, 0) >= self.per_owner:

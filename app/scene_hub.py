@@ -105,8 +105,15 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["SceneHub", "hub", "PAGE_ID_PATTERN", "check_page_id", "wanted_state", "scene_diff",
-           "SCENE_ROOT"]
+__all__ = [
+    "PAGE_ID_PATTERN",
+    "SCENE_ROOT",
+    "SceneHub",
+    "check_page_id",
+    "hub",
+    "scene_diff",
+    "wanted_state",
+]
 
 log = logging.getLogger("screwzmp.app.scenes")
 
@@ -466,6 +473,7 @@ class SceneHub:
             return list(self._pages)
 
     def connections(self, page_id: str) -> int:
+        """How many WebSocket viewers the scene page ``page_id`` has."""
         with self._lock:
             page = self._pages.get(page_id)
             return len(page.connections) if page else 0

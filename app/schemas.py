@@ -13,7 +13,7 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
 
-__all__ = ["Finite", "Vec2", "Vec3", "Vector", "Matrix", "Strict"]
+__all__ = ["Finite", "Matrix", "Strict", "Vec2", "Vec3", "Vector"]
 
 Finite = Annotated[float, Field(allow_inf_nan=False, strict=True)]
 Vec2 = Annotated[list[Finite], Field(min_length=2, max_length=2)]

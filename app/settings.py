@@ -31,7 +31,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-__all__ = ["Settings", "settings", "reload"]
+__all__ = ["Settings", "reload", "settings"]
 
 
 def _int(name: str, default: int) -> int:
@@ -49,6 +49,9 @@ LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1", "[::1]", "testserver")
 
 @dataclass
 class Settings:
+    """The server's settings, read once from the ``SCREWZMP_*`` environment variables
+    (:meth:`from_env`): host, port, workers, pool size, queue backend, limits."""
+
     host: str = "127.0.0.1"
     port: int = 8000
     workers: int = 1
@@ -65,6 +68,7 @@ class Settings:
 
     @classmethod
     def from_env(cls) -> "Settings":
+        """The settings from the environment (defaults where a variable is unset or invalid)."""
         workers = max(1, _int("SCREWZMP_WORKERS", 1))
         cores = os.cpu_count() or 1
         pool = max(1, _int("SCREWZMP_POOL", max(1, cores // workers)))

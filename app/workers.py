@@ -59,9 +59,9 @@ __all__ = [
     "TaskError",
     "TaskTimeLimit",
     "WorkerLost",
-    "render_json",
     "error_body",
     "get_pool",
+    "render_json",
     "set_pool",
 ]
 
@@ -291,6 +291,7 @@ class Pool:
 
     # -- life cycle ---------------------------------------------------------------------------
     def start(self) -> "Pool":
+        """Start the worker processes (once; a second call does nothing) and return ``self``."""
         with self._lock:
             if self._started:
                 return self

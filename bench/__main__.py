@@ -17,6 +17,8 @@ import bench
 
 
 def main(argv: list[str]) -> int:
+    """Run every ``bench_*`` module (or those named in ``argv``), print and save their rows;
+    returns the exit code."""
     wanted = set(argv)
     results = []
     for mod in sorted(pkgutil.iter_modules(bench.__path__), key=lambda m: m.name):

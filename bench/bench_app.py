@@ -148,6 +148,7 @@ def _run_client(port, method, path, clients, seconds, rate) -> dict:
 
 
 def main() -> list[dict]:
+    """Measure the REST app under ``SCREWZMP_BENCH_CLIENTS`` paced clients; returns the rows."""
     seconds = float(os.environ.get("SCREWZMP_BENCH_SECONDS", "30"))
     rate = float(os.environ.get("SCREWZMP_BENCH_RATE", "5"))
     clients = int(os.environ.get("SCREWZMP_BENCH_CLIENTS", "50"))

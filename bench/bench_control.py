@@ -20,12 +20,11 @@ from __future__ import annotations
 
 import time
 
+from bench.timing import best_of
 from screwzmp.control import nominal as _nominal
 from screwzmp.control import plant as _plant
 from screwzmp.control import simulate_half_step
 from screwzmp.control.curves import SEED_CLAIM, k_zmp_curves
-
-from bench.timing import best_of
 
 
 def _loadavg() -> str:
@@ -84,6 +83,7 @@ def _curve_rows(nominal=None, label: str = "hand-made") -> list[dict]:
 
 
 def main() -> list[dict]:
+    """Time the closed-loop half-step simulation (cold and warm); returns the rows."""
     _nominal.nominal_half_step.cache_clear()
     _plant.half_step_plant.cache_clear()
     t0 = time.perf_counter()

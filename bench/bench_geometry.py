@@ -10,13 +10,11 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
+from bench.timing import best_of
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import construct_zmp_many, explicit_zmp, zmp_many
-
-from bench.timing import best_of
 
 N = 1_000_000
 N_LOOP = 3_000
@@ -33,11 +31,14 @@ def _data(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
 
 
 def bare_eq15(F: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """Seed 001 eq. 15 on the floor written bare: ZMP = (-M_y/F_z, M_x/F_z, 0) for (N, 3)
+    arrays F (N), M (N·m) about the origin; the reference the library's speed is compared with."""
     fz = F[:, 2]
     return np.stack([-M[:, 1] / fz, M[:, 0] / fz, np.zeros_like(fz)], axis=1)
 
 
 def main() -> list[dict]:
+    """Time the vectorised ZMP (eq. 15) against :func:`bare_eq15`; returns the rows."""
     rng = np.random.default_rng(0)
     F, M = _data(N, rng)
     out = []

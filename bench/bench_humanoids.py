@@ -17,6 +17,7 @@ N = 1000
 
 
 def main() -> list[dict]:
+    """Time the ZMP of a Talos squat (N = 1000 samples) with pinocchio; returns the rows."""
     h = load_humanoid("talos")
     _, Q, V, A = squat_motion(h, 0.4, 2.0, N)
     m, d = h.model, h.model.createData()

@@ -10,14 +10,12 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pinocchio as pin
 
+from bench.timing import best_of
 from screwzmp.models import load_biped
 from screwzmp.models.link_sum import gravito_inertial_wrench
-
-from bench.timing import best_of
 
 N = 1000
 
@@ -42,6 +40,7 @@ def trajectory(b, n: int = N, T: float = 0.75):
 
 
 def main() -> list[dict]:
+    """Time the multibody ZMP of the 20-joint seed biped over a trajectory; returns the rows."""
     b = load_biped("vukobratovic20")
     q, v, a = trajectory(b)
     m, d = b.model, b.model.createData()

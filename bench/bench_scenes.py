@@ -224,6 +224,7 @@ def _browser_moves(base: str, moves: int = 30) -> list[dict]:
 
 
 def main() -> list[dict]:
+    """Measure the scene redraw ratio and the scene hub under paced clients; returns the rows."""
     out = _redraw_ratio()
     seconds = float(os.environ.get("SCREWZMP_BENCH_SECONDS", "10"))
     rate = float(os.environ.get("SCREWZMP_BENCH_RATE", "5"))

@@ -29,7 +29,6 @@ import asyncio
 import json
 import os
 import random
-import socket
 import subprocess
 import sys
 import time
@@ -140,6 +139,8 @@ async def _heavy_driver(port, n, stop: asyncio.Event, done: list):
 
 # -- phases ----------------------------------------------------------------------------------------
 async def phase_light(port) -> list[dict]:
+    """Light load on the server at ``port``: latency of /api/zmp and /api/health at the paced
+    rate; returns the rows."""
     out = []
     base_z, base_h = await asyncio.gather(
         _paced(port, "POST", "/api/zmp", ZMP_BODY, 20, 10.0, RATE),
@@ -170,6 +171,8 @@ async def phase_light(port) -> list[dict]:
 
 
 async def phase_hostile(port) -> list[dict]:
+    """Hostile clients (slow bodies, floods) against the server at ``port`` while a paced
+    background client measures latency; returns the rows."""
     results = []
     stop = asyncio.Event()
     lat_all: list = []
@@ -231,6 +234,8 @@ async def phase_hostile(port) -> list[dict]:
 
 
 async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
+    """A class of ``learners`` using the lessons' widgets for ``seconds`` against the server at
+    ``port`` (pid ``server_pid``); returns the rows."""
     import websockets
 
     lessons = json.loads(urllib.request.urlopen(f"http://127.0.0.1:{port}/api/lessons").read())
@@ -353,6 +358,8 @@ async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
 
 
 def phase_scale() -> list[dict]:
+    """Time of 4 concurrent syntheses with 2 pool processes against 1 (target ratio ≤ 0.6);
+    returns the row."""
     from app.routes.synthesis import SynthesisIn
     from app.workers import Pool
 
@@ -390,6 +397,7 @@ def phase_scale() -> list[dict]:
 
 
 def main() -> list[dict]:
+    """Run the phases named in ``SCREWZMP_BENCH_PHASES``; returns the rows."""
     phases = os.environ.get("SCREWZMP_BENCH_PHASES", "light,hostile,class,scale").split(",")
     learners = int(os.environ.get("SCREWZMP_BENCH_LEARNERS", "200"))
     class_s = float(os.environ.get("SCREWZMP_BENCH_CLASS_SECONDS", "60"))

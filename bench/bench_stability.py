@@ -18,16 +18,14 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pinocchio as pin
 
+from bench.timing import best_of
 from screwzmp.models import load_biped
 from screwzmp.stability import aggregation_test, analyse
 from screwzmp.stability import seed_example as se
 from screwzmp.stability.mechanism import SagittalMechanism
-
-from bench.timing import best_of
 
 N = 400
 
@@ -37,6 +35,8 @@ def _best(fn, repeat: int = 5) -> float:
 
 
 def main() -> list[dict]:
+    """Time the sagittal mechanism's dynamics of the 20-joint biped over N states; returns the
+    rows."""
     b = load_biped("vukobratovic20")
     m = SagittalMechanism(b)
     rng = np.random.default_rng(0)

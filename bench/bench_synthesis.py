@@ -19,11 +19,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from bench.timing import best_of
 from screwzmp.models import load_biped
 from screwzmp.synthesis import synthesize, walk
 from screwzmp.synthesis.preview import preview_synthesize
-
-from bench.timing import best_of
 
 
 def _load() -> str:
@@ -35,6 +34,7 @@ def _load() -> str:
 
 
 def main() -> list[dict]:
+    """Time the semi-inverse synthesis of both seed bipeds (ZMP law V); returns the rows."""
     load0 = _load()
     b = load_biped("vukobratovic14")
     b20 = load_biped("vukobratovic20")

@@ -16,18 +16,18 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = [
-    "ScrewZmpError",
-    "InvalidInputError",
+    "Cancelled",
+    "DecompositionError",
     "DegenerateGeometryError",
     "FrameMismatchError",
-    "DecompositionError",
-    "ZmpUndefinedError",
     "GroundPullsError",
-    "ModelError",
-    "SolverError",
     "InfeasibleError",
+    "InvalidInputError",
+    "ModelError",
     "RecordingFormatError",
-    "Cancelled",
+    "ScrewZmpError",
+    "SolverError",
+    "ZmpUndefinedError",
 ]
 
 

@@ -60,11 +60,11 @@ from screwzmp.progress import report
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout, three_sensor_deviation
 
 __all__ = [
-    "SimulationResult",
-    "simulate_half_step",
     "ACTUATED_JOINTS",
     "COMPENSATING_JOINTS",
+    "SimulationResult",
     "sensor_forces",
+    "simulate_half_step",
 ]
 
 #: The actuated joints of the simulation (Table 27.3), in the order of the current/input arrays.

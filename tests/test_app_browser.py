@@ -138,7 +138,8 @@ def test_lesson_in_browser(page, slug):
         sel = f"#widget-{wid} .scene canvas"
         page.wait_for_selector(sel, timeout=20000)
         page.wait_for_function(
-            "(id) => { const v = document.getElementById('widget-' + id)._view; return v && v.connected && v.applied > 0; }",
+            "(id) => { const v = document.getElementById('widget-' + id)._view;"
+            " return v && v.connected && v.applied > 0; }",
             arg=wid, timeout=20000)
         page.wait_for_timeout(400)
         status = page.locator(f"#widget-{wid} .widget-status")

@@ -79,7 +79,8 @@ def test_sensor_routes(client):
     assert r.json()["cop"] == pytest.approx([(20 - 0.4) / 500, 5 / 500, -0.04])
     r = client.post("/api/zmp/sensor", json={"force": [0, 0, 0], "moment": [0, 0, 0]})
     assert r.status_code == 422 and "normal force" in r.json()["detail"]
-    r = client.post("/api/zmp/sensor/batch", json={"forces": [[0, 0, 100], [0, 0, 0]], "moments": [[1, 0, 0], [0, 0, 0]]})
+    r = client.post("/api/zmp/sensor/batch", json={"forces": [[0, 0, 100], [0, 0, 0]], "moments": [[1, 0, 0], [0, 0,
+                                                                                                               0]]})
     assert r.json()["cop"][0] == pytest.approx([0, 0.01, 0]) and r.json()["cop"][1] == [None, None, None]
     r = client.post("/api/zmp/three-sensors", json={"R_A": 100, "R_B": 100, "R_C": 100})
     assert r.json()["zmp"] == pytest.approx([(0.24 - 0.06) / 3, 0, 0])
@@ -106,12 +107,17 @@ def test_decompose(client):
         {"point": [0, 0, 0], "direction": [0, 0, 1]}, {"direction": [1, 0, 0]}]})
     assert r.status_code == 422 and r.json()["values"]["condition"] == "condition_7"
     r = client.post("/api/decompose", json={**w, "rule": "theorem2", "axes": [
-        {"point": [1, 0, 0], "direction": [1, 0, 1], "pitch": 0.1}, {"point": [1, 0, 0], "direction": [-1, 0, 1], "pitch": 0}]})
+        {"point": [1, 0, 0], "direction": [1, 0, 1], "pitch": 0.1}, {"point": [1, 0, 0], "direction": [-1, 0, 1],
+                                                                     "pitch": 0}]})
     assert r.status_code == 422 and r.json()["values"]["condition"] == "pitches"
-    r = client.post("/api/decompose", json={**w, "rule": "DEC2", "axes": [{"direction": [0, 0, 1]}, {"direction": [1, 0, 0]}]})
+    r = client.post("/api/decompose", json={**w, "rule": "DEC2", "axes": [{"direction": [0, 0, 1]}, {"direction": [1,
+                                                                                                                   0,
+                                                                                                                   0]}]})
     assert r.status_code == 422 and "pure moment" in r.json()["detail"]
     assert client.post("/api/decompose", json={**w, "rule": "nope", "axes": []}).status_code == 422
-    r = client.post("/api/decompose", json={**w, "rule": "DEC1", "axes": [{"direction": [0, 0, 0]}, {"direction": [1, 0, 0]}]})
+    r = client.post("/api/decompose", json={**w, "rule": "DEC1", "axes": [{"direction": [0, 0, 0]}, {"direction": [1,
+                                                                                                                   0,
+                                                                                                                   0]}]})
     assert r.status_code == 422 and "zero vector" in r.json()["detail"]
 
 

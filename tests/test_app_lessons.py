@@ -134,7 +134,8 @@ def test_bad_lesson_files_are_refused(tmp_path):
     bad.write_text("no front matter")
     with pytest.raises(LessonError, match="front matter"):
         parse_lesson(bad)
-    bad.write_text('+++\ntitle = "x"\ngoals = []\n[exercises.a]\nkind = "numeric"\nprompt = "p"\nanswer = 1\n+++\nbody\n')
+    bad.write_text('+++\ntitle = "x"\ngoals = []\n[exercises.a]\nkind = "numeric"\nprompt = "p"\n'
+                   'answer = 1\n+++\nbody\n')
     with pytest.raises(LessonError, match="never placed"):
         parse_lesson(bad)
     bad.write_text('+++\ntitle = "x"\ngoals = []\n+++\n::: widget nope\n')

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-from fastapi import APIRouter
 
 from app.jsonresp import to_jsonable
 from screwzmp.errors import InvalidInputError, ScrewZmpError

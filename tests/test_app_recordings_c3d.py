@@ -6,7 +6,7 @@ import ezc3d
 import numpy as np
 import pytest
 
-from screwzmp.gaitlab import BUNDLED_C3D, plate_reaction, read_c3d, trial_reactions, whole_body_zmp
+from screwzmp.gaitlab import BUNDLED_C3D, read_c3d, trial_reactions, whole_body_zmp
 
 GAIT = BUNDLED_C3D["Gait"]
 

@@ -69,7 +69,8 @@ def test_wrench_widget_numbers_are_the_library_s():
     out = w.update(w.validate({"fx": 0, "fy": 0, "fz": 20, "mx": 0, "my": 0, "mz": 3, "ox": 0.3}, {}), {})
     nums = {n.id: n.value for n in out.numbers}
     assert nums["pitch"] == pytest.approx(0.15)
-    np.testing.assert_allclose(nums["plucker_b"], np.r_[Wrench([0, 0, 20], [0, 0, 3]).moment_about([0.3, 0.2, 0]), 0, 0, 20])
+    np.testing.assert_allclose(nums["plucker_b"], np.r_[Wrench([0, 0, 20], [0, 0, 3]).moment_about([0.3, 0.2, 0]), 0,
+                                                        0, 20])
 
 
 def test_decomposition_widget_reports_the_failed_condition():

@@ -112,7 +112,8 @@ def _menu_walk(page, inst: str) -> list[tuple[str, str, object]]:
             if (c.classList.contains("select"))
               for (const o of c.querySelector("select").options) out.push(["control", c.dataset.control, o.value]);
             if (c.classList.contains("steps"))
-              for (const r of c.querySelectorAll("input[type=radio]")) out.push(["control", c.dataset.control, r.value]);
+              for (const r of c.querySelectorAll("input[type=radio]"))
+                out.push(["control", c.dataset.control, r.value]);
           }
           return out;
         }""", inst)

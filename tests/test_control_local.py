@@ -43,7 +43,7 @@ def test_gains_follow_from_eqs_27_35_and_27_36():
         assert g.k2_as_printed == pytest.approx((-act.a22 - act.a33 * DT) / d)
         # the one-sample current target: u = (dΔi/dt - a32 Δq̇ - a33 Δi)/b3 with
         # dΔi/dt = (Δi* - Δi)/Δt, Δi* from eq. 27.35 -- identical to the gain form
-        dq, dqd, di, dP, ustar = 0.01, -0.2, 0.3, 12.0, 5.0
+        dqd, di, dP, ustar = -0.2, 0.3, 12.0, 5.0
         i_star = act.current_for(ustar, dqd, dP)
         direct = act.input_for((i_star - di) / DT, dqd, di)
         gain_form = g.k2 * dqd + g.k3 * di + g.k4 * dP + g.k5(ustar)

@@ -143,7 +143,8 @@ def _answer_from_the_lab(page, lesson, ex):
         for k, v in ex.fixed.items():
             got = page.evaluate(
                 """([w, k]) => { const c = document.querySelector(w + ' [data-control="' + k + '"]');
-                   const i = c.querySelector('input[type=range], select, input[type=checkbox], input[type=radio]:checked');
+                   const i = c.querySelector(
+                     'input[type=range], select, input[type=checkbox], input[type=radio]:checked');
                    return i.type === 'checkbox' ? i.checked : i.value; }""", [widget, k])
             if isinstance(v, bool):
                 assert got is v, (k, got, v)

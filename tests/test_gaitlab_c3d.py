@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from screwzmp.errors import RecordingFormatError, ScrewZmpError
-from screwzmp.geometry import Wrench
 from screwzmp.gaitlab import (
     BUNDLED_C3D,
     analyse_c3d,
@@ -19,6 +18,7 @@ from screwzmp.gaitlab import (
     trial_reactions,
     whole_body_zmp,
 )
+from screwzmp.geometry import Wrench
 from screwzmp.zmp import double_support_zmp
 
 GAIT = BUNDLED_C3D["Gait"]

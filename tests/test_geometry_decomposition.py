@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from geometry_strategies import frames, unit3, vec3
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from geometry_strategies import frames, unit3, vec3
 from screwzmp.errors import DecompositionError
 from screwzmp.geometry import (
     Line,

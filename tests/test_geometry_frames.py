@@ -3,9 +3,9 @@
 import numpy as np
 import pinocchio as pin
 import pytest
+from geometry_strategies import frames, vec3
 from hypothesis import given, settings
 
-from geometry_strategies import frames, vec3
 from screwzmp.errors import FrameMismatchError, InvalidInputError
 from screwzmp.geometry import Wrench, as_frame, frame_from, same_frame
 from screwzmp.geometry.frames import (

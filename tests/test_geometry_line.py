@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from geometry_strategies import frames, planes, rel_close, unit3, vec3
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from geometry_strategies import frames, planes, rel_close, unit3, vec3
 from screwzmp.errors import DegenerateGeometryError, FrameMismatchError, InvalidInputError
 from screwzmp.geometry import Line, Plane
 

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from geometry_strategies import frames, unit3, vec3
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from geometry_strategies import frames, unit3, vec3
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Line, Screw
 

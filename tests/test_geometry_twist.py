@@ -3,9 +3,9 @@
 import numpy as np
 import pinocchio as pin
 import pytest
+from geometry_strategies import frames, vec3
 from hypothesis import given, settings
 
-from geometry_strategies import frames, vec3
 from screwzmp.errors import FrameMismatchError
 from screwzmp.geometry import Twist, Wrench
 

@@ -25,8 +25,9 @@ def _pick(page, preset):
 
 
 def _shot(page, name):
-    from PIL import Image
     import io
+
+    from PIL import Image
 
     png = page.locator("#widget-lab").screenshot()
     (screenshot.__globals__["ARTIFACTS"]).mkdir(parents=True, exist_ok=True)

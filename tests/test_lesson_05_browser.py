@@ -20,7 +20,8 @@ def test_lesson_5_widgets_and_upload(page):
         page.wait_for_selector(f'[data-instance="{inst}"][data-updated]', timeout=30000)
     plate = page.locator('[data-instance="plate"]')
     plate.locator(".upload-file").wait_for(timeout=10000)
-    page.wait_for_function("() => document.querySelectorAll('[data-instance=plate] .widget-plots .plot svg').length > 0",
+    page.wait_for_function("() => document.querySelectorAll('[data-instance=plate] .widget-plots .plot svg')"
+                           ".length > 0",
                            timeout=20000)
 
     plate.locator(".upload-file").set_input_files({"name": "bad.csv", "mimeType": "text/csv", "buffer": BAD})

@@ -26,7 +26,8 @@ def test_lesson_8_phase_plane_and_tipping(page):
     page.goto(f"/lessons/{SLUG}")
     for inst in ("phase", "biped"):
         page.wait_for_selector(f'[data-instance="{inst}"][data-updated]', timeout=60000)
-    page.wait_for_function("() => document.querySelectorAll('[data-instance=phase] .widget-plots .plot svg').length > 0",
+    page.wait_for_function("() => document.querySelectorAll('[data-instance=phase] .widget-plots .plot svg')"
+                           ".length > 0",
                            timeout=20000)
     assert "0.400" in page.locator('[data-instance="phase"] .widget-numbers').inner_text()
 

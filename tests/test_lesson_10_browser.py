@@ -80,9 +80,9 @@ def test_walk_replay_and_robot(page):
     iz = _node(page, "robot", "meshcat/analysis/izmp/sphere")
     zm = _node(page, "robot", "meshcat/analysis/zmp/sphere")
     assert iz["visible"] and not zm["visible"]
-    from screwzmp.humanoids import load_humanoid
     from app.widgets import get_widget
     from app.widgets.humanoid_lab import _state
+    from screwzmp.humanoids import load_humanoid
 
     h = load_humanoid("talos")
     w = get_widget("humanoid_lab")

@@ -10,7 +10,7 @@ import pytest
 
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.geometry import Wrench
-from screwzmp.models import BIPED_NAMES, ExternalWrench, R0, load_biped, push
+from screwzmp.models import BIPED_NAMES, R0, ExternalWrench, load_biped, push
 
 RNG = np.random.default_rng(20260)
 
@@ -85,19 +85,31 @@ def _tip_delta(b, joint, point):
 
 def test_signs_of_the_angles():
     b = load_biped("vukobratovic14")
-    com = lambda b, q: b.com(q)
+    def com(b, q):
+        return b.com(q)
+
+    def hip(b, q):
+        return b.joint_positions(q)[4]
+
+    def toe(b, q):
+        return b.link_placements(q)["swing_sole"].translation
+
+    def ankle(b, q):
+        return b.joint_positions(q)[7]
+
+    def head(b, q):
+        return b.joint_positions(q)[10]
+
+    def head20(b, q):
+        return b.joint_positions(q)[16]
+
     assert _tip_delta(b, "q1", com)[1] < -0.01      # tips to the right
     assert _tip_delta(b, "q2", com)[0] < -0.01      # tips backwards
-    hip = lambda b, q: b.joint_positions(q)[4]
     assert _tip_delta(b, "q4", hip)[0] < -0.01      # knee flexion: hip goes back
-    toe = lambda b, q: b.link_placements(q)["swing_sole"].translation
     assert _tip_delta(b, "q8", toe)[2] < 0          # swing ankle: sole centre (ahead of it) goes down
-    ankle = lambda b, q: b.joint_positions(q)[7]
     assert _tip_delta(b, "q6", ankle)[0] < -0.01    # swing hip extension: foot goes back
-    head = lambda b, q: b.joint_positions(q)[10]
     assert _tip_delta(b, "q9", head)[0] < -0.01     # trunk leans back
     b20 = load_biped("vukobratovic20")
-    head20 = lambda b, q: b.joint_positions(q)[16]
     assert _tip_delta(b20, "q15", head20)[0] < -0.01
 
 

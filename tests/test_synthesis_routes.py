@@ -91,7 +91,8 @@ def test_double_support(client):
 
 
 def test_both_methods_compared_the_same_way(client):
-    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "IV", "method": "both", "swing_foot": "flat"})
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "IV", "method": "both",
+                                            "swing_foot": "flat"})
     assert r.status_code == 200, r.text
     d = r.json()
     assert d["synergy"]["swing_foot"] == "flat"
@@ -103,11 +104,13 @@ def test_both_methods_compared_the_same_way(client):
 
 
 def test_preview_corrections(client):
-    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "preview_corrections": 0})
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "I", "method": "preview",
+                                            "preview_corrections": 0})
     assert r.status_code == 200, r.text
     d = r.json()
     assert d["corrections"] == 0 and d["realise"] == "legs" and d["passes"][0]["rms"] > 0.05
-    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "preview_corrections": 9})
+    r = client.post("/api/synthesis", json={"model": "vukobratovic14", "zmp_law": "I", "method": "preview",
+                                            "preview_corrections": 9})
     assert r.status_code == 422 and "corrections" in r.json()["detail"]
 
 

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from geometry_strategies import rel_close, vec3
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from geometry_strategies import rel_close, vec3
 from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import (

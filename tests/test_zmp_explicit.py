@@ -28,7 +28,8 @@ def test_eq15_on_a_tilted_ground_in_its_own_frame():
 
 @pytest.mark.parametrize(
     "forces, moments",
-    [([[0, 0, 1]], [[0, 0]]), ([[0, 0, np.nan]], [[0, 0, 0]]), ([0, 0, 1], [0, 0, 0]), ([[0, 0, 1]] * 2, [[0, 0, 0]] * 3)],
+    [([[0, 0, 1]], [[0, 0]]), ([[0, 0, np.nan]], [[0, 0, 0]]), ([0, 0, 1], [0, 0, 0]), ([[0, 0, 1]] * 2, [[0, 0,
+                                                                                                           0]] * 3)],
 )
 def test_bad_batch_input(forces, moments):
     with pytest.raises(InvalidInputError):

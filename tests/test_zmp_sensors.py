@@ -3,10 +3,10 @@
 import numpy as np
 import pinocchio as pin
 import pytest
+from geometry_strategies import rel_close, vec3
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from geometry_strategies import rel_close, vec3
 from screwzmp.errors import ZmpUndefinedError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import (

@@ -20,17 +20,18 @@ import numpy as np
 from fastapi import APIRouter, Query, Request
 from pydantic import Field
 
-from ..heavy import run_heavy
-from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict
-from screwzmp.control.nominal import synthesised_half_step
-from screwzmp.errors import InvalidInputError
 from screwzmp.control import (
     ACTUATED_JOINTS,
     simulate_half_step,
     switching_curve,
     time_optimal_trajectory,
 )
+from screwzmp.control.nominal import synthesised_half_step
+from screwzmp.errors import InvalidInputError
+
+from ..heavy import run_heavy
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Strict
 
 router = APIRouter(tags=["control"])
 

@@ -8,16 +8,12 @@ from __future__ import annotations
 
 import math
 import pathlib
-from typing import Literal, Optional, Union
+from typing import Literal, Union
 
 import numpy as np
-import pinocchio as pin
 from fastapi import APIRouter, File, Query, Request, UploadFile
 from pydantic import Field
 
-from ..heavy import json_body, run_heavy, validate_json
-from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict, Vec3
 from screwzmp.errors import InvalidInputError, RecordingFormatError
 from screwzmp.geometry import RULES, Line, Plane, Screw, Wrench
 from screwzmp.zmp import (
@@ -34,6 +30,10 @@ from screwzmp.zmp import (
     zmp_from_contacts,
 )
 
+from ..heavy import json_body, run_heavy, validate_json
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Strict, Vec3
+
 router = APIRouter(tags=["geometry"])
 
 _ORIGIN = [0.0, 0.0, 0.0]
@@ -45,6 +45,8 @@ MAX_UPLOAD_BODY = MAX_UPLOAD + 64 * 1024  # the file and its multipart envelope
 
 # -- request bodies ---------------------------------------------------------------------------
 class WrenchIn(Strict):
+    """A wrench given by its force and its moment about ``point`` (world axes)."""
+
     force: Vec3 = Field(description="force f (N), world axes")
     moment: Vec3 = Field(description="moment m (N·m) about `point`, world axes")
     point: Vec3 = Field(default=_ORIGIN, description="the point the moment is about (m)")
@@ -56,29 +58,40 @@ class WrenchIn(Strict):
 
 
 class GroundIn(Strict):
+    """A ground plane: a point of it and its outward normal (world coordinates, m)."""
+
     point: Vec3 = Field(default=_ORIGIN, description="a point of the ground plane (m)")
     normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
 
     def plane(self) -> Plane:
+        """The ground as a :class:`~screwzmp.geometry.Plane`."""
         return Plane(self.point, self.normal)
 
 
 class ZmpIn(WrenchIn):
+    """Body of ``POST /api/zmp``: a wrench and the ground it acts on."""
+
     ground: GroundIn = Field(default_factory=GroundIn)
 
 
 class ContactIn(Strict):
+    """One contact: its point, its force and the moment measured at the point."""
+
     point: Vec3
     force: Vec3
     moment: Vec3 = Field(default=_ORIGIN, description="moment measured at the contact point")
 
 
 class ContactsIn(Strict):
+    """Body of ``POST /api/zmp/contacts``: the contacts and the ZMP height p_z."""
+
     contacts: list[ContactIn] = Field(min_length=1, max_length=10000)
     height: Finite = Field(default=0.0, description="the ZMP height p_z (m)")
 
 
 class AxisIn(Strict):
+    """A target axis of a decomposition: a line, or a screw when ``pitch`` is given."""
+
     point: Vec3 = Field(default=_ORIGIN, description="a point on the axis (m)")
     direction: Vec3 = Field(description="axis direction (its sign is the intensity's reference)")
     pitch: Union[Finite, Literal["inf"], None] = Field(
@@ -88,6 +101,8 @@ class AxisIn(Strict):
     )
 
     def axis(self) -> Union[Line, Screw]:
+        """The axis as a :class:`~screwzmp.geometry.Line` (no pitch) or a
+        :class:`~screwzmp.geometry.Screw` (``pitch`` in m, "inf" for a pure moment)."""
         if self.pitch is None:
             return Line(self.point, self.direction)
         lam = math.inf if self.pitch == "inf" else float(self.pitch)
@@ -95,29 +110,40 @@ class AxisIn(Strict):
 
 
 class DecomposeIn(WrenchIn):
+    """Body of ``POST /api/decompose``: a wrench, the rule (seed 001 DEC1-3, Theorems 1-3,
+    general) and the two target axes."""
+
     rule: Literal["DEC1", "DEC2", "DEC3", "theorem1", "theorem2", "theorem3", "general"]
     axes: list[AxisIn] = Field(min_length=2, max_length=2, description="the two target screws/axes")
 
 
 class SensorIn(Strict):
+    """One force sensor's reading (F, M in sensor axes) and its height ``dz`` above the sole."""
+
     force: Vec3 = Field(description="F (N) in sensor axes")
     moment: Vec3 = Field(description="M (N·m) about the sensor origin, sensor axes")
     dz: Finite = Field(default=0.0, description="sensor origin above the surface along its z (m)")
 
 
 class SensorBatchIn(Strict):
+    """Many readings of one force sensor: forces and moments (N, 3) and its height ``dz``."""
+
     forces: list[Vec3] = Field(min_length=1, max_length=200000)
     moments: list[Vec3] = Field(min_length=1, max_length=200000)
     dz: Finite = 0.0
 
 
 class LayoutIn(Strict):
+    """The three-sensor sole layout of seed 27: ``d1``, ``d2``, ``s`` (m, positive)."""
+
     d1: Finite = Field(default=HUMAN_LAYOUT.d1, gt=0)
     d2: Finite = Field(default=HUMAN_LAYOUT.d2, gt=0)
     s: Finite = Field(default=HUMAN_LAYOUT.s, gt=0)
 
 
 class ThreeSensorsIn(Strict):
+    """Body of the three-sensor ZMP: the vertical reactions R_A, R_B, R_C (N) and the layout."""
+
     R_A: Finite = Field(ge=0)
     R_B: Finite = Field(ge=0)
     R_C: Finite = Field(ge=0)
@@ -125,11 +151,15 @@ class ThreeSensorsIn(Strict):
 
 
 class FootIn(Strict):
+    """One foot in double support: its contact point and force (world, m and N)."""
+
     point: Vec3
     force: Vec3
 
 
 class DoubleSupportIn(Strict):
+    """Body of the double-support ZMP: the right and the left foot."""
+
     right: FootIn
     left: FootIn
 
@@ -208,6 +238,8 @@ async def zmp_contacts(request: Request):
 
 
 def zmp_contacts_task(raw: bytes, progress=None) -> bytes:
+    """Worker task of ``POST /api/zmp/contacts``: validate the JSON body ``raw``, return the
+    JSON answer ``{zmp (3,), total_force (3,)}`` as bytes."""
     body = validate_json(ContactsIn, raw)
     P = np.array([c.point for c in body.contacts])
     F = np.array([c.force for c in body.contacts])
@@ -236,6 +268,8 @@ async def zmp_sensor_batch(request: Request):
 
 
 def zmp_sensor_batch_task(raw: bytes, progress=None) -> bytes:
+    """Worker task of the batch sensor CoP: validate ``raw`` (forces and moments (N, 3)),
+    return the JSON answer with the CoP of every row (NaN rows where F_z < 1 N) as bytes."""
     rows = (3, 200000, [[0.0, 0.0, 1.0]])
     body = validate_json(SensorBatchIn, raw, arrays={"forces": rows, "moments": rows})
     if len(body.forces) != len(body.moments):
@@ -314,6 +348,8 @@ async def recording_cop(
 
 
 def recording_cop_task(args, progress=None) -> bytes:
+    """Worker task of the recording CoP: ``args = (data, dz, step)``, the uploaded recording,
+    the sensor height (m) and the subsampling step; returns the JSON answer as bytes."""
     data, dz, step = args
     return NumpyJSONResponse(_cop_answer(load_recording(data, dz=dz), dz, step)).body
 

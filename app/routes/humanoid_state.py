@@ -15,10 +15,11 @@ from typing import Annotated, Literal, Optional
 import numpy as np
 from pydantic import Field
 
-from ..schemas import Finite, Strict, Vec3
 from screwzmp.humanoids import load_humanoid
 
-__all__ = ["HumanoidStateIn", "humanoid_zmp_answer", "humanoid_summary"]
+from ..schemas import Finite, Strict, Vec3
+
+__all__ = ["HumanoidStateIn", "humanoid_summary", "humanoid_zmp_answer"]
 
 Vec4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
 JointMap = Annotated[dict[str, Finite], Field(max_length=64)]
@@ -43,6 +44,9 @@ class PushIn(Strict):
 
 
 class HumanoidStateIn(Strict):
+    """A humanoid's state by joint name: angles, rates, accelerations (rad, rad/s, rad/s²) and
+    the floating base's pose and twist."""
+
     joints: JointMap = Field(default_factory=dict, description="joint angles by name (rad)")
     base: BaseIn = Field(default_factory=BaseIn)
     velocities: JointMap = Field(default_factory=dict, description="joint rates by name (rad/s)")
@@ -55,6 +59,8 @@ class HumanoidStateIn(Strict):
 
 
 def humanoid_summary(name: str) -> dict:
+    """The line of humanoid ``name`` in ``GET /api/models``: title, joint count and names,
+    ``nq``, ``nv``, total mass (kg) and its URL."""
     h = load_humanoid(name)
     return {"name": name, "kind": "humanoid", "title": h.spec.title, "n": len(h.joint_names),
             "nq": h.nq, "nv": h.nv, "joint_names": list(h.joint_names), "total_mass": h.total_mass,

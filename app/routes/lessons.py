@@ -25,6 +25,8 @@ from fastapi.responses import HTMLResponse, Response
 from pydantic import Field
 from starlette.concurrency import run_in_threadpool
 
+from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError
+
 from ..exercises import CheckResult
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
@@ -35,7 +37,6 @@ from ..schemas import Finite, Strict
 from ..settings import settings
 from ..widgets import Output, get_widget, registry
 from ..workers import TaskTimeLimit, render_json
-from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError
 
 router = APIRouter(tags=["lessons"])
 
@@ -50,6 +51,7 @@ def _hub():
 
 @router.get("/lessons/{slug}", response_class=HTMLResponse, include_in_schema=False)
 def lesson_page(slug: str) -> HTMLResponse:
+    """The HTML page of lesson ``slug`` (404 page when there is none)."""
     try:
         lesson = get_lesson(slug)
     except InvalidInputError as exc:
@@ -94,6 +96,8 @@ def lesson_detail(slug: str) -> dict:
 
 
 class AnswerIn(Strict):
+    """Body of an exercise check: the learner's answer and the attempt number."""
+
     answer: Union[Finite, list[Finite], str, dict[str, Union[bool, Finite, str]]] = Field(
         description="a number (numeric, choice index), a list of numbers (vector, point), a "
         "formula, or for a design task the values of its fields {control id: value}"
@@ -105,11 +109,15 @@ class AnswerIn(Strict):
 
 
 class Criterion(Strict):
+    """One criterion of a design task and whether it is met."""
+
     text: str
     met: bool
 
 
 class CheckOut(Strict):
+    """The verdict on an answer (see :class:`app.exercises.CheckResult`)."""
+
     correct: bool
     message: str
     hint: Optional[str] = None
@@ -122,10 +130,14 @@ class CheckOut(Strict):
 
 
 class SolutionIn(Strict):
+    """Body of a solution request: the learner's wrong attempts so far."""
+
     attempts: int = Field(ge=0, le=10000, description="the learner's wrong attempts so far")
 
 
 class SolutionOut(Strict):
+    """An exercise's worked solution (HTML)."""
+
     solution: str
 
 
@@ -219,6 +231,8 @@ def list_widgets() -> list[dict]:
 
 
 class WidgetIn(Strict):
+    """Body of ``POST /api/widgets/{name}``: the control values and the lesson's params."""
+
     values: dict[str, Union[bool, Finite, str]] = Field(
         default_factory=dict, description="control id → value (number, option, or true/false)"
     )

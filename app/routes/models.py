@@ -28,14 +28,15 @@ from fastapi import APIRouter, Request
 from fastapi.responses import Response
 from pydantic import Field, StrictInt, StrictStr
 
+from screwzmp.geometry import Plane, Wrench
+from screwzmp.humanoids import HUMANOIDS, load_humanoid
+from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped
+from screwzmp.models.support import static_equilibrium
+
 from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
 from ..routes.humanoid_state import HumanoidStateIn, humanoid_summary, humanoid_zmp_answer
 from ..schemas import Finite, Strict, Vec3
-from screwzmp.humanoids import HUMANOIDS, load_humanoid
-from screwzmp.geometry import Plane, Wrench
-from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped
-from screwzmp.models.support import static_equilibrium
 
 router = APIRouter(tags=["models"])
 
@@ -44,17 +45,26 @@ JointVector = list[Finite]
 
 
 class ExternalIn(Strict):
-    link: Union[StrictStr, StrictInt] = Field(description='the link pushed: "link10", "stance_sole", or a seed link number')
+    """An external wrench on a link of a seed biped (a push, a wire): force (N), moment (N·m)
+    about ``point`` (m), world axes."""
+
+    link: Union[StrictStr, StrictInt] = Field(
+        description='the link pushed: "link10", "stance_sole", or a seed link number')
     force: Vec3 = Field(description="force (N), world axes")
     moment: Vec3 = Field(default=_ORIGIN, description="moment (N·m) about `point`, world axes")
     point: Vec3 = Field(default=_ORIGIN, description="point the force acts through (m), world")
 
     def external(self) -> ExternalWrench:
+        """The push as an :class:`~screwzmp.models.ExternalWrench` whose wrench is about the world
+        origin (m_O = m_P + P × f)."""
         f = np.asarray(self.force)
         return ExternalWrench(self.link, Wrench(f, np.asarray(self.moment) + np.cross(self.point, f)))
 
 
 class SupportIn(Strict):
+    """Which support polygon: the stance sole (single), or the hull of both soles (double),
+    with the swing sole placed by ``q`` or explicitly."""
+
     mode: Literal["single", "double"] = Field(default="single", description="single: the stance sole; "
                                               "double: convex hull of both soles")
     swing_sole: Optional[Vec3] = Field(default=None, description="(x, y, yaw) of the swing foot on the "
@@ -62,11 +72,15 @@ class SupportIn(Strict):
 
 
 class GroundIn(Strict):
+    """A ground plane: a point of it and its outward normal (world coordinates, m)."""
+
     point: Vec3 = Field(default=_ORIGIN)
     normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
 
 
 class StateIn(Strict):
+    """A seed biped's state: q, v, a (rad, rad/s, rad/s²; seed order) and external wrenches."""
+
     q: JointVector = Field(max_length=64, description="joint angles q1..qn (rad), seed numbering")
     v: Optional[JointVector] = Field(default=None, max_length=64, description="joint velocities (rad/s); default 0")
     a: Optional[JointVector] = Field(default=None, max_length=64, description="joint accelerations (rad/s²); default 0")
@@ -75,12 +89,16 @@ class StateIn(Strict):
 
 
 class ZmpStateIn(StateIn):
+    """Body of ``POST /api/models/{name}/zmp``: a state, the support and the ground."""
+
     support: SupportIn = Field(default_factory=SupportIn)
     ground: Optional[GroundIn] = Field(default=None, description="default: the floor z = 0 (support "
                                        "analysis only on the floor)")
 
 
 class TrajectoryIn(Strict):
+    """Body of the trajectory ZMP: (N, n) joint angles, rates, accelerations and the support."""
+
     q: list[JointVector] = Field(min_length=1, max_length=20000, description="(N, n) joint angles (rad)")
     v: Optional[list[JointVector]] = Field(default=None, max_length=20000)
     a: Optional[list[JointVector]] = Field(default=None, max_length=20000)
@@ -89,6 +107,8 @@ class TrajectoryIn(Strict):
 
 
 class PostureIn(Strict):
+    """Body of the static-balance check: a posture q (rad) and the support."""
+
     q: JointVector = Field(max_length=64)
     support: SupportIn = Field(default_factory=SupportIn)
 
@@ -177,6 +197,8 @@ async def model_zmp_trajectory(name: str, request: Request):
 
 
 def zmp_trajectory_task(args, progress=None) -> bytes:
+    """Worker task of the trajectory ZMP: ``args = (model name, raw JSON body)``; returns the
+    JSON answer (the ZMP (N, 3) and its assessment per sample) as bytes."""
     name, raw = args
     rows = (None, 20000, [[0.0]])
     body = validate_json(TrajectoryIn, raw, arrays={"q": rows, "v": rows, "a": rows})

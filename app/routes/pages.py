@@ -54,12 +54,14 @@ def _redoc_js() -> bytes:
 
 @router.get(REDOC_JS_URL, include_in_schema=False)
 def redoc_js() -> Response:
+    """The bundled ReDoc script (served locally, no CDN)."""
     return Response(_redoc_js(), media_type="application/javascript",
                     headers={"cache-control": "public, max-age=86400"})
 
 
 @router.get("/", response_class=HTMLResponse, include_in_schema=False)
 def index() -> str:
+    """The course's home page: one card per lesson with its goals and exercise count."""
     items = []
     for lesson in all_lessons():
         goals = "".join(f"<li>{render_inline(g)}</li>" for g in lesson.goals)
@@ -89,6 +91,7 @@ id="reset-progress" hidden>forget my progress</button></p>
 
 @router.get("/vendor/plotly.min.js", include_in_schema=False)
 def plotly_js() -> FileResponse:
+    """The plotly.js bundle shipped with the ``plotly`` package (no CDN)."""
     return FileResponse(PLOTLY_JS, media_type="application/javascript",
                         headers={"cache-control": "public, max-age=86400"})
 
@@ -119,6 +122,7 @@ def swagger_ui(request: Request) -> HTMLResponse:
 
 @router.get("/docs/oauth2-redirect", response_class=HTMLResponse, include_in_schema=False)
 def swagger_ui_redirect() -> HTMLResponse:
+    """Swagger UI's OAuth2 redirect page."""
     return get_swagger_ui_oauth2_redirect_html()
 
 
@@ -131,6 +135,7 @@ def redoc(request: Request) -> HTMLResponse:
 
 
 def setup(application: FastAPI) -> None:
+    """Mount the static files and the docs assets on ``application`` and add the page routes."""
     STATIC.mkdir(exist_ok=True)
     application.mount("/static", StaticFiles(directory=STATIC), name="static")
     application.mount(DOCS_URL, StaticFiles(directory=_docs_assets()), name="docs-assets")

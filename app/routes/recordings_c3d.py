@@ -9,10 +9,11 @@ from __future__ import annotations
 
 from fastapi import APIRouter, File, Query, Request, UploadFile
 
-from ..heavy import run_heavy
-from ..jsonresp import NumpyJSONResponse
 from screwzmp.errors import RecordingFormatError
 from screwzmp.gaitlab import BUNDLED_C3D, MAX_ANALOG_SAMPLES, MAX_C3D_BYTES, analyse_c3d
+
+from ..heavy import run_heavy
+from ..jsonresp import NumpyJSONResponse
 
 router = APIRouter(tags=["recordings"])
 

@@ -30,9 +30,6 @@ import numpy as np
 from fastapi import APIRouter, Query, Request
 from pydantic import Field
 
-from ..heavy import run_heavy
-from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
 from screwzmp.errors import InvalidInputError
 from screwzmp.stability import (
     aggregation_test,
@@ -42,6 +39,10 @@ from screwzmp.stability import (
     largest_proven_levels,
 )
 from screwzmp.stability import seed_example as se
+
+from ..heavy import run_heavy
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
 
 router = APIRouter(tags=["stability"])
 

@@ -10,8 +10,9 @@
   "friction_demand", "vertical_moment" (M_V), "torsion_demand", "feet" (double support),
   "repeatability", "trunk_joints", ...}`` in the seed's joint numbering, radians; with
   ``"phases": "cycle"`` also ``"walk"``: ``steps`` half-steps in a row in world coordinates
-  (:mod:`screwzmp.synthesis.walk`), with the phase and stance side of every sample. ``method="both"`` adds ``"preview"`` (Kajita's preview control on
-  the same model, step and law, realised by the legs; ``"preview_corrections"`` 0-5 passes of
+  (:mod:`screwzmp.synthesis.walk`), with the phase and stance side of every sample.
+  ``method="both"`` adds ``"preview"`` (Kajita's preview control on the same model, step and law,
+  realised by the legs; ``"preview_corrections"`` 0-5 passes of
   the two-stage correction, default 1; ``"preview_com_height"`` z_c in m, optional) and
   ``"comparison"`` (both measured the same way). Progress and
   cancellation: ``?job=ID`` with ``/api/jobs/ID/events`` and ``DELETE /api/jobs/ID``.
@@ -31,17 +32,18 @@ from typing import Literal, Optional, Union
 from fastapi import APIRouter, Request
 from pydantic import Field
 
-from ..heavy import run_heavy
-from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict, Vec2, Vec3
 from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
 from screwzmp.progress import report
 from screwzmp.synthesis import synthesize
-from screwzmp.synthesis.passive_arms import passive_arm_effect
-from screwzmp.synthesis.walk import MAX_STEPS, walk
 from screwzmp.synthesis.double_support import Foot, distribute
+from screwzmp.synthesis.passive_arms import passive_arm_effect
 from screwzmp.synthesis.preview import compare, preview_synthesize
+from screwzmp.synthesis.walk import MAX_STEPS, walk
+
+from ..heavy import run_heavy
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import Finite, Strict, Vec2, Vec3
 
 router = APIRouter(tags=["synthesis"])
 
@@ -104,6 +106,8 @@ class FootIn(Strict):
     width: Finite = 0.10
 
     def foot(self) -> Foot:
+        """The foot as a :class:`~screwzmp.synthesis.Foot` (centre (m), yaw (rad), length and
+        width (m))."""
         return Foot(tuple(self.center), self.yaw, self.length, self.width)
 
 

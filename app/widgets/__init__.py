@@ -44,17 +44,17 @@ from screwzmp.errors import InvalidInputError
 
 __all__ = [
     "Control",
-    "slider",
-    "select",
-    "checkbox",
-    "steps",
-    "Number",
-    "Plot",
     "LegendItem",
+    "Number",
     "Output",
+    "Plot",
     "Widget",
-    "registry",
+    "checkbox",
     "get_widget",
+    "registry",
+    "select",
+    "slider",
+    "steps",
 ]
 
 
@@ -89,6 +89,9 @@ class Control:
     play: float = 0.0
 
     def validate(self, raw: Any) -> Any:
+        """``raw`` checked and converted for this control (a finite number within [min, max] for
+        a slider, one of the options for a select, a bool for a checkbox), else
+        :class:`~screwzmp.errors.InvalidInputError`."""
         if self.kind == "slider":
             if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
                 raise InvalidInputError(f"control {self.id!r} needs a finite number", value=raw)
@@ -113,22 +116,27 @@ class Control:
 
 
 def slider(id, label, lo, hi, value, step=None, unit="", group="", help="", play: float = 0.0) -> Control:
+    """A slider control from ``lo`` to ``hi`` (``step`` default (hi - lo)/100), with its
+    ``unit``; ``play`` > 0 adds a play button running it over that many seconds."""
     step = step if step is not None else (hi - lo) / 100.0
     return Control(id, "slider", label, float(value), float(lo), float(hi), float(step), unit,
                    group=group, help=help, play=float(play))
 
 
 def select(id, label, options, value, group="", help="") -> Control:
+    """A drop-down control; ``options`` is a list of (value, label)."""
     return Control(id, "select", label, str(value), options=[(str(v), l) for v, l in options],
                    group=group, help=help)
 
 
 def steps(id, label, options, value, group="", help="") -> Control:
+    """A row of radio buttons (a step-by-step control); ``options`` is a list of (value, label)."""
     return Control(id, "steps", label, str(value), options=[(str(v), l) for v, l in options],
                    group=group, help=help)
 
 
 def checkbox(id, label, value=False, group="", help="") -> Control:
+    """A check-box control."""
     return Control(id, "checkbox", label, bool(value), group=group, help=help)
 
 
@@ -155,6 +163,8 @@ class Plot:
 
 @dataclass
 class LegendItem:
+    """One line of a widget's legend: a CSS colour and a label (may contain ``$math$``)."""
+
     color: str
     label: str  # may contain $math$
 
@@ -194,6 +204,9 @@ class Output:
 
 @dataclass
 class Widget:
+    """A registered widget: its module's ``controls``, ``presets`` and ``update`` functions
+    and metadata (see the module docstring)."""
+
     name: str
     title: str
     module: ModuleType
@@ -214,6 +227,7 @@ class Widget:
         return out
 
     def control_map(self, params: dict) -> dict[str, Control]:
+        """The widget's controls for ``params``, by id."""
         return {c.id: c for c in self.controls(params)}
 
     def validate(self, values: dict, params: dict) -> dict:
@@ -230,6 +244,8 @@ class Widget:
         return out
 
     def describe(self, params: dict) -> dict:
+        """The widget as ``GET /api/widgets/{name}`` returns it: name, title, doc, controls,
+        presets."""
         return {
             "name": self.name,
             "title": self.title,
@@ -276,6 +292,8 @@ def registry() -> dict[str, Widget]:
 
 
 def get_widget(name: str) -> Widget:
+    """The widget registered as ``name``; :class:`~screwzmp.errors.InvalidInputError` listing
+    the known ones otherwise."""
     w = registry().get(name)
     if w is None:
         raise InvalidInputError(

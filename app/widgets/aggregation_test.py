@@ -17,8 +17,9 @@ Two sources for G and V_o:
 
 Plot: β_i = −(G·V_o)_i / V_io per subsystem (green: row < 0, red: the row fails), on a signed
 log scale (the sign is kept: a failing row has β_i ≤ 0); the matrix G on a signed log scale
-(sign(G)·log₁₀(1+|G|), blue < 0 < red). β = min β_i is printed only when the test passes. 3D: the biped with the analysed joints coloured by their
-row, and in front of it one arrow per subsystem at its height, up (β_i > 0) or down, of length
+(sign(G)·log₁₀(1+|G|), blue < 0 < red). β = min β_i is printed only when the test passes.
+3D: the biped with the analysed joints coloured by their row, and in
+front of it one arrow per subsystem at its height, up (β_i > 0) or down, of length
 ∝ β_i (0.12 m per 50 1/s, capped at ±400 1/s). The verdict says "PROVEN" or "NOT PROVEN" — never "unstable".
 
 params: none.
@@ -30,9 +31,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.stability import aggregation_test, largest_proven_levels
 from screwzmp.stability import seed_example as se
+
+from . import LegendItem, Number, Output, Plot, select, slider
 
 TITLE = "The aggregation test: is the whole system stable?"
 
@@ -46,6 +48,10 @@ _BAD = "#d62728"
 
 
 def controls(params: dict) -> list:
+    """The controls of the G·V_o aggregation test (seed 000, eqs. 27.73-27.77): the source of G and V_o (the
+    seed's Table 27.4 or the 9-DOF model), the control law (1, 2 or 3), the subsystem changed, its
+    stability factor (seed: scales −G_ii; model: the design degree p) and its allowed deviation (seed:
+    scales V_io; model: Δq_max)."""
     return [
         select("source", "G and $V_o$ from", [("seed", "the seed's Table 27.4"),
                                                   ("model", "our 9-DOF model (first principles)")],
@@ -63,6 +69,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the seed's three laws, a shrunk region, the model's law 1."""
     return [
         ("seed3", "the seed, law 3: proven", {"source": "seed", "law": "3", "gain": 1.0, "region": 1.0}),
         ("shrink", "the seed, law 3, composite region × 0.6: not proven",
@@ -98,6 +105,9 @@ def _signed_log(x):
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: β_i = −(G·V_o)_i / V_io
+    per subsystem and the matrix G (signed log scales), the verdict (PROVEN / NOT PROVEN) and the biped
+    with one arrow per subsystem."""
     from screwzmp import scenes
     from screwzmp.models import load_biped
 

@@ -23,10 +23,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.errors import ScrewZmpError
 from screwzmp.models import load_biped, push
 from screwzmp.models.postures import planted_accelerations, step_posture
+
+from . import LegendItem, Number, Output, Plot, select, slider
 
 TITLE = "ZMP, CoP and the imaginary ZMP of a biped"
 
@@ -35,6 +36,9 @@ _G = 9.81
 
 
 def controls(params: dict) -> list:
+    """The controls of the ZMP, CoP and imaginary ZMP of the 14-link seed biped (seed 000, 27.1): the
+    support, the step and the lifted foot, the trunk's two angles (rad), the trunk and stance-ankle
+    accelerations (rad/s²) and the push at the chest (N)."""
     return [
         select("support", "support", [("double", "double: both feet on the ground"),
                                       ("single", "single: on the right foot")], "double", group="support"),
@@ -61,6 +65,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: standing, one foot, leaning, a step, a push, a throw."""
     return [
         ("stand", "standing on both feet", {"support": "double"}),
         ("one_foot", "the same posture on one foot: an IZMP", {"support": "single", "lift": 0.05}),
@@ -150,6 +155,9 @@ def _sweep(b, q, a, ext, support, current: float) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the ground reaction of
+    :meth:`screwzmp.models.Biped.zmp` at rest (q̇ = 0): the ZMP (m), whether it is inside the support
+    polygon, the imaginary ZMP when it is not, and the 3D scene."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
 

@@ -20,9 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.models.lipm import recover
 from screwzmp.scenes.lipm import CAPTURE_COLOR, lipm_scene
+
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 
 TITLE = "Pushed on one foot: the capture point"
 
@@ -30,6 +31,9 @@ _SOLE = (-0.06, 0.18)   # heel, toe relative to the ankle [m] (the models' sole)
 
 
 def controls(params: dict) -> list:
+    """The controls of push recovery in the linear inverted pendulum (seed 001 §II, ref. [12]): the push (CoM
+    velocity v0, m/s), the foot (sole or point), the ankle strategy, the CoP, and an optional step (time,
+    s; offset, m) and the shown instant (s)."""
     return [
         slider("v0", "push: CoM velocity $\\dot c(0)$", -1.0, 1.5, 0.4, step=0.02, unit="m/s", group="the push",
                help="the CoM starts above the ankle, c(0) = 0"),
@@ -48,16 +52,21 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: a small push, a ZMP inside the sole that still falls, a step, a short step, a
+    point foot."""
     return [
         ("small", "a small push: the ankle stops it", {"v0": 0.4, "foot": "sole", "strategy": "ankle", "step": False}),
         ("inside_falls", "the CoP strictly inside the sole, and yet it falls",
          {"v0": 0.7, "foot": "sole", "strategy": "fixed", "cop": 0.17, "step": False, "time": 0.5}),
         ("step", "a big push: step to the capture point",
-         {"v0": 1.0, "foot": "sole", "strategy": "ankle", "step": True, "step_time": 0.35, "step_off": 0.0, "time": 0.8}),
+         {"v0": 1.0, "foot": "sole", "strategy": "ankle", "step": True, "step_time": 0.35, "step_off": 0.0,
+          "time": 0.8}),
         ("short", "a step too short: it falls over the new foot",
-         {"v0": 1.0, "foot": "sole", "strategy": "ankle", "step": True, "step_time": 0.35, "step_off": -0.25, "time": 0.9}),
+         {"v0": 1.0, "foot": "sole", "strategy": "ankle", "step": True, "step_time": 0.35, "step_off": -0.25,
+          "time": 0.9}),
         ("point", "a point foot: no polygon to be inside, and it stops",
-         {"v0": 0.8, "foot": "point", "strategy": "ankle", "step": True, "step_time": 0.3, "step_off": 0.0, "time": 0.8}),
+         {"v0": 0.8, "foot": "point", "strategy": "ankle", "step": True, "step_time": 0.3, "step_off": 0.0,
+          "time": 0.8}),
     ]
 
 
@@ -83,10 +92,12 @@ def _time_plot(r, k: int) -> Plot:
         t1 = r.phases[i + 1].t0 if i + 1 < len(r.phases) else r.t[-1]
         data.append({"x": [ph.t0, t1, t1, ph.t0, ph.t0], "y": [ph.heel, ph.heel, ph.toe, ph.toe, ph.heel],
                      "type": "scatter", "mode": "lines", "fill": "toself", "fillcolor": "rgba(44,160,44,0.18)",
-                     "line": {"color": "#2ca02c", "width": 1}, "name": "the sole that stands" if i == 0 else "the new sole",
+                     "line": {"color": "#2ca02c", "width": 1},
+                     "name": "the sole that stands" if i == 0 else "the new sole",
                      "hoverinfo": "skip"})
     data += [
-        {"x": t, "y": r.c[keep], "type": "scatter", "mode": "lines", "name": "CoM c", "line": {"color": "#000", "width": 3}},
+        {"x": t, "y": r.c[keep], "type": "scatter", "mode": "lines", "name": "CoM c", "line": {"color": "#000",
+                                                                                               "width": 3}},
         {"x": t, "y": r.xi[keep], "type": "scatter", "mode": "lines", "name": "capture point ξ = c + ċ/ω",
          "line": {"color": "#8c564b", "width": 2, "dash": "dash"}},
         {"x": t, "y": r.p[keep], "type": "scatter", "mode": "lines", "name": "CoP = ZMP p",
@@ -109,7 +120,8 @@ def _phase_plot(r) -> Plot:
     for i, ph in enumerate(r.phases):
         xs = np.array([cmin, cmax])
         data.append({"x": xs, "y": -r.omega * (xs - ph.p), "type": "scatter", "mode": "lines",
-                     "name": f"ξ = p (comes to rest over p = {ph.p:.3f} m)" if i == 0 else f"ξ = p after the step ({ph.p:.3f} m)",
+                     "name": (f"ξ = p (comes to rest over p = {ph.p:.3f} m)" if i == 0
+                              else f"ξ = p after the step ({ph.p:.3f} m)"),
                      "line": {"color": "#8c564b", "dash": "dash" if i == 0 else "dot"}})
     return Plot("phase", data, {"title": {"text": "Phase plane: the body stops only on the line ξ = p"},
                                 "xaxis": {"title": {"text": "CoM c [m]"}, "range": [cmin, cmax]},
@@ -118,6 +130,9 @@ def _phase_plot(r) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the CoM c, the CoP p and
+    the capture point ξ = c + ċ/ω over time (m), the sole(s), and whether the body comes to rest
+    (:mod:`screwzmp.models.lipm`)."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
 
@@ -134,9 +149,11 @@ def update(values: dict, params: dict) -> Output:
     ]
     if len(r.phases) > 1:
         numbers.append(Number("foot2", "the new ankle at", r.phases[1].foot, "m", 3))
-    inside = "strictly inside the sole all the time" if r.strictly_inside else "not strictly inside a sole at every instant"
+    inside = ("strictly inside the sole all the time" if r.strictly_inside
+              else "not strictly inside a sole at every instant")
     if r.outcome == "rest":
-        msg = f"The body comes to rest above x = {r.rest_at:.3f} m: the capture point was put under the CoP. The CoP was {inside}."
+        msg = (f"The body comes to rest above x = {r.rest_at:.3f} m: the capture point was put under the CoP."
+               f" The CoP was {inside}.")
     else:
         when = "" if np.isnan(r.fall_time) else f" (the CoM is 0.5 m past the CoP at t = {r.fall_time:.2f} s)"
         msg = (f"It {r.outcome}{when}: the capture point ξ stayed off the CoP and ran away from it, "

@@ -20,10 +20,11 @@ import math
 
 import numpy as np
 
-from . import LegendItem, Number, Output, checkbox, select, slider
 from screwzmp.errors import DecompositionError, ScrewZmpError
 from screwzmp.geometry import Screw, Wrench
 from screwzmp.geometry import decomposition as dec
+
+from . import LegendItem, Number, Output, checkbox, select, slider
 
 TITLE = "Decomposing a wrench"
 
@@ -64,6 +65,9 @@ HALF = math.pi / 2
 
 
 def controls(params: dict) -> list:
+    """The controls of the decomposition of a wrench onto two screws (seed 001 §IV): the rule (DEC1-3,
+    Theorems 1-3), the wrench's intensity (N or N·m), direction θ (rad), axis point x_W (m), pitch λ (m)
+    or pure moment, and the two target screws."""
     offered = params.get("rules") or list(RULES)
     rule0 = params.get("rule", offered[0])
     out = [select("rule", "rule", [(r, RULES[r][0]) for r in offered], rule0)]
@@ -88,6 +92,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: one per rule and case of seed 001 §IV, with the cases where a rule fails."""
     base = {"F": 30.0, "theta": 0.0, "xw": 0.0, "lam": 0.0, "pure_moment": False,
             "x1": -0.2, "z1": 0.0, "th1": 32 * A, "psi1": 0.0, "lam1": 0.0, "inf1": False,
             "x2": 0.2, "z2": 0.0, "th2": -32 * A, "psi2": 0.0, "lam2": 0.0, "inf2": False}
@@ -153,6 +158,9 @@ def _fmt_pitch(lam: float) -> str:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the two components'
+    intensities v'_1, v'_2 (pseudo-intensities when the rule says so), why the decomposition is or is not
+    unique, and the 3D scene of the three screws."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
 
@@ -168,7 +176,8 @@ def update(values: dict, params: dict) -> Output:
     cmds += label("labels/W", "W", np.asarray(w.screw().r if not w.is_zero else np.zeros(3)) + [0.03, 0, -0.05])
     cmds += label("labels/S1", "S′1", s1.r + np.array([-0.05, 0, -0.05]))
     cmds += label("labels/S2", "S′2", s2.r + np.array([0.05, 0, -0.05]))
-    cmds += scenes.reference_scale("reference", scale, origin=[-0.45, 0.0, -0.35], along=_facing((0.3, -1.0, 0.3)), up=[0, 0, 1], length=0.12)
+    cmds += scenes.reference_scale("reference", scale, origin=[-0.45, 0.0, -0.35], along=_facing((0.3, -1.0, 0.3)),
+                                   up=[0, 0, 1], length=0.12)
     numbers = [
         Number("W_kind", "$W$ is a", w.kind, digits=0),
         Number("W_pitch", "pitch $\\lambda$ of $W$", _fmt_pitch(w.pitch) if not w.is_zero else "—", digits=0),

@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, slider
 from screwzmp.errors import ScrewZmpError
+
+from . import LegendItem, Number, Output, Plot, checkbox, slider
 
 TITLE = "Double support: sharing the reaction between the feet"
 
@@ -29,6 +30,9 @@ _CONE_H = 0.35  # m, height of the drawn friction cones
 
 
 def controls(params: dict) -> list:
+    """The controls of the ground reaction shared between two feet (seed 000, eqs. 27.20-27.26): the ZMP
+    along and across the line of the sole centres (m), the total reaction R_z and the friction T (N), μ,
+    the step S and the width w (m), and whether the friction cones are drawn."""
     return [
         slider("s", "ZMP along the feet: from foot a (0) to foot b (1)", -0.3, 1.3, 0.4, step=0.02,
                group="the ZMP"),
@@ -44,6 +48,8 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the ZMP in the middle, near foot a, off the line, outside the feet, sliding, on
+    ice."""
     return [
         ("middle", "the ZMP midway: half each", {"s": 0.5, "d": 0.0, "Tx": 100.0}),
         ("near_a", "the ZMP near foot a", {"s": 0.1, "d": 0.0}),
@@ -118,6 +124,9 @@ def _sweep(values, fa, fb, f) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: each foot's reaction and
+    CoP from :func:`screwzmp.synthesis.double_support`, the friction demand against μ, and the scene with
+    the feet and their cones."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
     from screwzmp.synthesis.double_support import distribute, enveloping_polygon

@@ -18,9 +18,10 @@ import functools
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, select
 from screwzmp.geometry import Plane
 from screwzmp.zmp import BUNDLED, bundled_recording
+
+from . import LegendItem, Number, Output, Plot, select
 
 TITLE = "A force plate: CoP from Fx … Mz"
 
@@ -31,6 +32,8 @@ def _recording(name: str):
 
 
 def controls(params: dict) -> list:
+    """The controls of the force-plate widget: the recording (a bundled 60 s quiet-standing trial) and the
+    plot (COPx, COPy over time, the stabilogram, or library − lab)."""
     return [
         select("recording", "recording", [(k, f"{k} (quiet standing, 60 s)") for k in BUNDLED], "BDS00001"),
         select("view", "plot", [("time", "COPx, COPy over time"), ("stabilogram", "stabilogram (COPy vs COPx)"),
@@ -39,6 +42,9 @@ def controls(params: dict) -> list:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the CoP (m) the library
+    computes from Fx..Mz (COPx = −My/Fz, COPy = Mx/Fz for dz = 0) beside the lab's columns, and their
+    largest difference."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
     from screwzmp.scenes.ground import cop_marker, ground_plane, polyline
@@ -72,11 +78,14 @@ def update(values: dict, params: dict) -> Output:
              "marker": {"color": "#ff7f0e", "size": 3, "symbol": "circle-open"}},
         ]
         layout = {"title": {"text": "Stabilogram: the CoP wanders a few millimetres"},
-                  "xaxis": {"title": {"text": "COPx [cm]"}}, "yaxis": {"title": {"text": "COPy [cm]"}, "scaleanchor": "x"}}
+                  "xaxis": {"title": {"text": "COPx [cm]"}}, "yaxis": {"title": {"text": "COPy [cm]"},
+                                                                       "scaleanchor": "x"}}
     else:
         data = [
-            {"x": t[s], "y": diff[s, 0] * 1e6, "type": "scatter", "mode": "lines", "name": "x", "line": {"color": "#1f77b4"}},
-            {"x": t[s], "y": diff[s, 1] * 1e6, "type": "scatter", "mode": "lines", "name": "y", "line": {"color": "#ff7f0e"}},
+            {"x": t[s], "y": diff[s, 0] * 1e6, "type": "scatter", "mode": "lines", "name": "x",
+             "line": {"color": "#1f77b4"}},
+            {"x": t[s], "y": diff[s, 1] * 1e6, "type": "scatter", "mode": "lines", "name": "y",
+             "line": {"color": "#ff7f0e"}},
         ]
         worst = float(np.abs(diff).max()) * 1e6
         layout = {"title": {"text": f"Library − lab: at most {worst:.3f} µm, the rounding of the lab's file (1e-6 cm)"},
@@ -88,7 +97,8 @@ def update(values: dict, params: dict) -> Output:
     cmds = ground_plane("plate", Plane.horizontal(), size=0.4, grid=0.05)
     cmds += polyline("cop_path", path, color=COLORS["cop"])
     cmds += cop_marker("cop_mean", [0.0, 0.0, 0.0], radius=0.006)
-    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame([[-0.12, -0.12, 0.0], [0.12, 0.12, 0.0]], direction=(0.25, -0.6, 1.0))
+    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
+        [[-0.12, -0.12, 0.0], [0.12, 0.12, 0.0]], direction=(0.25, -0.6, 1.0))
     numbers = [
         Number("n", "samples", len(rec), "", 0),
         Number("rate", "rate", rec.rate_hz, "Hz", 1),

@@ -17,15 +17,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, select, slider
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import HUMAN_LAYOUT, SOLE, explicit_zmp, sensor_cop, three_sensor_deviation, three_sensor_zmp
+
+from . import LegendItem, Number, Output, select, slider
 
 TITLE = "Force sensors → ZMP"
 SCALE = dict(newton=0.0004, newton_metre=0.004, width=0.006)
 
 
 def controls(params: dict) -> list:
+    """The controls of the ZMP from force sensors in the sole (seed 000, Fig. 27.19, eq. 27.39): the sensor
+    (three vertical force sensors or one 6-axis sensor above the sole), the reactions R_A, R_B, R_C (N),
+    or the 6-axis sensor's F_x, F_z (N), M_x, M_y (N·m) and its height dz (m)."""
     return [
         select("sensor", "sensor", [("three", "three force sensors A, B, C (seed 000)"),
                                     ("six", "one 6-axis sensor above the sole")], "three"),
@@ -47,6 +51,9 @@ def _sole() -> np.ndarray:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the ZMP (m) of the
+    readings (the CoP of the three forces, or :func:`screwzmp.zmp.sensor_cop`), its displacement from the
+    nominal point and the sole's drawing."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
     from screwzmp.scenes.ground import cop_marker, ground_plane, point_marker, support_polygon, zmp_marker

@@ -19,12 +19,13 @@ import functools
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, slider
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.gaitlab import BUNDLED_C3D, read_c3d, trial_reactions, whole_body_zmp
 from screwzmp.scenes.gaitlab import FOOT_COLORS, GAIT_SCALE, trial_scene
 from screwzmp.scenes.style import COLORS, css
+
+from . import LegendItem, Number, Output, Plot, checkbox, slider
 
 TITLE = "A real walk: two force plates, two screws, one ZMP"
 
@@ -49,6 +50,8 @@ def _span(params):
 
 
 def controls(params: dict) -> list:
+    """The controls of a gait-lab C3D walk over two force plates, replayed in 3D: the time (s), whether the
+    markers and the CoP trails are drawn."""
     t, _, _, t0, t1 = _span(params)
     start = round(t0 + 0.35 * (t1 - t0), 2)
     return [
@@ -60,6 +63,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: an instant of single support, an instant of double support."""
     t, rs, body, t0, t1 = _span(params)
     ds = np.flatnonzero(body.double_support)
     single = np.flatnonzero(body.loaded[:, 0] & ~body.loaded[:, 1])
@@ -152,6 +156,9 @@ def _ds_bands(time, ds) -> list:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the scene at time ``t``:
+    markers, plates, each plate's wrench as a screw, the feet's CoPs and the whole-body ZMP (seed 002 (A),
+    (B)), with the curves over the trial."""
     t, rs, body = analysis(params.get("trial", "Gait"))
     i = int(np.clip(round(values["t"] * t.analog_rate), 0, len(t) - 1))
     scene = trial_scene("walk", t, rs, body, i, show_markers=values["markers"],

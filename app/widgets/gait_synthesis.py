@@ -25,8 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.progress import report
+
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 
 TITLE = "Synthesising a gait: the trunk compensates, the ZMP follows the law"
 
@@ -35,6 +36,9 @@ _COL = {"semi": "#1f77b4", "prev": "#ff7f0e", "law": "#555555"}
 
 
 def controls(params: dict) -> list:
+    """The controls of the semi-inverse gait synthesis, walked over several steps (seed 000, 27.2): the shown
+    instant, preview control beside it, the model (14 or 20 links), the synergy, double support, the ZMP
+    law of Fig. 27.16, the step length S (m), the half-step duration (s) and the correction passes."""
     laws = [("I", "I: Δx = 0"), ("II", "II: 0, then 3.5 cm at 0.3 s"), ("III", "III: 0, then 3.5 cm at 0.5 s"),
             ("IV", "IV: −2 cm until 0.2 s, then 0"), ("V", "V: −2 cm, 0 at 0.2 s, 3.5 cm at 0.6 s")]
     return [
@@ -66,6 +70,8 @@ _PASSES = [("0", "none: the plain cart-table plan"), ("1", "one (Kajita et al. 2
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the seed's gait, the hip that stalls, the 20-link model, a cycle, law V, a
+    short step, a fast step."""
     return [
         ("seed", "the seed's example: law I, S = 0.6 m, T = 1.5 s", {"law": "I", "step": 0.6, "half": 0.75}),
         ("stall", "the stalling hip: human angles, S = 0.4 m",
@@ -233,6 +239,9 @@ def _plots(semi, w, prev, t: float, biped) -> list:
 
 
 def update(values: dict, params: dict, progress=None) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the synthesised joint
+    angles (rad), the ZMP against its law (m), the torques and the friction demand, and the walking biped
+    in 3D (runs as a job: ``progress`` reports)."""
     from screwzmp import scenes
     from screwzmp.models import load_biped
     from screwzmp.scenes import COLORS, css

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp import scenes
 from screwzmp.errors import ScrewZmpError
 from screwzmp.humanoids import HUMANOIDS, load_humanoid
@@ -29,6 +28,8 @@ from screwzmp.models import push
 from screwzmp.scenes.humanoid import humanoid, humanoid_zmp_scene
 from screwzmp.scenes.style import COLORS, css
 
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
+
 TITLE = "A real humanoid: squat, lean, push"
 
 _PUSH_COLOR = 0x9467BD
@@ -36,6 +37,9 @@ _PERIOD = 1.2
 
 
 def controls(params: dict) -> list:
+    """The controls of the ZMP, CoP and imaginary ZMP of a real humanoid (Talos, Unitree G1): the robot, the
+    squat depth, the lean about the ankles (rad), one foot lifted, a squat in motion and its phase, the
+    push at the torso (N)."""
     return [
         select("robot", "robot", [(n, HUMANOIDS[n].title.split(" (")[0]) for n in HUMANOIDS],
                params.get("robot", "talos"), group="robot"),
@@ -52,6 +56,8 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: standing, squatting, leaning, leaning too far, a push, one foot, going down,
+    the bottom."""
     return [
         ("stand", "standing (half sitting)", {}),
         ("squat", "a deep squat", {"squat": 0.7}),
@@ -128,6 +134,9 @@ def _top(h, q, r) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the ZMP (m) from
+    pinocchio's dynamics, whether it is inside the support polygon, the normal force (N), the imaginary
+    ZMP when outside, and the robot in 3D."""
     h = load_humanoid(values["robot"])
     q, v, a = _state(h, values)
     robot = scenes.ground_plane("floor", None, size=1.4, grid=0.1) + humanoid("robot", h, q)

@@ -28,8 +28,9 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import expm
 
-from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.stability import seed_example as se
+
+from . import LegendItem, Number, Output, Plot, select, slider
 
 TITLE = "A decoupled subsystem and its Lyapunov region"
 
@@ -49,6 +50,10 @@ _LIMIT = "#d62728"
 
 
 def controls(params: dict) -> list:
+    """The controls of one decoupled subsystem and its region (seed 000, eqs. 27.62-27.71): the subsystem
+    (S1..S8*), the control law (1, 2 or 3), the design degree p of the powered loops (1/s), the allowed
+    deviation Δq_max (rad), the acceleration bound Ω_max (rad/s²) and the shown time as a fraction of the
+    horizon."""
     return [
         select("sub", "subsystem", _NAMES, "1", group="subsystem"),
         select("law", "control law", [("1", "1: local + force + ZMP feedback"),
@@ -66,6 +71,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the knee, the hip, the composite S8*."""
     return [
         ("knee", "the stance knee with the seed's limit ±0.044 rad",
          {"sub": "1", "dev": 0.044, "omega": 100.0, "omega_max": 5.0}),
@@ -97,6 +103,9 @@ def _shadow(H, V0, idx):
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the subsystem's
+    closed-loop poles, Π and its decay rate, the level sets of V with the region it proves (V0, the
+    reachable deviation), V's decay over time, and the biped with the subsystem's joints."""
     from screwzmp import scenes
     from screwzmp.models import load_biped
 
@@ -171,7 +180,8 @@ def update(values: dict, params: dict) -> Output:
     pos = biped.joint_positions(q)
     for j in s.joints:
         cmds += scenes.point_marker(f"joints/{j}", pos[biped.index(j)], radius=0.035, color=0x1F77B4)
-    cmds += scenes.label("joints/label", f"S{sub}{'*' if s.composite else ''}", pos[biped.index(s.joints[-1])] + [0, -0.15, 0.05])
+    cmds += scenes.label("joints/label", f"S{sub}{'*' if s.composite else ''}", 
+                          pos[biped.index(s.joints[-1])] + [0, -0.15, 0.05])
     camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
         # biped_points are the joints: add the top of the head so that it is not cut off
         np.vstack([scenes.biped_points(biped, biped.neutral()), [[0.0, 0.135, 1.8]]]),

@@ -19,10 +19,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, select, slider
 from screwzmp.errors import ScrewZmpError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import SOLE, center_of_pressure, double_support_zmp, explicit_zmp, zmp_from_contacts
+
+from . import LegendItem, Number, Output, select, slider
 
 TITLE = "Measured contacts → ZMP"
 
@@ -34,9 +35,13 @@ SCALE = dict(newton=0.0004, newton_metre=0.004, width=0.006)
 
 
 def controls(params: dict) -> list:
+    """The controls of the ZMP from measured contacts (seed 002 (A), (B)): the situation (one foot with three
+    contacts, or double support), the three vertical forces f_1z, f_2z, f_3z (N), each tangential force
+    f_jx (N), the height p_jz where the forces are measured (m) and the heel moment τ_1y (N·m)."""
     g = "contact forces (ground on foot)"
     return [
-        select("mode", "situation", [("contacts", "one foot, three contacts"), ("double", "double support")], "contacts"),
+        select("mode", "situation", [("contacts", "one foot, three contacts"), ("double", "double support")],
+               "contacts"),
         slider("f1", "$f_{1z}$: heel (double support: right foot)", 0, 600, 300, step=10, unit="N", group=g),
         slider("f2", "$f_{2z}$: left toe (double support: left foot)", 0, 600, 150, step=10, unit="N", group=g),
         slider("f3", "$f_{3z}$: right toe (one foot only)", 0, 600, 150, step=10, unit="N", group=g),
@@ -49,6 +54,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: a normal stance, the lever of a high insert, double support."""
     return [
         ("normal", "all forces normal, measured on the ground", {"mode": "contacts", "fx": 0, "h": 0, "tau": 0}),
         ("lever", "friction measured 4 cm up", {"mode": "contacts", "fx": 60, "h": 0.04, "tau": 0}),
@@ -63,6 +69,8 @@ def _sole(center_xy) -> np.ndarray:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the ZMP of seed 002's
+    formula beside the naive CoP Σ p_i f_iz / Σ f_iz (m), their gap, and the sole with the contact forces."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
     from screwzmp.scenes.ground import cop_marker, ground_plane, point_marker, support_polygon, zmp_marker

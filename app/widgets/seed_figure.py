@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, checkbox, select
 from screwzmp.errors import InvalidInputError
+
+from . import LegendItem, Number, Output, checkbox, select
 
 TITLE = "A figure of the seeds, redrawn"
 
@@ -52,6 +53,8 @@ def _names(params: dict) -> list[str]:
 
 
 def controls(params: dict) -> list:
+    """The controls of a seed figure: a menu of the figures when ``params`` allows more than one (``figure``,
+    see :data:`FIGURES`), and whether the labels are shown."""
     names = _names(params)
     menu = [select("figure", "figure", [(n, _TITLES[n]) for n in names], names[0])] if len(names) > 1 else []
     return menu + [checkbox("labels", "show the labels", True)]
@@ -75,6 +78,8 @@ def _no_labels(cmds) -> list:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the 3D scene of the
+    figure, its legend and the numbers the seed prints."""
     from screwzmp.scenes import COLORS, css
 
     names = _names(params)
@@ -98,9 +103,11 @@ def update(values: dict, params: dict) -> Output:
         from screwzmp.scenes import seed_figures as sf
 
         scene, cam, r = {"001-fig4a": sf.fig4a, "001-fig4b": sf.fig4b, "001-fig5": sf.fig5}[name]()
-        numbers = [Number("intensities", "the two (pseudo-)intensities $v'_1, v'_2$", list(r.intensities), "N or N·m", 3),
+        numbers = [Number("intensities", "the two (pseudo-)intensities $v'_1, v'_2$", list(r.intensities), "N or N·m",
+                          3),
                    Number("residual", "$|W'_1 + W'_2 - W|$ (sum of the Plücker coordinates, eq. 5)",
-                          float(np.linalg.norm(np.r_[(r.total().force - r.wrench.force), (r.total().moment - r.wrench.moment)])),
+                          float(np.linalg.norm(np.r_[(r.total().force - r.wrench.force),
+                                                     (r.total().moment - r.wrench.moment)])),
                           "", 1)]
         legend = [LegendItem(css(COLORS["force"]), "the given force or moment"),
                   LegendItem(css(COLORS["normal"]), "first component"),

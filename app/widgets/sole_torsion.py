@@ -24,8 +24,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, slider
 from screwzmp.errors import ScrewZmpError
+
+from . import LegendItem, Number, Output, Plot, slider
 
 TITLE = "Twisting the foot: friction about the normal"
 
@@ -33,12 +34,18 @@ _SOLE_CENTRE = (0.06, 0.0)
 
 
 def controls(params: dict) -> list:
+    """The controls of the moment about the normal against what friction under the sole can give (seed 000
+    M_V, eqs. 27.13, 27.15; seed 001 m̄_n): the ZMP on the sole (m), the ground force f_z, f_x, f_y (N),
+    the moment m̄_n about the normal (N·m) and the friction coefficient μ."""
     return [
         slider("zx", "ZMP $x$ (ankle at 0)", -0.06, 0.18, 0.0, step=0.005, unit="m", group="the ZMP on the sole"),
         slider("zy", "ZMP $y$", -0.05, 0.05, 0.0, step=0.005, unit="m", group="the ZMP on the sole"),
-        slider("fz", "normal force $f_z$", 50.0, 1400.0, 700.0, step=10.0, unit="N", group="the ground wrench at the ZMP"),
-        slider("fx", "friction force $f_x$", -500.0, 500.0, 0.0, step=10.0, unit="N", group="the ground wrench at the ZMP"),
-        slider("fy", "friction force $f_y$", -500.0, 500.0, 0.0, step=10.0, unit="N", group="the ground wrench at the ZMP"),
+        slider("fz", "normal force $f_z$", 50.0, 1400.0, 700.0, step=10.0, unit="N",
+               group="the ground wrench at the ZMP"),
+        slider("fx", "friction force $f_x$", -500.0, 500.0, 0.0, step=10.0, unit="N",
+               group="the ground wrench at the ZMP"),
+        slider("fy", "friction force $f_y$", -500.0, 500.0, 0.0, step=10.0, unit="N",
+               group="the ground wrench at the ZMP"),
         slider("mn", "moment about the normal $\\bar m_n$ ($M_V$)", -100.0, 100.0, 30.0, step=1.0, unit="N·m",
                group="the ground wrench at the ZMP"),
         slider("mu", "friction coefficient $\\mu$", 0.1, 1.5, 0.6, step=0.05, group="friction"),
@@ -46,13 +53,16 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: standing still, the ZMP at the corners, on the heel, a gait instant."""
     return [
-        ("still", "standing, no twist", {"zx": 0.06, "zy": 0.0, "fz": 700.0, "fx": 0.0, "fy": 0.0, "mn": 0.0, "mu": 0.6}),
+        ("still", "standing, no twist", {"zx": 0.06, "zy": 0.0, "fz": 700.0, "fx": 0.0, "fy": 0.0, "mn": 0.0,
+                                         "mu": 0.6}),
         ("corners", "the largest twist: the load on the corners", {"zx": 0.06, "zy": 0.0, "fz": 700.0, "fx": 0.0,
                                                                    "fy": 0.0, "mn": 54.0, "mu": 0.6}),
         ("heel", "the ZMP at the heel: less lever", {"zx": -0.05, "zy": 0.0, "fz": 700.0, "fx": 0.0, "fy": 0.0,
                                                      "mn": 30.0, "mu": 0.6}),
-        ("gait", "the half-step of law I at t = 0.56 s (rounded): it spins", {"zx": 0.0, "zy": 0.0, "fz": 460.0, "fx": 270.0,
+        ("gait", "the half-step of law I at t = 0.56 s (rounded): it spins", {"zx": 0.0, "zy": 0.0, "fz": 460.0,
+                                                                              "fx": 270.0,
                                                                      "fy": 30.0, "mn": -52.0, "mu": 0.6}),
     ]
 
@@ -113,8 +123,10 @@ def _top(sole, z, field, mn) -> Plot:
         for r, t in zip(P, field.friction[on]):
             xs += [r[1], r[1] + sc * t[1], None]
             ys += [r[0], r[0] + sc * t[0], None]
-        data.append({"x": P[:, 1], "y": P[:, 0], "type": "scatter", "mode": "markers", "name": "pressure (dot area ∝ load)",
-                     "marker": {"color": "#d62728", "size": 6 + 30 * np.sqrt(field.pressure[on] / field.pressure.sum())}})
+        data.append({"x": P[:, 1], "y": P[:, 0], "type": "scatter", "mode": "markers",
+                     "name": "pressure (dot area ∝ load)",
+                     "marker": {"color": "#d62728",
+                                "size": 6 + 30 * np.sqrt(field.pressure[on] / field.pressure.sum())}})
         data.append({"x": xs, "y": ys, "type": "scatter", "mode": "lines", "name": "friction forces (scaled)",
                      "line": {"color": "#9467bd", "width": 3}})
     data.append({"x": [z[1]], "y": [z[0]], "type": "scatter", "mode": "markers", "name": "ZMP",
@@ -138,7 +150,8 @@ def _range_plot(sole, z, f, mn, mu_now) -> Plot:
         {"x": mus, "y": hi, "type": "scatter", "mode": "lines", "name": "largest twist the sole can give",
          "line": {"color": "#2ca02c", "width": 3}},
         {"x": mus, "y": lo, "type": "scatter", "mode": "lines", "name": "largest twist the other way",
-         "line": {"color": "#2ca02c", "width": 3, "dash": "dash"}, "fill": "tonexty", "fillcolor": "rgba(44,160,44,0.12)"},
+         "line": {"color": "#2ca02c", "width": 3, "dash": "dash"}, "fill": "tonexty",
+         "fillcolor": "rgba(44,160,44,0.12)"},
         {"x": [mus[0], mus[-1]], "y": [mn, mn], "type": "scatter", "mode": "lines", "name": "the demand m̄_n",
          "line": {"color": "#9467bd", "width": 2}},
         {"x": [mu_now, mu_now], "y": [float(lo.min()), float(hi.max())], "type": "scatter", "mode": "lines",
@@ -163,6 +176,10 @@ def _gait_plot(law: str, mu_now: float) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: from
+    :mod:`screwzmp.zmp.friction`, the least μ the sole needs for this ground force and m̄_n at that ZMP,
+    the range of m̄_n friction can hold there (against the force-only bound), the field of that range over
+    the sole and a gait's demand."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
     from screwzmp.zmp.friction import contact_field, least_friction, torsion_limits
@@ -198,7 +215,8 @@ def update(values: dict, params: dict) -> Output:
                       error=exc.message, camera=camera)
     lim = torsion_limits(sole, z, f, mu)
     numbers = [
-        Number("range", "twist the sole can give, $[\\bar m_{n,\\min}, \\bar m_{n,\\max}]$", [lim.low, lim.high], "N·m", 1),
+        Number("range", "twist the sole can give, $[\\bar m_{n,\\min}, \\bar m_{n,\\max}]$", [lim.low, lim.high],
+               "N·m", 1),
         Number("force_only", "force cone alone needs $|f_t|/f_n$", float(np.hypot(f[0], f[1]) / f[2]), "", 3),
         Number("least_mu", "least μ for this force **and** twist", need, "", 3),
         Number("points", "points carrying the load", int(np.sum(field.pressure > 1e-6 * f[2])), "", 0),

@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, select, slider
 from screwzmp.control import switching_curve, time_optimal_trajectory
 from screwzmp.control.time_optimal import sampled_trajectory
+
+from . import LegendItem, Number, Output, Plot, select, slider
 
 TITLE = "The time-optimal law: bang-bang back to the nominal"
 
@@ -34,6 +35,10 @@ _DT = 1e-3  # s, the biped simulation's sampling period
 
 
 def controls(params: dict) -> list:
+    """The controls of the time-optimal return of one joint deviation (seed 000, eqs. 27.32-27.33): the
+    initial deviation α = Δq (rad), β = Δq̇ (rad/s), the bound Ω (rad/s²), the realisation (exact
+    bang-bang, bang-bang sampled every 1 ms, or the proximate law) and the shown time as a fraction of the
+    minimal time T*."""
     return [
         slider("alpha", "initial deviation $\\alpha = \\Delta q(0)$", -0.4, 0.4, 0.2, step=0.01,
                unit="rad", group="initial state"),
@@ -52,6 +57,8 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the seed's example, a moving start, an overshoot, a start on the switching
+    curve."""
     return [
         ("seed", "the seed's trunk disturbance: 0.2 rad, Ω = 5", {"alpha": 0.2, "beta": 0.0, "omega": 5.0}),
         ("moving", "already moving back towards 0", {"alpha": 0.2, "beta": -0.6, "omega": 5.0}),
@@ -127,6 +134,10 @@ def _time_plot(tr, t_now: float, sampled=None) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the bang-bang trajectory
+    of :func:`screwzmp.control.time_optimal_trajectory` in the phase plane with the switching curve Δq =
+    −Δq̇|Δq̇|/(2Ω), Δq and u over time, the minimal and switching times and the state at the shown
+    instant."""
     from screwzmp import scenes
     from screwzmp.models import load_biped
     from screwzmp.scenes import COLORS, css

@@ -17,8 +17,9 @@ import math
 
 import numpy as np
 
-from . import LegendItem, Number, Output, checkbox, slider
 from screwzmp.geometry import Wrench
+
+from . import LegendItem, Number, Output, checkbox, slider
 
 TITLE = "Wrench explorer"
 
@@ -26,6 +27,10 @@ _AXES = ("x", "y", "z")
 
 
 def controls(params: dict) -> list:
+    """The controls of the wrench explorer: the force f (N) and the moment m about the world origin (N·m)
+    (ranges from params ``fmax``, ``mmax``), the origin of frame B (m; unless ``frame_b`` is false), the
+    shrink factor s of f (s → 0: a pure moment) and whether the lever r from the origin to the axis is
+    drawn."""
     fmax = float(params.get("fmax", 50.0))
     mmax = float(params.get("mmax", 5.0))
     out = [
@@ -82,7 +87,8 @@ def _scene(w: Wrench, vals: dict, params: dict, o_b: np.ndarray) -> list:
     show_b = bool(params.get("frame_b", True))
     cmds += _frame("frames/B", o_b, 0.15, visible=show_b)
     cmds += scenes.wrench_glyph("wrench", w, scale)
-    cmds += scenes.reference_scale("reference", scale, origin=[-0.45, -0.35, 0.0], along=_facing((1.0, -1.4, 0.6)), up=[0, 0, 1], length=0.15)  # seed 001 Fig. 2
+    cmds += scenes.reference_scale("reference", scale, origin=[-0.45, -0.35, 0.0], along=_facing((1.0, -1.4, 0.6)),
+                                   up=[0, 0, 1], length=0.15)  # seed 001 Fig. 2
     lever = np.zeros(3)
     if w.kind in ("general", "pure force") and vals["show_origin_lever"]:
         lever = np.asarray(w.screw().r, float)
@@ -112,6 +118,9 @@ def _frame(path: str, origin: np.ndarray, size: float, visible: bool = True) -> 
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the pitch λ = m·f/|f|²
+    (m), the intensity |f|, the axis direction ω and its point r = f × m/|f|², and the wrench drawn as
+    seed 001 Fig. 1b."""
     f = values.get("s", 1.0) * np.array([values["fx"], values["fy"], values["fz"]])
     m = np.array([values["mx"], values["my"], values["mz"]])
     o_b = np.array([values.get(f"o{a}", 0.0) for a in _AXES])
@@ -159,7 +168,8 @@ def update(values: dict, params: dict) -> Output:
         LegendItem(css(COLORS["axis"]), "screw axis $(\\Delta)$"),
         LegendItem(css(_R_COLOR), "$r$: origin → nearest axis point"),
         LegendItem("#e8453c", "frame axes x (red), y (green), z (blue); small: frame B"),
-        LegendItem(css(COLORS["scale"]), "reference scale (seed 001, Fig. 2): metre bar, newton arrow, newton-metre discs"),
+        LegendItem(css(COLORS["scale"]),
+                   "reference scale (seed 001, Fig. 2): metre bar, newton arrow, newton-metre discs"),
     ]
     if math.isfinite(params.get("scale_newton", 0.01)):
         n = float(params.get("scale_newton", 0.01))

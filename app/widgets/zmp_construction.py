@@ -27,10 +27,11 @@ import math
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, slider, steps
 from screwzmp.errors import ScrewZmpError
 from screwzmp.geometry import Plane, Wrench
-from screwzmp.zmp import construct_zmp, construct_zmp_many, explicit_zmp, zmp_many
+from screwzmp.zmp import construct_zmp, explicit_zmp
+
+from . import LegendItem, Number, Output, Plot, slider, steps
 
 TITLE = "Constructing the ZMP"
 
@@ -46,6 +47,8 @@ _EXPLICIT = 0xFF7F0E  # the explicit formula's answer (orange ring)
 
 
 def controls(params: dict) -> list:
+    """The controls of the ZMP by construction (seed 001 section V) beside eq. 15: the construction step, the
+    ground's tilts α, β (rad), the force f (N) and the moment m about the origin (N·m)."""
     out = []
     if params.get("steps", True):
         out.append(steps("step", "construction step", STEPS, "1"))
@@ -89,13 +92,15 @@ def _sweep(w: Wrench, alpha: float, beta: float) -> tuple[float, list[Plot]]:
                        "name": f"z_{axis} construction", "line": {"color": color, "width": 3}})
         coords.append({"x": xs, "y": formula[:, i], "type": "scatter", "mode": "markers",
                        "name": f"z_{axis} eq. 15", "marker": {"color": color, "size": 6, "symbol": "circle-open"}})
-    lo, hi = float(np.nanmin(built)) if np.isfinite(built).any() else 0.0, float(np.nanmax(built)) if np.isfinite(built).any() else 1.0
+    lo, hi = (float(np.nanmin(built)) if np.isfinite(built).any() else 0.0,
+              float(np.nanmax(built)) if np.isfinite(built).any() else 1.0)
     coords.append({"x": [alpha, alpha], "y": [lo, hi], "type": "scatter", "mode": "lines",
                    "name": "current tilt", "line": {"color": "#888", "dash": "dot", "width": 1}})
     dmax = float(np.nanmax(diff)) if np.isfinite(diff).any() else math.nan
     return dmax, [
         Plot("zmp_vs_tilt", coords, {
-            "title": {"text": "ZMP over a sweep of the tilt α: construction (lines) and eq. 15 (circles)", "font": {"size": 14}},
+            "title": {"text": "ZMP over a sweep of the tilt α: construction (lines) and eq. 15 (circles)",
+                      "font": {"size": 14}},
             "xaxis": {"title": {"text": "ground tilt α about x [rad]"}},
             "yaxis": {"title": {"text": "ZMP coordinate [m]"}},
             "legend": {"orientation": "h", "y": -0.3},
@@ -105,6 +110,9 @@ def _sweep(w: Wrench, alpha: float, beta: float) -> tuple[float, list[Plot]]:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the construction up to the
+    chosen step (the point P, W'_n and W'_⊥, the lever l, the ZMP P + l), the ZMP of eq. 15 and their
+    distance (m), and a sweep over the tilt."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
     from screwzmp.scenes.ground import ground_plane, point_marker, zmp_marker
@@ -119,7 +127,8 @@ def update(values: dict, params: dict) -> Output:
     scale = scenes.Scale(**SCALE)
 
     cmds = ground_plane("ground", ground, size=0.8, grid=0.1, normal_arrow=0.12)
-    cmds += scenes.reference_scale("reference", scale, origin=[-0.4, -0.55, 0.0], along=_facing((1.0, -1.3, 0.8)), up=[0, 0, 1], length=0.15)  # seed 001 Fig. 2
+    cmds += scenes.reference_scale("reference", scale, origin=[-0.4, -0.55, 0.0], along=_facing((1.0, -1.3, 0.8)),
+                                   up=[0, 0, 1], length=0.15)  # seed 001 Fig. 2
     legend = [
         LegendItem(css(COLORS["ground"]), "ground plane (arrow: normal $n$)"),
         LegendItem(css(COLORS["wrench"]), "$W^{grf}$: force arrow, moment discs, axis $(\\Delta)$"),
@@ -173,7 +182,8 @@ def update(values: dict, params: dict) -> Output:
         numbers += [
             Number("l", "3. $l$", c.l, "m", 4),
             Number("l_norm", "3. $|l|$", float(np.linalg.norm(c.l)), "m", 4),
-            Number("l_formula", "3. $|\\lambda|\\,|f'_\\perp|/|f|$", abs(c.pitch) * f_perp_n / float(np.linalg.norm(f)), "m", 4),
+            Number("l_formula", "3. $|\\lambda|\\,|f'_\\perp|/|f|$",
+                   abs(c.pitch) * f_perp_n / float(np.linalg.norm(f)), "m", 4),
             Number("theta", "angle $\\theta$ between $f'_n$ and $f$", c.theta, "rad", 3),
             Number("l_small", "Remark 2: $|\\lambda|\\theta$", c.l_small_angle, "m", 4),
         ]
@@ -202,9 +212,12 @@ def update(values: dict, params: dict) -> Output:
         cmds += label("labels/zmp", "ZMP", c.zmp + 0.05 * n)
     msgs = {
         1: "Step 1: follow the screw axis $(\\Delta)$ of $W^{grf}$ down to the ground; it meets it at $P$.",
-        2: "Step 2: at $P$, split $W^{grf}$ into $W'_n$ (normal to the ground) and $W'_\\perp$ (perpendicular to $W^{grf}$), both of pitch $\\lambda$ (Theorem 2).",
-        3: "Step 3: the lever $l$ from $P$ is perpendicular to the plane of $W^{grf}$ and $W'_n$, of length $|\\lambda| |f'_\\perp|/|f|$.",
-        4: "Step 4: $P + l$ is the ZMP: there $W^{grf}$ is the pure force $f$ plus a moment normal to the ground. Eq. 15 (orange ring) gives the same point.",
+        2: ("Step 2: at $P$, split $W^{grf}$ into $W'_n$ (normal to the ground) and $W'_\\perp$"
+            " (perpendicular to $W^{grf}$), both of pitch $\\lambda$ (Theorem 2)."),
+        3: ("Step 3: the lever $l$ from $P$ is perpendicular to the plane of $W^{grf}$ and $W'_n$,"
+            " of length $|\\lambda| |f'_\\perp|/|f|$."),
+        4: ("Step 4: $P + l$ is the ZMP: there $W^{grf}$ is the pure force $f$ plus a moment normal to the ground."
+            " Eq. 15 (orange ring) gives the same point."),
     }
     return Output(scene=cmds, numbers=numbers, plots=plots, legend=legend, message=msgs[step],
                   camera=camera, frame=frame)

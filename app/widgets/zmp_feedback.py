@@ -30,11 +30,12 @@ import functools
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.control import READINGS, simulate_half_step
 from screwzmp.control.curves import SEED_CLAIM, stored_curves
 from screwzmp.control.nominal import synthesised_half_step
 from screwzmp.progress import report
+
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 
 TITLE = "Keeping the ZMP on the sole: local control vs ZMP feedback"
 
@@ -52,6 +53,9 @@ _OMEGA_COL = {"3": "#2ca02c", "5": "#1f77b4", "7": "#9467bd"}
 
 
 def controls(params: dict) -> list:
+    """The controls of the disturbed 20-link biped with and without ZMP feedback (seed 000, 27.3.3): Ω_max
+    (rad/s²), the trunk disturbance Δq15(0), the force feedback, the gain k_ZMP, the compensating joint,
+    the nominal, the sensor reading, the shown time (s) and the trace."""
     return [
         slider("omega", "acceleration bound $\\Omega_{max}$", 1.0, 10.0, 5.0, step=0.5,
                unit="rad/s²", group="local control (eq. 27.37)"),
@@ -80,15 +84,20 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the seed's example, gentle, hard and strong disturbances, the hip, forward, no
+    force feedback."""
     return [
         ("seed", "the seed's example: 0.2 rad, Ω = 5, ankle, k = 0.5",
          {"omega": 5.0, "disturbance": 0.2, "k_zmp": 0.5, "joint": "ankle", "force": True}),
         ("gentle", "Ω = 3: the local law alone keeps the foot flat",
          {"omega": 3.0, "disturbance": 0.2, "k_zmp": 0.5, "joint": "ankle", "force": True}),
-        ("hard", "Ω = 7: k = 0.5 is not enough", {"joint": "ankle", "omega": 7.0, "disturbance": 0.2, "k_zmp": 0.5, "force": True}),
-        ("strong", "Ω = 7 with k = 1", {"joint": "ankle", "omega": 7.0, "disturbance": 0.2, "k_zmp": 1.0, "force": True}),
+        ("hard", "Ω = 7: k = 0.5 is not enough", {"joint": "ankle", "omega": 7.0, "disturbance": 0.2, "k_zmp": 0.5,
+                                                  "force": True}),
+        ("strong", "Ω = 7 with k = 1", {"joint": "ankle", "omega": 7.0, "disturbance": 0.2, "k_zmp": 1.0,
+                                        "force": True}),
         ("hip", "compensating with the hip", {"omega": 5.0, "disturbance": 0.2, "joint": "hip", "force": True}),
-        ("forward", "the trunk leans forward", {"joint": "ankle", "omega": 5.0, "disturbance": -0.2, "k_zmp": 0.5, "force": True}),
+        ("forward", "the trunk leans forward", {"joint": "ankle", "omega": 5.0, "disturbance": -0.2, "k_zmp": 0.5,
+                                                "force": True}),
         ("no_force", "without the force feedback k4: Ω = 5 (closest to the seed's Fig. 27.23)",
          {"joint": "ankle", "omega": 5.0, "disturbance": 0.2, "k_zmp": 0.5, "force": False}),
     ]
@@ -260,6 +269,9 @@ def _plots(runs: dict, t: float) -> list:
 
 
 def update(values: dict, params: dict, progress=None) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the two simulations of
+    :func:`screwzmp.control.simulate_half_step` side by side: the ZMP deviation (m), the joints and
+    currents over time, and both bipeds in 3D (runs as a job: ``progress`` reports)."""
     from screwzmp import scenes
     from screwzmp.models import load_biped
     from screwzmp.scenes import COLORS, css

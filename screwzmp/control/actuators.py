@@ -60,13 +60,13 @@ import numpy as np
 from screwzmp.errors import InvalidInputError, ModelError
 
 __all__ = [
-    "DcActuator",
+    "ACTUATORS",
+    "ACTUATOR_OF_JOINT_20LINK",
     "M1",
     "M2",
-    "ACTUATORS",
-    "TABLE_27_3_JOINTS",
     "SEED_9DOF_TO_20LINK",
-    "ACTUATOR_OF_JOINT_20LINK",
+    "TABLE_27_3_JOINTS",
+    "DcActuator",
     "actuator_for_joint",
 ]
 

@@ -45,6 +45,8 @@ class ProximateLaw:
         self.om_kv = om / kv
 
     def __call__(self, a, b):
+        """u* (8,) rad/s² for the errors ``a`` = Δq (rad) and ``b`` = Δq̇ (rad/s), (8,) each:
+        the proximate time-optimal law, saturated at ±Ω."""
         absa = np.abs(a)
         far = -np.sign(a) * (np.sqrt(self.two_m_om * absa) - self.om_kv)
         v_ref = np.where(absa <= self.lin, -self.kpv * a, far)

@@ -21,8 +21,15 @@ from pathlib import Path
 from screwzmp.control.settings import READING_TITLES, READINGS
 from screwzmp.progress import report
 
-__all__ = ["K_ZMP_GRID", "OMEGAS", "SEED_CLAIM", "curve_point", "k_zmp_curves", "CURVES_PATH",
-           "stored_curves"]
+__all__ = [
+    "CURVES_PATH",
+    "K_ZMP_GRID",
+    "OMEGAS",
+    "SEED_CLAIM",
+    "curve_point",
+    "k_zmp_curves",
+    "stored_curves",
+]
 
 #: the gains of the published curve
 K_ZMP_GRID = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.0)

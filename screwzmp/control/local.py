@@ -35,7 +35,7 @@ from screwzmp.control.actuators import DcActuator
 from screwzmp.control.time_optimal import proximate_time_optimal_control, time_optimal_control
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["LocalGains", "local_gains", "local_control"]
+__all__ = ["LocalGains", "local_control", "local_gains"]
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ import numpy as np
 
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout, three_sensor_deviation
 
-__all__ = ["sensor_forces", "StanceFootSensing", "EDGE_NAMES"]
+__all__ = ["EDGE_NAMES", "StanceFootSensing", "sensor_forces"]
 
 #: names of the sole's edges by their outward normal (world: x forward, y left)
 EDGE_NAMES = {(-1, 0): "heel", (1, 0): "toe", (0, -1): "outer (right) edge", (0, 1): "inner (left) edge"}

@@ -32,7 +32,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["NominalHalfStep", "nominal_half_step", "SynthesisedHalfStep", "synthesised_half_step"]
+__all__ = ["NominalHalfStep", "SynthesisedHalfStep", "nominal_half_step", "synthesised_half_step"]
 
 _G = 9.81
 
@@ -60,6 +60,7 @@ class NominalHalfStep:
                 "swing": self.swing}
 
     def __call__(self, t):
+        """``(q, v, a)``, each (N, n), of the nominal half-step at times ``t`` (N,) s."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         N = t.shape[0]
         q = np.zeros((N, self.n))
@@ -164,6 +165,8 @@ class SynthesisedHalfStep:
                       for j in range(self.n)]
 
     def __call__(self, t):
+        """``(q, v, a)``, each (N, n), of the synthesised half-step at times ``t`` (N,) s
+        (clipped to [0, T])."""
         t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.T)
         q = np.stack([p(t) for p in self._poly], axis=1)
         v = np.stack([p(t, 1) for p in self._poly], axis=1)
@@ -171,6 +174,8 @@ class SynthesisedHalfStep:
         return q, v, a
 
     def describe(self) -> dict:
+        """What the nominal is, as JSON: kind, title, T (s), ZMP law, step length (m), samples
+        and the largest ZMP error of the synthesis (m)."""
         r = self.result
         return {"kind": "synthesised", "title": f"semi-inverse synthesis (seed 27.2), ZMP law {self.law}, "
                 f"step {self.step_length:g} m", "T": self.T, "law": self.law,

@@ -30,7 +30,7 @@ from scipy.linalg.lapack import dposv as _dposv
 from screwzmp.control.actuators import ACTUATOR_OF_JOINT_20LINK, DcActuator
 from screwzmp.errors import ModelError
 
-__all__ = ["HalfStepPlant", "half_step_plant", "PrescribedPlant", "ACTUATED"]
+__all__ = ["ACTUATED", "HalfStepPlant", "PrescribedPlant", "half_step_plant"]
 
 #: The actuated joints of Table 27.3 (the simulation's output order).
 ACTUATED = ("q4", "q5", "q6", "q11", "q12", "q13", "q15", "q16")
@@ -78,6 +78,7 @@ class HalfStepPlant:
         return self.joints.index(joint)
 
     def new_data(self) -> pin.Data:
+        """A fresh pinocchio ``Data`` for the plant's reduced model (one per thread)."""
         return self.rmodel.createData()
 
     def acceleration(self, data: pin.Data, q: np.ndarray, v: np.ndarray, i: np.ndarray) -> np.ndarray:
@@ -212,6 +213,7 @@ class PrescribedPlant:
         return getattr(self.base, name)
 
     def new_data(self) -> pin.Data:
+        """A fresh pinocchio ``Data`` for the plant's model (one per thread)."""
         return self.model.createData()
 
     def _accel(self, data, x, tau, j):
@@ -235,6 +237,8 @@ class PrescribedPlant:
         return np.concatenate((x[n:2 * n], self._accel(data, x, w[:n], j), w[n:] + bu))
 
     def measure(self, data, x, j=0):
+        """(q̈ (8,), P (8,)) at state ``x`` and half-grid index ``j``, the unactuated joints
+        following the prescribed motion (as :meth:`HalfStepPlant.measure`)."""
         n = self.base.n
         w = self.base.W @ x[n:]
         a = self._accel(data, x, w[:n], j)

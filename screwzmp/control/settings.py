@@ -33,8 +33,14 @@ import numpy as np
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout
 
-__all__ = ["HalfStepSettings", "READINGS", "READING_TITLES", "ACTUATED_JOINTS",
-           "COMPENSATING_JOINTS", "reading_options"]
+__all__ = [
+    "ACTUATED_JOINTS",
+    "COMPENSATING_JOINTS",
+    "READINGS",
+    "READING_TITLES",
+    "HalfStepSettings",
+    "reading_options",
+]
 
 #: The actuated joints of the simulation (Table 27.3), in the order of the current/input arrays.
 ACTUATED_JOINTS = ("q4", "q5", "q6", "q11", "q12", "q13", "q15", "q16")
@@ -152,6 +158,7 @@ class HalfStepSettings:
 
     @property
     def compensating_joint_name(self) -> str:
+        """The name of the compensating joint (seed 27.3), e.g. "q9"."""
         return COMPENSATING_JOINTS[self.compensating_joint]
 
     def with_(self, **changes) -> "HalfStepSettings":
@@ -159,6 +166,8 @@ class HalfStepSettings:
         return replace(self, **changes)
 
     def as_dict(self) -> dict:
+        """The settings as JSON, with the sensor layout, the effective ``omega_other`` and the
+        compensating joint's name."""
         d = asdict(self)
         d["layout"] = {"d1": self.layout.d1, "d2": self.layout.d2, "s": self.layout.s}
         d["omega_other"] = self.omega_max if self.omega_other is None else self.omega_other

@@ -64,15 +64,15 @@ from screwzmp.progress import report
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout
 
 __all__ = [
-    "SimulationResult",
-    "simulate",
-    "simulate_half_step",
-    "plant_for",
-    "NominalSamples",
-    "nominal_samples",
     "ACTUATED_JOINTS",
     "COMPENSATING_JOINTS",
+    "NominalSamples",
+    "SimulationResult",
+    "nominal_samples",
+    "plant_for",
     "sensor_forces",
+    "simulate",
+    "simulate_half_step",
 ]
 
 
@@ -147,6 +147,7 @@ class SimulationResult:
         }
 
     def as_dict(self) -> dict:
+        """The result's arrays and scalars by name (the JSON answer of ``POST /api/control``)."""
         d = {k: getattr(self, k) for k in (
             "t", "q", "dq", "dq_dot", "v", "a", "zmp", "zmp_nominal", "zmp_deviation",
             "zmp_measured_deviation", "margin", "currents", "inputs", "torques", "d_currents",

@@ -38,14 +38,14 @@ import numpy as np
 from screwzmp.errors import InvalidInputError
 
 __all__ = [
+    "TimeOptimalTrajectory",
+    "minimal_time",
+    "proximate_time_optimal_control",
+    "sampled_trajectory",
+    "switch_time",
     "switching_curve",
     "time_optimal_control",
-    "proximate_time_optimal_control",
-    "minimal_time",
-    "switch_time",
-    "TimeOptimalTrajectory",
     "time_optimal_trajectory",
-    "sampled_trajectory",
 ]
 
 
@@ -143,6 +143,7 @@ class TimeOptimalTrajectory:
     omega: float
 
     def as_dict(self) -> dict:
+        """The trajectory as JSON: t (s), Δq (rad), Δq̇ (rad/s), u (rad/s²) and the switching data."""
         return {
             "t": self.t,
             "dq": self.dq,

@@ -37,7 +37,7 @@ import pinocchio as pin
 from screwzmp.control.plant import ACTUATED, HalfStepPlant
 from screwzmp.errors import ModelError
 
-__all__ = ["EdgePlant", "edge_plant", "FALL_ANGLE", "EDGE_JOINT"]
+__all__ = ["EDGE_JOINT", "FALL_ANGLE", "EdgePlant", "edge_plant"]
 
 #: |φ| (rad) beyond which the biped is taken to be falling (20°)
 FALL_ANGLE = 0.35
@@ -63,6 +63,7 @@ class EdgePlant:
     axis_local: np.ndarray
 
     def new_data(self) -> pin.Data:
+        """A fresh pinocchio ``Data`` for the tipping model (one per thread)."""
         return self.rmodel.createData()
 
     def derivative_bu(self, data: pin.Data, y: np.ndarray, bu: np.ndarray) -> np.ndarray:

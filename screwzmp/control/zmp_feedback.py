@@ -51,11 +51,11 @@ from screwzmp.errors import DegenerateGeometryError, InvalidInputError
 
 __all__ = [
     "TwoBodyModel",
+    "two_body_gain",
     "two_body_model",
-    "zmp_moment",
     "zmp_correction_torque",
     "zmp_input",
-    "two_body_gain",
+    "zmp_moment",
 ]
 
 

@@ -48,13 +48,13 @@ import numpy as np
 from screwzmp.errors import RecordingFormatError
 
 __all__ = [
-    "ForcePlatform",
-    "C3dTrial",
-    "read_c3d",
     "BUNDLED_C3D",
-    "MAX_C3D_BYTES",
     "MAX_ANALOG_SAMPLES",
+    "MAX_C3D_BYTES",
     "SUPPORTED_TYPES",
+    "C3dTrial",
+    "ForcePlatform",
+    "read_c3d",
 ]
 
 _DATA = pathlib.Path(__file__).resolve().parent.parent / "data" / "force_plate"

@@ -42,17 +42,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry import Plane
 from screwzmp.gaitlab.c3d import C3dTrial, ForcePlatform
+from screwzmp.geometry import Plane
 from screwzmp.zmp import zmp_from_contacts_many, zmp_many
 
 __all__ = [
     "DEFAULT_MIN_FZ",
     "PlateReaction",
-    "plate_surface_wrench",
-    "plate_reaction",
-    "whole_body_zmp",
     "WholeBodyZmp",
+    "plate_reaction",
+    "plate_surface_wrench",
+    "whole_body_zmp",
 ]
 
 #: Default load threshold (N): below this normal force a plate has no CoP.

@@ -25,7 +25,7 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.gaitlab.c3d import MAX_ANALOG_SAMPLES, MAX_C3D_BYTES, C3dTrial, read_c3d
 from screwzmp.gaitlab.plates import DEFAULT_MIN_FZ, trial_reactions, whole_body_zmp
 
-__all__ = ["analyse_c3d", "trial_summary", "MAX_OUTPUT_SAMPLES"]
+__all__ = ["MAX_OUTPUT_SAMPLES", "analyse_c3d", "trial_summary"]
 
 #: At most this many samples per series in one answer (choose ``step`` to stay below).
 MAX_OUTPUT_SAMPLES = 20_000

@@ -14,7 +14,7 @@ import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
 
-__all__ = ["as_array", "as_vec3", "as_batch3", "unit", "finite_scalar", "cross3", "norm3", "TOL"]
+__all__ = ["TOL", "as_array", "as_batch3", "as_vec3", "cross3", "finite_scalar", "norm3", "unit"]
 
 #: Default relative tolerance of the geometric predicates (parallel, meets, lies on, ...).
 TOL = 1e-9

@@ -43,23 +43,23 @@ from typing import Any, Union
 import numpy as np
 
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, unit, cross3
+from screwzmp.geometry._checks import TOL, as_vec3, cross3, unit
 from screwzmp.geometry.frames import same_frame
 from screwzmp.geometry.line import Line
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench
 
 __all__ = [
+    "RULES",
     "Decomposition",
     "dec1",
     "dec2",
     "dec3",
+    "decompose",
     "theorem1",
     "theorem2",
     "theorem3",
     "theorem3_moment_direction",
-    "decompose",
-    "RULES",
 ]
 
 AxisLike = Union[Line, Screw]
@@ -90,6 +90,8 @@ class Decomposition:
         return self.components[0] + self.components[1]
 
     def to_dict(self) -> dict:
+        """The decomposition as JSON: rule, case, uniqueness and why, and the two component
+        wrenches with their intensities."""
         return {
             "rule": self.rule,
             "case": self.case,

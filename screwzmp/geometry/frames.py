@@ -24,13 +24,13 @@ __all__ = [
     "Frame",
     "as_frame",
     "frame_from",
-    "same_frame",
-    "require_same_frame",
     "frame_name",
-    "point_to_world",
     "point_from_world",
-    "vector_to_world",
+    "point_to_world",
+    "require_same_frame",
+    "same_frame",
     "vector_from_world",
+    "vector_to_world",
 ]
 
 Frame = Optional[pin.SE3]

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_array, as_vec3, unit, cross3
+from screwzmp.geometry._checks import TOL, as_array, as_vec3, cross3, unit
 from screwzmp.geometry.frames import (
     Frame,
     as_frame,
@@ -109,11 +109,13 @@ class Line:
 
     # -- frames -------------------------------------------------------------------------
     def in_world(self) -> "Line":
+        """The same line with world coordinates."""
         if self.frame is None:
             return self
         return Line(point_to_world(self.frame, self.point), vector_to_world(self.frame, self.direction))
 
     def expressed_in(self, frame: Frame) -> "Line":
+        """The same line with coordinates in ``frame`` (None: the world)."""
         w = self.in_world()
         frame = as_frame(frame)
         return Line(point_from_world(frame, w.point), vector_from_world(frame, w.direction), frame)
@@ -125,6 +127,7 @@ class Line:
         return float(np.linalg.norm(cross3(p - self.point, self.direction)))
 
     def contains(self, p: Any, tol: float = TOL) -> bool:
+        """Whether ``p`` (3,) lies on the line, within ``tol`` relative to the coordinates' size."""
         p = as_vec3(p, "point")
         return self.distance_to_point(p) <= tol * _scale(p, self.point)
 

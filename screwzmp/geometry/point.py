@@ -29,9 +29,11 @@ class Point:
         self.frame = as_frame(frame)
 
     def in_world(self) -> "Point":
+        """The same point with world coordinates."""
         return self if self.frame is None else Point(point_to_world(self.frame, self.coords))
 
     def expressed_in(self, frame: Frame) -> "Point":
+        """The same point with coordinates in ``frame`` (None: the world)."""
         frame = as_frame(frame)
         return Point(point_from_world(frame, self.in_world().coords), frame)
 
@@ -43,6 +45,7 @@ class Point:
         return self.coords - other.coords
 
     def isclose(self, other: "Point", atol: float = 1e-9) -> bool:
+        """Whether the two points are within ``atol`` (m, per coordinate) of each other in the world."""
         return bool(np.allclose(self.in_world().coords, other.in_world().coords, rtol=0, atol=atol))
 
     def __repr__(self) -> str:

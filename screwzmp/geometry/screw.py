@@ -60,22 +60,27 @@ class Screw:
     # -- accessors ----------------------------------------------------------------------
     @property
     def omega(self) -> np.ndarray:
+        """ω (3,): the unit direction of the axis (seed 001 eq. 1)."""
         return self.axis.direction
 
     @property
     def r(self) -> np.ndarray:
+        """r (3,): the point of the axis nearest the frame's origin (seed 001 eq. 1)."""
         return self.axis.point
 
     @property
     def frame(self) -> Frame:
+        """The frame of the coordinates (None: the world)."""
         return self.axis.frame
 
     @property
     def is_pure_moment(self) -> bool:
+        """True for the infinite pitch (λ = ∞): a pure moment about ω."""
         return math.isinf(self.pitch)
 
     @property
     def is_pure_force(self) -> bool:
+        """True for the zero pitch (λ = 0): a pure force along the axis."""
         return self.pitch == 0.0
 
     def unit_plucker(self) -> np.ndarray:
@@ -91,9 +96,11 @@ class Screw:
 
     # -- frames -------------------------------------------------------------------------
     def in_world(self) -> "Screw":
+        """The same screw with world coordinates."""
         return Screw.on_axis(self.axis.in_world(), self.pitch)
 
     def expressed_in(self, frame: Frame) -> "Screw":
+        """The same screw with coordinates in ``frame`` (None: the world)."""
         return Screw.on_axis(self.axis.expressed_in(frame), self.pitch)
 
     def reversed(self) -> "Screw":

@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import as_array, as_vec3, finite_scalar, cross3
+from screwzmp.geometry._checks import as_array, as_vec3, cross3, finite_scalar
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame
 
 __all__ = ["Twist"]
@@ -38,6 +38,7 @@ class Twist:
 
     @classmethod
     def from_plucker(cls, x6: Any, frame: Frame = None) -> "Twist":
+        """From Plücker coordinates ``(ω; v)`` (6,), angular first."""
         x = as_array(x6, "Plücker coordinates")
         if x.shape != (6,):
             raise InvalidInputError("Plücker coordinates of a twist are 6 numbers (ω; v)")
@@ -49,6 +50,7 @@ class Twist:
 
     @classmethod
     def from_pin(cls, motion: pin.Motion, frame: Frame = None) -> "Twist":
+        """From a pinocchio ``pin.Motion`` (``[v; ω]``, linear first) in ``frame``."""
         if not isinstance(motion, pin.Motion):
             raise InvalidInputError("from_pin expects a pinocchio pin.Motion")
         return cls(motion.angular, motion.linear, frame)
@@ -58,12 +60,14 @@ class Twist:
         return self.linear + cross3(self.angular, as_vec3(point, "point"))
 
     def in_world(self) -> "Twist":
+        """The same twist with world coordinates (the adjoint of the frame's pose)."""
         if self.frame is None:
             return self
         m = self.frame.act(self.to_pin())
         return Twist(m.angular, m.linear, None)
 
     def expressed_in(self, frame: Frame) -> "Twist":
+        """The same twist with coordinates in ``frame`` (None: the world)."""
         frame = as_frame(frame)
         w = self.in_world()
         if frame is None:

@@ -23,11 +23,11 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_array, as_vec3, finite_scalar, cross3, norm3
+from screwzmp.geometry._checks import TOL, as_array, as_vec3, cross3, finite_scalar, norm3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame, same_frame
 from screwzmp.geometry.screw import Screw
 
-__all__ = ["Wrench", "FORCE_ATOL"]
+__all__ = ["FORCE_ATOL", "Wrench"]
 
 #: A force smaller than this (in newtons) counts as zero: the wrench is a pure moment.
 FORCE_ATOL = 1e-12

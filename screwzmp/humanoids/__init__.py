@@ -12,9 +12,9 @@ from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, humanoid_names, r
 __all__ = [
     "GRAVITY",
     "HUMANOIDS",
+    "SOLE_LAYER",
     "Humanoid",
     "HumanoidSpec",
-    "SOLE_LAYER",
     "humanoid_names",
     "load_humanoid",
     "robots_dir",

@@ -52,7 +52,7 @@ from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, robots_dir
 from screwzmp.models.external import ExternalWrench
 from screwzmp.models.support import SupportPolygon, convex_polygon
 
-__all__ = ["Humanoid", "load_humanoid", "GRAVITY", "SOLE_LAYER", "rpy_quaternion"]
+__all__ = ["GRAVITY", "SOLE_LAYER", "Humanoid", "load_humanoid", "rpy_quaternion"]
 
 GRAVITY = np.array([0.0, 0.0, -9.81])
 #: Contact-patch thickness: collision points within this of the lowest one touch the ground (m).
@@ -123,14 +123,17 @@ class Humanoid:
     # -- basics -------------------------------------------------------------------------
     @property
     def nq(self) -> int:
+        """Size of the pinocchio configuration q (free-flyer base: 7 + joints)."""
         return int(self.model.nq)
 
     @property
     def nv(self) -> int:
+        """Size of the pinocchio velocity v (free-flyer base: 6 + joints)."""
         return int(self.model.nv)
 
     @property
     def n(self) -> int:  # what scenes.biped expects of a model: its configuration size
+        """The configuration size, :attr:`nq` (what a scene of a model expects)."""
         return self.nq
 
     @property
@@ -151,6 +154,7 @@ class Humanoid:
 
     @functools.cached_property
     def limits(self) -> dict[str, tuple[float, float]]:
+        """(lower, upper) position limit of every joint by name (rad, or m for a prismatic one)."""
         lo, hi = self.model.lowerPositionLimit, self.model.upperPositionLimit
         return {n: (float(lo[i]), float(hi[i])) for n, i in self._jq.items()}
 
@@ -263,9 +267,11 @@ class Humanoid:
 
     # -- kinematics ---------------------------------------------------------------------
     def com(self, q: Any) -> np.ndarray:
+        """The centre of mass (3,) m in the world at configuration ``q`` (nq,)."""
         return np.array(pin.centerOfMass(self.model, self.data, self._check(q, self.nq, "q")))
 
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
+        """The world pose of frame ``frame`` at configuration ``q`` (nq,), as a ``pin.SE3``."""
         fid = self.model.getFrameId(frame)
         if fid >= self.model.nframes:
             raise ModelError(f"{self.name} has no frame {frame!r}", frame=frame)
@@ -284,7 +290,6 @@ class Humanoid:
         """Contact patch of one sole (k, 3) in the sole frame, from the foot's collision
         geometry (module doc); z ≈ the sole plane's offset (0 when the frame is on it)."""
         import trimesh
-        import yourdfpy
 
         u = _urdf_cached(str(self.source_urdf))
         link_name = self.spec.foot_links[side]
@@ -482,6 +487,8 @@ class Humanoid:
         return out
 
     def describe(self) -> dict:
+        """The humanoid as JSON: name, title, source, nq, nv, total mass (kg), joints and their
+        limits, feet."""
         lim = self.limits
         return {
             "name": self.name, "title": self.spec.title, "kind": "humanoid",

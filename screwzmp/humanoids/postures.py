@@ -31,7 +31,7 @@ import pinocchio as pin
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.humanoids.humanoid import Humanoid
 
-__all__ = ["plant", "squat", "lean", "squat_motion", "one_foot", "pitch_joints"]
+__all__ = ["lean", "one_foot", "pitch_joints", "plant", "squat", "squat_motion"]
 
 
 def pitch_joints(h: Humanoid) -> dict:

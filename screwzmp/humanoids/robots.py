@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 from screwzmp.errors import ModelError
 
-__all__ = ["HumanoidSpec", "HUMANOIDS", "robots_dir", "humanoid_names"]
+__all__ = ["HUMANOIDS", "HumanoidSpec", "humanoid_names", "robots_dir"]
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,7 @@ HUMANOIDS: dict[str, HumanoidSpec] = {
 
 
 def humanoid_names() -> tuple[str, ...]:
+    """The names :func:`load_humanoid` accepts."""
     return tuple(HUMANOIDS)
 
 

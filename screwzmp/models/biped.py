@@ -96,7 +96,7 @@ from screwzmp.models.external import ExternalWrench, total_external
 from screwzmp.models.tables import R0, BipedTable, read_table
 from screwzmp.models.urdf import BIPED_NAMES, URDF_DIR, urdf_text
 
-__all__ = ["Biped", "load_biped", "BIPED_NAMES", "GRAVITY"]
+__all__ = ["BIPED_NAMES", "GRAVITY", "Biped", "load_biped"]
 
 #: Gravity of every model [m/s²], world frame.
 GRAVITY = np.array([0.0, 0.0, -9.81])

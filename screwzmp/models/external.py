@@ -22,7 +22,7 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Wrench
 from screwzmp.geometry._checks import finite_scalar
 
-__all__ = ["ExternalWrench", "push", "wire", "total_external"]
+__all__ = ["ExternalWrench", "push", "total_external", "wire"]
 
 
 @dataclass(frozen=True)

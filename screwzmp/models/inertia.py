@@ -20,7 +20,7 @@ import numpy as np
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry._checks import as_array, as_vec3
 
-__all__ = ["skew", "point_mass_inertia", "point_mass_angular_momentum"]
+__all__ = ["point_mass_angular_momentum", "point_mass_inertia", "skew"]
 
 
 def skew(p: Any) -> np.ndarray:

@@ -36,7 +36,7 @@ from screwzmp.errors import GroundPullsError, ZmpUndefinedError
 from screwzmp.models.external import ExternalWrench, total_external
 from screwzmp.models.tables import R0
 
-__all__ = ["link_kinematics", "link_terms", "gravito_inertial_wrench", "zmp_by_link_sum"]
+__all__ = ["gravito_inertial_wrench", "link_kinematics", "link_terms", "zmp_by_link_sum"]
 
 
 def _rodrigues(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:

@@ -37,8 +37,15 @@ from screwzmp.models.biped import GRAVITY as _GRAVITY_VECTOR
 #: g [m/s²], the magnitude of the models' gravity
 GRAVITY = float(-_GRAVITY_VECTOR[2])
 
-__all__ = ["omega", "capture_point", "lipm_state", "cop_for_acceleration", "Phase", "Recovery",
-           "recover"]
+__all__ = [
+    "Phase",
+    "Recovery",
+    "capture_point",
+    "cop_for_acceleration",
+    "lipm_state",
+    "omega",
+    "recover",
+]
 
 
 def _positive(x, name: str) -> float:

@@ -26,7 +26,7 @@ from screwzmp.models.external import ExternalWrench
 from screwzmp.models.support import Assessment, SupportPolygon, assess, support_polygon
 from screwzmp.zmp import ZmpConstruction, construct_zmp, explicit_zmp, zmp_many
 
-__all__ = ["ZmpResult", "ZmpBatch", "multibody_zmp", "multibody_zmp_many"]
+__all__ = ["ZmpBatch", "ZmpResult", "multibody_zmp", "multibody_zmp_many"]
 
 
 def _is_floor(ground: Plane) -> bool:
@@ -68,6 +68,8 @@ class ZmpResult:
         raise AttributeError(name)
 
     def to_dict(self) -> dict:
+        """The result as JSON: the ZMP (3,), the ground wrench, the support polygon and the
+        assessment (inside, margin, unbalanced moment, nearest edge), the joint torques."""
         a = self.assessment
         return {
             "zmp": self.zmp.tolist(),
@@ -83,8 +85,9 @@ class ZmpResult:
             "distance_outside": None if a is None else a.distance_outside,
             "unbalanced_moment": None if a is None else a.unbalanced_moment,
             "unbalanced_moment_vector": None if a is None else np.asarray(a.unbalanced_moment_vector).tolist(),
-            "nearest_edge": None if a is None else [self.support.vertices[a.edge].tolist(),
-                                                    self.support.vertices[(a.edge + 1) % len(self.support.vertices)].tolist()],
+            "nearest_edge": None if a is None else [
+                self.support.vertices[a.edge].tolist(),
+                self.support.vertices[(a.edge + 1) % len(self.support.vertices)].tolist()],
             "torques": self.torques.tolist(),
             "unpowered_torques": self.torques[:2].tolist(),
             "com": self.com.tolist(),

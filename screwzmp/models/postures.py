@@ -28,7 +28,7 @@ import numpy as np
 
 from screwzmp.errors import InfeasibleError, InvalidInputError
 
-__all__ = ["LEG_ROLES", "PLANTED_FREE", "leg_lengths", "step_posture", "planted_accelerations"]
+__all__ = ["LEG_ROLES", "PLANTED_FREE", "leg_lengths", "planted_accelerations", "step_posture"]
 
 #: roles of the sagittal leg joints (ankle, knee, hip) of each model
 LEG_ROLES = {

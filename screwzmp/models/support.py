@@ -37,14 +37,14 @@ from screwzmp.errors import DegenerateGeometryError, InvalidInputError
 from screwzmp.geometry._checks import as_array
 
 __all__ = [
-    "SupportPolygon",
     "Assessment",
     "StaticBalance",
+    "SupportPolygon",
+    "assess",
     "convex_polygon",
+    "static_equilibrium",
     "support_polygon",
     "swing_sole_corners",
-    "assess",
-    "static_equilibrium",
 ]
 
 
@@ -78,6 +78,7 @@ class SupportPolygon:
 
     @classmethod
     def from_points(cls, points: Any, mode: str = "given", soles: dict | None = None) -> "SupportPolygon":
+        """The convex hull of ``points`` (k, 2 or 3; z ignored) as a support polygon."""
         return cls(convex_polygon(points), mode, dict(soles or {}))
 
     @property
@@ -88,6 +89,7 @@ class SupportPolygon:
 
     @property
     def area(self) -> float:
+        """Area of the polygon (m²), from the shoelace formula on the counter-clockwise vertices."""
         x, y = self.vertices[:, 0], self.vertices[:, 1]
         return float(0.5 * (x @ np.roll(y, -1) - y @ np.roll(x, -1)))
 
@@ -138,6 +140,7 @@ class SupportPolygon:
         return np.column_stack([c, np.zeros(len(c))])
 
     def to_dict(self) -> dict:
+        """The polygon as JSON: mode, vertices (k, 2) m, area (m²), the soles' corners."""
         return {
             "mode": self.mode,
             "vertices": self.vertices.tolist(),
@@ -246,6 +249,8 @@ class StaticBalance:
     support: SupportPolygon
 
     def to_dict(self) -> dict:
+        """The static balance as JSON: CoM (3,), its ground projection, inside, margin (m) and the
+        support polygon."""
         return {"com": self.com.tolist(), "projection": self.projection.tolist(),
                 "inside": self.inside, "margin": self.margin, "support": self.support.to_dict()}
 

@@ -41,9 +41,9 @@ from screwzmp.errors import ModelError
 __all__ = [
     "DATA_DIR",
     "R0",
+    "BipedTable",
     "LinkSpec",
     "Sole",
-    "BipedTable",
     "read_table",
 ]
 
@@ -87,6 +87,7 @@ class Sole:
         return np.array([[x0, -y, 0.0], [x1, -y, 0.0], [x1, y, 0.0], [x0, y, 0.0]])
 
     def as_dict(self) -> dict:
+        """The sole as JSON: length, width, heel, toe, thickness (m) and a note on the axes."""
         return {
             "length": self.length,
             "width": self.width,

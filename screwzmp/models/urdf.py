@@ -37,7 +37,7 @@ import numpy as np
 
 from screwzmp.models.tables import R0, BipedTable, read_table
 
-__all__ = ["URDF_DIR", "BIPED_NAMES", "urdf_text", "write_urdf", "sole_placements", "main"]
+__all__ = ["BIPED_NAMES", "URDF_DIR", "main", "sole_placements", "urdf_text", "write_urdf"]
 
 #: The committed URDFs: the repository's ``urdf/`` folder, installed inside the package as
 #: ``screwzmp/data/urdf`` (see setup.py).

@@ -20,6 +20,7 @@ played by the viewer).
 from __future__ import annotations
 
 import os
+
 import meshcat.geometry as g
 import meshcat.transformations as tf
 import numpy as np
@@ -27,13 +28,20 @@ from meshcat.animation import Animation, AnimationClip, js_position, js_quaterni
 from meshcat.commands import SetAnimation
 
 from screwzmp.errors import InvalidInputError, ModelError
+from screwzmp.models.visuals import urdf_visuals
+from screwzmp.scenes.ground import point_marker
 from screwzmp.scenes.primitives import Frozen, child, cylinder, material, mesh, node, place, segment_matrix, vec3
 from screwzmp.scenes.style import COLORS
-from screwzmp.scenes.ground import point_marker
-from screwzmp.models.visuals import urdf_visuals
 
-__all__ = ["biped", "biped_posture", "biped_animation", "stop_animation", "biped_points", "com_marker",
-           "urdf_visuals"]
+__all__ = [
+    "biped",
+    "biped_animation",
+    "biped_points",
+    "biped_posture",
+    "com_marker",
+    "stop_animation",
+    "urdf_visuals",
+]
 
 
 def _geometry(kind: str, params) -> tuple[g.Geometry, np.ndarray]:

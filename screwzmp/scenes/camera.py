@@ -24,7 +24,7 @@ from meshcat.path import Path
 from screwzmp.errors import InvalidInputError
 from screwzmp.scenes.primitives import vec3
 
-__all__ = ["CAMERA_PATH", "camera_look_at", "camera_frame", "viewer_style", "camera_eye_from_commands"]
+__all__ = ["CAMERA_PATH", "camera_eye_from_commands", "camera_frame", "camera_look_at", "viewer_style"]
 
 CAMERA_PATH = "/Cameras/default/rotated/<object>"
 _CAM = Path(("Cameras", "default", "rotated", "<object>"))

@@ -30,7 +30,7 @@ from screwzmp.scenes.primitives import child, show
 from screwzmp.scenes.style import COLORS, Scale
 from screwzmp.scenes.wrench import arrow_glyph, wrench_glyph
 
-__all__ = ["zmp_construction", "CONSTRUCTION_PARTS"]
+__all__ = ["CONSTRUCTION_PARTS", "zmp_construction"]
 
 #: sub-path -> the step (1-4) from which it is shown (0: always)
 CONSTRUCTION_PARTS = {

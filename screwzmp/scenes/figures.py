@@ -29,7 +29,7 @@ from screwzmp.scenes.wrench import (
     wrench_layout,
 )
 
-__all__ = ["FIGURES", "FIG2_AXIS", "FIG2_WRENCH", "FIG2_SCALE", "FIG6_SCALE", "seed_figure"]
+__all__ = ["FIG2_AXIS", "FIG2_SCALE", "FIG2_WRENCH", "FIG6_SCALE", "FIGURES", "seed_figure"]
 
 #: the axis of our Fig. 2 (through the origin, leaning a little so the discs read as discs)
 FIG2_AXIS = np.array([0.3, 0.15, 1.0]) / np.linalg.norm([0.3, 0.15, 1.0])

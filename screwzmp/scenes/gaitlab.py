@@ -30,8 +30,14 @@ from screwzmp.scenes.primitives import child, frame_matrix, material, mesh, plac
 from screwzmp.scenes.style import COLORS, Scale
 from screwzmp.scenes.wrench import wrench_glyph
 
-__all__ = ["GAIT_SCALE", "trial_scene", "plates_floor", "marker_cloud", "MARKER_COLOR",
-           "FOOT_COLORS"]
+__all__ = [
+    "FOOT_COLORS",
+    "GAIT_SCALE",
+    "MARKER_COLOR",
+    "marker_cloud",
+    "plates_floor",
+    "trial_scene",
+]
 
 #: 1 mm of arrow per newton (800 N → 0.8 m), 50 mm between the discs per N·m.
 GAIT_SCALE = Scale(newton=0.001, newton_metre=0.05, width=0.02)

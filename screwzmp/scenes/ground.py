@@ -22,9 +22,8 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.geometry.plane import Plane
 from screwzmp.scenes.primitives import (
     arrow_parts,
-    cylinder,
-    disc_parts,
     child,
+    cylinder,
     frame_matrix,
     material,
     mesh,
@@ -37,16 +36,16 @@ from screwzmp.scenes.primitives import (
 from screwzmp.scenes.style import COLORS
 
 __all__ = [
-    "ground_plane",
-    "plane_rotation",
-    "support_polygon",
-    "point_marker",
-    "zmp_marker",
     "cop_marker",
+    "friction_cone",
+    "ground_plane",
     "izmp_marker",
+    "plane_rotation",
+    "point_marker",
     "polyline",
     "ring_marker",
-    "friction_cone",
+    "support_polygon",
+    "zmp_marker",
 ]
 
 _LIFT = 1e-3  # metres: polygons and markers sit this far above the ground plane

@@ -24,11 +24,11 @@ import numpy as np
 
 from screwzmp.scenes.biped import biped_posture, com_marker, urdf_visuals
 from screwzmp.scenes.ground import cop_marker, izmp_marker, polyline, support_polygon, zmp_marker
-from screwzmp.scenes.primitives import child, material, mesh, place, show
+from screwzmp.scenes.primitives import child, material, mesh, place
 from screwzmp.scenes.style import COLORS, Scale
 from screwzmp.scenes.wrench import wrench_glyph
 
-__all__ = ["humanoid", "humanoid_posture", "humanoid_zmp_scene", "view_meshes", "FACE_BUDGET"]
+__all__ = ["FACE_BUDGET", "humanoid", "humanoid_posture", "humanoid_zmp_scene", "view_meshes"]
 
 FACE_BUDGET = 40_000
 

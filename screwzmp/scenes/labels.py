@@ -19,7 +19,7 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.scenes.primitives import frame_matrix, node, place, vec3
 from screwzmp.scenes.style import COLORS, css
 
-__all__ = ["label", "legend", "LEGEND_TEXT"]
+__all__ = ["LEGEND_TEXT", "label", "legend"]
 
 
 def label(path: str, text: str, position, color: int | str | None = None) -> list:

@@ -12,8 +12,8 @@ from __future__ import annotations
 import meshcat.geometry as g
 import numpy as np
 
-from screwzmp.scenes.ground import cop_marker, ground_plane, point_marker, polyline, support_polygon
 from screwzmp.scenes.biped import com_marker
+from screwzmp.scenes.ground import cop_marker, ground_plane, point_marker, polyline, support_polygon
 from screwzmp.scenes.primitives import material, mesh, place, segment_matrix
 from screwzmp.scenes.style import COLORS
 

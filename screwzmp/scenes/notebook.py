@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-__all__ = ["start_visualizer", "send", "stop_visualizer"]
+__all__ = ["send", "start_visualizer", "stop_visualizer"]
 
 
 def start_visualizer():

@@ -33,21 +33,21 @@ from meshcat.path import Path
 from screwzmp.errors import InvalidInputError
 
 __all__ = [
-    "node",
-    "child",
-    "vec3",
-    "mesh",
-    "place",
-    "show",
-    "delete",
-    "rotation_y_to",
-    "frame_matrix",
-    "segment_matrix",
-    "material",
-    "cylinder",
-    "arrow_parts",
-    "disc_parts",
     "Frozen",
+    "arrow_parts",
+    "child",
+    "cylinder",
+    "delete",
+    "disc_parts",
+    "frame_matrix",
+    "material",
+    "mesh",
+    "node",
+    "place",
+    "rotation_y_to",
+    "segment_matrix",
+    "show",
+    "vec3",
 ]
 
 _RADIAL = 32  # radial segments of cylinders and discs
@@ -66,6 +66,7 @@ class Frozen:
         self.data = cmd.lower()
 
     def lower(self) -> dict:
+        """The frozen command dict (the same object on every call)."""
         return self.data
 
 

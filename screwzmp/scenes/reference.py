@@ -19,8 +19,17 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.scenes.labels import label
-from screwzmp.scenes.primitives import (arrow_parts, child, cylinder, disc_parts, material, mesh, place,
-                                        segment_matrix, vec3)
+from screwzmp.scenes.primitives import (
+    arrow_parts,
+    child,
+    cylinder,
+    disc_parts,
+    material,
+    mesh,
+    place,
+    segment_matrix,
+    vec3,
+)
 from screwzmp.scenes.style import COLORS, Scale, nice_number
 
 __all__ = ["reference_scale", "reference_values", "screen_axes"]

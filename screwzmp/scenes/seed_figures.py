@@ -28,7 +28,7 @@ from screwzmp.scenes.reference import reference_scale, screen_axes
 from screwzmp.scenes.style import COLORS, Scale
 from screwzmp.scenes.wrench import arrow_glyph, pure_force_glyph, pure_moment_glyph
 
-__all__ = ["fig4a", "fig4b", "fig5", "joint_map", "SEED_FIGURE_SCALE"]
+__all__ = ["SEED_FIGURE_SCALE", "fig4a", "fig4b", "fig5", "joint_map"]
 
 #: reference lengths of the three decomposition figures: 10 N ↔ 0.1 m, 1 N·m ↔ 0.04 m
 SEED_FIGURE_SCALE = Scale(newton=0.01, newton_metre=0.04, width=0.012)
@@ -197,7 +197,7 @@ def fig27_3(model, push_ok: float = 60.0, push_tip: float = 130.0, height: float
     from screwzmp.models.support import SupportPolygon, assess
     from screwzmp.scenes.biped import biped
     from screwzmp.scenes.ground import cop_marker, ground_plane, izmp_marker, support_polygon, zmp_marker
-    from screwzmp.scenes.primitives import place, frame_matrix
+    from screwzmp.scenes.primitives import frame_matrix, place
 
     q = np.zeros(model.n)
     com = model.com(q)

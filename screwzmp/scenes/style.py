@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["Scale", "COLORS", "css", "nice_number"]
+__all__ = ["COLORS", "Scale", "css", "nice_number"]
 
 
 @dataclass(frozen=True)

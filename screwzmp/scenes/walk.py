@@ -14,7 +14,7 @@ import numpy as np
 from screwzmp.scenes.biped import _geometry, _visual_links, urdf_visuals
 from screwzmp.scenes.primitives import child, material, mesh, place
 
-__all__ = ["walk_placements", "walk_figure"]
+__all__ = ["walk_figure", "walk_placements"]
 
 _MIR = np.diag([1.0, -1.0, 1.0, 1.0])
 

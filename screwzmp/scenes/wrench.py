@@ -31,7 +31,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import meshcat.geometry as g
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
@@ -39,14 +38,12 @@ from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench
 from screwzmp.scenes.primitives import (
     arrow_parts,
+    child,
     cylinder,
     disc_parts,
-    child,
-    frame_matrix,
     material,
     mesh,
     place,
-    rotation_y_to,
     segment_matrix,
     show,
     vec3,
@@ -55,13 +52,13 @@ from screwzmp.scenes.style import COLORS, Scale
 
 __all__ = [
     "WrenchLayout",
-    "wrench_layout",
-    "wrench_glyph",
+    "arrow_glyph",
+    "as_world_wrench",
     "pure_force_glyph",
     "pure_moment_glyph",
     "screw_glyph",
-    "arrow_glyph",
-    "as_world_wrench",
+    "wrench_glyph",
+    "wrench_layout",
 ]
 
 

@@ -34,11 +34,11 @@ from screwzmp.errors import InvalidInputError
 
 __all__ = [
     "AggregationResult",
+    "PracticalStability",
     "aggregation_matrix",
     "aggregation_test",
     "implied_level_constants",
     "largest_proven_levels",
-    "PracticalStability",
     "practical_stability",
 ]
 

@@ -101,20 +101,20 @@ from screwzmp.stability.subsystems import (
 )
 
 __all__ = [
-    "LAWS",
     "DEFAULT_DEVIATIONS",
+    "LAWS",
     "AnalysisParameters",
-    "SubsystemReport",
     "LawResult",
     "StabilityAnalysis",
+    "SubsystemReport",
     "analyse",
-    "build_model",
-    "global_feedback",
-    "open_loops",
-    "design_local_gains",
     "analyse_law",
     "analysis_notes",
+    "build_model",
     "closed_loop_rhs",
+    "design_local_gains",
+    "global_feedback",
+    "open_loops",
     "powered_local_gains",
 ]
 
@@ -389,7 +389,7 @@ class LawResult:
             return f"NOT PROVEN: {self.reason} (this does not mean the system is unstable)"
         conds = [s.condition_number for s in self.subsystems]
         worst = int(np.nanargmax(conds))
-        return (self.test.verdict + f" cond(H_i), states in their own scales: "
+        return (self.test.verdict + " cond(H_i), states in their own scales: "
                 + ", ".join(f"{s.subsystem.name.split()[0]} {c:.2g}" for s, c in zip(self.subsystems, conds))
                 + f" (largest: {self.subsystems[worst].subsystem.name.split()[0]}).")
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CouplingEstimate", "block_bounds", "sampled_correction", "sample_region"]
+__all__ = ["CouplingEstimate", "block_bounds", "sample_region", "sampled_correction"]
 
 
 @dataclass(frozen=True)

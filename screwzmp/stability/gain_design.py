@@ -30,8 +30,14 @@ from scipy.optimize import minimize
 
 from screwzmp.stability.lyapunov import place_gains
 
-__all__ = ["POLE_SPREAD", "local_feedback_matrix", "powered_block_gains", "refine_gains",
-           "spectral_abscissa", "GainRefinement"]
+__all__ = [
+    "POLE_SPREAD",
+    "GainRefinement",
+    "local_feedback_matrix",
+    "powered_block_gains",
+    "refine_gains",
+    "spectral_abscissa",
+]
 
 #: the placed powered poles are -p × these factors
 POLE_SPREAD = (1.0, 1.3, 1.6)

@@ -39,16 +39,16 @@ from scipy.signal import place_poles
 from screwzmp.errors import InvalidInputError, SolverError
 
 __all__ = [
-    "closed_loop",
-    "stability_degree",
-    "place_gains",
-    "lqr_gains",
-    "LyapunovFunction",
-    "lyapunov_function",
     "Constraint",
+    "LyapunovFunction",
+    "closed_loop",
     "level_constant",
+    "lqr_gains",
+    "lyapunov_function",
     "modal_lyapunov_function",
+    "place_gains",
     "scaled_condition",
+    "stability_degree",
 ]
 
 

@@ -39,8 +39,13 @@ from screwzmp.errors import ScrewZmpError, SolverError
 from screwzmp.stability.coupling import block_bounds
 from screwzmp.stability.lyapunov import LyapunovFunction, lyapunov_function, modal_lyapunov_function
 
-__all__ = ["LyapunovChoice", "choose_lyapunov_matrices", "perron_root", "pair_obstructions",
-           "linear_aggregation_matrix"]
+__all__ = [
+    "LyapunovChoice",
+    "choose_lyapunov_matrices",
+    "linear_aggregation_matrix",
+    "pair_obstructions",
+    "perron_root",
+]
 
 #: the candidate family of each H_i: (label, margin) for the balanced shifted solve; "modal"
 CANDIDATES = (("balanced, γ = 0.5 Π", 0.5), ("balanced, γ = 0.8 Π", 0.2),

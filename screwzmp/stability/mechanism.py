@@ -36,7 +36,7 @@ import pinocchio as pin
 from screwzmp.control.actuators import DcActuator, actuator_for_joint
 from screwzmp.errors import InvalidInputError, ModelError
 
-__all__ = ["POWERED_ORDER", "UNPOWERED", "COMPOSITE_POWERED", "SagittalMechanism"]
+__all__ = ["COMPOSITE_POWERED", "POWERED_ORDER", "UNPOWERED", "SagittalMechanism"]
 
 #: the powered joints of subsystems S1..S7 (20-link numbering), seed order of 27.4.3.
 POWERED_ORDER = ("q5", "q6", "q11", "q12", "q13", "q16", "q15")

@@ -27,7 +27,7 @@ from scipy.optimize import least_squares
 from screwzmp.errors import InvalidInputError
 from screwzmp.stability import seed_example as se
 
-__all__ = ["CompositeReading", "composite_reading", "pendulum_from_constants", "READINGS"]
+__all__ = ["READINGS", "CompositeReading", "composite_reading", "pendulum_from_constants"]
 
 #: the two readings of the printed c_o* (1/s²)
 READINGS = (0.882, 8.82)

@@ -43,10 +43,10 @@ __all__ = [
     "GRAVITY",
     "Subsystem",
     "actuator_terms",
+    "composite_subsystem",
     "pendulum_constants",
     "pendulum_subsystem",
     "powered_subsystem",
-    "composite_subsystem",
     "whole_system",
 ]
 

@@ -10,15 +10,15 @@ from screwzmp.synthesis.gait_data import GaitCycle, normal_gait
 from screwzmp.synthesis.gait_zmp import GaitZmp
 from screwzmp.synthesis.pelvis_synergy import PelvisSynergy, pelvis_synergy
 from screwzmp.synthesis.semi_inverse import SynthesisResult, TrunkModel, make_synergy, synthesize
-from screwzmp.synthesis.walk import Walk, walk
 from screwzmp.synthesis.synergy import Synergy, human_likeness, prescribed_synergy, swing_clearance
+from screwzmp.synthesis.walk import Walk, walk
 from screwzmp.synthesis.zmp_laws import SEED_LAWS, ZmpLaw, seed_law, zmp_law
 
 __all__ = [
+    "SEED_LAWS",
     "GaitCycle",
     "GaitZmp",
     "PelvisSynergy",
-    "SEED_LAWS",
     "Synergy",
     "SynthesisResult",
     "TrunkModel",
@@ -31,7 +31,7 @@ __all__ = [
     "prescribed_synergy",
     "seed_law",
     "swing_clearance",
-    "walk",
     "synthesize",
+    "walk",
     "zmp_law",
 ]

@@ -41,7 +41,7 @@ from scipy.spatial import ConvexHull, QhullError
 
 from screwzmp.errors import DegenerateGeometryError, InfeasibleError, InvalidInputError
 
-__all__ = ["Foot", "DoubleSupport", "distribute", "distribute_many", "enveloping_polygon"]
+__all__ = ["DoubleSupport", "Foot", "distribute", "distribute_many", "enveloping_polygon"]
 
 
 #: |x|, |y| bound of a foot's centre [m] and bound of a sole's length and width [m]
@@ -68,7 +68,8 @@ class Foot:
         for name in ("yaw", "length", "width"):
             v = float(getattr(self, name))
             if not np.isfinite(v) or (name != "yaw" and v <= 0):
-                raise InvalidInputError(f"a foot's {name} must be a finite{' positive' if name != 'yaw' else ''} number",
+                kind = " positive" if name != "yaw" else ""
+                raise InvalidInputError(f"a foot's {name} must be a finite{kind} number",
                                         **{name: v})
         # physical bounds (the convex hull and the linear programme need sane magnitudes)
         if np.max(np.abs(c)) > MAX_REACH:
@@ -81,6 +82,7 @@ class Foot:
 
     @property
     def axes(self) -> np.ndarray:
+        """(2, 2) rows: the sole's long axis and lateral axis in the ground plane (from ``yaw``)."""
         c, s = np.cos(self.yaw), np.sin(self.yaw)
         return np.array([[c, s], [-s, c]])  # rows: long axis, lateral axis
 
@@ -99,6 +101,7 @@ class Foot:
         return N, c
 
     def contains(self, x, tol: float = 1e-12) -> np.ndarray:
+        """Whether the points ``x`` (..., 2) lie on the sole (within ``tol`` m), shape (...,)."""
         N, c = self.halfplanes()
         return np.all(np.asarray(x) @ N.T <= c + tol, axis=-1)
 
@@ -156,6 +159,8 @@ class DoubleSupport:
         return (np.array([self.T_a[0], self.T_a[1], self.R_a]), np.array([self.T_b[0], self.T_b[1], self.R_b]))
 
     def to_dict(self) -> dict:
+        """The double-support split as JSON: the reactions R and torsions T of both feet, their
+        CoPs, levers, forces, the share of foot a and the friction demand."""
         fa, fb = self.forces()
         return {"R_a": self.R_a, "R_b": self.R_b, "T_a": self.T_a, "T_b": self.T_b,
                 "p_a": self.p_a, "p_b": self.p_b, "l_a": self.l_a, "l_b": self.l_b,

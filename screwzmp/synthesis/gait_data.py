@@ -24,7 +24,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["GAIT_CSV", "HARMONICS", "GaitCycle", "FourierCurve", "normal_gait"]
+__all__ = ["GAIT_CSV", "HARMONICS", "FourierCurve", "GaitCycle", "normal_gait"]
 
 GAIT_CSV = Path(__file__).resolve().parent.parent / "data" / "normal_gait.csv"
 HARMONICS = 10
@@ -43,6 +43,7 @@ class FourierCurve:
     b: np.ndarray  # (K,)
 
     def __call__(self, c, order: int = 0) -> np.ndarray:
+        """The ``order``-th derivative (0, 1 or 2) of f with respect to c at ``c`` (any shape)."""
         c = np.asarray(c, dtype=float)
         k = np.arange(1, len(self.a) + 1)
         w = 2.0 * np.pi * k

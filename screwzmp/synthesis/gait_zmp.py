@@ -27,7 +27,7 @@ import numpy as np
 from screwzmp.errors import InvalidInputError
 from screwzmp.synthesis.zmp_laws import ZmpLaw
 
-__all__ = ["GaitZmp", "TRANSFERS"]
+__all__ = ["TRANSFERS", "GaitZmp"]
 
 #: The transfer laws λ(s) of the double-support ZMP, with their first two derivatives.
 TRANSFERS = {
@@ -63,10 +63,12 @@ class GaitZmp:
 
     @property
     def single_support(self) -> float:
+        """Duration of the single-support phase (s)."""
         return float(self.single.duration)
 
     @property
     def half_step(self) -> float:
+        """Duration of the half-step T/2 = single + double support (s)."""
         return self.single_support + float(self.double_support)
 
     @property
@@ -76,13 +78,16 @@ class GaitZmp:
 
     @property
     def nominal(self) -> np.ndarray:
+        """The nominal ZMP (3,) m of the single-support law."""
         return self.single.nominal
 
     @property
     def name(self) -> str:
+        """The single-support law's name (seed 27.2: "I" ... "V")."""
         return self.single.name
 
     def phase(self, t) -> np.ndarray:
+        """"single" or "double" for every time of ``t`` (N,) s."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         return np.where(t <= self.single_support + 1e-12, "single", "double")
 
@@ -107,6 +112,8 @@ class GaitZmp:
         return base + np.multiply.outer(lam, self.p_next - self.p_end)
 
     def __call__(self, t) -> np.ndarray:
+        """The ZMP (N, 3) m at times ``t`` (N,) s: the single-support law, then the double
+        support's transfer."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         out = self.single(np.minimum(t, np.nextafter(self.single_support, 0.0)))
         if self.double_support > 0:

@@ -118,8 +118,8 @@ def realise_by_legs(biped, Qs, Vs, As, com, zc):
 
 
 def realise_by_trunk(biped, Q, V, A, com):
-    """(``realise="trunk"``, for comparison only.) Trunk angles, rates and accelerations (q9, q10) that put the model's CoM on ``com``
-    (N, 2 axes, 3 = position, velocity, acceleration) horizontally; legs as given."""
+    """(``realise="trunk"``, for comparison only.) Trunk angles, rates and accelerations (q9, q10) that put the model's
+    CoM on ``com`` (N, 2 axes, 3 = position, velocity, acceleration) horizontally; legs as given."""
     m, d = biped.model, biped.data
     i9, i10 = biped.index("trunk_sagittal"), biped.index("trunk_frontal")
     cols = [i9, i10]

@@ -62,8 +62,14 @@ import numpy as np
 from screwzmp.errors import InfeasibleError, InvalidInputError
 from screwzmp.synthesis.gait_data import GaitCycle, normal_gait
 
-__all__ = ["PelvisSynergy", "pelvis_synergy", "default_sway", "default_knees", "LEG_ROLES",
-           "MAX_SPEED_VARIATION"]
+__all__ = [
+    "LEG_ROLES",
+    "MAX_SPEED_VARIATION",
+    "PelvisSynergy",
+    "default_knees",
+    "default_sway",
+    "pelvis_synergy",
+]
 
 #: Seed joint roles of the legs, per model (the order of ``PelvisSynergy.evaluate``'s columns).
 LEG_ROLES = {
@@ -101,7 +107,8 @@ def _leg_geometry(biped) -> dict:
         ank, knee, hip = p["stance_ankle"], p["stance_knee"], p["stance_hip"]
         foot = ank
         top = hip
-        sw_top, sw_hip, sw_knee, sw_ank, sw_foot = (p["swing_hip"],) * 2 + (p["swing_knee"], p["swing_ankle"], p["swing_ankle"])
+        sw_top, sw_hip, sw_knee, sw_ank, sw_foot = (p["swing_hip"],) * 2 + (p["swing_knee"], p["swing_ankle"],
+                                                                            p["swing_ankle"])
     else:
         foot, ank, knee = p["stance_ankle_frontal"], p["stance_ankle_sagittal"], p["stance_knee"]
         hip, top = p["stance_hip_sagittal"], p["stance_hip_frontal"]

@@ -20,8 +20,8 @@ On the biped: the ZMP reference of several half-steps (each the chosen law under
 foot, feet ``S`` apart, alternating sides, mirrored law ``dy``) is previewed from standing; one
 half-step in the periodic regime is cut out and expressed in the model's frame (mirrored when its
 stance foot is the left one). The plan is then realised the way humanoids do it, by the legs
-(:func:`~screwzmp.synthesis.leg_ik.realise_by_legs`, whole-body inverse kinematics with pinocchio's Jacobians, solved at every
-sample from the previous one; velocities and accelerations by the same Jacobians with the exact
+(:func:`~screwzmp.synthesis.leg_ik.realise_by_legs`, whole-body inverse kinematics with pinocchio's Jacobians,
+solved at every sample from the previous one; velocities and accelerations by the same Jacobians with the exact
 drift terms, no numerical differentiation):
 
 * the stance foot stays flat at the origin (q1 = q2 = 0); the swing sole follows the synergy's
@@ -64,8 +64,15 @@ from screwzmp.synthesis.leg_ik import realise_by_legs, realise_by_trunk
 from screwzmp.synthesis.synergy import prescribed_synergy
 from screwzmp.synthesis.zmp_laws import zmp_law
 
-__all__ = ["PreviewController", "preview_controller", "PreviewResult", "preview_synthesize",
-           "zmp_tracking_error", "compare", "COM_DROP"]
+__all__ = [
+    "COM_DROP",
+    "PreviewController",
+    "PreviewResult",
+    "compare",
+    "preview_controller",
+    "preview_synthesize",
+    "zmp_tracking_error",
+]
 
 
 @dataclass(frozen=True)
@@ -108,6 +115,7 @@ class PreviewResult:
     method: str = "preview control"
 
     def to_dict(self) -> dict:
+        """The preview-control result's arrays and scalars by name (JSON)."""
         return {"method": self.method, "t": self.t, "q": self.q, "v": self.v, "a": self.a,
                 "zmp_reference": self.zmp_reference, "zmp": self.zmp, "zmp_error": self.zmp_error,
                 "torques": self.torques, "powered": self.powered, "ground_force": self.ground_force,

@@ -58,9 +58,20 @@ from screwzmp.synthesis.pelvis_synergy import pelvis_synergy
 from screwzmp.synthesis.synergy import prescribed_synergy
 from screwzmp.synthesis.zmp_laws import zmp_law
 
-__all__ = ["SynthesisResult", "TrunkModel", "ShootingGrid", "synthesize", "make_synergy", "shooting_grid",
-           "integrate", "newton_step", "solve_periodic", "multibody_check", "REPEAT_SIGNS",
-           "ZMP_TOLERANCE"]
+__all__ = [
+    "REPEAT_SIGNS",
+    "ZMP_TOLERANCE",
+    "ShootingGrid",
+    "SynthesisResult",
+    "TrunkModel",
+    "integrate",
+    "make_synergy",
+    "multibody_check",
+    "newton_step",
+    "shooting_grid",
+    "solve_periodic",
+    "synthesize",
+]
 
 #: Repeatability signs of (q9, q10, q̇9, q̇10) after a half-step (eq. 27.19, mirror y → −y).
 REPEAT_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
@@ -340,10 +351,12 @@ class ShootingGrid:
 
     @property
     def K(self) -> int:
+        """The number of shooting pieces K."""
         return self.tg.shape[0]
 
     @property
     def J(self) -> int:
+        """The number of RK4 steps J of the longest piece."""
         return self.tg.shape[1] - 1
 
 
@@ -369,9 +382,8 @@ def shooting_grid(T: float, samples: np.ndarray, breaks) -> ShootingGrid:
             m = max(1, int(np.ceil((x1 - x0) / _MAX_STEP - 1e-9)))
             fine.extend(x0 + (x1 - x0) * np.arange(1, m + 1) / m)
         pieces.append(np.array(fine))
-    K = len(pieces)
     J = max(len(p) for p in pieces) - 1
-    tg = np.empty((K, J + 1))
+    tg = np.empty((len(pieces), J + 1))
     for k, p in enumerate(pieces):
         tg[k, : len(p)] = p
         tg[k, len(p):] = p[-1]
@@ -383,7 +395,7 @@ def _zmp_on_grid(law, grid: ShootingGrid):
     """The ZMP at every RK4 node and midpoint (K, J+1, 3), (K, J, 3). In single support the law
     is constant on each piece (its value inside the piece: right-continuous at the jumps, and a
     stage at the start of a piece uses the piece's own value); in double support it moves."""
-    K, J = grid.K, grid.J
+    J = grid.J
     mid = 0.5 * (grid.cuts[:-1] + grid.cuts[1:])
     const = law(mid)  # (K, 3)
     zn = np.repeat(const[:, None, :], J + 1, axis=1)

@@ -82,8 +82,14 @@ import numpy as np
 from screwzmp.errors import InfeasibleError, InvalidInputError, SolverError
 from screwzmp.synthesis.gait_data import GaitCycle, normal_gait
 
-__all__ = ["Synergy", "prescribed_synergy", "human_likeness", "swing_clearance", "BUMP_WIDTH",
-           "LIFT_ACCELERATION"]
+__all__ = [
+    "BUMP_WIDTH",
+    "LIFT_ACCELERATION",
+    "Synergy",
+    "human_likeness",
+    "prescribed_synergy",
+    "swing_clearance",
+]
 
 #: Half-width of the correction bumps, in cycle fractions.
 BUMP_WIDTH = 0.15
@@ -237,8 +243,9 @@ class Synergy:
     ``evaluate(t)`` → ``(q, v, a)``, each (N, 8) [rad, rad/s, rad/s²] in seed order q1…q8, for
     times ``t`` (N,) in [0, T/2]. Attributes: ``step_length`` S [m], ``half_step`` T/2 [s],
     ``swing_foot`` ("human" or "flat"), ``thigh_scale`` λ, ``corrections`` (dict of the eight
-    bump amplitudes and the late-swing lift ``swing_knee_clearance`` [rad]), ``exchange_residual`` (the four exchange conditions after the
-    correction: step-length error [m], height mismatch [m], velocity mismatch [m per cycle]
+    bump amplitudes and the late-swing lift ``swing_knee_clearance`` [rad]),
+    ``exchange_residual`` (the four exchange conditions after the correction:
+    step-length error [m], height mismatch [m], velocity mismatch [m per cycle]
     ×2), ``clearance`` (minimum height of the swing sole's corners over the open half-step [m]),
     ``segment_lengths`` (thigh, shank, ankle height) [m].
     """
@@ -314,6 +321,7 @@ class Synergy:
                 "clearance": self.clearance}
 
     def phase(self, t):
+        """"single" for every time of ``t`` (the synergy is single support only)."""
         return np.full(np.shape(np.atleast_1d(t)), "single")
 
     def full(self, t, n: int, rest=None):

@@ -21,7 +21,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["Walk", "walk", "MAX_STEPS"]
+__all__ = ["MAX_STEPS", "Walk", "walk"]
 
 #: Most half-steps one walk may have.
 MAX_STEPS = 12
@@ -65,6 +65,8 @@ class Walk:
         return p
 
     def to_dict(self) -> dict:
+        """The walk's arrays and scalars by name (JSON; the half-step duration as
+        ``half_step_duration``)."""
         return {"t": self.t, "step": self.step, "phase": self.phase, "stance_side": self.stance_side,
                 "stance_foot": self.stance_foot, "mirror": self.mirror, "q": self.q, "v": self.v,
                 "a": self.a, "zmp": self.zmp, "zmp_reference": self.zmp_reference, "hip": self.hip,

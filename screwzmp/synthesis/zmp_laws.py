@@ -32,7 +32,7 @@ import numpy as np
 
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["ZmpLaw", "SEED_LAWS", "SEED_HALF_STEP", "seed_law", "zmp_law"]
+__all__ = ["SEED_HALF_STEP", "SEED_LAWS", "ZmpLaw", "seed_law", "zmp_law"]
 
 #: The half-step duration T/2 the seed's breakpoints refer to [s].
 SEED_HALF_STEP = 0.75
@@ -120,6 +120,7 @@ class ZmpLaw:
         return out
 
     def as_dict(self) -> dict:
+        """The law as JSON: name, breakpoint times (s), dx, dy (m), duration (s), nominal ZMP (m)."""
         return {"name": self.name, "times": self.times.tolist(), "dx": self.dx.tolist(),
                 "dy": self.dy.tolist(), "duration": self.duration, "nominal": self.nominal.tolist()}
 

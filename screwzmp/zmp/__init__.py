@@ -31,9 +31,9 @@ from screwzmp.zmp.sensors import (
 __all__ = [
     "BUNDLED",
     "HUMAN_LAYOUT",
+    "SOLE",
     "PressureCop",
     "Recording",
-    "SOLE",
     "SensorLayout",
     "ZmpConstruction",
     "ZmpConstructionBatch",

@@ -26,13 +26,13 @@ from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedErr
 from screwzmp.geometry._checks import as_array, finite_scalar
 
 __all__ = [
-    "zmp_from_contacts",
-    "zmp_from_contacts_many",
-    "double_support_zmp",
-    "center_of_pressure",
     "PressureCop",
+    "center_of_pressure",
+    "double_support_zmp",
     "pressure_cop",
     "pressure_cop_grid",
+    "zmp_from_contacts",
+    "zmp_from_contacts_many",
 ]
 
 

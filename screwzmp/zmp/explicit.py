@@ -30,7 +30,7 @@ from screwzmp.geometry._checks import TOL, as_batch3, norm3
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.wrench import Wrench
 
-__all__ = ["explicit_zmp", "zmp_many", "check_normal_force"]
+__all__ = ["check_normal_force", "explicit_zmp", "zmp_many"]
 
 _Z = np.array([0.0, 0.0, 1.0])
 

@@ -38,8 +38,15 @@ from scipy.optimize import linprog
 
 from screwzmp.errors import InfeasibleError, InvalidInputError, SolverError
 
-__all__ = ["sole_grid", "TorsionLimits", "torsion_limits", "least_friction", "normal_moment_about",
-           "ContactField", "contact_field"]
+__all__ = [
+    "ContactField",
+    "TorsionLimits",
+    "contact_field",
+    "least_friction",
+    "normal_moment_about",
+    "sole_grid",
+    "torsion_limits",
+]
 
 
 def _corners(sole) -> np.ndarray:

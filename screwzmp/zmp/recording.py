@@ -14,7 +14,6 @@ that says which line and column are wrong and what was expected.
 
 from __future__ import annotations
 
-import io
 import pathlib
 import re
 from dataclasses import dataclass, field
@@ -25,7 +24,7 @@ import numpy as np
 from screwzmp.errors import RecordingFormatError
 from screwzmp.zmp.sensors import sensor_cop
 
-__all__ = ["Recording", "load_recording", "bundled_recording", "BUNDLED"]
+__all__ = ["BUNDLED", "Recording", "bundled_recording", "load_recording"]
 
 _DATA = pathlib.Path(__file__).resolve().parent.parent / "data" / "force_plate"
 #: Recordings shipped as package data (see ``screwzmp/data/force_plate/README.md``).
@@ -66,6 +65,7 @@ class Recording:
 
     @property
     def rate_hz(self) -> float | None:
+        """The sampling rate (Hz) from the median time step; None without at least two times."""
         if self.time is None or len(self.time) < 2:
             return None
         return float(1.0 / np.median(np.diff(self.time)))

@@ -36,12 +36,12 @@ from screwzmp.errors import InvalidInputError, ZmpUndefinedError
 from screwzmp.geometry._checks import as_array, as_batch3, finite_scalar
 
 __all__ = [
-    "SensorLayout",
     "HUMAN_LAYOUT",
     "SOLE",
+    "SensorLayout",
     "sensor_cop",
-    "three_sensor_zmp",
     "three_sensor_deviation",
+    "three_sensor_zmp",
 ]
 
 def _sole() -> dict:
@@ -134,7 +134,8 @@ def three_sensor_zmp(R_A: Any, R_B: Any, R_C: Any, layout: SensorLayout = HUMAN_
     return np.stack([x, y, np.zeros_like(x)], axis=-1)
 
 
-def three_sensor_deviation(dR_A: Any, dR_B: Any, dR_C: Any, R_z: Any, layout: SensorLayout = HUMAN_LAYOUT) -> np.ndarray:
+def three_sensor_deviation(dR_A: Any, dR_B: Any, dR_C: Any, R_z: Any,
+                           layout: SensorLayout = HUMAN_LAYOUT) -> np.ndarray:
     """Seed 000 eq. 27.39: ZMP displacement ``(Δx, Δy, 0)`` from the nominal point 0, given the
     deviations ΔR_A, ΔR_B, ΔR_C of the measured forces from their nominal values and the total
     vertical reaction R_z (scalars or (N,))."""
