@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from screwzmp.checks import finite_array
 from screwzmp.errors import InvalidInputError
 
 __all__ = [
@@ -58,24 +59,17 @@ def _omega(omega) -> np.ndarray:
     return om
 
 
-def _finite(name: str, x) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(a)):
-        raise InvalidInputError(f"{name} must be finite", **{name: x})
-    return a
-
-
 def switching_curve(dq_dot, omega):
     """The switching curve s(Δq₂) = -Δq₂|Δq₂|/(2Ω) of eq. 27.33 (rad), broadcast over arrays."""
-    b = _finite("dq_dot", dq_dot)
+    b = finite_array(dq_dot, "dq_dot")
     return -b * np.abs(b) / (2.0 * _omega(omega))
 
 
 def _side(dq, dq_dot, omega) -> np.ndarray:
     """σ: +1 where the first arc is u = -Ω (above the curve, or on its branch Δq₂ > 0), -1 where
     it is u = +Ω, 0 at the origin."""
-    a = _finite("dq", dq)
-    b = _finite("dq_dot", dq_dot)
+    a = finite_array(dq, "dq")
+    b = finite_array(dq_dot, "dq_dot")
     om = _omega(omega)
     s = -b * np.abs(b) / (2.0 * om)
     # relative tolerance so that points computed on the curve count as on it
@@ -102,8 +96,8 @@ def time_optimal_control(dq, dq_dot, omega, omega_min=None):
 
 def minimal_time(dq, dq_dot, omega):
     """The least time T* (s) from (α, β) = (Δq, Δq̇) to (0, 0) with |u| ≤ Ω (closed form)."""
-    a = _finite("dq", dq)
-    b = _finite("dq_dot", dq_dot)
+    a = finite_array(dq, "dq")
+    b = finite_array(dq_dot, "dq_dot")
     om = _omega(omega)
     sig = _side(a, b, om)
     rad = np.maximum(sig * a / om + b * b / (2 * om * om), 0.0)
@@ -119,8 +113,8 @@ def _on_curve(a, b, om) -> np.ndarray:
 def switch_time(dq, dq_dot, omega):
     """The time (s) at which the time-optimal trajectory reaches the switching curve and the
     control changes sign; 0 if it starts on the curve (no switch at all)."""
-    a = _finite("dq", dq)
-    b = _finite("dq_dot", dq_dot)
+    a = finite_array(dq, "dq")
+    b = finite_array(dq_dot, "dq_dot")
     om = _omega(omega)
     sig = _side(a, b, om)
     rad = np.maximum(sig * a / om + b * b / (2 * om * om), 0.0)
@@ -162,8 +156,8 @@ def time_optimal_trajectory(alpha: float, beta: float, omega: float, n: int = 20
     Two parabolic arcs in closed form: u₁ = -σΩ on [0, t_s], u₂ = +σΩ on [t_s, T*], rest after.
     ``n`` samples (≥ 2) on [0, t_end] with ``t_end = T*`` by default (longer shows the rest).
     """
-    a = float(_finite("dq", alpha))
-    b = float(_finite("dq_dot", beta))
+    a = float(finite_array(alpha, "dq"))
+    b = float(finite_array(beta, "dq_dot"))
     om = float(_omega(omega))
     if not (isinstance(n, (int, np.integer)) and 2 <= n <= 100_000):
         raise InvalidInputError("the number of samples n must be an integer from 2 to 100000", n=n)
@@ -177,7 +171,7 @@ def time_optimal_trajectory(alpha: float, beta: float, omega: float, n: int = 20
             "(α/Ω or β²/Ω² exceeds floating point)", dq=a, dq_dot=b, omega=om)
     if t_end is None:
         t_end = T
-    t_end = float(_finite("t_end", t_end))
+    t_end = float(finite_array(t_end, "t_end"))
     if t_end < 0:
         raise InvalidInputError("t_end must not be negative", t_end=t_end)
     t = np.linspace(0.0, t_end, n)
@@ -220,8 +214,8 @@ def proximate_time_optimal_control(dq, dq_dot, omega, bandwidth: float = 25.0,
     bang-bang with the deceleration parabola of Ω·margin; near it a linear loop with natural
     frequency ``bandwidth`` (rad/s) and damping 1/sqrt(2 margin). ``margin`` in (0, 1].
     """
-    a = _finite("dq", dq)
-    b = _finite("dq_dot", dq_dot)
+    a = finite_array(dq, "dq")
+    b = finite_array(dq_dot, "dq_dot")
     om = _omega(omega)
     bandwidth = np.asarray(bandwidth, dtype=float)
     if not (0 < margin <= 1) or not np.all(np.isfinite(bandwidth) & (bandwidth > 0)):
@@ -248,8 +242,8 @@ def sampled_trajectory(alpha: float, beta: float, omega: float, law: str = "bang
     origin's neighbourhood it switches ±Ω at every sample — chattering of amplitude ~Ω dt²)
     or ``"proximate"`` (:func:`proximate_time_optimal_control`, ``bandwidth`` rad/s).
     Returns ``(t (N,), dq (N,), dq_dot (N,), u (N,))`` (u[k] held on [t_k, t_k+1))."""
-    a = float(_finite("dq", alpha))
-    b = float(_finite("dq_dot", beta))
+    a = float(finite_array(alpha, "dq"))
+    b = float(finite_array(beta, "dq_dot"))
     om = float(_omega(omega))
     if law not in ("bang-bang", "proximate"):
         raise InvalidInputError('the law is "bang-bang" or "proximate"', law=law)

@@ -42,8 +42,8 @@ from typing import Any, Union
 
 import numpy as np
 
+from screwzmp.checks import TOL, as_vec3, cross3, unit
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, cross3, unit
 from screwzmp.geometry.frames import same_frame
 from screwzmp.geometry.line import Line
 from screwzmp.geometry.screw import Screw

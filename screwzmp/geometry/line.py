@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import TOL, as_array, as_vec3, cross3, unit
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_array, as_vec3, cross3, unit
 from screwzmp.geometry.frames import (
     Frame,
     as_frame,

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from screwzmp.geometry._checks import TOL, as_batch3, as_vec3, finite_scalar, unit
+from screwzmp.checks import TOL, as_batch3, as_vec3, finite_scalar, unit
 from screwzmp.geometry.frames import (
     Frame,
     as_frame,

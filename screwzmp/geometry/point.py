@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from screwzmp.geometry._checks import as_vec3
+from screwzmp.checks import as_vec3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, point_from_world, point_to_world, require_same_frame
 
 __all__ = ["Point"]

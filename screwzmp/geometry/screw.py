@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import TOL, cross3
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import TOL, cross3
 from screwzmp.geometry.frames import Frame
 from screwzmp.geometry.line import Line
 

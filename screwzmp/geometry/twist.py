@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.checks import as_array, as_vec3, cross3, finite_scalar
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import as_array, as_vec3, cross3, finite_scalar
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame
 
 __all__ = ["Twist"]

@@ -22,8 +22,8 @@ from typing import Any, Iterable
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.checks import TOL, as_array, as_vec3, cross3, finite_scalar, norm3
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_array, as_vec3, cross3, finite_scalar, norm3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame, same_frame
 from screwzmp.geometry.screw import Screw
 

@@ -46,6 +46,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.checks import finite_array
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, robots_dir
@@ -253,35 +254,28 @@ class Humanoid:
         return out
 
     def _state(self, q, v, a):
-        q = self._check(q, self.nq, "q")
-        v = np.zeros(self.nv) if v is None else self._check(v, self.nv, "v")
-        a = np.zeros(self.nv) if a is None else self._check(a, self.nv, "a")
+        q = finite_array(q, "q", self.nq)
+        v = np.zeros(self.nv) if v is None else finite_array(v, "v", self.nv)
+        a = np.zeros(self.nv) if a is None else finite_array(a, "a", self.nv)
         return q, v, a
-
-    @staticmethod
-    def _check(x, n, what):
-        x = np.asarray(x, dtype=float)
-        if x.shape[-1:] != (n,) or not np.all(np.isfinite(x)):
-            raise InvalidInputError(f"{what} must be {n} finite numbers", got=list(x.shape))
-        return x
 
     # -- kinematics ---------------------------------------------------------------------
     def com(self, q: Any) -> np.ndarray:
         """The centre of mass (3,) m in the world at configuration ``q`` (nq,)."""
-        return np.array(pin.centerOfMass(self.model, self.data, self._check(q, self.nq, "q")))
+        return np.array(pin.centerOfMass(self.model, self.data, finite_array(q, "q", self.nq)))
 
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
         """The world pose of frame ``frame`` at configuration ``q`` (nq,), as a ``pin.SE3``."""
         fid = self.model.getFrameId(frame)
         if fid >= self.model.nframes:
             raise ModelError(f"{self.name} has no frame {frame!r}", frame=frame)
-        pin.framesForwardKinematics(self.model, self.data, self._check(q, self.nq, "q"))
+        pin.framesForwardKinematics(self.model, self.data, finite_array(q, "q", self.nq))
         return pin.SE3(self.data.oMf[fid])
 
     def link_placements(self, q: Any) -> dict[str, pin.SE3]:
         """World placements of every URDF link (body frame) at ``q`` (for the 3D view)."""
         d = self.data
-        pin.framesForwardKinematics(self.model, d, self._check(q, self.nq, "q"))
+        pin.framesForwardKinematics(self.model, d, finite_array(q, "q", self.nq))
         return {f.name: pin.SE3(d.oMf[i]) for i, f in enumerate(self.model.frames)
                 if f.type == pin.FrameType.BODY}
 
@@ -333,7 +327,7 @@ class Humanoid:
     def sole_points(self, q: Any) -> dict[str, np.ndarray]:
         """World points (k, 3) of each sole's contact patch at ``q``."""
         d = self.data
-        pin.framesForwardKinematics(self.model, d, self._check(q, self.nq, "q"))
+        pin.framesForwardKinematics(self.model, d, finite_array(q, "q", self.nq))
         out = {}
         for s in _SIDES:
             X = d.oMf[self._sole_fid[s]]
@@ -436,10 +430,10 @@ class Humanoid:
         if external:
             raise InvalidInputError("external wrenches along a trajectory are not supported for "
                                     "humanoids; compute one state at a time")
-        Q = np.atleast_2d(self._check(q, self.nq, "q"))
+        Q = np.atleast_2d(finite_array(q, "q", self.nq))
         N = Q.shape[0]
-        V = np.zeros((N, self.nv)) if v is None else np.atleast_2d(self._check(v, self.nv, "v"))
-        A = np.zeros((N, self.nv)) if a is None else np.atleast_2d(self._check(a, self.nv, "a"))
+        V = np.zeros((N, self.nv)) if v is None else np.atleast_2d(finite_array(v, "v", self.nv))
+        A = np.zeros((N, self.nv)) if a is None else np.atleast_2d(finite_array(a, "a", self.nv))
         if not (V.shape[0] == A.shape[0] == N):
             raise InvalidInputError("q, v and a need the same number of samples")
         m, d, rnea = self.model, self.data, pin.rnea

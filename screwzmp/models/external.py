@@ -18,9 +18,9 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from screwzmp.checks import finite_scalar
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Wrench
-from screwzmp.geometry._checks import finite_scalar
 
 __all__ = ["ExternalWrench", "push", "total_external", "wire"]
 

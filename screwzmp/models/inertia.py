@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import as_array, as_vec3
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import as_array, as_vec3
 
 __all__ = ["point_mass_angular_momentum", "point_mass_inertia", "skew"]
 

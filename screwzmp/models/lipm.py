@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from screwzmp.checks import finite_scalar, positive_scalar
 from screwzmp.errors import InvalidInputError
 from screwzmp.models.biped import GRAVITY as _GRAVITY_VECTOR
 
@@ -48,23 +49,9 @@ __all__ = [
 ]
 
 
-def _positive(x, name: str) -> float:
-    v = float(x)
-    if not np.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"{name} must be a positive number", **{name: x})
-    return v
-
-
-def _finite(x, name: str) -> float:
-    v = float(x)
-    if not np.isfinite(v):
-        raise InvalidInputError(f"{name} must be a finite number", **{name: x})
-    return v
-
-
 def omega(z_c: float, g: float = GRAVITY) -> float:
     """ω = √(g / z_c) [1/s], the pendulum's rate of divergence (height ``z_c`` [m])."""
-    return float(np.sqrt(_positive(g, "g") / _positive(z_c, "z_c")))
+    return float(np.sqrt(positive_scalar(g, "g") / positive_scalar(z_c, "z_c")))
 
 
 def capture_point(c, v, z_c: float, g: float = GRAVITY):
@@ -74,7 +61,7 @@ def capture_point(c, v, z_c: float, g: float = GRAVITY):
 
 def cop_for_acceleration(c, a, z_c: float, g: float = GRAVITY):
     """The cart-table ZMP ``p = c − (z_c / g) c̈`` [m] of a CoM at ``c`` with acceleration ``a``."""
-    return np.asarray(c, float) - _positive(z_c, "z_c") / _positive(g, "g") * np.asarray(a, float)
+    return np.asarray(c, float) - positive_scalar(z_c, "z_c") / positive_scalar(g, "g") * np.asarray(a, float)
 
 
 def lipm_state(t, c0: float, v0: float, p: float, z_c: float, g: float = GRAVITY):
@@ -148,14 +135,14 @@ def recover(v0: float, z_c: float = 1.0, c0: float = 0.0, sole=(-0.06, 0.18), st
     Returns a :class:`Recovery` sampled at ``rate`` Hz over ``duration`` s; ``outcome`` from
     the last phase: rest when its capture point equals its CoP (|ξ − p| ≤ 1e-9 m).
     """
-    z_c = _positive(z_c, "z_c")
-    v0, c0 = _finite(v0, "v0"), _finite(c0, "c0")
+    z_c = positive_scalar(z_c, "z_c")
+    v0, c0 = finite_scalar(v0, "v0"), finite_scalar(c0, "c0")
     heel, toe = (float(s) for s in sole)
     if not (np.isfinite(heel) and np.isfinite(toe)) or heel > toe:
         raise InvalidInputError("the sole is (heel, toe) relative to the ankle, heel ≤ toe", sole=list(sole))
     if strategy not in ("ankle", "fixed"):
         raise InvalidInputError("strategy is 'ankle' or 'fixed'", strategy=strategy)
-    duration = _positive(duration, "duration")
+    duration = positive_scalar(duration, "duration")
     if step_time is not None and not (0.0 < float(step_time) < duration):
         raise InvalidInputError("the step must land between 0 and the end of the trial", step_time=step_time)
     w = omega(z_c, g)
@@ -166,7 +153,7 @@ def recover(v0: float, z_c: float = 1.0, c0: float = 0.0, sole=(-0.06, 0.18), st
         ts = float(step_time)
         c1, v1, _ = lipm_state(ts, c0, v0, phases[0].p, z_c, g)
         xi1 = float(c1 + v1 / w)
-        foot = xi1 if step_to is None else _finite(step_to, "step_to")
+        foot = xi1 if step_to is None else finite_scalar(step_to, "step_to")
         phases.append(Phase(ts, _cop(xi1 - foot, heel, toe, strategy, cop) + foot, foot, foot + heel, foot + toe))
     n = int(round(duration * rate)) + 1
     t = np.linspace(0.0, duration, n)

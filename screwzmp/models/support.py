@@ -33,8 +33,8 @@ from typing import Any
 import numpy as np
 from scipy.spatial import ConvexHull
 
+from screwzmp.checks import as_array
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import as_array
 
 __all__ = [
     "Assessment",

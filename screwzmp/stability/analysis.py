@@ -48,6 +48,7 @@ from typing import Any, Sequence
 import numpy as np
 from scipy.linalg import block_diag
 
+from screwzmp.checks import check_deviations, positive_scalar
 from screwzmp.control.local import local_gains
 from screwzmp.errors import InvalidInputError, SolverError
 from screwzmp.progress import report
@@ -139,44 +140,6 @@ LYAPUNOV_CHOICES = ("optimised", "balanced", "modal")
 # parameters
 # ---------------------------------------------------------------------------------------------
 
-def _positive(name, v):
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number", **{name: str(v)}) from None
-    if not np.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"{name} must be a positive number", **{name: v})
-    return v
-
-
-def _check_deviations(deviations):
-    devs = list(DEFAULT_DEVIATIONS if deviations is None else deviations)
-    if len(devs) != 8:
-        raise InvalidInputError(
-            "give eight allowed deviations: seven angles for S1..S7 and a pair (q2, q4) for S8*",
-            got=len(devs),
-        )
-    try:
-        out = [float(d) for d in devs[:7]]
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            "the first seven allowed deviations (S1..S7) are single angles in radians"
-        ) from None
-    try:
-        out.append(tuple(float(x) for x in devs[7]))
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            "the eighth allowed deviation is a pair (unpowered q2, ankle q4) in radians"
-        ) from None
-    flat = out[:7] + list(out[7])
-    if len(out[7]) != 2 or any(not np.isfinite(d) or d <= 0 for d in flat):
-        raise InvalidInputError("every allowed deviation must be a positive angle (rad)", deviations=flat)
-    if any(not MIN_DEVIATION <= d <= np.pi for d in flat):
-        raise InvalidInputError(f"every allowed deviation must lie between {MIN_DEVIATION:g} rad and π",
-                                deviations=flat)
-    return out
-
-
 @dataclass(frozen=True)
 class AnalysisParameters:
     """The validated inputs of :func:`analyse` (SI, radians; see its docstring for each).
@@ -230,7 +193,7 @@ class AnalysisParameters:
         if not laws or any(law not in LAWS for law in laws):
             raise InvalidInputError("the control laws are 1, 2 and 3 (seed 000, 27.4.3)", laws=list(laws))
         for name in ("dt", "omega", "zeta", "omega_max", "powered_degree"):
-            p[name] = _positive(name, p[name])
+            p[name] = positive_scalar(p[name], name)
         k_zmp = float(p["k_zmp"])
         if not np.isfinite(k_zmp) or k_zmp < 0:
             raise InvalidInputError("k_zmp must be a non-negative number", k_zmp=k_zmp)
@@ -257,8 +220,8 @@ class AnalysisParameters:
             raise InvalidInputError("samples must be between 0 and 20000", samples=p["samples"])
         p["seed"] = int(p["seed"])
         if p["input_limit"] is not None:
-            p["input_limit"] = _positive("input_limit", p["input_limit"])
-        p["deviations"] = tuple(_check_deviations(p["deviations"]))
+            p["input_limit"] = positive_scalar(p["input_limit"], "input_limit")
+        p["deviations"] = tuple(check_deviations(p["deviations"], DEFAULT_DEVIATIONS, MIN_DEVIATION))
         if p["decomposition"] != "seed" and (p["d1"] is not None or p["d2"] is not None):
             raise InvalidInputError(
                 "D1 and D2 shape the composite model of the 'seed' decomposition; the others "

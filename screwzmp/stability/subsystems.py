@@ -37,6 +37,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from scipy.linalg import block_diag
 
+from screwzmp.checks import finite_scalar
 from screwzmp.errors import InvalidInputError
 
 __all__ = [
@@ -129,18 +130,8 @@ def pendulum_constants(mass: float, inertia: float, rho: float, g: float = GRAVI
 
 def pendulum_subsystem(c0: float, f_n: float) -> tuple[np.ndarray, np.ndarray]:
     """``(A_N, f_N)`` of eq. 27.50: ``A_N = [[0, 1], [c_o*, 0]]``, ``f_N = (0, f̄_N)``."""
-    c0, f_n = _finite_scalar("c0", c0), _finite_scalar("f_n", f_n)
+    c0, f_n = finite_scalar(c0, "c0"), finite_scalar(f_n, "f_n")
     return np.array([[0.0, 1.0], [c0, 0.0]]), np.array([0.0, f_n])
-
-
-def _finite_scalar(name, v) -> float:
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number", **{name: str(v)}) from None
-    if not np.isfinite(v):
-        raise InvalidInputError(f"{name} must be a finite number", **{name: v})
-    return v
 
 
 def _vector(name, v, n) -> np.ndarray:
@@ -184,7 +175,7 @@ def composite_subsystem(
     ``d2`` (2,) D2 on x_N = (q_N, q̇_N), ``actuator`` the powered joint's actuator terms.
     Returns A (5, 5), F (5, 2), B (5,).
     """
-    c0, f_n = _finite_scalar("c0", c0), _finite_scalar("f_n", f_n)
+    c0, f_n = finite_scalar(c0, "c0"), finite_scalar(f_n, "f_n")
     if f_n == 0.0:
         raise InvalidInputError("f̄_N must not be zero: it divides the coupling P_N* (eq. 27.55)")
     d1 = _vector("d1", d1, 3)

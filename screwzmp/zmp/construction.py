@@ -26,8 +26,8 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import TOL, as_batch3, cross3
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import TOL, as_batch3, cross3
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench

@@ -22,8 +22,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from screwzmp.checks import as_array, finite_scalar
 from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import as_array, finite_scalar
 
 __all__ = [
     "PressureCop",

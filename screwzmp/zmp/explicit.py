@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import TOL, as_batch3, norm3
 from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import TOL, as_batch3, norm3
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.wrench import Wrench
 

@@ -32,8 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import as_array, as_batch3, finite_scalar
 from screwzmp.errors import InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import as_array, as_batch3, finite_scalar
 
 __all__ = [
     "HUMAN_LAYOUT",
