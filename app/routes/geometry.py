@@ -53,8 +53,7 @@ class WrenchIn(Strict):
 
     def wrench(self) -> Wrench:
         """The wrench in world coordinates (moment about the world origin)."""
-        f = np.asarray(self.force)
-        return Wrench(f, np.asarray(self.moment) + np.cross(self.point, f))
+        return Wrench.from_moment_about(self.force, self.moment, self.point)
 
 
 class GroundIn(Strict):

@@ -57,8 +57,7 @@ class ExternalIn(Strict):
     def external(self) -> ExternalWrench:
         """The push as an :class:`~screwzmp.models.ExternalWrench` whose wrench is about the world
         origin (m_O = m_P + P × f)."""
-        f = np.asarray(self.force)
-        return ExternalWrench(self.link, Wrench(f, np.asarray(self.moment) + np.cross(self.point, f)))
+        return ExternalWrench(self.link, Wrench.from_moment_about(self.force, self.moment, self.point))
 
 
 class SupportIn(Strict):

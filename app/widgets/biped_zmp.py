@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from screwzmp.constants import G
 from screwzmp.errors import ScrewZmpError
 from screwzmp.models import load_biped, push
 from screwzmp.models.postures import planted_accelerations, step_posture
@@ -32,7 +33,7 @@ from . import LegendItem, Number, Output, Plot, select, slider
 TITLE = "ZMP, CoP and the imaginary ZMP of a biped"
 
 _PUSH_COLOR = 0x9467BD
-_G = 9.81
+_G = G
 
 
 def controls(params: dict) -> list:

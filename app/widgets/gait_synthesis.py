@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from screwzmp.models.support import SupportPolygon
 from screwzmp.progress import report
 
 from . import LegendItem, Number, Output, Plot, checkbox, select, slider
@@ -125,8 +126,7 @@ def _figure(root: str, r, k: int, biped, offset, color: str) -> list:
     sole = np.asarray(biped.table.sole.corners())[:, :2]
     cmds += scenes.support_polygon(f"{root}/sole", sole)
     z = r.zmp[k]
-    inside = bool(np.all(np.isfinite(z)) and -biped.sole["heel"] <= z[0] <= biped.sole["toe"]
-                  and abs(z[1]) <= 0.5 * biped.sole["width"])
+    inside = bool(np.all(np.isfinite(z)) and SupportPolygon.of_sole(biped.sole).contains(z)[0])
     zz = np.nan_to_num(z)
     cmds += scenes.zmp_marker(f"{root}/zmp", zz, radius=0.014, visible=inside)
     cmds += scenes.izmp_marker(f"{root}/izmp", zz, radius=0.014, visible=not inside)
@@ -140,7 +140,7 @@ def _figure(root: str, r, k: int, biped, offset, color: str) -> list:
 def _on_sole(biped, z, foot, mirror) -> bool:
     """Is the world point z on the sole of the stance foot at ``foot`` (mirrored or not)?"""
     x, y = z[0] - foot[0], mirror * (z[1] - foot[1])
-    return bool(-biped.sole["heel"] <= x <= biped.sole["toe"] and abs(y) <= 0.5 * biped.sole["width"])
+    return bool(SupportPolygon.of_sole(biped.sole).contains([x, y])[0])
 
 
 def _walk_scene(root: str, w, k: int, biped, color: str) -> list:
@@ -317,8 +317,8 @@ def update(values: dict, params: dict, progress=None) -> Output:
         ]
         n = prev.corrections
         zp = prev.zmp
-        off = ((zp[:, 0] > b.sole["toe"]) | (zp[:, 0] < -b.sole["heel"])
-               | (np.abs(zp[:, 1]) > 0.5 * b.sole["width"])) & (prev.t > 0.5 * T2)
+        # a NaN coordinate counts as on the sole (nan → 0, the point under the ankle)
+        off = ~SupportPolygon.of_sole(b.sole).contains(np.nan_to_num(zp, nan=0.0)) & (prev.t > 0.5 * T2)
         late = f" and leaves the stance sole from t = {prev.t[np.argmax(off)]:.2f} s" if off.any() else ""
         msg += (f" Preview control, realised by the legs (trunk upright, knees bent, CoM at "
                 f"{prev.zc:.2f} m), misses it by {1000 * c['preview_control']['rms']:.0f} mm RMS "

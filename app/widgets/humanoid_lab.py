@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from screwzmp import scenes
+from screwzmp.constants import G
 from screwzmp.errors import ScrewZmpError
 from screwzmp.humanoids import HUMANOIDS, load_humanoid
 from screwzmp.humanoids.postures import _offsets, pitch_joints, plant, squat_motion
@@ -156,7 +157,7 @@ def update(values: dict, params: dict) -> Output:
     scene = robot + humanoid_zmp_scene("analysis", h, q, r)
     if ext:
         scene += scenes.arrow_glyph("push", point - f / 400.0, f / 400.0, width=0.015, color=_PUSH_COLOR)
-    W = h.total_mass * 9.81
+    W = h.total_mass * G
     numbers = [
         Number("zmp", "ZMP (world)" if r.inside else "imaginary ZMP (world)", r.zmp[:2].tolist(), "m", 3),
         Number("cop", "CoP (world)", np.asarray(r.cop)[:2].tolist(), "m", 3),

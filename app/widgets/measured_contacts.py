@@ -117,7 +117,7 @@ def update(values: dict, params: dict) -> Output:
     except ScrewZmpError as exc:  # no load at all: the library says why
         exc.scene = cmds  # the soles and forces; no ZMP, no CoP
         raise
-    total = Wrench.total([Wrench(f, t + np.cross(p, f)) for p, f, t in zip(P, F, T)])
+    total = Wrench.total([Wrench.from_moment_about(f, t, p) for p, f, t in zip(P, F, T)])
     z15 = explicit_zmp(total, Plane.horizontal())
     cmds += zmp_marker("zmp", z)
     cmds += cop_marker("cop", cop)

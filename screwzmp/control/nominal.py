@@ -30,11 +30,12 @@ from functools import lru_cache
 
 import numpy as np
 
+from screwzmp.constants import G
 from screwzmp.errors import InvalidInputError
 
 __all__ = ["NominalHalfStep", "SynthesisedHalfStep", "nominal_half_step", "synthesised_half_step"]
 
-_G = 9.81
+_G = G
 
 
 @dataclass(frozen=True)

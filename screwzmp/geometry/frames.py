@@ -23,18 +23,40 @@ from screwzmp.errors import FrameMismatchError, InvalidInputError
 __all__ = [
     "Frame",
     "as_frame",
+    "axis_rotation",
     "frame_from",
     "frame_name",
     "point_from_world",
     "point_to_world",
     "require_same_frame",
     "same_frame",
+    "skew",
     "vector_from_world",
     "vector_to_world",
 ]
 
 Frame = Optional[pin.SE3]
 _I3 = np.eye(3)
+
+
+def skew(k: Any) -> np.ndarray:
+    """The cross-product matrix [k]× (3, 3) of ``k`` (3,): ``skew(k) @ x == k × x``."""
+    return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+
+
+def axis_rotation(axis: Any, angle: Any, K: Any = None, KK: Any = None) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) by ``angle`` (..., rad) about a fixed unit ``axis`` (3,).
+
+    Rodrigues' formula R = I + sin θ K + (1 − cos θ) K², K = [axis]× (:func:`skew`); a caller
+    that turns many times about the same axis may pass ``K`` and ``KK`` = K² precomputed.
+    """
+    if K is None:
+        K = skew(axis)
+        KK = K @ K
+    angle = np.asarray(angle)
+    s = np.sin(angle)[..., None, None]
+    c = np.cos(angle)[..., None, None]
+    return _I3 + s * K + (1.0 - c) * KK
 
 
 def as_frame(frame: Any) -> Frame:

@@ -71,6 +71,16 @@ class Wrench:
             raise InvalidInputError("from_pin expects a pinocchio pin.Force")
         return cls(force.linear, force.angular, frame)
 
+    @classmethod
+    def from_moment_about(cls, force: Any, moment: Any, point: Any, frame: Frame = None) -> "Wrench":
+        """The wrench of ``force`` f (3,) N with ``moment`` m_P (3,) N·m about ``point`` P (3,) m.
+
+        Stored about the frame's origin O: m_O = m_P + P × f (seed 001 eq. 2's moment transport;
+        all three in ``frame``'s coordinates, None = the world).
+        """
+        f = as_vec3(force, "force")
+        return cls(f, as_vec3(moment, "moment") + cross3(as_vec3(point, "point"), f), frame)
+
     # -- moments and frames -------------------------------------------------------------
     def moment_about(self, point: Any) -> np.ndarray:
         """The moment about ``point``: ``m + (o − p) × f`` (o = this frame's origin).

@@ -47,6 +47,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.checks import finite_array
+from screwzmp.constants import GRAVITY
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, robots_dir
@@ -55,7 +56,6 @@ from screwzmp.models.support import SupportPolygon, convex_polygon
 
 __all__ = ["GRAVITY", "SOLE_LAYER", "Humanoid", "load_humanoid", "rpy_quaternion"]
 
-GRAVITY = np.array([0.0, 0.0, -9.81])
 #: Contact-patch thickness: collision points within this of the lowest one touch the ground (m).
 SOLE_LAYER = 0.005
 _SIDES = ("left", "right")

@@ -90,16 +90,16 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.constants import GRAVITY
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.geometry import Plane, Wrench
+from screwzmp.geometry.frames import axis_rotation
 from screwzmp.models.external import ExternalWrench, total_external
 from screwzmp.models.tables import R0, BipedTable, read_table
 from screwzmp.models.urdf import BIPED_NAMES, URDF_DIR, urdf_text
 
 __all__ = ["BIPED_NAMES", "GRAVITY", "Biped", "load_biped"]
 
-#: Gravity of every model [m/s²], world frame.
-GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
 def _overflow(what: str, sample: int | None = None) -> InvalidInputError:
@@ -403,11 +403,7 @@ class Biped:
     # -- the ground wrench -----------------------------------------------------------------
     def _joint1_rotation(self, q1: np.ndarray) -> np.ndarray:
         """World rotation of joint q1's frame for angles ``q1`` (N,): (N, 3, 3) (Rodrigues)."""
-        k = self._axis1
-        K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-        s, c = np.sin(q1)[:, None, None], np.cos(q1)[:, None, None]
-        Rj = np.eye(3) + s * K + (1.0 - c) * (K @ K)
-        return self._M1.rotation @ Rj
+        return self._M1.rotation @ axis_rotation(self._axis1, q1)
 
     def ground_wrench_many(self, q: Any, v: Any = None, a: Any = None,
                            external: Any = None) -> tuple[np.ndarray, np.ndarray]:

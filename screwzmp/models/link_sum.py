@@ -33,18 +33,11 @@ from typing import Any, Sequence
 import numpy as np
 
 from screwzmp.errors import GroundPullsError, ZmpUndefinedError
+from screwzmp.geometry.frames import axis_rotation
 from screwzmp.models.external import ExternalWrench, total_external
 from screwzmp.models.tables import R0
 
 __all__ = ["gravito_inertial_wrench", "link_kinematics", "link_terms", "zmp_by_link_sum"]
-
-
-def _rodrigues(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """Rotations (N, 3, 3) by ``angle`` (N,) about the unit ``axis`` (3,)."""
-    k = axis
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
 
 
 def link_kinematics(biped, q: Any, v: Any = None, a: Any = None) -> dict[str, np.ndarray]:
@@ -84,7 +77,7 @@ def link_kinematics(biped, q: Any, v: Any = None, a: Any = None) -> dict[str, np
             pl = t.link(par + 1)
             Rp, pp, wp, ep, ap = R[:, par], p[:, par], w[:, par], e[:, par], aj[:, par]
             d = Rp @ (pl.r[lk.id] - pl.r_own)
-        R[:, j] = Rp @ _rodrigues(lk.axis, q[:, j])
+        R[:, j] = Rp @ axis_rotation(lk.axis, q[:, j])
         p[:, j] = pp + d
         u = R[:, j] @ lk.axis
         w[:, j] = wp + u * v[:, j, None]

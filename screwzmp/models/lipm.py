@@ -32,11 +32,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from screwzmp.checks import finite_scalar, positive_scalar
+from screwzmp.constants import G as GRAVITY  # g [m/s²], the magnitude of the models' gravity
 from screwzmp.errors import InvalidInputError
-from screwzmp.models.biped import GRAVITY as _GRAVITY_VECTOR
-
-#: g [m/s²], the magnitude of the models' gravity
-GRAVITY = float(-_GRAVITY_VECTOR[2])
 
 __all__ = [
     "Phase",

@@ -81,6 +81,13 @@ class SupportPolygon:
         """The convex hull of ``points`` (k, 2 or 3; z ignored) as a support polygon."""
         return cls(convex_polygon(points), mode, dict(soles or {}))
 
+    @classmethod
+    def of_sole(cls, sole: dict) -> "SupportPolygon":
+        """One sole's rectangle about the point under its ankle: x from −heel to toe, |y| ≤ width/2
+        [m] (``sole`` as ``Biped.sole``: a dict with ``heel``, ``toe``, ``width``)."""
+        x0, x1, y = -sole["heel"], sole["toe"], 0.5 * sole["width"]
+        return cls.from_points([[x0, -y], [x1, -y], [x1, y], [x0, y]], "single")
+
     @property
     def edges(self) -> tuple[np.ndarray, np.ndarray]:
         """Edge start points and edge vectors, both (m, 2)."""

@@ -22,6 +22,7 @@ import pathlib
 import meshcat.geometry as g
 import numpy as np
 
+from screwzmp.constants import G
 from screwzmp.scenes.biped import biped_posture, com_marker, urdf_visuals
 from screwzmp.scenes.ground import cop_marker, izmp_marker, polyline, support_polygon, zmp_marker
 from screwzmp.scenes.primitives import child, material, mesh, place
@@ -110,7 +111,7 @@ def humanoid_posture(path: str, h, q) -> list:
 def humanoid_zmp_scene(path: str, h, q, result, scale: Scale | None = None) -> list:
     """The analysis of ``result`` (``h.zmp(q, ...)``) around the posed robot (module doc)."""
     W = result.ground_wrench
-    s = scale or Scale(newton=0.5 / max(h.total_mass * 9.81, 1.0), newton_metre=0.02, width=0.012)
+    s = scale or Scale(newton=0.5 / max(h.total_mass * G, 1.0), newton_metre=0.02, width=0.012)
     cmds = support_polygon(child(path, "support"), result.support)
     for side, pts in h.sole_points(q).items():
         tp = child(path, f"patch/{side}")

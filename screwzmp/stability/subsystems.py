@@ -38,6 +38,7 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from screwzmp.checks import finite_scalar
+from screwzmp.constants import G
 from screwzmp.errors import InvalidInputError
 
 __all__ = [
@@ -51,7 +52,7 @@ __all__ = [
     "whole_system",
 ]
 
-GRAVITY = 9.81
+GRAVITY = G  # g [m/s²] (screwzmp.constants)
 
 _TERMS = ("a22", "a23", "a32", "a33", "b", "f")
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_discrete_are
 
+from screwzmp.constants import G
 from screwzmp.errors import InvalidInputError, SolverError
 
 __all__ = ["PreviewController", "preview_controller"]
@@ -59,7 +60,7 @@ class PreviewController:
 
 
 def preview_controller(zc: float, dt: float = 0.01, preview: float = 1.6, Qe: float = 1.0,
-                       R: float = 1e-6, g: float = 9.81) -> PreviewController:
+                       R: float = 1e-6, g: float = G) -> PreviewController:
     """The preview servo of Kajita (2003) for a cart at height ``zc`` [m], sampled every ``dt``
     [s], previewing ``preview`` seconds, weights ``Qe`` (ZMP error) and ``R`` (jerk)."""
     for name, v in (("zc", zc), ("dt", dt), ("preview", preview), ("Qe", Qe), ("R", R)):

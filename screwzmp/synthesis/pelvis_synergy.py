@@ -59,6 +59,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from screwzmp.constants import G
 from screwzmp.errors import InfeasibleError, InvalidInputError
 from screwzmp.synthesis.gait_data import GaitCycle, normal_gait
 
@@ -145,7 +146,7 @@ def default_sway(biped, single_support: float, double_support: float = 0.0) -> f
     links = biped.links
     M = biped.total_mass
     zc = float(biped.com(biped.neutral())[2])
-    omega = np.sqrt(9.81 / zc)
+    omega = np.sqrt(G / zc)
     Ac = 0.5 * g["w"] * (1.0 - 1.0 / np.cosh(omega * (0.5 * single_support + 0.25 * double_support)))
     by = {lk["number"]: lk["mass"] for lk in links}
     # stance leg (links 4, 5: shank, thigh) tilts about the ankle: its CoM moves ~ by its height

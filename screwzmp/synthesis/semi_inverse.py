@@ -52,6 +52,7 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import InvalidInputError, SolverError
+from screwzmp.geometry.frames import axis_rotation, skew
 from screwzmp.progress import ProgressCallback, report
 from screwzmp.synthesis.gait_zmp import GaitZmp
 from screwzmp.synthesis.pelvis_synergy import pelvis_synergy
@@ -84,24 +85,6 @@ _MAX_PIECE = 0.05
 #: Largest RK4 step [s] (5 ms: the trunk angles differ from 1.25 ms steps by < 1e-7 rad).
 _MAX_STEP = 0.005
 _MAX_TRUNK = np.deg2rad(80.0)
-
-
-_EYE3 = np.eye(3)
-
-
-def _skew(k: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-
-
-def _rot(axis: np.ndarray, angle: np.ndarray, K=None, KK=None) -> np.ndarray:
-    """Rotation matrices about a fixed unit ``axis`` (3,) by ``angle`` (...,) → (..., 3, 3)
-    (Rodrigues; ``K`` = [axis]×, ``KK`` = K² may be passed precomputed)."""
-    if K is None:
-        K = _skew(axis)
-        KK = K @ K
-    s = np.sin(angle)[..., None, None]
-    c = np.cos(angle)[..., None, None]
-    return _EYE3 + s * K + (1.0 - c) * KK
 
 
 def _mv(R, x):
@@ -154,7 +137,7 @@ class TrunkModel:
         self.R_910, self.t_910 = M10.rotation.copy(), M10.translation.copy()
         self.a9 = np.asarray(b.table.link(b.index("trunk_sagittal") + 1).axis, float)
         self.a10 = np.asarray(b.table.link(b.index("trunk_frontal") + 1).axis, float)
-        self.K9, self.K10 = _skew(self.a9), _skew(self.a10)
+        self.K9, self.K10 = skew(self.a9), skew(self.a10)
         self.KK9, self.KK10 = self.K9 @ self.K9, self.K10 @ self.K10
         # composite inertia of the subtree of q9 (U) in joint-10's frame, arms at their posture
         q = np.zeros(b.n)
@@ -228,10 +211,10 @@ class TrunkModel:
         q9, q10, w9, w10 = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
         wP, aP = pre["w"], pre["al"]
         R9base, e9, o9, acc9 = pre["R9base"], pre["e9"], pre["o9"], pre["acc9"]
-        R9 = R9base @ _rot(self.a9, q9, self.K9, self.KK9)
+        R9 = R9base @ axis_rotation(self.a9, q9, self.K9, self.KK9)
         R10base = R9 @ self.R_910
         e10 = _mv(R10base, self.a10)
-        R10 = R10base @ _rot(self.a10, q10, self.K10, self.KK10)
+        R10 = R10base @ axis_rotation(self.a10, q10, self.K10, self.KK10)
         o10 = o9 + _mv(R9, self.t_910)
         om9 = wP + w9[..., None] * e9
         om10 = om9 + w10[..., None] * e10

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
+from screwzmp.models.support import SupportPolygon
 
 __all__ = ["SEED_HALF_STEP", "SEED_LAWS", "ZmpLaw", "seed_law", "zmp_law"]
 
@@ -129,7 +130,7 @@ class ZmpLaw:
         about the point under the ankle; ``sole`` as ``Biped.sole``)."""
         x = self.nominal[0] + self.dx
         y = self.nominal[1] + self.dy
-        bad = (x < -sole["heel"]) | (x > sole["toe"]) | (np.abs(y) > 0.5 * sole["width"])
+        bad = ~SupportPolygon.of_sole(sole).contains(np.column_stack([x, y]))
         if np.any(bad):
             k = int(np.argmax(bad))
             raise InvalidInputError(
