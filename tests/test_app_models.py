@@ -180,3 +180,14 @@ def test_humanoid_bad_state_is_422(client, body, needle):
 def test_biped_given_joint_names_is_422(client):
     r = client.post("/api/models/vukobratovic14/zmp", json={"joints": {"q3": 0.1}})
     assert r.status_code == 422 and "seed biped" in r.json()["detail"]
+
+
+def test_describe_biped_is_plain_data():
+    import json
+
+    from app.routes.models import describe_biped
+
+    d = describe_biped(load_biped("vukobratovic20"))
+    json.dumps(d)
+    assert d["joints"][6]["axis_as_printed"] == [1.0, 0.0, 0.0]
+    assert d["joints"][14]["role"] == "trunk_sagittal"

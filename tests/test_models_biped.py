@@ -276,15 +276,6 @@ def test_thread_local_data():
         assert np.array_equal(r, e)
 
 
-def test_describe_is_plain_data():
-    import json
-
-    d = load_biped("vukobratovic20").describe()
-    json.dumps(d)
-    assert d["joints"][6]["axis_as_printed"] == [1.0, 0.0, 0.0]
-    assert d["joints"][14]["role"] == "trunk_sagittal"
-
-
 def test_public_pinocchio_joint_ids():
     b = load_biped("vukobratovic20")
     assert b.joint_id("q15") == b.model.getJointId("q15") == b.joint_id("trunk_sagittal") == b.joint_ids[14]

@@ -139,13 +139,37 @@ def list_models():
     return NumpyJSONResponse({"models": out})
 
 
+def describe_biped(b) -> dict:
+    """Everything a client needs to know of the seed biped ``b``, as plain data (the
+    ``GET /api/models/{name}`` answer; was ``Biped.describe()``): joints, links, mass (kg), sole
+    (m), the seed's link masses ``ms``, roles, powered joints, gravity (m/s²), its URDF and frames."""
+    return {
+        "name": b.name,
+        "title": b.table.title,
+        "source": b.table.source,
+        "n": b.n,
+        "joint_names": list(b.joint_names),
+        "joints": b.joints,
+        "links": b.links,
+        "total_mass": b.total_mass,
+        "sole": b.sole,
+        "ms": [list(r) for r in b.table.ms],
+        "roles": dict(b.roles),
+        "powered": b.powered.tolist(),
+        "gravity": b.gravity.tolist(),
+        "urdf": f"urdf/{b.name}.urdf",
+        "frames": "world: origin under the stance (right) ankle, x forward, y left, z up; "
+                  "link frames: world turned by pi about x in the upright posture",
+    }
+
+
 @router.get("/api/models/{name}")
 def get_model(name: str):
     """Joints, links, mass, sole and topology of one model (a humanoid: joint names and
     limits, reference posture, sole contact patches)."""
     if name in HUMANOIDS:
         return NumpyJSONResponse(load_humanoid(name).describe())
-    return NumpyJSONResponse(load_biped(name).describe())
+    return NumpyJSONResponse(describe_biped(load_biped(name)))
 
 
 @router.get("/api/models/{name}/urdf", response_class=Response)

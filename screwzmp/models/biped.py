@@ -95,6 +95,8 @@ from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.geometry.frames import axis_rotation
 from screwzmp.models.external import ExternalWrench, total_external
+from screwzmp.models.multibody_zmp import multibody_zmp, multibody_zmp_many
+from screwzmp.models.support import static_equilibrium, support_polygon
 from screwzmp.models.tables import R0, BipedTable, read_table
 from screwzmp.models.urdf import BIPED_NAMES, URDF_DIR, urdf_text
 
@@ -511,29 +513,21 @@ class Biped:
         the swing sole placed by ``q`` or by ``swing_sole``), or a
         :class:`~screwzmp.models.support.SupportPolygon`.
         """
-        from screwzmp.models.multibody_zmp import multibody_zmp
-
         return multibody_zmp(self, q, v, a, ground=ground, external=external,
                              support=support, swing_sole=swing_sole)
 
     def zmp_many(self, q: Any, v: Any = None, a: Any = None, ground: Plane | None = None,
                  external: Any = None, support: Any = "single"):
         """Batch ZMP along a trajectory (N, n) → :class:`~screwzmp.models.multibody_zmp.ZmpBatch`."""
-        from screwzmp.models.multibody_zmp import multibody_zmp_many
-
         return multibody_zmp_many(self, q, v, a, ground=ground, external=external, support=support)
 
     def support_polygon(self, q: Any = None, mode: str = "single", swing_sole: Any = None):
         """The support polygon (see :func:`screwzmp.models.support.support_polygon`)."""
-        from screwzmp.models.support import support_polygon
-
         return support_polygon(self, q, mode=mode, swing_sole=swing_sole)
 
     def static_equilibrium(self, q: Any, mode: str = "single", swing_sole: Any = None):
         """Static balance of a frozen posture: is the CoM's vertical projection inside the
         support polygon? (see :func:`screwzmp.models.support.static_equilibrium`)."""
-        from screwzmp.models.support import static_equilibrium
-
         return static_equilibrium(self, q, mode=mode, swing_sole=swing_sole)
 
     # -- URDF, meshes ---------------------------------------------------------------------
@@ -557,27 +551,6 @@ class Biped:
         q = self.neutral() if q is None else self._vec(q, "q (joint angles, rad)", batch=False)
         u.update_cfg({name: float(x) for name, x in zip(self.joint_names, q)})
         return u.scene
-
-    def describe(self) -> dict:
-        """Everything a client needs to know, as plain data (the ``GET /api/models/{name}`` answer)."""
-        return {
-            "name": self.name,
-            "title": self.table.title,
-            "source": self.table.source,
-            "n": self.n,
-            "joint_names": list(self.joint_names),
-            "joints": self.joints,
-            "links": self.links,
-            "total_mass": self.total_mass,
-            "sole": self.sole,
-            "ms": [list(r) for r in self.table.ms],
-            "roles": dict(self.roles),
-            "powered": self.powered.tolist(),
-            "gravity": self.gravity.tolist(),
-            "urdf": f"urdf/{self.name}.urdf",
-            "frames": "world: origin under the stance (right) ankle, x forward, y left, z up; "
-                      "link frames: world turned by pi about x in the upright posture",
-        }
 
 
 @lru_cache(maxsize=None)

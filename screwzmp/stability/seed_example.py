@@ -49,7 +49,6 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
-    "ACTUATORS_TABLE_27_3",
     "ACTUATOR_OF_SUBSYSTEM",
     "A_Z8_PRINTED",
     "B_Z8_PRINTED",
@@ -69,12 +68,6 @@ __all__ = [
     "SUBSYSTEM_JOINTS_20",
     "V0_PRINTED",
 ]
-
-#: Table 27.3 (seed 000), as printed; used only when screwzmp.control.actuators is absent.
-ACTUATORS_TABLE_27_3 = {
-    "M1": dict(a22=-3.0, a23=0.13, a32=-1.0e5, a33=-450.0, b=2000.0, f=-7.0e-4),
-    "M2": dict(a22=-1.928, a23=4.03, a32=-6800.0, a33=-264.0, b=400.0, f=-0.179),
-}
 
 #: actuator of subsystems 1..8 (8 = the ankle inside the composite subsystem).
 ACTUATOR_OF_SUBSYSTEM = ("M1", "M2", "M2", "M1", "M1", "M2", "M2", "M1")
