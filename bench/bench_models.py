@@ -44,7 +44,7 @@ def main() -> list[dict]:
     b = load_biped("vukobratovic20")
     q, v, a = trajectory(b)
     m, d = b.model, b.model.createData()
-    Qp, Vp, Ap = b.to_pin(q), b.to_pin(v), b.to_pin(a)
+    Qp, Vp, Ap = b.to_pin_order(q), b.to_pin_order(v), b.to_pin_order(a)
 
     def bare():
         for k in range(N):

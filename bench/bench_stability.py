@@ -46,7 +46,7 @@ def main() -> list[dict]:
     for k, x in enumerate(X):
         qa, va, _ = m._split(x)
         qs[k, m._a], vs[k, m._a] = qa, va
-    qp, vp = b.to_pin(qs), b.to_pin(vs)
+    qp, vp = b.to_pin_order(qs), b.to_pin_order(vs)
     model, data = b.model, b.data
 
     def bare():

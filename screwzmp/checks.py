@@ -8,6 +8,7 @@ instead of a silent NaN three functions later.
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any
 
 import numpy as np
@@ -25,6 +26,7 @@ __all__ = [
     "finite_scalar",
     "norm3",
     "positive_scalar",
+    "renamed",
     "unit",
 ]
 
@@ -138,6 +140,18 @@ def unit(v: np.ndarray, name: str) -> np.ndarray:
     if nrm == 0.0 or not np.isfinite(nrm):
         raise DegenerateGeometryError(f"the {name} must not be the zero vector", **{name: v.tolist()})
     return v / nrm
+
+
+def renamed(new_value: Any, old_value: Any, new: str, old: str, default: Any = None) -> Any:
+    """The value of a keyword renamed from ``old`` to ``new``: ``old_value`` (with a
+    DeprecationWarning) when the caller still passes the old name, else ``new_value``; both at
+    once (``new_value`` not ``default``) is an InvalidInputError."""
+    if old_value is None:
+        return new_value
+    if new_value is not default and new_value != default:
+        raise InvalidInputError(f"give {new} only ({old} is its old name)", **{new: new_value, old: old_value})
+    warnings.warn(f"{old}= is deprecated: use {new}=", DeprecationWarning, stacklevel=3)
+    return old_value
 
 
 def positive_scalar(x: Any, name: str) -> float:

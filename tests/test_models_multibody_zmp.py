@@ -155,6 +155,6 @@ def test_result_to_dict_is_plain_json():
     import json
 
     b = load_biped("vukobratovic20")
-    d = b.zmp(b.neutral(), support="double").to_dict()
+    d = b.zmp(b.neutral(), support="double").as_dict()
     json.dumps(d)
     assert set(d) >= {"zmp", "ground_wrench", "cop", "support", "margin", "inside", "unbalanced_moment"}

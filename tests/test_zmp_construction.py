@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from screwzmp.errors import GroundPullsError, ZmpUndefinedError
 from screwzmp.geometry import Plane, Wrench
-from screwzmp.zmp import construct_zmp, construct_zmp_many, explicit_zmp, zmp_many
+from screwzmp.zmp import construct_zmp, construct_zmp_many, explicit_zmp, explicit_zmp_many
 
 S = settings(deadline=None, max_examples=80)
 
@@ -83,7 +83,7 @@ def test_batch_forms_match_the_scalar_api(items, A):
     F = np.array([w.force for w, _ in items])
     M = np.array([w.moment for w, _ in items])
     zs = np.array([explicit_zmp(w, g) for w, _ in items])
-    assert rel_close(zmp_many(F, M, g), zs, 1e-9)
+    assert rel_close(explicit_zmp_many(F, M, g), zs, 1e-9)
     b = construct_zmp_many(F, M, g)
     assert rel_close(b.zmp, zs, 1e-9)
     c0 = construct_zmp(items[0][0], g)
@@ -92,7 +92,7 @@ def test_batch_forms_match_the_scalar_api(items, A):
     # moments about another point
     p = A.translation
     Mp = M - np.cross(p, F)
-    assert rel_close(zmp_many(F, Mp, g, about=p), zs, 1e-9)
+    assert rel_close(explicit_zmp_many(F, Mp, g, about=p), zs, 1e-9)
     assert rel_close(construct_zmp_many(F, Mp, g, about=p).zmp, zs, 1e-9)
 
 
@@ -108,8 +108,8 @@ def test_remark_1_and_pulling_ground():
         explicit_zmp(Wrench([0, 0, -10], [0, 0, 0]), g)
     F = np.array([[0, 0, 10.0], [1, 0, 0], [0, 0, -5]])
     with pytest.raises(ZmpUndefinedError, match="sample 1"):
-        zmp_many(F, np.zeros((3, 3)))
-    out = zmp_many(F, np.zeros((3, 3)), invalid="nan")
+        explicit_zmp_many(F, np.zeros((3, 3)))
+    out = explicit_zmp_many(F, np.zeros((3, 3)), invalid="nan")
     assert np.isfinite(out[0]).all() and np.isnan(out[1:]).all()
     assert np.isnan(construct_zmp_many(F, np.zeros((3, 3)), invalid="nan").zmp[1:]).all()
 
@@ -126,7 +126,7 @@ def test_scaled_wrench_has_the_same_zmp_without_overflow(wg, k):
     scale = max(1.0, float(np.linalg.norm(z)))
     assert rel_close(explicit_zmp(big, g), z, 1e-9, scale)
     assert rel_close(construct_zmp(big, g).zmp, z, 1e-9, scale)
-    assert rel_close(zmp_many(big.force[None], big.moment[None], ground=g)[0], z, 1e-9, scale)
+    assert rel_close(explicit_zmp_many(big.force[None], big.moment[None], ground=g)[0], z, 1e-9, scale)
 
 
 def test_a_negligible_force_has_no_zmp():

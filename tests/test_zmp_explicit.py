@@ -5,7 +5,7 @@ import pytest
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Plane, Wrench
-from screwzmp.zmp import explicit_zmp, zmp_many
+from screwzmp.zmp import explicit_zmp, explicit_zmp_many
 
 
 def test_eq15_on_a_horizontal_ground():
@@ -23,7 +23,7 @@ def test_eq15_on_a_tilted_ground_in_its_own_frame():
     f = R @ np.array([5.0, 0, 100])
     w = Wrench(f, np.cross(p, f) + 2.0 * R[:, 2])  # plus a moment normal to the ground
     assert explicit_zmp(w, g) == pytest.approx(p)
-    assert zmp_many(f[None], w.moment[None], g)[0] == pytest.approx(p)
+    assert explicit_zmp_many(f[None], w.moment[None], g)[0] == pytest.approx(p)
 
 
 @pytest.mark.parametrize(
@@ -33,4 +33,4 @@ def test_eq15_on_a_tilted_ground_in_its_own_frame():
 )
 def test_bad_batch_input(forces, moments):
     with pytest.raises(InvalidInputError):
-        zmp_many(forces, moments)
+        explicit_zmp_many(forces, moments)

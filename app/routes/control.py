@@ -18,7 +18,7 @@ from typing import Literal, Optional
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
-from pydantic import Field
+from pydantic import AliasChoices, Field
 
 from screwzmp.control import (
     ACTUATED_JOINTS,
@@ -78,7 +78,8 @@ class SimulateIn(Strict):
     zmp_feedback: bool = Field(default=True, description="global ZMP feedback (eqs. 27.40-27.45)")
     k_zmp: Finite = Field(default=0.5, description="the gain k_ZMP of eq. 27.45")
     compensating_joint: Literal["ankle", "hip"] = Field(default="ankle")
-    T: Finite = Field(default=0.75, description="duration of the half-step (s)")
+    half_step: Finite = Field(default=0.75, validation_alias=AliasChoices("half_step", "T"),
+                              description="duration of the half-step (s); \"T\": its deprecated old name")
     law: Literal["proximate", "bang-bang"] = Field(
         default="proximate", description="realisation of the time-optimal law: 'proximate' (no "
         "chattering) or 'bang-bang' (eq. 27.33 literally; it chatters at the sampling rate)")
@@ -103,9 +104,9 @@ class SimulateIn(Strict):
 async def simulate(body: SimulateIn, request: Request, job: Optional[str] = Query(default=None)):
     """Simulate the disturbed half-step of seed example 27.3.3 (see the module text); runs in
     a worker process."""
-    if body.nominal == "synthesised" and abs(body.T - 0.75) > 1e-12:
-        raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave T at 0.75",
-                                T=body.T)
+    if body.nominal == "synthesised" and abs(body.half_step - 0.75) > 1e-12:
+        raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave half_step at 0.75",
+                                half_step=body.half_step)
     return await run_heavy(request, "app.routes.control:simulate_task", body, job=job)
 
 
@@ -114,7 +115,7 @@ def simulate_task(body: SimulateIn, progress=None) -> bytes:
     res = simulate_half_step(
         progress=progress, model=body.model, disturbance=body.disturbance,
         omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
-        compensating_joint=body.compensating_joint, T=body.T, law=body.law,
+        compensating_joint=body.compensating_joint, half_step=body.half_step, law=body.law,
         force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
         stop_on_tip=body.stop_on_tip, acceleration=body.acceleration,
         local_on_compensating=body.local_on_compensating,

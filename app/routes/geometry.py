@@ -224,7 +224,7 @@ async def zmp(body: ZmpIn):
     return _finite({
         "zmp": c.zmp,
         "explicit_zmp": explicit_zmp(w, g),
-        "construction": c.to_dict(),
+        "construction": c.as_dict(),
         "moment_at_zmp": c.moment_at_zmp,
     })
 
@@ -307,7 +307,7 @@ def decompose(body: DecomposeIn):
         a1, a2 = (a if isinstance(a, Screw) else Screw.on_axis(a, 0.0) for a in (a1, a2))
     if body.rule in ("DEC2", "DEC3", "theorem1", "theorem3") and isinstance(a2, Line):
         a2 = Screw.on_axis(a2, math.inf)
-    return _finite(RULES[body.rule](w, a1, a2).to_dict())
+    return _finite(RULES[body.rule](w, a1, a2).as_dict())
 
 
 def _cop_answer(rec, dz: float, step: int):

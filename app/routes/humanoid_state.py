@@ -96,7 +96,7 @@ def humanoid_zmp_answer(name: str, body: HumanoidStateIn) -> dict:
         "ground_wrench_centroidal": {"force": w2.force, "moment": w2.moment, "about": [0.0, 0.0, 0.0],
                                      "route": "rate of centroidal momentum − gravity"},
         "normal_force": r.normal_force, "com": r.com,
-        "support": poly.to_dict(), "soles_on_ground": h.soles_on_ground(q),
+        "support": poly.as_dict(), "soles_on_ground": h.soles_on_ground(q),
         "joint_torques": {n: float(tau[h._jv[n]]) for n in h.joint_names},
         "q": q, "state": "q = (base position, base quaternion x y z w, joints in joint_names order)",
         "joint_names": list(h.joint_names),

@@ -205,7 +205,7 @@ def model_zmp(name: str, body: Union[ZmpStateIn, HumanoidStateIn]):
     r = b.zmp(body.q, body.v, body.a, ground=ground,
               external=[e.external() for e in body.external] or None,
               support=body.support.mode, swing_sole=body.support.swing_sole)
-    out = r.to_dict()
+    out = r.as_dict()
     out["model"] = name
     return NumpyJSONResponse(out)
 
@@ -239,7 +239,7 @@ def zmp_trajectory_task(args, progress=None) -> bytes:
     return NumpyJSONResponse({"model": name, "zmp": r.zmp, "valid": r.valid, "normal_force": r.normal_force,
             "forces": r.forces, "moments": r.moments, "margin": r.margin, "inside": r.inside,
             "cop": r.cop, "unbalanced_moment": r.unbalanced_moment,
-            "support": r.support.to_dict() if r.support is not None else None}).body
+            "support": r.support.as_dict() if r.support is not None else None}).body
 
 
 @router.post("/api/models/{name}/dynamics")
@@ -260,6 +260,6 @@ def model_static(name: str, body: PostureIn):
     """Static balance of a frozen posture: the CoM's vertical projection in the support polygon."""
     b = load_biped(name)
     s = static_equilibrium(b, body.q, mode=body.support.mode, swing_sole=body.support.swing_sole)
-    out = s.to_dict()
+    out = s.as_dict()
     out["model"] = name
     return NumpyJSONResponse(out)

@@ -2,7 +2,7 @@
 
 * ``POST /api/synthesis[?job=ID]`` — a half-step by the semi-inverse method:
   ``{"model": "vukobratovic14" | "vukobratovic20", "zmp_law": "I".."V" | {"times", "dx", "dy"},
-  "step_length": 0.6, "half_step_duration": 0.75, "rate": 100, "synergy": "pendulum" |
+  "step_length": 0.6, "half_step": 0.75, "rate": 100, "synergy": "pendulum" |
   "human-angles", "phases": "half-step" | "cycle", "double_support_fraction": 0.2, "steps": 2,
   "transfer": "smooth", "method": "semi-inverse" | "preview" | "both"}`` →
   ``{"t" [N], "phase" [N] ("single" | "double"), "q", "v", "a" [N][n], "zmp_reference" [N][3],
@@ -30,7 +30,7 @@ from __future__ import annotations
 from typing import Literal, Optional, Union
 
 from fastapi import APIRouter, Request
-from pydantic import Field
+from pydantic import AliasChoices, Field
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
@@ -64,7 +64,8 @@ class SynthesisIn(Strict):
     zmp_law: Union[Literal["I", "II", "III", "IV", "V"], CustomLaw] = Field(
         description="a law of Fig. 27.16 or a piecewise-constant law (required)")
     step_length: Finite = Field(default=0.6, description="S [m], distance between the feet at the exchange")
-    half_step_duration: Finite = Field(default=0.75, description="T/2 [s] (seed: T = 1.5 s)")
+    half_step: Finite = Field(default=0.75, validation_alias=AliasChoices("half_step", "half_step_duration"),
+                              description='T/2 [s] (seed: T = 1.5 s); "half_step_duration": its deprecated old name')
     rate: Finite = Field(default=100.0, description="output samples per second")
     swing_foot: Literal["human", "flat"] = Field(
         default="human", description="human-angle synergy only: the swing foot's pitch")
@@ -158,17 +159,17 @@ def _run(body: SynthesisIn, progress=None) -> dict:
     dsf = _check(body)
     biped = load_biped(body.model)
     law = _law(body.zmp_law)
-    kw = dict(step_length=body.step_length, half_step=body.half_step_duration, rate=body.rate,
+    kw = dict(step_length=body.step_length, half_step=body.half_step, rate=body.rate,
               swing_foot=body.swing_foot)
     pkw = dict(kw, corrections=body.preview_corrections, com_height=body.preview_com_height)
     skw = dict(kw, synergy=body.synergy, double_support_fraction=dsf, transfer=body.transfer)
     if body.method == "preview":
-        return preview_synthesize(biped, law, progress=progress, **pkw).to_dict()
+        return preview_synthesize(biped, law, progress=progress, **pkw).as_dict()
     if body.method == "semi-inverse":
         res = synthesize(biped, law, progress=progress, **skw)
-        out = res.to_dict()
+        out = res.as_dict()
         if body.phases == "cycle":
-            out["walk"] = walk(res, body.steps).to_dict()
+            out["walk"] = walk(res, body.steps).as_dict()
         if body.arms == "passive":
             report(progress, 0.9, "the same half-step with passive arms (collocation, scipy solve_bvp)")
             out["passive_arms"] = passive_arm_effect(res)
@@ -181,8 +182,8 @@ def _run(body: SynthesisIn, progress=None) -> dict:
 
     semi = synthesize(biped, law, progress=part(0.0, 0.7), **skw)
     prev = preview_synthesize(biped, law, progress=part(0.7, 0.99), **pkw)
-    out = semi.to_dict()
-    out["preview"] = prev.to_dict()
+    out = semi.as_dict()
+    out["preview"] = prev.as_dict()
     out["comparison"] = compare(semi, prev)
     report(progress, 1.0, "done")
     return out
@@ -204,4 +205,4 @@ async def synthesis(body: SynthesisIn, request: Request, job: Optional[str] = No
 def double_support(body: DoubleSupportIn):
     """Distribute the ground reaction between the feet (eqs. 27.20-27.26), friction cone 27.21."""
     r = distribute(body.zmp, body.force, body.foot_a.foot(), body.foot_b.foot(), body.mu)
-    return NumpyJSONResponse(r.to_dict())
+    return NumpyJSONResponse(r.as_dict())

@@ -175,7 +175,7 @@ def _hip_speed(biped, q, v) -> np.ndarray:
     m, d = biped.model, biped.data
     out = np.empty(len(q))
     for k, (qk, vk) in enumerate(zip(q, v)):
-        pin.forwardKinematics(m, d, biped.to_pin(qk), biped.to_pin(vk))
+        pin.forwardKinematics(m, d, biped.to_pin_order(qk), biped.to_pin_order(vk))
         out[k] = pin.getVelocity(m, d, j, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear[0]
     return out
 

@@ -30,6 +30,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from screwzmp.checks import renamed
 from screwzmp.constants import G
 from screwzmp.errors import InvalidInputError
 
@@ -59,6 +60,11 @@ class NominalHalfStep:
         return {"kind": "hand-made", "title": "hand-made smooth half-step (inverted-pendulum hip, "
                 "cosine swing)", "T": self.T, "gamma": self.gamma, "p": self.p, "X": self.X,
                 "swing": self.swing}
+
+    @property
+    def half_step(self) -> float:
+        """The half-step's duration ``T`` (s), under the library's one name."""
+        return self.T
 
     def __call__(self, t):
         """``(q, v, a)``, each (N, n), of the nominal half-step at times ``t`` (N,) s."""
@@ -104,11 +110,20 @@ class NominalHalfStep:
         return q, v, a
 
 
+def nominal_half_step(half_step: float = 0.75, X: float = 0.08, swing: float = 0.3, *,
+                      T: float | None = None) -> NominalHalfStep:
+    """The nominal half-step of duration ``half_step`` (s; its ``T``): hip travel ±``X`` (m) about
+    the middle of the stance sole, swing thigh ±``swing`` (rad). γ and the hip's mid-point p are
+    solved so that the nominal ZMP is, on average over the half-step, at the middle of the sole.
+    Cached (``nominal_half_step.cache_clear()`` empties it). ``T=``: deprecated old name."""
+    return _nominal_half_step(renamed(half_step, T, "half_step", "T", 0.75), X, swing)
+
+
+nominal_half_step.cache_clear = lambda: _nominal_half_step.cache_clear()
+
+
 @lru_cache(maxsize=16)
-def nominal_half_step(T: float = 0.75, X: float = 0.08, swing: float = 0.3) -> NominalHalfStep:
-    """The nominal half-step of duration ``T`` (s): hip travel ±``X`` (m) about the middle of the
-    stance sole, swing thigh ±``swing`` (rad). γ and the hip's mid-point p are solved so that
-    the nominal ZMP is, on average over the half-step, at the middle of the sole. Cached."""
+def _nominal_half_step(T: float, X: float, swing: float) -> NominalHalfStep:
     from screwzmp.models import load_biped
 
     for name, val, lo, hi in (("T", T, 0.2, 3.0), ("X", X, 0.0, 0.15), ("swing", swing, 0.0, 0.6)):
@@ -165,6 +180,11 @@ class SynthesisedHalfStep:
         self._poly = [BPoly.from_derivatives(t, np.stack([result.q[:, j], result.v[:, j], result.a[:, j]], axis=1))
                       for j in range(self.n)]
 
+    @property
+    def half_step(self) -> float:
+        """The half-step's duration ``T`` (s), under the library's one name."""
+        return self.T
+
     def __call__(self, t):
         """``(q, v, a)``, each (N, n), of the synthesised half-step at times ``t`` (N,) s
         (clipped to [0, T])."""
@@ -184,12 +204,19 @@ class SynthesisedHalfStep:
                 "max_zmp_error": float(np.max(r.zmp_error))}
 
 
+def synthesised_half_step(law: str = "I", step_length: float = 0.4, half_step: float = 0.75,
+                          rate: float = 200.0, *, T: float | None = None) -> SynthesisedHalfStep:
+    """The 20-link half-step of duration ``half_step`` (s) synthesised with ZMP law ``law``
+    (Fig. 27.16) and step length ``step_length`` (m), sampled at ``rate`` (1/s) and interpolated
+    (cached: a synthesis takes seconds). ``T=``: deprecated old name of ``half_step``."""
+    return _synthesised_half_step(law, step_length, renamed(half_step, T, "half_step", "T", 0.75), rate)
+
+
+synthesised_half_step.cache_clear = lambda: _synthesised_half_step.cache_clear()
+
+
 @lru_cache(maxsize=4)
-def synthesised_half_step(law: str = "I", step_length: float = 0.4, T: float = 0.75,
-                          rate: float = 200.0) -> SynthesisedHalfStep:
-    """The 20-link half-step of duration ``T`` (s) synthesised with ZMP law ``law`` (Fig. 27.16)
-    and step length ``step_length`` (m), sampled at ``rate`` (1/s) and interpolated (cached: a
-    synthesis takes seconds)."""
+def _synthesised_half_step(law: str, step_length: float, T: float, rate: float) -> SynthesisedHalfStep:
     from screwzmp.models import load_biped
     from screwzmp.synthesis import synthesize
 

@@ -151,7 +151,7 @@ def half_step_plant(locked: tuple) -> HalfStepPlant:
         raise ModelError("the locked values are the 20 seed-order joint angles")
     act_seed = {b.index(j) for j in ACTUATED}
     lock_ids = [m.getJointId(f"q{k + 1}") for k in range(b.n) if k not in act_seed]
-    q_full = b.to_pin(locked_values)
+    q_full = b.to_pin_order(locked_values)
     rmodel = pin.buildReducedModel(m, lock_ids, q_full)
     rmodel.gravity = m.gravity
     if rmodel.nq != rmodel.nv or rmodel.nv != len(ACTUATED):  # pragma: no cover
@@ -203,7 +203,7 @@ class PrescribedPlant:
         self.model = fm
         t = np.arange(2 * N + 1) * (0.5 * dt)
         q, v, a = nominal(t)
-        self.Qp, self.Vp, self.Ap = b.to_pin(q), b.to_pin(v), b.to_pin(a)
+        self.Qp, self.Vp, self.Ap = b.to_pin_order(q), b.to_pin_order(v), b.to_pin_order(a)
         fi = base.full_index
         self.Ap[:, fi] = 0.0
         self._fi = fi

@@ -157,6 +157,11 @@ class HalfStepSettings:
         return self.zmp_feedback and self.k_zmp > 0
 
     @property
+    def half_step(self) -> float:
+        """The half-step's duration (s): the field ``T`` under the library's one name."""
+        return self.T
+
+    @property
     def compensating_joint_name(self) -> str:
         """The name of the compensating joint (seed 27.3), e.g. "q9"."""
         return COMPENSATING_JOINTS[self.compensating_joint]

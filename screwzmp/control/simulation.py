@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.checks import renamed
 from screwzmp.control.controller import HalfStepController
 from screwzmp.control.integrator import rk4_step
 from screwzmp.control.measurement import StanceFootSensing, sensor_forces
@@ -456,7 +457,7 @@ def simulate_half_step(
     zmp_feedback: bool = True,
     k_zmp: float = 0.5,
     compensating_joint: str = "ankle",
-    T: float = 0.75,
+    half_step: float = 0.75,
     dt: float = 1e-3,
     law: str = "proximate",
     bandwidth: float = 25.0,
@@ -468,14 +469,17 @@ def simulate_half_step(
     progress=None,
     acceleration: str = "measured",
     local_on_compensating: bool = True,
+    T: float | None = None,
 ) -> SimulationResult:
     """:func:`simulate` with the fields of :class:`~screwzmp.control.settings.HalfStepSettings`
     as keywords (their meaning is documented there; ``disturbance=None`` is the seed's
-    ``{"q15": 0.2}``)."""
+    ``{"q15": 0.2}``). ``half_step`` is the settings' ``T``, the half-step's duration (s);
+    ``T=`` is its deprecated old name."""
+    half_step = renamed(half_step, T, "half_step", "T", 0.75)
     st = HalfStepSettings(
         model=model, disturbance={"q15": 0.2} if disturbance is None else disturbance,
         omega_max=omega_max, omega_other=omega_other, zmp_feedback=zmp_feedback, k_zmp=k_zmp,
-        compensating_joint=compensating_joint, T=T, dt=dt, law=law, acceleration=acceleration,
+        compensating_joint=compensating_joint, T=half_step, dt=dt, law=law, acceleration=acceleration,
         local_on_compensating=local_on_compensating, bandwidth=bandwidth,
         compensating_bandwidth=compensating_bandwidth, force_feedback=force_feedback,
         layout=layout, stop_on_tip=stop_on_tip)

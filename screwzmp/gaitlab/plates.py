@@ -44,7 +44,7 @@ import numpy as np
 from screwzmp.errors import InvalidInputError
 from screwzmp.gaitlab.c3d import C3dTrial, ForcePlatform
 from screwzmp.geometry import Plane
-from screwzmp.zmp import zmp_from_contacts_many, zmp_many
+from screwzmp.zmp import explicit_zmp_many, zmp_from_contacts_many
 
 __all__ = [
     "DEFAULT_MIN_FZ",
@@ -104,7 +104,7 @@ def plate_reaction(plate: ForcePlatform, min_fz: float = DEFAULT_MIN_FZ) -> Plat
     loaded = fn > min_fz
     cop = np.full_like(f, np.nan)
     if loaded.any():
-        cop[loaded] = zmp_many(f[loaded], m[loaded], ground=plane, invalid="nan")  # eq. 15
+        cop[loaded] = explicit_zmp_many(f[loaded], m[loaded], ground=plane, invalid="nan")  # eq. 15
     m_cop = m - np.cross(cop, f)
     free = np.where(loaded, m_cop @ n, np.nan)
     return PlateReaction(plate, f, m, m_s, fn, loaded, cop, free, plane)
@@ -161,7 +161,7 @@ def whole_body_zmp(reactions: list[PlateReaction], ground: Plane | None = None) 
                                               height=float(plane.point[2]))
         ftot = f[idx].sum(axis=1)
         mtot = (tau[idx] + np.cross(pts[idx], f[idx])).sum(axis=1)  # about the lab origin
-        summed[idx] = zmp_many(ftot, mtot, ground=plane, invalid="nan")
+        summed[idx] = explicit_zmp_many(ftot, mtot, ground=plane, invalid="nan")
         if not horizontal:
             zmp[idx] = summed[idx]
     return WholeBodyZmp(zmp, summed, loaded, loaded.sum(axis=1) >= 2, plane)

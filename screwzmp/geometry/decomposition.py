@@ -89,7 +89,7 @@ class Decomposition:
         """``components[0] + components[1]`` (equals ``wrench``, seed 001 eq. 5)."""
         return self.components[0] + self.components[1]
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The decomposition as JSON: rule, case, uniqueness and why, and the two component
         wrenches with their intensities."""
         return {
@@ -111,6 +111,8 @@ class Decomposition:
                 for c, s in zip(self.components, self.screws)
             ],
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 # -- helpers ------------------------------------------------------------------------------

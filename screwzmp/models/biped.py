@@ -6,7 +6,7 @@
 
 Every ``q``, ``v`` (= q̇), ``a`` (= q̈) and ``P`` vector of this API is in the seed's order
 ``q1 … qn`` (radians, rad/s, rad/s², N m); pinocchio's internal order differs for the 20-link
-model (depth-first: 1-8, 15-20, 9-14) — use :meth:`Biped.to_pin` / :meth:`Biped.from_pin`.
+model (depth-first: 1-8, 15-20, 9-14) — use :meth:`Biped.to_pin_order` / :meth:`Biped.from_pin_order`.
 
 The world, the reference posture and the signs of the angles
 ------------------------------------------------------------
@@ -296,16 +296,21 @@ class Biped:
                                     q=list(q.shape), v=list(v.shape), a=list(a.shape))
         return q, v, a
 
-    def to_pin(self, x: Any) -> np.ndarray:
-        """Seed order → pinocchio order; (n,) or (N, n)."""
+    def to_pin_order(self, x: Any) -> np.ndarray:
+        """Joint values (n,) or (N, n) in the seed's order → the same values in pinocchio's joint
+        order (not a conversion to a pinocchio object, unlike ``Wrench.to_pin``)."""
         x = np.asarray(x, dtype=float)
         out = np.empty_like(x)
         out[..., self._iq] = x
         return out
 
-    def from_pin(self, x: Any) -> np.ndarray:
-        """Pinocchio order → seed order; (n,) or (N, n)."""
+    def from_pin_order(self, x: Any) -> np.ndarray:
+        """Joint values (n,) or (N, n) in pinocchio's joint order → the seed's order."""
         return np.asarray(x, dtype=float)[..., self._iq]
+
+    #: The earlier names of :meth:`to_pin_order` and :meth:`from_pin_order`.
+    to_pin = to_pin_order
+    from_pin = from_pin_order
 
     def neutral(self) -> np.ndarray:
         """The upright reference posture ``q = 0`` (n,)."""
@@ -317,8 +322,8 @@ class Biped:
         q = self._vec(q, "q (joint angles, rad)")
         m, d = self.model, self.data
         if q.ndim == 1:
-            return pin.centerOfMass(m, d, self.to_pin(q)).copy()
-        qp = self.to_pin(q)
+            return pin.centerOfMass(m, d, self.to_pin_order(q)).copy()
+        qp = self.to_pin_order(q)
         return np.array([pin.centerOfMass(m, d, qi) for qi in qp])
 
     def link_placements(self, q: Any) -> dict[str, pin.SE3]:
@@ -326,28 +331,28 @@ class Biped:
         ``swing_sole``) at ``q`` (n,): ``{name: pin.SE3}``. The URDF's visuals hang on these."""
         q = self._vec(q, "q (joint angles, rad)", batch=False)
         m, d = self.model, self.data
-        pin.framesForwardKinematics(m, d, self.to_pin(q))
+        pin.framesForwardKinematics(m, d, self.to_pin_order(q))
         return {name: d.oMf[fid].copy() for name, fid in self._frame_ids.items()}
 
     def joint_positions(self, q: Any) -> np.ndarray:
         """World positions of the joints q1..qn [m], seed order, (n, 3)."""
         q = self._vec(q, "q (joint angles, rad)", batch=False)
         m, d = self.model, self.data
-        pin.forwardKinematics(m, d, self.to_pin(q))
+        pin.forwardKinematics(m, d, self.to_pin_order(q))
         return np.array([d.oMi[int(j)].translation for j in self._jid])
 
     def joint_axes(self, q: Any) -> np.ndarray:
         """World unit axes of the joints q1..qn at ``q`` (n, 3), seed order."""
         q = self._vec(q, "q (joint angles, rad)", batch=False)
         m, d = self.model, self.data
-        pin.forwardKinematics(m, d, self.to_pin(q))
+        pin.forwardKinematics(m, d, self.to_pin_order(q))
         return np.array([d.oMi[int(j)].rotation @ lk.axis for j, lk in zip(self._jid, self.table.links)])
 
     # -- dynamics (seed eq. 27.27) ----------------------------------------------------------
     def mass_matrix(self, q: Any) -> np.ndarray:
         """Inertia matrix ``H(q)`` (n, n) of eq. 27.27, seed order, symmetric [kg m²]."""
         q = self._vec(q, "q (joint angles, rad)", batch=False)
-        Hp = pin.crba(self.model, self.data, self.to_pin(q))
+        Hp = pin.crba(self.model, self.data, self.to_pin_order(q))
         Hp = np.triu(Hp) + np.triu(Hp, 1).T
         return Hp[np.ix_(self._iq, self._iq)]
 
@@ -355,7 +360,7 @@ class Biped:
         """``h(q, q̇)`` (n,) of eq. 27.27: Coriolis, centrifugal and gravity torques [N m]."""
         q = self._vec(q, "q (joint angles, rad)", batch=False)
         v = self._vec(v, "v (joint velocities, rad/s)", batch=False)
-        return self.from_pin(pin.nle(self.model, self.data, self.to_pin(q), self.to_pin(v)))
+        return self.from_pin_order(pin.nle(self.model, self.data, self.to_pin_order(q), self.to_pin_order(v)))
 
     def _fext(self, qp: np.ndarray, external: Iterable[ExternalWrench]) -> pin.StdVec_Force:
         """External wrenches as pinocchio's ``fext`` (per joint, local frames) at ``qp``."""
@@ -383,15 +388,15 @@ class Biped:
         q, v, a = self._state(q, v, a, batch=True)
         m, d = self.model, self.data
         if q.ndim == 1:
-            qp = self.to_pin(q)
+            qp = self.to_pin_order(q)
             if external:
-                P = pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a), self._fext(qp, external))
+                P = pin.rnea(m, d, qp, self.to_pin_order(v), self.to_pin_order(a), self._fext(qp, external))
             else:
-                P = pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a))
+                P = pin.rnea(m, d, qp, self.to_pin_order(v), self.to_pin_order(a))
             if not np.all(np.isfinite(P)):
                 raise _overflow("joint torque P")
-            return self.from_pin(P)
-        Q, V, A = self.to_pin(q), self.to_pin(v), self.to_pin(a)
+            return self.from_pin_order(P)
+        Q, V, A = self.to_pin_order(q), self.to_pin_order(v), self.to_pin_order(a)
         out = np.empty_like(Q)
         for k in range(Q.shape[0]):
             if external:
@@ -400,7 +405,7 @@ class Biped:
                 out[k] = pin.rnea(m, d, Q[k], V[k], A[k])
         if not np.all(np.isfinite(out)):
             raise _overflow("joint torque P", int(np.argmax(~np.all(np.isfinite(out), axis=1))))
-        return self.from_pin(out)
+        return self.from_pin_order(out)
 
     # -- the ground wrench -----------------------------------------------------------------
     def _joint1_rotation(self, q1: np.ndarray) -> np.ndarray:
@@ -421,7 +426,7 @@ class Biped:
         q, v, a = self._state(q, v, a, batch=True)
         q, v, a = np.atleast_2d(q), np.atleast_2d(v), np.atleast_2d(a)
         m, d = self.model, self.data
-        Q, V, A = self.to_pin(q), self.to_pin(v), self.to_pin(a)
+        Q, V, A = self.to_pin_order(q), self.to_pin_order(v), self.to_pin_order(a)
         N = Q.shape[0]
         F6 = np.empty((N, 6))
         j1 = self._j1
@@ -490,11 +495,11 @@ class Biped:
         """
         q, v, a = self._state(q, v, a)
         m, d = self.model, self.data
-        qp = self.to_pin(q)
+        qp = self.to_pin_order(q)
         if external:
-            pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a), self._fext(qp, external))
+            pin.rnea(m, d, qp, self.to_pin_order(v), self.to_pin_order(a), self._fext(qp, external))
         else:
-            pin.rnea(m, d, qp, self.to_pin(v), self.to_pin(a))
+            pin.rnea(m, d, qp, self.to_pin_order(v), self.to_pin_order(a))
         # [f; τ] in joint q1's frame, moment about joint q1
         force, moment = self._joint1_force_to_world(d.f[self._j1].vector, float(q[0]))
         if not (np.all(np.isfinite(force)) and np.all(np.isfinite(moment))):

@@ -24,7 +24,7 @@ import numpy as np
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.models.external import ExternalWrench
 from screwzmp.models.support import Assessment, SupportPolygon, assess, support_polygon
-from screwzmp.zmp import ZmpConstruction, construct_zmp, explicit_zmp, zmp_many
+from screwzmp.zmp import ZmpConstruction, construct_zmp, explicit_zmp, explicit_zmp_many
 
 __all__ = ["ZmpBatch", "ZmpResult", "multibody_zmp", "multibody_zmp_many"]
 
@@ -67,7 +67,7 @@ class ZmpResult:
             return None if a is None else getattr(a, name)
         raise AttributeError(name)
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The result as JSON: the ZMP (3,), the ground wrench, the support polygon and the
         assessment (inside, margin, unbalanced moment, nearest edge), the joint torques."""
         a = self.assessment
@@ -78,7 +78,7 @@ class ZmpResult:
                               "about": [0.0, 0.0, 0.0]},
             "normal_force": self.normal_force,
             "cop": None if a is None else np.asarray(a.cop).tolist(),
-            "support": None if self.support is None else self.support.to_dict(),
+            "support": None if self.support is None else self.support.as_dict(),
             "inside": None if a is None else a.inside,
             "izmp": None if a is None else a.izmp,
             "margin": None if a is None else a.margin,
@@ -92,10 +92,12 @@ class ZmpResult:
             "unpowered_torques": self.torques[:2].tolist(),
             "com": self.com.tolist(),
             "construction": {k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v)
-                             for k, v in self.construction.to_dict().items()
+                             for k, v in self.construction.as_dict().items()
                              if k in ("P", "l", "l_norm", "pitch", "theta", "m_bar_n",
                                       "axis_point", "axis_direction")},
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 def multibody_zmp(biped, q: Any, v: Any = None, a: Any = None, ground: Plane | None = None,
@@ -155,7 +157,7 @@ def multibody_zmp_many(biped, q: Any, v: Any = None, a: Any = None, ground: Plan
     """
     g = Plane.horizontal() if ground is None else ground
     F, M = biped.ground_wrench_many(q, v, a, external=external)
-    Z = zmp_many(F, M, ground=g, invalid=invalid)
+    Z = explicit_zmp_many(F, M, ground=g, invalid=invalid)
     fn = F @ g.in_world().normal
     valid = np.all(np.isfinite(Z), axis=1)
     poly = asmt = None

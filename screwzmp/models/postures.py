@@ -137,11 +137,11 @@ def planted_accelerations(biped, q: Any, a: Any, v: Any = None, free: Any = None
     idx = np.array([biped.index(j) for j in free])
     m, d = biped.model, biped.data
     fid = m.getFrameId(frame)
-    qp, vp = biped.to_pin(q), biped.to_pin(v)
+    qp, vp = biped.to_pin_order(q), biped.to_pin_order(v)
     pin.forwardKinematics(m, d, qp, vp, np.zeros(biped.n))
     pin.updateFramePlacements(m, d)
     drift = pin.getFrameAcceleration(m, d, fid, pin.ReferenceFrame.LOCAL).vector
-    J = biped.from_pin(pin.computeFrameJacobian(m, d, qp, fid, pin.ReferenceFrame.LOCAL))
+    J = biped.from_pin_order(pin.computeFrameJacobian(m, d, qp, fid, pin.ReferenceFrame.LOCAL))
     fixed = np.setdiff1d(np.arange(biped.n), idx)
     rhs = -(J[:, fixed] @ a[fixed] + drift)
     sol, *_ = np.linalg.lstsq(J[:, idx], rhs, rcond=None)

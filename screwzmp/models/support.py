@@ -146,7 +146,7 @@ class SupportPolygon:
         _, _, c, _ = self._closest(points)
         return np.column_stack([c, np.zeros(len(c))])
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The polygon as JSON: mode, vertices (k, 2) m, area (m²), the soles' corners."""
         return {
             "mode": self.mode,
@@ -154,6 +154,8 @@ class SupportPolygon:
             "area": self.area,
             "soles": {k: np.asarray(v).tolist() for k, v in self.soles.items()},
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 def stance_sole_corners(biped) -> np.ndarray:
@@ -255,11 +257,13 @@ class StaticBalance:
     margin: float
     support: SupportPolygon
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The static balance as JSON: CoM (3,), its ground projection, inside, margin (m) and the
         support polygon."""
         return {"com": self.com.tolist(), "projection": self.projection.tolist(),
-                "inside": self.inside, "margin": self.margin, "support": self.support.to_dict()}
+                "inside": self.inside, "margin": self.margin, "support": self.support.as_dict()}
+
+    to_dict = as_dict  # the earlier name
 
 
 def static_equilibrium(biped, q: Any, mode: str = "single", swing_sole: Any = None) -> StaticBalance:

@@ -158,7 +158,7 @@ class DoubleSupport:
         """The two ground forces on the feet, (3,) each [N] (world)."""
         return (np.array([self.T_a[0], self.T_a[1], self.R_a]), np.array([self.T_b[0], self.T_b[1], self.R_b]))
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The double-support split as JSON: the reactions R and torsions T of both feet, their
         CoPs, levers, forces, the share of foot a and the friction demand."""
         fa, fb = self.forces()
@@ -167,6 +167,8 @@ class DoubleSupport:
                 "force_a": fa, "force_b": fb, "share_a": self.share_a,
                 "friction_ratio": self.friction_ratio, "mu": self.mu,
                 "at_centres": self.at_centres, "zmp": self.zmp, "polygon": self.polygon}
+
+    to_dict = as_dict  # the earlier name
 
 
 def _vec(x, n: int, what: str) -> np.ndarray:

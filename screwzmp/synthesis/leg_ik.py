@@ -53,7 +53,7 @@ def realise_by_legs(biped, Qs, Vs, As, com, zc):
     # the swing sole's target placement, velocity and classical acceleration (world axes)
     S_pose, S_vel, S_acc = [], np.empty((N, 6)), np.empty((N, 6))
     for k in range(N):
-        pin.forwardKinematics(m, d, biped.to_pin(Qs[k]), biped.to_pin(Vs[k]), biped.to_pin(As[k]))
+        pin.forwardKinematics(m, d, biped.to_pin_order(Qs[k]), biped.to_pin_order(Vs[k]), biped.to_pin_order(As[k]))
         S_pose.append(pin.updateFramePlacement(m, d, fs).copy())
         S_vel[k] = pin.getFrameVelocity(m, d, fs, _LWA).vector
         S_acc[k] = pin.getFrameClassicalAcceleration(m, d, fs, _LWA).vector
@@ -62,8 +62,8 @@ def realise_by_legs(biped, Qs, Vs, As, com, zc):
     def jac(qp):
         pin.computeJointJacobians(m, d, qp)
         c = pin.centerOfMass(m, d, qp, False)
-        Jc = biped.from_pin(pin.jacobianCenterOfMass(m, d, qp, False))
-        Js = biped.from_pin(pin.getFrameJacobian(m, d, fs, _LWA))
+        Jc = biped.from_pin_order(pin.jacobianCenterOfMass(m, d, qp, False))
+        Js = biped.from_pin_order(pin.getFrameJacobian(m, d, fs, _LWA))
         return c, np.vstack([Js[rows], Jc, lin])[:, cols]
 
     def residual(q, c, target_c, Mt):
@@ -74,7 +74,7 @@ def realise_by_legs(biped, Qs, Vs, As, com, zc):
 
     def solve(q, target_c, Mt, where):
         for _ in range(_MAX_NEWTON):
-            qp = biped.to_pin(q)
+            qp = biped.to_pin_order(q)
             c, J = jac(qp)
             e = residual(q, c, target_c, Mt)
             if np.max(np.abs(e)) < 1e-12:
@@ -98,14 +98,14 @@ def realise_by_legs(biped, Qs, Vs, As, com, zc):
     zero = np.zeros(m.nv)
     for k in range(N):
         q = solve(q, np.array([com[k, 0, 0], com[k, 1, 0], zc]), S_pose[k], k)
-        qp = biped.to_pin(q)
+        qp = biped.to_pin_order(q)
         _, J = jac(qp)
         if np.linalg.cond(J) > 1e8:
             raise SolverError("the legs cannot carry the planned centre of mass here (a leg is "
                               "stretched straight: its Jacobian is singular)", time_index=k)
         v = np.zeros(biped.n)
         v[cols] = np.linalg.solve(J, np.concatenate([S_vel[k][rows], com[k, :, 1], [0.0, 0.0, 0.0]]))
-        vp = biped.to_pin(v)
+        vp = biped.to_pin_order(v)
         pin.forwardKinematics(m, d, qp, vp, zero)
         sd = pin.getFrameClassicalAcceleration(m, d, fs, _LWA).vector
         pin.centerOfMass(m, d, qp, vp, zero)
@@ -130,12 +130,12 @@ def realise_by_trunk(biped, Q, V, A, com):
         q = Q[k].copy()
         q[cols] = x
         for _ in range(30):
-            qp = biped.to_pin(q)
+            qp = biped.to_pin_order(q)
             c = pin.centerOfMass(m, d, qp)[:2]
             r = c - target
             if np.max(np.abs(r)) < 1e-12:
                 break
-            J = biped.from_pin(pin.jacobianCenterOfMass(m, d, qp))[:2][:, cols]
+            J = biped.from_pin_order(pin.jacobianCenterOfMass(m, d, qp))[:2][:, cols]
             q[cols] -= np.linalg.solve(J, r)
             if np.any(np.abs(q[cols]) > np.deg2rad(80)):
                 raise SolverError("the trunk cannot carry the planned centre of mass (it would lean "
@@ -144,8 +144,8 @@ def realise_by_trunk(biped, Q, V, A, com):
             raise SolverError("placing the trunk on the planned centre of mass did not converge",
                               time_index=k)
         x = q[cols]
-        qp = biped.to_pin(q)
-        J = biped.from_pin(pin.jacobianCenterOfMass(m, d, qp))
+        qp = biped.to_pin_order(q)
+        J = biped.from_pin_order(pin.jacobianCenterOfMass(m, d, qp))
         Jx = J[:2][:, cols]
         v = V[k].copy()
         v[cols] = 0.0
@@ -153,7 +153,7 @@ def realise_by_trunk(biped, Q, V, A, com):
         v[cols] = vel
         a = A[k].copy()
         a[cols] = 0.0
-        pin.centerOfMass(m, d, qp, biped.to_pin(v), biped.to_pin(a))
+        pin.centerOfMass(m, d, qp, biped.to_pin_order(v), biped.to_pin_order(a))
         drift = d.acom[0][:2]
         a[cols] = np.linalg.solve(Jx, com[k, :, 2] - drift)
         Q[k], V[k], A[k] = q, v, a

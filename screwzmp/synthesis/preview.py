@@ -114,7 +114,7 @@ class PreviewResult:
     passes: tuple = ()
     method: str = "preview control"
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The preview-control result's arrays and scalars by name (JSON)."""
         return {"method": self.method, "t": self.t, "q": self.q, "v": self.v, "a": self.a,
                 "zmp_reference": self.zmp_reference, "zmp": self.zmp, "zmp_error": self.zmp_error,
@@ -124,6 +124,8 @@ class PreviewResult:
                 "zmp_cart": self.zmp_cart, "repeatability": self.repeatability, "zc": self.zc,
                 "realise": self.realise, "corrections": self.corrections,
                 "passes": list(self.passes), "law": self.law.as_dict()}
+
+    to_dict = as_dict  # the earlier name
 
 
 #: Default drop of the cart height below the CoM height of the prescribed synergy at the

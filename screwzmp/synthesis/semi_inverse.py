@@ -143,7 +143,7 @@ class TrunkModel:
         q = np.zeros(b.n)
         q[self.i_arms] = self.arms
         d = m.createData()
-        pin.forwardKinematics(m, d, b.to_pin(q))
+        pin.forwardKinematics(m, d, b.to_pin_order(q))
         sub = [j for j in range(1, m.njoints) if self._in_subtree(m, j, self.j9)]
         Y = pin.Inertia.Zero()
         o10 = d.oMi[self.j10]
@@ -172,7 +172,7 @@ class TrunkModel:
         b = self.biped
         m = b.model
         d = b.data
-        Q, V, A = b.to_pin(q), b.to_pin(v), b.to_pin(a)
+        Q, V, A = b.to_pin_order(q), b.to_pin_order(v), b.to_pin_order(a)
         N = Q.shape[0]
         out = {k: np.empty((N, 3)) for k in ("p", "w", "al", "acc", "fL", "mL")}
         out["R"] = np.empty((N, 3, 3))
@@ -295,7 +295,7 @@ class SynthesisResult:
     model: str = "vukobratovic14"
     method: str = "semi-inverse"
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """Plain data for the REST answer (lists, seed order, radians)."""
         return {
             "method": self.method, "model": self.model,
@@ -315,6 +315,8 @@ class SynthesisResult:
             "synergy": self.synergy.describe(),
             "iterations": self.iterations,
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 @dataclass

@@ -64,7 +64,7 @@ class Walk:
         p[:, :2] += self.stance_foot
         return p
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """The walk's arrays and scalars by name (JSON; the half-step duration as
         ``half_step_duration``)."""
         return {"t": self.t, "step": self.step, "phase": self.phase, "stance_side": self.stance_side,
@@ -74,6 +74,8 @@ class Walk:
                 "step_length": self.step_length, "step_width": self.step_width,
                 "frames": "world: origin under the first stance (right) ankle, x forward, y left; "
                           "q in the model's numbering of each half-step (stance/swing leg)"}
+
+    to_dict = as_dict  # the earlier name
 
 
 def walk(result, steps: int = 2) -> Walk:

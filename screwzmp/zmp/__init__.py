@@ -17,7 +17,7 @@ from screwzmp.zmp.contacts import (
     zmp_from_contacts,
     zmp_from_contacts_many,
 )
-from screwzmp.zmp.explicit import explicit_zmp, zmp_many
+from screwzmp.zmp.explicit import explicit_zmp, explicit_zmp_many, zmp_many
 from screwzmp.zmp.recording import BUNDLED, Recording, bundled_recording, load_recording
 from screwzmp.zmp.sensors import (
     HUMAN_LAYOUT,
@@ -43,6 +43,7 @@ __all__ = [
     "construct_zmp_many",
     "double_support_zmp",
     "explicit_zmp",
+    "explicit_zmp_many",
     "load_recording",
     "pressure_cop",
     "pressure_cop_grid",

@@ -66,7 +66,7 @@ class ZmpConstruction:
     theta: float
     l_small_angle: float
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """Plain numbers for JSON (vectors as lists), one key per step."""
         return {
             "axis_point": self.screw.r,
@@ -91,6 +91,8 @@ class ZmpConstruction:
             "l_small_angle": self.l_small_angle,
             "ground": {"point": self.ground.point, "normal": self.ground.normal},
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 def construct_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL) -> ZmpConstruction:

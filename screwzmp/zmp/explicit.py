@@ -6,7 +6,7 @@ orientation of the ground, seed 001 Remark 4), the ZMP of the wrench ⁰W = (⁰
     ⁰z = (−⁰m_y / ⁰f_z,  ⁰m_x / ⁰f_z,  0)                                  (seed 001, eq. 15)
 
 :func:`explicit_zmp` does exactly that (express the wrench in Ψ0 with the dual adjoint, apply
-eq. 15, map the point back to the world). :func:`zmp_many` is the vectorised batch form for
+eq. 15, map the point back to the world). :func:`explicit_zmp_many` is the vectorised batch form for
 (N, 3) arrays, written coordinate-free: with ``o`` the ground point, ``n`` its unit normal and
 ``m_o`` the moment about ``o``,
 
@@ -30,7 +30,7 @@ from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedErr
 from screwzmp.geometry.plane import Plane
 from screwzmp.geometry.wrench import Wrench
 
-__all__ = ["check_normal_force", "explicit_zmp", "zmp_many"]
+__all__ = ["check_normal_force", "explicit_zmp", "explicit_zmp_many", "zmp_many"]
 
 _Z = np.array([0.0, 0.0, 1.0])
 
@@ -89,7 +89,7 @@ def explicit_zmp(wrench: Wrench, ground: Plane | None = None, tol: float = TOL) 
     return z
 
 
-def zmp_many(
+def explicit_zmp_many(
     forces: Any,
     moments: Any,
     ground: Plane | None = None,
@@ -155,3 +155,7 @@ def zmp_many(
                 e.args = (e.message,)
                 raise
     return out
+
+
+#: The earlier name of :func:`explicit_zmp_many` (eq. 15 in batch, beside ``construct_zmp_many``).
+zmp_many = explicit_zmp_many

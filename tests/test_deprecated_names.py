@@ -1,0 +1,33 @@
+"""The names issue 16 replaced still work (lessons, REST clients and older code use them)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.routes.control import SimulateIn
+from app.routes.synthesis import SynthesisIn
+from screwzmp.control import nominal_half_step
+from screwzmp.models import load_biped
+from screwzmp.zmp import explicit_zmp_many, zmp_many
+
+
+def test_rest_half_step_old_field_names():
+    assert SimulateIn.model_validate({"T": 0.5}).half_step == 0.5
+    assert SimulateIn.model_validate({"half_step": 0.5}).half_step == 0.5
+    body = {"model": "vukobratovic14", "zmp_law": "I"}
+    assert SynthesisIn.model_validate(dict(body, half_step_duration=1.0)).half_step == 1.0
+    assert SynthesisIn.model_validate(dict(body, half_step=1.0)).half_step == 1.0
+
+
+def test_python_old_names():
+    with pytest.warns(DeprecationWarning):
+        old = nominal_half_step(T=0.8)
+    assert old is nominal_half_step(0.8) and old.half_step == old.T == 0.8
+    assert zmp_many is explicit_zmp_many
+    b = load_biped("vukobratovic14")
+    q = np.arange(b.n, dtype=float)
+    assert np.array_equal(b.to_pin(q), b.to_pin_order(q))
+    assert np.array_equal(b.from_pin(b.to_pin_order(q)), q)
+    r = b.static_equilibrium(b.neutral())
+    assert r.to_dict() == r.as_dict()
