@@ -314,7 +314,7 @@ def soft_composite(values: dict, gain_max: float = 0.6, region_max: float = 2.0)
     from screwzmp.stability import aggregation_test
     from screwzmp.stability import seed_example as se
 
-    from .widgets.aggregation_test import _V_IMPLIED
+    from .widgets.aggregation_lab import _V_IMPLIED
 
     law, sub = int(values["law"]), int(values["sub"])
     G = np.array(se.G_TABLE_27_4[law - 1], float)

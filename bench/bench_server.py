@@ -360,7 +360,7 @@ async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
 def phase_scale() -> list[dict]:
     """Time of 4 concurrent syntheses with 2 pool processes against 1 (target ratio ≤ 0.6);
     returns the row."""
-    from app.routes.synthesis import SynthesisIn
+    from app.schemas import SynthesisIn
     from app.workers import Pool
 
     body = SynthesisIn(model="vukobratovic14", zmp_law="II")

@@ -47,9 +47,9 @@ def test_the_widget_agrees_with_the_library():
 
 def test_double_support_with_a_lifted_foot_is_refused_with_a_scene():
     vals = W.validate({"support": "double", "lift": 0.05}, {})
-    with pytest.raises(InvalidInputError, match="off the ground") as e:
-        W.update(vals, {})
-    assert e.value.scene  # the figure is still drawn
+    out = W.update(vals, {})
+    assert "off the ground" in out.error and out.error_kind == InvalidInputError.kind
+    assert out.scene and not out.numbers  # the figure is still drawn
 
 
 def test_route(client):

@@ -18,11 +18,12 @@ def _numbers(out):
 def test_presets():
     got, refused = {}, {}
     for pid, _, vals in W.presets({}):
-        try:
-            got[pid] = _numbers(W.update(W.validate(vals, {}), {}))
-        except InfeasibleError as exc:
-            refused[pid] = exc.message
-            assert getattr(exc, "scene", None)
+        out = W.update(W.validate(vals, {}), {})
+        if out.error:  # no answer: the library's sentence, the drawing kept, no numbers
+            assert out.error_kind == InfeasibleError.kind and out.scene and not out.numbers
+            refused[pid] = out.error
+        else:
+            got[pid] = _numbers(out)
     assert set(refused) == {"outside", "slide", "ice"}
     assert "enveloping polygon" in refused["outside"] and "friction cone" in refused["slide"]
     m = got["middle"]

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from app.widgets import get_widget
-from screwzmp.errors import ScrewZmpError
 
 
 def _numbers(out):
@@ -18,8 +17,8 @@ def test_measured_contacts_states():
     assert np.allclose(n["eq15"], n["zmp"])
     d = _numbers(w.update(w.validate({"mode": "double", "f1": 400, "f2": 200}, {}), {}))
     assert d["double"] == pytest.approx(d["zmp"]) and d["zmp"][1] == pytest.approx(-0.11 / 3)
-    with pytest.raises(ScrewZmpError):
-        w.update(w.validate({"f1": 0, "f2": 0, "f3": 0}, {}), {})
+    out = w.update(w.validate({"f1": 0, "f2": 0, "f3": 0}, {}), {})
+    assert out.error and out.error_kind and out.scene and not out.numbers
 
 
 def test_force_sensors_states():

@@ -25,8 +25,8 @@ def test_corners_reach_the_analytic_limit_and_more_twist_spins():
     assert "spin" in out.error and out.scene and any(p.id == "range" for p in out.plots)
     nums = {n.id: n.value for n in out.numbers}
     assert nums["least_mu"] > 1.0 and nums["range"][1] < 10.0
-    with pytest.raises(InfeasibleError, match="off the sole"):
-        W.update(W.validate({"zx": 0.18, "zy": 0.05, "fx": 0.0, "mn": 0.0}, {}) | {"zx": 0.25}, {})
+    out = W.update(W.validate({"zx": 0.18, "zy": 0.05, "fx": 0.0, "mn": 0.0}, {}) | {"zx": 0.25}, {})
+    assert "off the sole" in out.error and out.error_kind == InfeasibleError.kind and out.scene
 
 
 def test_route(client):

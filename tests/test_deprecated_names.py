@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.routes.control import SimulateIn
-from app.routes.synthesis import SynthesisIn
+from app.schemas import SimulateIn, SynthesisIn
 from screwzmp.control import nominal_half_step
 from screwzmp.models import load_biped
 from screwzmp.zmp import explicit_zmp_many, zmp_many

@@ -14,14 +14,12 @@ Units SI, radians. Bad parameters answer 422 with a sentence.
 
 from __future__ import annotations
 
-from typing import Literal, Optional
+from typing import Optional
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
-from pydantic import AliasChoices, Field
 
 from screwzmp.control import (
-    ACTUATED_JOINTS,
     simulate_half_step,
     switching_curve,
     time_optimal_trajectory,
@@ -31,18 +29,9 @@ from screwzmp.errors import InvalidInputError
 
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict
+from ..schemas import SimulateIn, SimulateOut, TimeOptimalIn
 
 router = APIRouter(tags=["control"])
-
-
-class TimeOptimalIn(Strict):
-    """Body of POST /api/control/time-optimal: initial (α, β) and the bound Ω (eqs. 27.32-27.33)."""
-
-    dq: Finite = Field(description="initial deviation α (rad)")
-    dq_dot: Finite = Field(default=0.0, description="initial deviation rate β (rad/s)")
-    omega: Finite = Field(default=5.0, description="acceleration bound Ω > 0 (rad/s²)")
-    n: int = Field(default=201, ge=2, le=5001, description="number of samples")
 
 
 @router.post("/api/control/time-optimal")
@@ -64,43 +53,7 @@ def time_optimal(body: TimeOptimalIn):
     return NumpyJSONResponse(out)
 
 
-class SimulateIn(Strict):
-    """Body of POST /api/control/simulate; every field defaults to the seed example 27.3.3."""
-
-    model: Literal["vukobratovic20"] = Field(default="vukobratovic20")
-    disturbance: dict[str, Finite] = Field(
-        default_factory=lambda: {"q15": 0.2}, max_length=8,
-        description="initial angle deviations of actuated joints (rad), e.g. the trunk q15 leaning "
-                    "back 0.2 rad; joints: " + ", ".join(ACTUATED_JOINTS))
-    omega_max: Finite = Field(default=5.0, description="Ω_max of the ankle q4 and trunk q15 (rad/s²)")
-    omega_other: Optional[Finite] = Field(default=None, description="Ω_max of the other actuated "
-                                          "joints (rad/s²); default: omega_max")
-    zmp_feedback: bool = Field(default=True, description="global ZMP feedback (eqs. 27.40-27.45)")
-    k_zmp: Finite = Field(default=0.5, description="the gain k_ZMP of eq. 27.45")
-    compensating_joint: Literal["ankle", "hip"] = Field(default="ankle")
-    half_step: Finite = Field(default=0.75, validation_alias=AliasChoices("half_step", "T"),
-                              description="duration of the half-step (s); \"T\": its deprecated old name")
-    law: Literal["proximate", "bang-bang"] = Field(
-        default="proximate", description="realisation of the time-optimal law: 'proximate' (no "
-        "chattering) or 'bang-bang' (eq. 27.33 literally; it chatters at the sampling rate)")
-    force_feedback: bool = Field(default=True, description="the k4 ΔP term of eq. 27.37")
-    compensating_bandwidth: Finite = Field(
-        default=3.0, description="linear-zone bandwidth of the compensating joint's own law (rad/s)")
-    acceleration: Literal["measured", "commanded"] = Field(
-        default="measured", description="the Δq̈ of eq. 27.43: 'measured' (backward difference) or "
-        "'commanded' (the local law's u*)")
-    local_on_compensating: bool = Field(
-        default=True, description="keep the local law Δu of eq. 27.37 on the compensating joint "
-        "(false: eqs. 27.44-27.45 with Δu^k = 0)")
-    nominal: Literal["hand-made", "synthesised"] = Field(
-        default="hand-made", description="the nominal half-step: the hand-made one or the 20-link "
-        "gait synthesised by the semi-inverse method (law I, 0.4 m; its first use takes seconds)")
-    stop_on_tip: bool = Field(default=True, description="end the run when the ZMP reaches an edge "
-                              "of the sole (false: go on with the foot rotating about that edge)")
-    every: int = Field(default=1, ge=1, le=100, description="return every k-th sample (1 ms each)")
-
-
-@router.post("/api/control/simulate")
+@router.post("/api/control/simulate", response_model=SimulateOut)
 async def simulate(body: SimulateIn, request: Request, job: Optional[str] = Query(default=None)):
     """Simulate the disturbed half-step of seed example 27.3.3 (see the module text); runs in
     a worker process."""

@@ -8,16 +8,13 @@ from __future__ import annotations
 
 import math
 import pathlib
-from typing import Literal, Union
 
 import numpy as np
 from fastapi import APIRouter, File, Query, Request, UploadFile
-from pydantic import Field
 
 from screwzmp.errors import InvalidInputError, RecordingFormatError
-from screwzmp.geometry import RULES, Line, Plane, Screw, Wrench
+from screwzmp.geometry import RULES, Line, Screw, Wrench
 from screwzmp.zmp import (
-    HUMAN_LAYOUT,
     SOLE,
     SensorLayout,
     bundled_recording,
@@ -32,135 +29,25 @@ from screwzmp.zmp import (
 
 from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict, Vec3
+from ..schemas import (
+    ContactsIn,
+    DecomposeIn,
+    DecomposeOut,
+    DoubleSupportIn,
+    SensorBatchIn,
+    SensorIn,
+    ThreeSensorsIn,
+    WrenchIn,
+    ZmpIn,
+    ZmpOut,
+)
 
 router = APIRouter(tags=["geometry"])
 
-_ORIGIN = [0.0, 0.0, 0.0]
 MAX_UPLOAD = 20 * 1024 * 1024
 #: body limits of the routes that take large bodies (bytes); the app's default is 256 KiB
 MAX_BATCH_BODY = 16 * 1024 * 1024
 MAX_UPLOAD_BODY = MAX_UPLOAD + 64 * 1024  # the file and its multipart envelope
-
-
-# -- request bodies ---------------------------------------------------------------------------
-class WrenchIn(Strict):
-    """A wrench given by its force and its moment about ``point`` (world axes)."""
-
-    force: Vec3 = Field(description="force f (N), world axes")
-    moment: Vec3 = Field(description="moment m (N·m) about `point`, world axes")
-    point: Vec3 = Field(default=_ORIGIN, description="the point the moment is about (m)")
-
-    def wrench(self) -> Wrench:
-        """The wrench in world coordinates (moment about the world origin)."""
-        return Wrench.from_moment_about(self.force, self.moment, self.point)
-
-
-class GroundIn(Strict):
-    """A ground plane: a point of it and its outward normal (world coordinates, m)."""
-
-    point: Vec3 = Field(default=_ORIGIN, description="a point of the ground plane (m)")
-    normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
-
-    def plane(self) -> Plane:
-        """The ground as a :class:`~screwzmp.geometry.Plane`."""
-        return Plane(self.point, self.normal)
-
-
-class ZmpIn(WrenchIn):
-    """Body of ``POST /api/zmp``: a wrench and the ground it acts on."""
-
-    ground: GroundIn = Field(default_factory=GroundIn)
-
-
-class ContactIn(Strict):
-    """One contact: its point, its force and the moment measured at the point."""
-
-    point: Vec3
-    force: Vec3
-    moment: Vec3 = Field(default=_ORIGIN, description="moment measured at the contact point")
-
-
-class ContactsIn(Strict):
-    """Body of ``POST /api/zmp/contacts``: the contacts and the ZMP height p_z."""
-
-    contacts: list[ContactIn] = Field(min_length=1, max_length=10000)
-    height: Finite = Field(default=0.0, description="the ZMP height p_z (m)")
-
-
-class AxisIn(Strict):
-    """A target axis of a decomposition: a line, or a screw when ``pitch`` is given."""
-
-    point: Vec3 = Field(default=_ORIGIN, description="a point on the axis (m)")
-    direction: Vec3 = Field(description="axis direction (its sign is the intensity's reference)")
-    pitch: Union[Finite, Literal["inf"], None] = Field(
-        default=None,
-        description='pitch λ (m); "inf" for a pure moment; omitted: the rule\'s own (0 for a '
-        "force axis, inf for a moment axis)",
-    )
-
-    def axis(self) -> Union[Line, Screw]:
-        """The axis as a :class:`~screwzmp.geometry.Line` (no pitch) or a
-        :class:`~screwzmp.geometry.Screw` (``pitch`` in m, "inf" for a pure moment)."""
-        if self.pitch is None:
-            return Line(self.point, self.direction)
-        lam = math.inf if self.pitch == "inf" else float(self.pitch)
-        return Screw(self.direction, self.point, lam)
-
-
-class DecomposeIn(WrenchIn):
-    """Body of ``POST /api/decompose``: a wrench, the rule (seed 001 DEC1-3, Theorems 1-3,
-    general) and the two target axes."""
-
-    rule: Literal["DEC1", "DEC2", "DEC3", "theorem1", "theorem2", "theorem3", "general"]
-    axes: list[AxisIn] = Field(min_length=2, max_length=2, description="the two target screws/axes")
-
-
-class SensorIn(Strict):
-    """One force sensor's reading (F, M in sensor axes) and its height ``dz`` above the sole."""
-
-    force: Vec3 = Field(description="F (N) in sensor axes")
-    moment: Vec3 = Field(description="M (N·m) about the sensor origin, sensor axes")
-    dz: Finite = Field(default=0.0, description="sensor origin above the surface along its z (m)")
-
-
-class SensorBatchIn(Strict):
-    """Many readings of one force sensor: forces and moments (N, 3) and its height ``dz``."""
-
-    forces: list[Vec3] = Field(min_length=1, max_length=200000)
-    moments: list[Vec3] = Field(min_length=1, max_length=200000)
-    dz: Finite = 0.0
-
-
-class LayoutIn(Strict):
-    """The three-sensor sole layout of seed 27: ``d1``, ``d2``, ``s`` (m, positive)."""
-
-    d1: Finite = Field(default=HUMAN_LAYOUT.d1, gt=0)
-    d2: Finite = Field(default=HUMAN_LAYOUT.d2, gt=0)
-    s: Finite = Field(default=HUMAN_LAYOUT.s, gt=0)
-
-
-class ThreeSensorsIn(Strict):
-    """Body of the three-sensor ZMP: the vertical reactions R_A, R_B, R_C (N) and the layout."""
-
-    R_A: Finite = Field(ge=0)
-    R_B: Finite = Field(ge=0)
-    R_C: Finite = Field(ge=0)
-    layout: LayoutIn = Field(default_factory=LayoutIn)
-
-
-class FootIn(Strict):
-    """One foot in double support: its contact point and force (world, m and N)."""
-
-    point: Vec3
-    force: Vec3
-
-
-class DoubleSupportIn(Strict):
-    """Body of the double-support ZMP: the right and the left foot."""
-
-    right: FootIn
-    left: FootIn
 
 
 # -- helpers ----------------------------------------------------------------------------------
@@ -210,7 +97,7 @@ def screw(body: WrenchIn):
     return _finite(_screw_dict(body.wrench()))
 
 
-@router.post("/api/zmp")
+@router.post("/api/zmp", response_model=ZmpOut)
 async def zmp(body: ZmpIn):
     # ``async def`` on purpose: the work is ~0.1 ms of numpy with no I/O, cheaper on the event
     # loop than a hop to the thread pool. bench/bench_app.py on a quiet machine: p95 3.1 ms
@@ -296,7 +183,7 @@ def zmp_three_sensors(body: ThreeSensorsIn):
     })
 
 
-@router.post("/api/decompose")
+@router.post("/api/decompose", response_model=DecomposeOut)
 def decompose(body: DecomposeIn):
     """Decompose the wrench onto two axes/screws with a rule of seed 001 §IV (``rule``): DEC1,
     DEC2, DEC3, theorem1, theorem2, theorem3 or the general linear solve. Infeasible → 422 with

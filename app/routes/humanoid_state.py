@@ -10,52 +10,13 @@ optionally joint rates, base velocity and acceleration in world axes, pushes, an
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Optional
-
 import numpy as np
-from pydantic import Field
 
 from screwzmp.humanoids import load_humanoid
 
-from ..schemas import Finite, Strict, Vec3
+from ..schemas import HumanoidStateIn
 
 __all__ = ["HumanoidStateIn", "humanoid_summary", "humanoid_zmp_answer"]
-
-Vec4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
-JointMap = Annotated[dict[str, Finite], Field(max_length=64)]
-
-
-class BaseIn(Strict):
-    position: Optional[Vec3] = Field(default=None, description="base origin (m, world); default: the "
-                                     "reference posture's, lowered so the lowest sole is on z = 0")
-    rpy: Optional[Vec3] = Field(default=None, description="roll, pitch, yaw (rad), R = Rz Ry Rx")
-    quaternion: Optional[Vec4] = Field(default=None, description="(x, y, z, w), instead of rpy")
-
-
-class TwistIn(Strict):
-    linear: Vec3 = Field(default=[0.0, 0.0, 0.0], description="of the base origin, world axes (m/s or m/s²)")
-    angular: Vec3 = Field(default=[0.0, 0.0, 0.0], description="world axes (rad/s or rad/s²)")
-
-
-class PushIn(Strict):
-    link: str = Field(description='a link of the robot, e.g. "torso_2_link"')
-    force: Vec3 = Field(description="force (N), world axes")
-    point: Vec3 = Field(description="point of application (m), world")
-
-
-class HumanoidStateIn(Strict):
-    """A humanoid's state by joint name: angles, rates, accelerations (rad, rad/s, rad/s²) and
-    the floating base's pose and twist."""
-
-    joints: JointMap = Field(default_factory=dict, description="joint angles by name (rad)")
-    base: BaseIn = Field(default_factory=BaseIn)
-    velocities: JointMap = Field(default_factory=dict, description="joint rates by name (rad/s)")
-    accelerations: JointMap = Field(default_factory=dict, description="joint accelerations (rad/s²)")
-    base_velocity: TwistIn = Field(default_factory=TwistIn)
-    base_acceleration: TwistIn = Field(default_factory=TwistIn)
-    contact: Literal["auto", "left", "right", "double"] = Field(
-        default="auto", description="auto: the soles lying on the floor; left/right: single support")
-    pushes: list[PushIn] = Field(default_factory=list, max_length=16)
 
 
 def humanoid_summary(name: str) -> dict:

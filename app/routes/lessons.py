@@ -18,11 +18,10 @@
 from __future__ import annotations
 
 import time
-from typing import Any, Optional, Union
+from typing import Optional
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import HTMLResponse, Response
-from pydantic import Field
 from starlette.concurrency import run_in_threadpool
 
 from screwzmp.errors import Cancelled, InvalidInputError, ScrewZmpError
@@ -33,7 +32,7 @@ from ..jsonresp import NumpyJSONResponse
 from ..lessons import all_lessons, get_lesson, goals_html, meta_html, render_body
 from ..mathtext import escape, render_inline
 from ..pagekit import page
-from ..schemas import Finite, Strict
+from ..schemas import AnswerIn, CheckOut, SolutionIn, SolutionOut, WidgetIn
 from ..settings import settings
 from ..widgets import Output, get_widget, registry
 from ..workers import TaskTimeLimit, render_json
@@ -93,52 +92,6 @@ def list_lessons() -> list[dict]:
 def lesson_detail(slug: str) -> dict:
     """One lesson: its exercises (prompts, not answers), widgets, Python and REST snippets."""
     return get_lesson(slug).public()
-
-
-class AnswerIn(Strict):
-    """Body of an exercise check: the learner's answer and the attempt number."""
-
-    answer: Union[Finite, list[Finite], str, dict[str, Union[bool, Finite, str]]] = Field(
-        description="a number (numeric, choice index), a list of numbers (vector, point), a "
-        "formula, or for a design task the values of its fields {control id: value}"
-    )
-    attempt: Optional[int] = Field(
-        default=None, ge=1, le=10000,
-        description="the learner's attempt at this exercise, 1 for the first (the hints escalate "
-        "with it; counted by the page); default 1")
-
-
-class Criterion(Strict):
-    """One criterion of a design task and whether it is met."""
-
-    text: str
-    met: bool
-
-
-class CheckOut(Strict):
-    """The verdict on an answer (see :class:`app.exercises.CheckResult`)."""
-
-    correct: bool
-    message: str
-    hint: Optional[str] = None
-    distance: Optional[float] = Field(default=None, description="a right point's distance to the answer")
-    echo: Optional[str] = None
-    level: int = Field(default=0, description="the rung of the hint ladder shown (0: none)")
-    solution_available: bool = Field(default=False, description="the solution may be asked for")
-    counts: bool = Field(default=True, description="false when the input could not be read (no attempt)")
-    criteria: Optional[list[Criterion]] = Field(default=None, description="design task: the goal's parts")
-
-
-class SolutionIn(Strict):
-    """Body of a solution request: the learner's wrong attempts so far."""
-
-    attempts: int = Field(ge=0, le=10000, description="the learner's wrong attempts so far")
-
-
-class SolutionOut(Strict):
-    """An exercise's worked solution (HTML)."""
-
-    solution: str
 
 
 def _exercise(slug: str, exercise: str):
@@ -221,45 +174,14 @@ def exercise_solution(slug: str, exercise: str, body: SolutionIn) -> dict:
 @router.get("/api/widgets")
 def list_widgets() -> list[dict]:
     """Every widget with its default controls (``params`` may change them per lesson)."""
-    out = []
-    for w in registry().values():
-        try:
-            out.append(w.describe({}))
-        except ScrewZmpError:
-            out.append({"name": w.name, "title": w.title, "long": w.long, "controls": None})
-    return out
-
-
-class WidgetIn(Strict):
-    """Body of ``POST /api/widgets/{name}``: the control values and the lesson's params."""
-
-    values: dict[str, Union[bool, Finite, str]] = Field(
-        default_factory=dict, description="control id → value (number, option, or true/false)"
-    )
-    params: dict[str, Any] = Field(
-        default_factory=dict,
-        description="the widget's settings; ignored when `lesson` and `instance` are given (then "
-        "the lesson file's settings are used)",
-    )
-    lesson: Optional[str] = Field(default=None, max_length=100, description="lesson slug")
-    instance: Optional[str] = Field(default=None, max_length=100, description="widget id in the lesson")
-    page: Optional[str] = Field(
-        default=None,
-        max_length=100,
-        pattern=r"^[A-Za-z0-9_-]+$",
-        description="the scene id the page attached (ScrewzmpScene.attach); omit for numbers only",
-    )
-    seq: Optional[int] = Field(default=None, description="echoed back: lets a page drop stale answers")
+    return [w.describe({}) for w in registry().values()]
 
 
 def _refusal(exc: ScrewZmpError):
-    """The library says this state has no answer: an empty output (with the exception's partial
-    scene, if it carries one) and the message for the widget's status line."""
-    out = Output()
-    partial = getattr(exc, "scene", None)
-    if partial:
-        out.scene = partial
-    return out, exc.message, exc.kind
+    """A ScrewZmpError that ``update`` did not catch: the same "no answer" as
+    :meth:`Output.no_answer` with an empty scene."""
+    out = Output.no_answer(exc)
+    return out, out.error, out.error_kind
 
 
 def _number_json(n) -> dict:
@@ -348,7 +270,7 @@ def _widget_values(widget, name: str, body: WidgetIn):
 def _widget_answer(name, body, values, out, error, kind, t0):
     """The JSON answer of a widget update, after pushing its scene to the page."""
     if out.error and error is None:
-        error, kind = out.error, "no_answer"
+        error, kind = out.error, out.error_kind or "no_answer"
     first = body.seq is None or body.seq <= 1
     pushed = 0
     camera = out.camera if first else []

@@ -21,95 +21,23 @@ z up. Wrong lengths, NaN, unknown models or links answer 422 with a sentence.
 
 from __future__ import annotations
 
-from typing import Literal, Optional, Union
+from typing import Union
 
 import numpy as np
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
-from pydantic import Field, StrictInt, StrictStr
 
-from screwzmp.geometry import Plane, Wrench
+from screwzmp.geometry import Plane
 from screwzmp.humanoids import HUMANOIDS, load_humanoid
-from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped
+from screwzmp.models import BIPED_NAMES, load_biped
 from screwzmp.models.support import static_equilibrium
 
 from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
-from ..routes.humanoid_state import HumanoidStateIn, humanoid_summary, humanoid_zmp_answer
-from ..schemas import Finite, Strict, Vec3
+from ..routes.humanoid_state import humanoid_summary, humanoid_zmp_answer
+from ..schemas import HumanoidStateIn, ModelZmpOut, PostureIn, StateIn, TrajectoryIn, ZmpStateIn
 
 router = APIRouter(tags=["models"])
-
-_ORIGIN = [0.0, 0.0, 0.0]
-JointVector = list[Finite]
-
-
-class ExternalIn(Strict):
-    """An external wrench on a link of a seed biped (a push, a wire): force (N), moment (N·m)
-    about ``point`` (m), world axes."""
-
-    link: Union[StrictStr, StrictInt] = Field(
-        description='the link pushed: "link10", "stance_sole", or a seed link number')
-    force: Vec3 = Field(description="force (N), world axes")
-    moment: Vec3 = Field(default=_ORIGIN, description="moment (N·m) about `point`, world axes")
-    point: Vec3 = Field(default=_ORIGIN, description="point the force acts through (m), world")
-
-    def external(self) -> ExternalWrench:
-        """The push as an :class:`~screwzmp.models.ExternalWrench` whose wrench is about the world
-        origin (m_O = m_P + P × f)."""
-        return ExternalWrench(self.link, Wrench.from_moment_about(self.force, self.moment, self.point))
-
-
-class SupportIn(Strict):
-    """Which support polygon: the stance sole (single), or the hull of both soles (double),
-    with the swing sole placed by ``q`` or explicitly."""
-
-    mode: Literal["single", "double"] = Field(default="single", description="single: the stance sole; "
-                                              "double: convex hull of both soles")
-    swing_sole: Optional[Vec3] = Field(default=None, description="(x, y, yaw) of the swing foot on the "
-                                       "ground [m, m, rad]; default: placed by the configuration q")
-
-
-class GroundIn(Strict):
-    """A ground plane: a point of it and its outward normal (world coordinates, m)."""
-
-    point: Vec3 = Field(default=_ORIGIN)
-    normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
-
-
-class StateIn(Strict):
-    """A seed biped's state: q, v, a (rad, rad/s, rad/s²; seed order) and external wrenches."""
-
-    q: JointVector = Field(max_length=64, description="joint angles q1..qn (rad), seed numbering")
-    v: Optional[JointVector] = Field(default=None, max_length=64, description="joint velocities (rad/s); default 0")
-    a: Optional[JointVector] = Field(default=None, max_length=64, description="joint accelerations (rad/s²); default 0")
-    external: list[ExternalIn] = Field(default_factory=list, max_length=32,
-                                       description="external wrenches on links (a push, wires)")
-
-
-class ZmpStateIn(StateIn):
-    """Body of ``POST /api/models/{name}/zmp``: a state, the support and the ground."""
-
-    support: SupportIn = Field(default_factory=SupportIn)
-    ground: Optional[GroundIn] = Field(default=None, description="default: the floor z = 0 (support "
-                                       "analysis only on the floor)")
-
-
-class TrajectoryIn(Strict):
-    """Body of the trajectory ZMP: (N, n) joint angles, rates, accelerations and the support."""
-
-    q: list[JointVector] = Field(min_length=1, max_length=20000, description="(N, n) joint angles (rad)")
-    v: Optional[list[JointVector]] = Field(default=None, max_length=20000)
-    a: Optional[list[JointVector]] = Field(default=None, max_length=20000)
-    support: SupportIn = Field(default_factory=SupportIn, description="single; or double with the "
-                               "swing sole placed explicitly (swing_sole), the same for every sample")
-
-
-class PostureIn(Strict):
-    """Body of the static-balance check: a posture q (rad) and the support."""
-
-    q: JointVector = Field(max_length=64)
-    support: SupportIn = Field(default_factory=SupportIn)
 
 
 def _array(x, b, what):
@@ -184,7 +112,7 @@ def get_urdf(name: str) -> Response:
     return Response(urdf_text(b.table), media_type="application/xml")
 
 
-@router.post("/api/models/{name}/zmp")
+@router.post("/api/models/{name}/zmp", response_model=ModelZmpOut)
 def model_zmp(name: str, body: Union[ZmpStateIn, HumanoidStateIn]):
     """The ZMP of the mechanism in the state (q, v, a) (seed eqs. 27.2-27.7) and its support
     analysis: inside → CoP = ZMP; outside → imaginary ZMP, CoP on the nearest edge,

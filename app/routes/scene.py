@@ -24,14 +24,13 @@ import numpy as np
 from fastapi import APIRouter, Query, WebSocket
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
-from pydantic import Field
 
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry.wrench import Wrench
 
 from ..scene_hub import check_page_id, hub
-from ..schemas import Finite, Strict, Vec3
+from ..schemas import BipedSceneIn, Finite, WrenchGlyphIn
 
 router = APIRouter(tags=["scenes"])
 
@@ -52,25 +51,6 @@ async def scene_socket(websocket: WebSocket, page_id: str) -> None:
     """The scene of one page: meshcat commands (msgpack, one per binary message), the current
     scene replayed first."""
     await hub.serve(websocket, page_id)
-
-
-class ScaleIn(Strict):
-    """The glyph scale of seed 001 Fig. 2: metres per newton, per newton-metre, thickness."""
-
-    newton: Finite = Field(0.01, gt=0, description="metres of arrow per newton")
-    newton_metre: Finite = Field(0.1, gt=0, description="metres between the discs per newton-metre")
-    width: Finite = Field(0.02, gt=0, description="glyph thickness in metres")
-
-
-class WrenchGlyphIn(Strict):
-    """A wrench to draw: force (N), moment (N·m) about the origin, its scene path and scale."""
-
-    force: Vec3 = Field(description="force f (N), world coordinates")
-    moment: Vec3 = Field(description="moment m (Nm) about the world origin")
-    path: str = Field("wrench", max_length=200, pattern=r"^[A-Za-z0-9_/-]+$",
-                      description="scene path (under /meshcat)")
-    scale: ScaleIn = ScaleIn()
-    near: Vec3 = Field([0.0, 0.0, 0.0], description="the glyph sits at the axis point nearest to this")
 
 
 @router.post("/api/scene/{page_id}/wrench")
@@ -105,24 +85,6 @@ def draw_figure(page_id: str, name: str, step: int = Query(4, ge=0, le=4),
     cmds = scenes.seed_figure(name, step=step, tilt=tilt)
     hub.reset(page_id)
     return {"page": page_id, "figure": name, "messages": hub.send(page_id, cmds)}
-
-
-class TrajectoryIn(Strict):
-    """A biped animation: increasing times (s) and one posture row (rad, seed order) per time."""
-
-    times: list[Finite] = Field(min_length=2, max_length=2000, description="seconds, increasing")
-    q: list[list[Finite]] = Field(min_length=2, max_length=2000,
-                                  description="joint angles (rad), one row per time, seed order")
-    loop: bool = True
-
-
-class BipedSceneIn(Strict):
-    """A biped scene: the model, a posture or trajectory, and whether to draw the support."""
-
-    model: str = Field("vukobratovic14", description="a name of screwzmp.models.BIPED_NAMES")
-    q: list[Finite] | None = Field(None, description="posture (rad), seed order q1..qn; default upright")
-    support: bool = Field(True, description="draw the ground, the support polygon and the CoM")
-    trajectory: TrajectoryIn | None = None
 
 
 @router.post("/api/scene/{page_id}/biped", max_body_size=4 * 1024 * 1024)  # trajectories: 2000 x n

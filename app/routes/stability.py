@@ -24,11 +24,10 @@ deviation of each state inside X̃_i: rad, rad/s, A); each law carries ``closed_
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Literal, Optional, Union
+from typing import Optional
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
-from pydantic import Field
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.stability import (
@@ -42,32 +41,9 @@ from screwzmp.stability import seed_example as se
 
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Matrix, Strict, Vec2, Vec3, Vector
+from ..schemas import AggregationIn, AnalyseIn, CompositeIn
 
 router = APIRouter(tags=["stability"])
-
-
-class ActuatorIn(Strict):
-    """The DC-motor terms of eq. 27.34: a22 (1/s), a23 (rad/(s²·A)), a32 (A/rad), a33 (1/s),
-    b (A/(V·s)), f (1/(kg·m²))."""
-
-    a22: Finite
-    a23: Finite
-    a32: Finite
-    a33: Finite
-    b: Finite
-    f: Finite
-
-
-class CompositeIn(Strict):
-    """Body of POST /api/stability/composite (eqs. 27.50-27.55)."""
-
-    c0: Finite = Field(description="c_o* of the pendulum, eq. 27.50 (1/s²)")
-    f_n: Finite = Field(description="f̄_N of the pendulum, eq. 27.50 (1/(kg·m²))")
-    d1: Vec3 = Field(description="D1: influence of the powered joint on the unpowered one")
-    d2: Vec2 = Field(description="D2: influence of the unpowered joint on the powered one")
-    actuator: Union[ActuatorIn, Literal["M1", "M2"]] = Field(
-        description="the powered joint's actuator terms of eq. 27.34, or a Table 27.3 name")
 
 
 def _actuator(a):
@@ -85,13 +61,6 @@ def composite(body: CompositeIn):
     return NumpyJSONResponse({"A": s.A, "F": s.F, "B": s.B, "states": list(s.states)})
 
 
-class AggregationIn(Strict):
-    """Body of POST /api/stability/aggregation: G (m × m, eq. 27.75) and the levels V_o (m,)."""
-
-    G: Matrix = Field(description="aggregation matrix G (m × m), eq. 27.75", max_length=64)
-    V0: Vector = Field(description="levels V_io > 0 of the regions X̃_i (m)", max_length=64)
-
-
 @router.post("/api/stability/aggregation")
 def aggregation(body: AggregationIn):
     """The sufficient test G·V_o < 0 and the shrinkage rate (seed eqs. 27.74-27.77)."""
@@ -103,41 +72,6 @@ def aggregation(body: AggregationIn):
     out["proven_levels"] = None if res.stable else largest_proven_levels(res.G, res.V0)
     out["sufficient_only"] = "a failed test means 'not proven', not 'unstable'"
     return NumpyJSONResponse(out)
-
-
-class AnalyseIn(Strict):
-    """Body of POST /api/stability/analyse; every field has the example's default."""
-
-    laws: list[Literal[1, 2, 3]] = Field(default=[1, 2, 3], min_length=1, max_length=3)
-    nominal: Literal["upright", "half-step"] = Field(
-        default="upright", description="upright posture at rest, or the control example's "
-        "nominal half-step (sampled at `nominal_samples` instants)")
-    nominal_samples: int = Field(default=3, ge=1, le=20)
-    dt: Finite = Field(default=0.005, description="control sampling period Δt (s)")
-    omega: Finite = Field(default=10.0, description="bandwidth ω of the local acceleration law "
-                          "(gain_design 'local') and the composite's design scale (rad/s)")
-    zeta: Finite = Field(default=1.0, description="damping ζ of the local acceleration law")
-    omega_max: Finite = Field(default=5.0, description="Ω_max bounding joint accelerations in X̃ (rad/s²)")
-    composite_poles: Optional[list[Finite]] = Field(default=None, min_length=5, max_length=5)
-    gains: Optional[dict[Literal["1", "2", "3", "4", "5", "6", "7", "8"], list[Finite]]] = None
-    deviations: Optional[list[Union[Finite, list[Finite]]]] = Field(
-        default=None, min_length=8, max_length=8,
-        description="allowed deviations (rad): seven numbers, then [q2, q4] for the composite")
-    input_limit: Optional[Finite] = Field(default=None, description="|Δu| bound (V), eq. 27.83")
-    k_zmp: Finite = Field(default=0.5)
-    d1: Optional[Vec3] = Field(default=None, description="D1 of the composite (decomposition 'seed' only)")
-    d2: Optional[Vec2] = Field(default=None, description="D2 of the composite (decomposition 'seed' only)")
-    decomposition: Literal["loaded", "seed", "block"] = "loaded"
-    gain_design: Literal["full", "local"] = Field(
-        default="full", description="local gains designed on the 26-state closed loop ('full') "
-        "or each subsystem on its own model ('local')")
-    powered_degree: Finite = Field(default=100.0, description="stability degree p (1/s) of the "
-                                   "powered joints in the full design: poles -p·(1, 1.3, 1.6)")
-    subsystem_degrees: Optional[dict[Literal["1", "2", "3", "4", "5", "6", "7"], Finite]] = None
-    lyapunov: Literal["optimised", "balanced", "modal"] = Field(
-        default="optimised", description="how each H_i is chosen (eq. 27.70)")
-    samples: int = Field(default=200, ge=0, le=5000)
-    seed: int = Field(default=0, ge=0)
 
 
 def _analyse(body: AnalyseIn, progress=None):

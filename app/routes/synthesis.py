@@ -27,99 +27,24 @@ S = 0.6 m, T = 1.5 s (half-step 0.75 s), 100 samples/s.
 
 from __future__ import annotations
 
-from typing import Literal, Optional, Union
+from typing import Optional
 
 from fastapi import APIRouter, Request
-from pydantic import AliasChoices, Field
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.models import load_biped
 from screwzmp.progress import report
 from screwzmp.synthesis import synthesize
-from screwzmp.synthesis.double_support import Foot, distribute
+from screwzmp.synthesis.double_support import distribute
 from screwzmp.synthesis.passive_arms import passive_arm_effect
 from screwzmp.synthesis.preview import compare, preview_synthesize
 from screwzmp.synthesis.walk import MAX_STEPS, walk
 
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict, Vec2, Vec3
+from ..schemas import CustomLaw, DoubleSupportSplitIn, SynthesisIn, SynthesisOut
 
 router = APIRouter(tags=["synthesis"])
-
-
-class CustomLaw(Strict):
-    """A piecewise-constant ZMP law: piece k holds (dx_k, dy_k) [m] from times[k] [s] on (1-100 pieces)."""
-
-    times: list[Finite] = Field(description="start of each piece [s], the first 0")
-    dx: list[Finite] = Field(description="forward displacement of the ZMP per piece [m]")
-    dy: Optional[list[Finite]] = Field(default=None, description="lateral displacement per piece [m]")
-
-
-class SynthesisIn(Strict):
-    """Body of POST /api/synthesis: ``model`` and ``zmp_law`` required, the rest default to the seed example."""
-
-    model: Literal["vukobratovic14", "vukobratovic20"] = Field(
-        description="the 14-link biped of Table 27.1 or the 20-link one of Table 27.2 (required)")
-    zmp_law: Union[Literal["I", "II", "III", "IV", "V"], CustomLaw] = Field(
-        description="a law of Fig. 27.16 or a piecewise-constant law (required)")
-    step_length: Finite = Field(default=0.6, description="S [m], distance between the feet at the exchange")
-    half_step: Finite = Field(default=0.75, validation_alias=AliasChoices("half_step", "half_step_duration"),
-                              description='T/2 [s] (seed: T = 1.5 s); "half_step_duration": its deprecated old name')
-    rate: Finite = Field(default=100.0, description="output samples per second")
-    swing_foot: Literal["human", "flat"] = Field(
-        default="human", description="human-angle synergy only: the swing foot's pitch")
-    synergy: Literal["pendulum", "human-angles"] = Field(
-        default="pendulum", description="the legs' prescribed synergy: the hip keeps moving through "
-        "the exchange (pendulum-like speed, knees bent in double support), or the human joint "
-        "angles on the flat foot (14-link, single support; its hip stalls at the exchange)")
-    phases: Literal["half-step", "cycle"] = Field(
-        default="half-step", description="half-step: the seed's single-support half-step; cycle: "
-        "single support then double support, repeated mirrored for `steps` half-steps (two = one "
-        "whole cycle: SS, DS, SS on the other leg, DS)")
-    double_support_fraction: Optional[Finite] = Field(
-        default=None, description="cycle only: share of the half-step spent in double support "
-        "(0-0.5, default 0.2)")
-    steps: int = Field(default=2, description="cycle only: half-steps in a row (1-12)")
-    transfer: Literal["linear", "smooth", "cosine"] = Field(
-        default="smooth", description="cycle only: how the ZMP moves from the rear foot to the "
-        "front foot in double support")
-    arms: Literal["fixed", "passive"] = Field(
-        default="fixed", description="fixed: hanging, fixed to the chest as in the seed's example "
-        "(Table 27.1); passive: also report the half-step with unpowered arms (zero arm torques), "
-        "which changes the trunk's frontal compensation (slow: ~10 s)")
-    method: Literal["semi-inverse", "preview", "both"] = "semi-inverse"
-    preview_corrections: int = Field(
-        default=1, description="preview control: passes of Kajita's two-stage correction by the "
-        "multibody ZMP error (0 = the plain cart-table plan; 0-5)")
-    preview_com_height: Optional[Finite] = Field(
-        default=None, description="preview control: height z_c of the cart-table CoM [m] (default: "
-        "the synergy's CoM height at the exchange minus 6 cm; lower it when the legs cannot reach, "
-        "e.g. for slow steps)")
-
-
-class FootIn(Strict):
-    """A rectangular sole on the ground: centre (x, y) [m], yaw [rad], length and width [m]."""
-
-    center: Vec2 = Field(description="centre of the sole [m], world x, y")
-    yaw: Finite = 0.0
-    length: Finite = 0.24
-    width: Finite = 0.10
-
-    def foot(self) -> Foot:
-        """The foot as a :class:`~screwzmp.synthesis.Foot` (centre (m), yaw (rad), length and
-        width (m))."""
-        return Foot(tuple(self.center), self.yaw, self.length, self.width)
-
-
-class DoubleSupportIn(Strict):
-    """Body of POST /api/double-support (eqs. 27.20-27.26): ZMP, total reaction, the two feet, μ."""
-
-    zmp: list[Finite] = Field(description="ZMP [m], (x, y) or (x, y, 0)", min_length=2, max_length=3)
-    force: Vec3 = Field(description="total ground reaction [N]: friction Tx, Ty and vertical Rz")
-    foot_a: FootIn = Field(default_factory=lambda: FootIn(center=[0.06, 0.0]))
-    foot_b: FootIn = Field(default_factory=lambda: FootIn(center=[0.66, 0.27]))
-    mu: Finite = Field(default=0.6, description="friction coefficient")
 
 
 def _law(spec):
@@ -194,7 +119,7 @@ def synthesis_task(body: SynthesisIn, progress=None) -> bytes:
     return NumpyJSONResponse(_run(body, progress)).body
 
 
-@router.post("/api/synthesis")
+@router.post("/api/synthesis", response_model=SynthesisOut)
 async def synthesis(body: SynthesisIn, request: Request, job: Optional[str] = None):
     """Semi-inverse synthesis of a half-step (and/or preview control), with progress; runs in
     a worker process."""
@@ -202,7 +127,7 @@ async def synthesis(body: SynthesisIn, request: Request, job: Optional[str] = No
 
 
 @router.post("/api/double-support")
-def double_support(body: DoubleSupportIn):
+def double_support(body: DoubleSupportSplitIn):
     """Distribute the ground reaction between the feet (eqs. 27.20-27.26), friction cone 27.21."""
     r = distribute(body.zmp, body.force, body.foot_a.foot(), body.foot_b.foot(), body.mu)
     return NumpyJSONResponse(r.as_dict())

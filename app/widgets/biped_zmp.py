@@ -188,8 +188,7 @@ def update(values: dict, params: dict) -> Output:
     try:
         r = b.zmp(q, None, a, external=ext, support=values["support"])
     except ScrewZmpError as exc:
-        exc.scene = cmds  # the figure without support, ZMP, CoP, force
-        raise
+        return Output.no_answer(exc, cmds)  # the figure without support, ZMP, CoP, force
     cmds += scenes.support_polygon("support", r.support)
     cmds += scenes.zmp_marker("zmp", r.zmp, radius=0.022, visible=bool(r.inside))
     cmds += scenes.izmp_marker("izmp", r.zmp, radius=0.022, visible=not r.inside)

@@ -159,8 +159,7 @@ def update(values: dict, params: dict) -> Output:
         cmds += scenes.izmp_marker("izmp", pz, radius=0.02, visible=True)
         cmds += _cone("cone_a", [*fa.center, 0.0], values["mu"], cone_on)
         cmds += _cone("cone_b", [*fb.center, 0.0], values["mu"], cone_on)
-        exc.scene = cmds
-        raise
+        return Output.no_answer(exc, cmds)
     cmds += scenes.zmp_marker("zmp", pz, radius=0.02, visible=True)
     Fa, Fb = r.forces()
     for name, F, pc in (("fa", Fa, r.p_a), ("fb", Fb, r.p_b)):

@@ -151,8 +151,7 @@ def update(values: dict, params: dict) -> Output:
     try:
         r = h.zmp(q, v, a, contact="auto", external=ext)
     except ScrewZmpError as exc:
-        exc.scene = robot
-        raise
+        return Output.no_answer(exc, robot)
     w2 = h.ground_wrench_centroidal(q, v, a, external=ext)
     scene = robot + humanoid_zmp_scene("analysis", h, q, r)
     if ext:

@@ -115,8 +115,7 @@ def update(values: dict, params: dict) -> Output:
         z = zmp_from_contacts(P, F, T, height=0.0)
         cop = center_of_pressure(P * [1, 1, 0], fz)
     except ScrewZmpError as exc:  # no load at all: the library says why
-        exc.scene = cmds  # the soles and forces; no ZMP, no CoP
-        raise
+        return Output.no_answer(exc, cmds)  # the soles and forces; no ZMP, no CoP
     total = Wrench.total([Wrench.from_moment_about(f, t, p) for p, f, t in zip(P, F, T)])
     z15 = explicit_zmp(total, Plane.horizontal())
     cmds += zmp_marker("zmp", z)

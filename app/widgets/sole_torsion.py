@@ -198,8 +198,7 @@ def update(values: dict, params: dict) -> Output:
     try:
         need = least_friction(sole, z, f, mn)
     except ScrewZmpError as exc:          # the ZMP off the sole, a ground that pulls
-        exc.scene = _scene(sole, z, f, mn)
-        raise
+        return Output.no_answer(exc, _scene(sole, z, f, mn))
     try:
         field = contact_field(sole, z, f, mn, mu)
     except ScrewZmpError as exc:          # μ too small: say so, and keep the plots that show why

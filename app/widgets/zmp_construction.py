@@ -144,8 +144,7 @@ def update(values: dict, params: dict) -> Output:
         z_eq = explicit_zmp(w, ground)
     except ScrewZmpError as exc:
         cmds += scenes.wrench_glyph("W", w, scale)  # the whole scene of this state: no P, no ZMP
-        exc.scene = cmds
-        raise
+        return Output.no_answer(exc, cmds)
 
     cmds += scenes.wrench_glyph("W", w, scale, near=c.P)
     camera, frame = _framing(step, c, w, scale, n)

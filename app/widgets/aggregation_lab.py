@@ -36,6 +36,8 @@ from screwzmp.stability import seed_example as se
 
 from . import LegendItem, Number, Output, Plot, select, slider
 
+#: The widget type the lessons use (the module is not named ``*_test.py``, which test runners collect).
+NAME = "aggregation_test"
 TITLE = "The aggregation test: is the whole system stable?"
 
 _V_IMPLIED = (2.055, 0.6507, 0.4256, 0.1545, 0.7517, 0.7395, 0.1814, 0.3552)
