@@ -17,7 +17,7 @@ import pytest
 
 from app.lessons import all_lessons, lessons_dir
 from tests.conftest import screenshot
-from tests.test_app_lessons import _wrong
+from tests.helpers.lessons import wrong_answer as _wrong
 
 pytestmark = pytest.mark.browser
 

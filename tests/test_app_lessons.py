@@ -12,6 +12,8 @@ import pathlib
 import pytest
 
 from app.lessons import LessonError, all_lessons, lessons_dir, parse_lesson
+from tests.helpers.lessons import right_answer as _right
+from tests.helpers.lessons import wrong_answer as _wrong
 
 LESSON_FILES = sorted(lessons_dir().glob("[0-9]*-*.md"))
 IDS = [p.stem for p in LESSON_FILES]
@@ -67,30 +69,6 @@ def test_lesson_rest_snippets_run(path, client):
         resp = client.request(r.method, r.path, json=r.json)
         assert 200 <= resp.status_code < 300, f"{r.method} {r.path}: {resp.status_code} {resp.text[:300]}"
         assert "curl" in r.curl()
-
-
-def _right(ex):
-    """A right answer: the answer, or for a design task its known solution."""
-    return ex.solution_values if ex.kind == "design" else ex.answer
-
-
-def _wrong(ex, lesson=None):
-    if ex.kind == "design":  # the lab's starting state (the linter checks it misses the goal)
-        from app.widgets import get_widget
-
-        ctrls = get_widget(ex.widget_type).control_map({})
-        start = lesson.widgets[ex.widget].params.get("values", {}) if lesson else {}
-        return {f: start.get(f, ctrls[f].value) for f in ex.fields}
-    if ex.kind == "numeric":
-        a = float(ex.answer)
-        return a + 10 * max(ex.tolerance, abs(a) * ex.rel_tolerance, 1e-3) + 1.234
-    if ex.kind in ("vector", "point"):
-        return [float(v) + 1.234 + 10 * ex.tolerance for v in ex.answer]
-    if ex.kind == "formula":
-        return f"({ex.answer}) + 1.234"
-    if ex.kind == "choice":
-        return (int(ex.answer) + 1) % len(ex.choices)
-    raise AssertionError(ex.kind)
 
 
 @pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)

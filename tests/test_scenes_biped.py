@@ -9,7 +9,7 @@ import umsgpack
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.models import BIPED_NAMES, load_biped
-from tests.test_scenes_wrench import transforms
+from tests.helpers.scenes import transforms
 
 
 @pytest.mark.parametrize("name", BIPED_NAMES)

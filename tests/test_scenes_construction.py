@@ -9,7 +9,7 @@ from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import construct_zmp, explicit_zmp
-from tests.test_scenes_wrench import transforms, visibility
+from tests.helpers.scenes import transforms, visibility
 
 
 @pytest.fixture(scope="module")

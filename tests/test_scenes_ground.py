@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Plane
-from tests.test_scenes_wrench import transforms, visibility
+from tests.helpers.scenes import transforms, visibility
 
 unit = st.lists(st.floats(-1, 1, allow_nan=False), min_size=3, max_size=3).filter(
     lambda v: np.linalg.norm(v) > 0.1)

@@ -13,24 +13,11 @@ from hypothesis import strategies as st
 from screwzmp import scenes
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Screw, Wrench
+from tests.helpers.scenes import transforms, visibility
 
 vec = st.lists(st.floats(-50, 50, allow_nan=False, allow_infinity=False), min_size=3, max_size=3)
 scales = st.builds(scenes.Scale, newton=st.floats(0.001, 0.1), newton_metre=st.floats(0.01, 1.0),
                    width=st.floats(0.002, 0.05))
-
-
-def transforms(cmds) -> dict[str, np.ndarray]:
-    out = {}
-    for c in cmds:
-        d = c.lower()
-        if d["type"] == "set_transform":
-            out[d["path"]] = np.asarray(d["matrix"], float).reshape(4, 4).T
-    return out
-
-
-def visibility(cmds) -> dict[str, bool]:
-    return {c.lower()["path"]: c.lower()["value"] for c in cmds
-            if c.lower()["type"] == "set_property" and c.lower()["property"] == "visible"}
 
 
 def _dist_to_line(p, point, direction):
