@@ -21,7 +21,7 @@ from fastapi import APIRouter, Query, Request
 
 from screwzmp.control import (
     simulate_half_step,
-    switching_curve,
+    switching_curve_through,
     time_optimal_trajectory,
 )
 from screwzmp.control.nominal import synthesised_half_step
@@ -38,16 +38,9 @@ router = APIRouter(tags=["control"])
 def time_optimal(body: TimeOptimalIn):
     """The time-optimal return of the double integrator Δq̈ = u, |u| ≤ Ω (seed eqs. 27.32-27.33)."""
     tr = time_optimal_trajectory(body.dq, body.dq_dot, body.omega, n=body.n)
-    with np.errstate(over="ignore", invalid="ignore"):
-        vmax = max(abs(body.dq_dot), float(np.sqrt(2 * body.omega * abs(body.dq))), 1e-3) * 1.2
-        v = np.linspace(-vmax, vmax, 101)
-        curve = -v * np.abs(v) / (2.0 * body.omega)
-    if not (np.all(np.isfinite(v)) and np.all(np.isfinite(curve))):
-        raise InvalidInputError("the switching curve through (α, β) overflows floating point: "
-                                "use physical magnitudes", dq=body.dq, dq_dot=body.dq_dot,
-                                omega=body.omega)
+    curve, v = switching_curve_through(body.dq, body.dq_dot, body.omega)
     out = tr.as_dict()
-    out["curve"] = {"dq": switching_curve(v, body.omega), "dq_dot": v}
+    out["curve"] = {"dq": curve, "dq_dot": v}
     out["law"] = ("u = +Ω below the switching curve Δq = -Δq̇|Δq̇|/(2Ω) (and on its branch "
                   "Δq̇ < 0), u = -Ω above it (and on its branch Δq̇ > 0)")
     return NumpyJSONResponse(out)

@@ -155,15 +155,8 @@ def zmp_trajectory_task(args, progress=None) -> bytes:
     body = validate_json(TrajectoryIn, raw, arrays={"q": rows, "v": rows, "a": rows})
     b = load_biped(name)
     Q = _array(body.q, b, "q")
-    support = body.support.mode
-    if support == "double":
-        if body.support.swing_sole is None:
-            from screwzmp.errors import InvalidInputError
-
-            raise InvalidInputError("along a trajectory, double support needs the swing sole's place: "
-                                    "support.swing_sole = (x, y, yaw)")
-        support = b.support_polygon(mode="double", swing_sole=body.support.swing_sole)
-    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"), support=support)
+    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"), support=body.support.mode,
+                   swing_sole=body.support.swing_sole)
     return NumpyJSONResponse({"model": name, "zmp": r.zmp, "valid": r.valid, "normal_force": r.normal_force,
             "forces": r.forces, "moments": r.moments, "margin": r.margin, "inside": r.inside,
             "cop": r.cop, "unbalanced_moment": r.unbalanced_moment,

@@ -40,6 +40,7 @@ from screwzmp.control.time_optimal import (
     proximate_time_optimal_control,
     switch_time,
     switching_curve,
+    switching_curve_through,
     time_optimal_control,
     time_optimal_trajectory,
 )
@@ -80,6 +81,7 @@ __all__ = [
     "simulate_half_step",
     "switch_time",
     "switching_curve",
+    "switching_curve_through",
     "time_optimal_control",
     "time_optimal_trajectory",
     "two_body_model",

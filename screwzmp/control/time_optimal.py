@@ -45,6 +45,7 @@ __all__ = [
     "sampled_trajectory",
     "switch_time",
     "switching_curve",
+    "switching_curve_through",
     "time_optimal_control",
     "time_optimal_trajectory",
 ]
@@ -63,6 +64,21 @@ def switching_curve(dq_dot, omega):
     """The switching curve s(Δq₂) = -Δq₂|Δq₂|/(2Ω) of eq. 27.33 (rad), broadcast over arrays."""
     b = finite_array(dq_dot, "dq_dot")
     return -b * np.abs(b) / (2.0 * _omega(omega))
+
+
+def switching_curve_through(dq: float, dq_dot: float, omega: float, n: int = 101) -> tuple[np.ndarray, np.ndarray]:
+    """The switching curve of eq. 27.33 over the part of the phase plane a return from (α, β) =
+    (``dq`` rad, ``dq_dot`` rad/s) with the bound Ω = ``omega`` (rad/s²) crosses: ``(Δq (n,),
+    Δq̇ (n,))`` with Δq̇ over ±1.2·max(|β|, √(2Ω|α|), 10⁻³). InvalidInputError when that range
+    overflows floating point."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        vmax = max(abs(dq_dot), float(np.sqrt(2 * omega * abs(dq))), 1e-3) * 1.2
+        v = np.linspace(-vmax, vmax, n)
+        curve = -v * np.abs(v) / (2.0 * omega)
+    if not (np.all(np.isfinite(v)) and np.all(np.isfinite(curve))):
+        raise InvalidInputError("the switching curve through (α, β) overflows floating point: "
+                                "use physical magnitudes", dq=dq, dq_dot=dq_dot, omega=omega)
+    return switching_curve(v, omega), v
 
 
 def _side(dq, dq_dot, omega) -> np.ndarray:

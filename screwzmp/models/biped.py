@@ -522,9 +522,11 @@ class Biped:
                              support=support, swing_sole=swing_sole)
 
     def zmp_many(self, q: Any, v: Any = None, a: Any = None, ground: Plane | None = None,
-                 external: Any = None, support: Any = "single"):
-        """Batch ZMP along a trajectory (N, n) → :class:`~screwzmp.models.multibody_zmp.ZmpBatch`."""
-        return multibody_zmp_many(self, q, v, a, ground=ground, external=external, support=support)
+                 external: Any = None, support: Any = "single", swing_sole: Any = None):
+        """Batch ZMP along a trajectory (N, n) → :class:`~screwzmp.models.multibody_zmp.ZmpBatch`
+        (``support``: "single", "double" with ``swing_sole`` = (x, y, yaw), or a polygon)."""
+        return multibody_zmp_many(self, q, v, a, ground=ground, external=external, support=support,
+                                  swing_sole=swing_sole)
 
     def support_polygon(self, q: Any = None, mode: str = "single", swing_sole: Any = None):
         """The support polygon (see :func:`screwzmp.models.support.support_polygon`)."""

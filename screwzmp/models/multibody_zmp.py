@@ -146,15 +146,22 @@ class ZmpBatch:
 
 def multibody_zmp_many(biped, q: Any, v: Any = None, a: Any = None, ground: Plane | None = None,
                        external: Any = None, support: str | SupportPolygon = "single",
-                       invalid: str = "nan") -> ZmpBatch:
+                       invalid: str = "nan", swing_sole: Any = None) -> ZmpBatch:
     """Batch ZMP along a trajectory: ``q, v, a`` (N, n) → :class:`ZmpBatch`.
 
     One ``pin.rnea`` per sample, the rest vectorised (:meth:`Biped.ground_wrench_many`,
     :func:`screwzmp.zmp.zmp_many`, :func:`assess`). Samples without a ZMP (the ground would pull,
     or f·n = 0) are NaN with ``valid = False`` (``invalid="raise"`` raises instead). ``support``:
-    ``"single"``, or a :class:`SupportPolygon` fixed over the batch (double support along a
-    trajectory: build the polygon once from the placed feet).
+    ``"single"``, ``"double"`` with the swing sole placed explicitly (``swing_sole = (x, y,
+    yaw)``, the same for every sample), or a :class:`SupportPolygon` fixed over the batch.
     """
+    if isinstance(support, str) and support == "double":
+        if swing_sole is None:
+            from screwzmp.errors import InvalidInputError
+
+            raise InvalidInputError("along a trajectory, double support needs the swing sole's place: "
+                                    "support.swing_sole = (x, y, yaw)")
+        support = support_polygon(biped, None, "double", swing_sole=swing_sole)
     g = Plane.horizontal() if ground is None else ground
     F, M = biped.ground_wrench_many(q, v, a, external=external)
     Z = explicit_zmp_many(F, M, ground=g, invalid=invalid)
