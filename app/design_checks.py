@@ -25,9 +25,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = [
-    "Verdict", "screw_through_point", "lever_split", "zmp_at_origin", "push_to_edge",
-    "load_cells", "periodic_gait", "weight_transfer", "feedback_design", "soft_composite",
+    "Verdict",
+    "feedback_design",
     "lean_into_push",
+    "lever_split",
+    "load_cells",
+    "periodic_gait",
+    "push_to_edge",
+    "screw_through_point",
+    "soft_composite",
+    "weight_transfer",
+    "zmp_at_origin",
 ]
 
 
@@ -41,9 +49,11 @@ class Verdict:
 
     @property
     def met(self) -> bool:
+        """True iff there is a criterion and every criterion holds."""
         return bool(self.criteria) and all(m for _, m in self.criteria)
 
     def add(self, text: str, met: bool) -> "Verdict":
+        """Append the criterion ``text`` (Markdown) with whether it is ``met``; returns self, for chaining."""
         self.criteria.append((text, bool(met)))
         return self
 
@@ -89,9 +99,10 @@ def lever_split(values: dict, first=(18.0, 20.0), min_gap: float = 0.3) -> Verdi
     (``app.widgets.decomposition.build``). Goal: DEC1 (seed 001) splits the force into two
     **pushing** forces (intensities > 0), the first between ``first[0]`` and ``first[1]`` N,
     on lines at least ``min_gap`` m apart."""
-    from .widgets.decomposition import build
     from screwzmp.geometry import Line
     from screwzmp.geometry.decomposition import dec1
+
+    from .widgets.decomposition import build
 
     w, s1, s2 = build(values)
     d = dec1(w, Line(s1.r, s1.omega), Line(s2.r, s2.omega))
@@ -117,9 +128,10 @@ def zmp_at_origin(values: dict, tol: float = 0.005) -> Verdict:
     about y (``ground_normal``), the wrench ``f``, ``m`` about the origin. Goal: the ZMP
     z = p₀ + n × m₀ / (n·f) (seed 001, eq. 15 in the ground's frame) lies within ``tol`` of the
     origin."""
-    from .widgets.zmp_construction import ground_normal
     from screwzmp.geometry import Plane, Wrench
     from screwzmp.zmp import explicit_zmp
+
+    from .widgets.zmp_construction import ground_normal
 
     n = ground_normal(values["alpha"], values["beta"])
     w = Wrench([values["fx"], values["fy"], values["fz"]], [values["mx"], values["my"], values["mz"]])
@@ -141,8 +153,9 @@ def push_to_edge(values: dict, tol: float = 0.005) -> Verdict:
     """Widget ``biped_zmp``: the posture, accelerations and the push of the lab
     (``app.widgets.biped_zmp._state``). Goal: the ZMP of the 14-link biped (seed 000,
     eqs. 27.2-27.7) lies on the edge of the support polygon, its signed margin within ``tol``."""
-    from .widgets.biped_zmp import _state
     from screwzmp.models import load_biped
+
+    from .widgets.biped_zmp import _state
 
     b = load_biped("vukobratovic14")
     q, a, f, _, ext = _state(b, values)
@@ -232,8 +245,9 @@ def weight_transfer(values: dict, share_b=(0.60, 0.65), across_min: float = 0.03
     :func:`screwzmp.synthesis.double_support.distribute`). Goal: foot b carries a share in
     ``share_b`` of R_z, the ZMP lies at least ``across_min`` to the left of the line AB, and
     both pressure centres stay at least ``inset`` inside their soles."""
-    from .widgets.double_support import _feet, _zmp
     from screwzmp.synthesis.double_support import distribute
+
+    from .widgets.double_support import _feet, _zmp
 
     fa, fb = _feet(values)
     p = _zmp(values, fa, fb)
@@ -300,9 +314,10 @@ def soft_composite(values: dict, gain_max: float = 0.6, region_max: float = 2.0)
     eqs. 27.74-27.77, :func:`screwzmp.stability.aggregation_test`). Goal: a loop at most
     ``gain_max`` × the seed's, a region at most ``region_max`` × the seed's, and the test proves
     stability (every row of G V_o < 0)."""
-    from .widgets.aggregation_test import _V_IMPLIED
     from screwzmp.stability import aggregation_test
     from screwzmp.stability import seed_example as se
+
+    from .widgets.aggregation_lab import _V_IMPLIED
 
     law, sub = int(values["law"]), int(values["sub"])
     G = np.array(se.G_TABLE_27_4[law - 1], float)
@@ -334,8 +349,9 @@ def lean_into_push(values: dict, margin_min: float = 0.08) -> Verdict:
     ``_push``). Computes the ZMP of the free-flyer model (pinocchio RNEA; seed 000, 27.1,
     :meth:`screwzmp.humanoids.Humanoid.zmp`) and its balance margin to the support polygon of
     the soles on the floor. Goal: the ZMP inside with a margin of at least ``margin_min``."""
-    from .widgets.humanoid_lab import _push, _state
     from screwzmp.humanoids import load_humanoid
+
+    from .widgets.humanoid_lab import _push, _state
 
     h = load_humanoid(values["robot"])
     q, vel, acc = _state(h, values)

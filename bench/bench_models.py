@@ -10,14 +10,12 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pinocchio as pin
 
+from bench.timing import best_of
 from screwzmp.models import load_biped
 from screwzmp.models.link_sum import gravito_inertial_wrench
-
-from bench.timing import best_of
 
 N = 1000
 
@@ -42,10 +40,11 @@ def trajectory(b, n: int = N, T: float = 0.75):
 
 
 def main() -> list[dict]:
+    """Time the multibody ZMP of the 20-joint seed biped over a trajectory; returns the rows."""
     b = load_biped("vukobratovic20")
     q, v, a = trajectory(b)
     m, d = b.model, b.model.createData()
-    Qp, Vp, Ap = b.to_pin(q), b.to_pin(v), b.to_pin(a)
+    Qp, Vp, Ap = b.to_pin_order(q), b.to_pin_order(v), b.to_pin_order(a)
 
     def bare():
         for k in range(N):

@@ -12,6 +12,8 @@ import pathlib
 import pytest
 
 from app.lessons import LessonError, all_lessons, lessons_dir, parse_lesson
+from tests.helpers.lessons import right_answer as _right
+from tests.helpers.lessons import wrong_answer as _wrong
 
 LESSON_FILES = sorted(lessons_dir().glob("[0-9]*-*.md"))
 IDS = [p.stem for p in LESSON_FILES]
@@ -69,30 +71,6 @@ def test_lesson_rest_snippets_run(path, client):
         assert "curl" in r.curl()
 
 
-def _right(ex):
-    """A right answer: the answer, or for a design task its known solution."""
-    return ex.solution_values if ex.kind == "design" else ex.answer
-
-
-def _wrong(ex, lesson=None):
-    if ex.kind == "design":  # the lab's starting state (the linter checks it misses the goal)
-        from app.widgets import get_widget
-
-        ctrls = get_widget(ex.widget_type).control_map({})
-        start = lesson.widgets[ex.widget].params.get("values", {}) if lesson else {}
-        return {f: start.get(f, ctrls[f].value) for f in ex.fields}
-    if ex.kind == "numeric":
-        a = float(ex.answer)
-        return a + 10 * max(ex.tolerance, abs(a) * ex.rel_tolerance, 1e-3) + 1.234
-    if ex.kind in ("vector", "point"):
-        return [float(v) + 1.234 + 10 * ex.tolerance for v in ex.answer]
-    if ex.kind == "formula":
-        return f"({ex.answer}) + 1.234"
-    if ex.kind == "choice":
-        return (int(ex.answer) + 1) % len(ex.choices)
-    raise AssertionError(ex.kind)
-
-
 @pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
 def test_lesson_exercises_accept_right_reject_wrong(path, client):
     lesson = _lesson(path)
@@ -134,7 +112,8 @@ def test_bad_lesson_files_are_refused(tmp_path):
     bad.write_text("no front matter")
     with pytest.raises(LessonError, match="front matter"):
         parse_lesson(bad)
-    bad.write_text('+++\ntitle = "x"\ngoals = []\n[exercises.a]\nkind = "numeric"\nprompt = "p"\nanswer = 1\n+++\nbody\n')
+    bad.write_text('+++\ntitle = "x"\ngoals = []\n[exercises.a]\nkind = "numeric"\nprompt = "p"\n'
+                   'answer = 1\n+++\nbody\n')
     with pytest.raises(LessonError, match="never placed"):
         parse_lesson(bad)
     bad.write_text('+++\ntitle = "x"\ngoals = []\n+++\n::: widget nope\n')

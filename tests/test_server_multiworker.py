@@ -17,9 +17,8 @@ import urllib.request
 
 import pytest
 
-from tests.async_helpers import run as run_in_thread
-
 from app.multiworker import pick_worker
+from tests.helpers.asyncio_run import run as run_in_thread
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

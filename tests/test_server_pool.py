@@ -10,9 +10,9 @@ import time
 
 import pytest
 
-from tests.async_helpers import run as run_in_thread
 from app.workers import Pool, ServerBusy, TaskError, TaskTimeLimit
 from screwzmp.errors import Cancelled
+from tests.helpers.asyncio_run import run as run_in_thread
 
 T = "tests.pool_tasks:"
 

@@ -19,7 +19,7 @@ import time
 
 import pytest
 
-from tests.async_helpers import run as run_in_thread
+from tests.helpers.asyncio_run import run as run_in_thread
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

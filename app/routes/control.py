@@ -14,97 +14,45 @@ Units SI, radians. Bad parameters answer 422 with a sentence.
 
 from __future__ import annotations
 
-from typing import Literal, Optional
+from typing import Optional
 
 import numpy as np
 from fastapi import APIRouter, Query, Request
-from pydantic import Field
+
+from screwzmp.control import (
+    simulate_half_step,
+    switching_curve_through,
+    time_optimal_trajectory,
+)
+from screwzmp.control.nominal import synthesised_half_step
+from screwzmp.errors import InvalidInputError
 
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict
-from screwzmp.control.nominal import synthesised_half_step
-from screwzmp.errors import InvalidInputError
-from screwzmp.control import (
-    ACTUATED_JOINTS,
-    simulate_half_step,
-    switching_curve,
-    time_optimal_trajectory,
-)
+from ..schemas import SimulateIn, SimulateOut, TimeOptimalIn
 
 router = APIRouter(tags=["control"])
-
-
-class TimeOptimalIn(Strict):
-    """Body of POST /api/control/time-optimal: initial (α, β) and the bound Ω (eqs. 27.32-27.33)."""
-
-    dq: Finite = Field(description="initial deviation α (rad)")
-    dq_dot: Finite = Field(default=0.0, description="initial deviation rate β (rad/s)")
-    omega: Finite = Field(default=5.0, description="acceleration bound Ω > 0 (rad/s²)")
-    n: int = Field(default=201, ge=2, le=5001, description="number of samples")
 
 
 @router.post("/api/control/time-optimal")
 def time_optimal(body: TimeOptimalIn):
     """The time-optimal return of the double integrator Δq̈ = u, |u| ≤ Ω (seed eqs. 27.32-27.33)."""
     tr = time_optimal_trajectory(body.dq, body.dq_dot, body.omega, n=body.n)
-    with np.errstate(over="ignore", invalid="ignore"):
-        vmax = max(abs(body.dq_dot), float(np.sqrt(2 * body.omega * abs(body.dq))), 1e-3) * 1.2
-        v = np.linspace(-vmax, vmax, 101)
-        curve = -v * np.abs(v) / (2.0 * body.omega)
-    if not (np.all(np.isfinite(v)) and np.all(np.isfinite(curve))):
-        raise InvalidInputError("the switching curve through (α, β) overflows floating point: "
-                                "use physical magnitudes", dq=body.dq, dq_dot=body.dq_dot,
-                                omega=body.omega)
+    curve, v = switching_curve_through(body.dq, body.dq_dot, body.omega)
     out = tr.as_dict()
-    out["curve"] = {"dq": switching_curve(v, body.omega), "dq_dot": v}
+    out["curve"] = {"dq": curve, "dq_dot": v}
     out["law"] = ("u = +Ω below the switching curve Δq = -Δq̇|Δq̇|/(2Ω) (and on its branch "
                   "Δq̇ < 0), u = -Ω above it (and on its branch Δq̇ > 0)")
     return NumpyJSONResponse(out)
 
 
-class SimulateIn(Strict):
-    """Body of POST /api/control/simulate; every field defaults to the seed example 27.3.3."""
-
-    model: Literal["vukobratovic20"] = Field(default="vukobratovic20")
-    disturbance: dict[str, Finite] = Field(
-        default_factory=lambda: {"q15": 0.2}, max_length=8,
-        description="initial angle deviations of actuated joints (rad), e.g. the trunk q15 leaning "
-                    "back 0.2 rad; joints: " + ", ".join(ACTUATED_JOINTS))
-    omega_max: Finite = Field(default=5.0, description="Ω_max of the ankle q4 and trunk q15 (rad/s²)")
-    omega_other: Optional[Finite] = Field(default=None, description="Ω_max of the other actuated "
-                                          "joints (rad/s²); default: omega_max")
-    zmp_feedback: bool = Field(default=True, description="global ZMP feedback (eqs. 27.40-27.45)")
-    k_zmp: Finite = Field(default=0.5, description="the gain k_ZMP of eq. 27.45")
-    compensating_joint: Literal["ankle", "hip"] = Field(default="ankle")
-    T: Finite = Field(default=0.75, description="duration of the half-step (s)")
-    law: Literal["proximate", "bang-bang"] = Field(
-        default="proximate", description="realisation of the time-optimal law: 'proximate' (no "
-        "chattering) or 'bang-bang' (eq. 27.33 literally; it chatters at the sampling rate)")
-    force_feedback: bool = Field(default=True, description="the k4 ΔP term of eq. 27.37")
-    compensating_bandwidth: Finite = Field(
-        default=3.0, description="linear-zone bandwidth of the compensating joint's own law (rad/s)")
-    acceleration: Literal["measured", "commanded"] = Field(
-        default="measured", description="the Δq̈ of eq. 27.43: 'measured' (backward difference) or "
-        "'commanded' (the local law's u*)")
-    local_on_compensating: bool = Field(
-        default=True, description="keep the local law Δu of eq. 27.37 on the compensating joint "
-        "(false: eqs. 27.44-27.45 with Δu^k = 0)")
-    nominal: Literal["hand-made", "synthesised"] = Field(
-        default="hand-made", description="the nominal half-step: the hand-made one or the 20-link "
-        "gait synthesised by the semi-inverse method (law I, 0.4 m; its first use takes seconds)")
-    stop_on_tip: bool = Field(default=True, description="end the run when the ZMP reaches an edge "
-                              "of the sole (false: go on with the foot rotating about that edge)")
-    every: int = Field(default=1, ge=1, le=100, description="return every k-th sample (1 ms each)")
-
-
-@router.post("/api/control/simulate")
+@router.post("/api/control/simulate", response_model=SimulateOut)
 async def simulate(body: SimulateIn, request: Request, job: Optional[str] = Query(default=None)):
     """Simulate the disturbed half-step of seed example 27.3.3 (see the module text); runs in
     a worker process."""
-    if body.nominal == "synthesised" and abs(body.T - 0.75) > 1e-12:
-        raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave T at 0.75",
-                                T=body.T)
+    if body.nominal == "synthesised" and abs(body.half_step - 0.75) > 1e-12:
+        raise InvalidInputError("the synthesised nominal is the 0.75 s half-step: leave half_step at 0.75",
+                                half_step=body.half_step)
     return await run_heavy(request, f"{__name__}:simulate_task", body, job=job)
 
 
@@ -113,7 +61,7 @@ def simulate_task(body: SimulateIn, progress=None) -> bytes:
     res = simulate_half_step(
         progress=progress, model=body.model, disturbance=body.disturbance,
         omega_max=body.omega_max, omega_other=body.omega_other, zmp_feedback=body.zmp_feedback, k_zmp=body.k_zmp,
-        compensating_joint=body.compensating_joint, T=body.T, law=body.law,
+        compensating_joint=body.compensating_joint, half_step=body.half_step, law=body.law,
         force_feedback=body.force_feedback, compensating_bandwidth=body.compensating_bandwidth,
         stop_on_tip=body.stop_on_tip, acceleration=body.acceleration,
         local_on_compensating=body.local_on_compensating,

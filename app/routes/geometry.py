@@ -8,20 +8,13 @@ from __future__ import annotations
 
 import math
 import pathlib
-from typing import Literal, Optional, Union
 
 import numpy as np
-import pinocchio as pin
 from fastapi import APIRouter, File, Query, Request, UploadFile
-from pydantic import Field
 
-from ..heavy import json_body, run_heavy, validate_json
-from ..jsonresp import NumpyJSONResponse
-from ..schemas import Finite, Strict, Vec3
 from screwzmp.errors import InvalidInputError, RecordingFormatError
-from screwzmp.geometry import RULES, Line, Plane, Screw, Wrench
+from screwzmp.geometry import RULES, Line, Screw, Wrench
 from screwzmp.zmp import (
-    HUMAN_LAYOUT,
     SOLE,
     SensorLayout,
     bundled_recording,
@@ -34,104 +27,27 @@ from screwzmp.zmp import (
     zmp_from_contacts,
 )
 
+from ..heavy import json_body, run_heavy, validate_json
+from ..jsonresp import NumpyJSONResponse
+from ..schemas import (
+    ContactsIn,
+    DecomposeIn,
+    DecomposeOut,
+    DoubleSupportIn,
+    SensorBatchIn,
+    SensorIn,
+    ThreeSensorsIn,
+    WrenchIn,
+    ZmpIn,
+    ZmpOut,
+)
+
 router = APIRouter(tags=["geometry"])
 
-_ORIGIN = [0.0, 0.0, 0.0]
 MAX_UPLOAD = 20 * 1024 * 1024
 #: body limits of the routes that take large bodies (bytes); the app's default is 256 KiB
 MAX_BATCH_BODY = 16 * 1024 * 1024
 MAX_UPLOAD_BODY = MAX_UPLOAD + 64 * 1024  # the file and its multipart envelope
-
-
-# -- request bodies ---------------------------------------------------------------------------
-class WrenchIn(Strict):
-    force: Vec3 = Field(description="force f (N), world axes")
-    moment: Vec3 = Field(description="moment m (N·m) about `point`, world axes")
-    point: Vec3 = Field(default=_ORIGIN, description="the point the moment is about (m)")
-
-    def wrench(self) -> Wrench:
-        """The wrench in world coordinates (moment about the world origin)."""
-        f = np.asarray(self.force)
-        return Wrench(f, np.asarray(self.moment) + np.cross(self.point, f))
-
-
-class GroundIn(Strict):
-    point: Vec3 = Field(default=_ORIGIN, description="a point of the ground plane (m)")
-    normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
-
-    def plane(self) -> Plane:
-        return Plane(self.point, self.normal)
-
-
-class ZmpIn(WrenchIn):
-    ground: GroundIn = Field(default_factory=GroundIn)
-
-
-class ContactIn(Strict):
-    point: Vec3
-    force: Vec3
-    moment: Vec3 = Field(default=_ORIGIN, description="moment measured at the contact point")
-
-
-class ContactsIn(Strict):
-    contacts: list[ContactIn] = Field(min_length=1, max_length=10000)
-    height: Finite = Field(default=0.0, description="the ZMP height p_z (m)")
-
-
-class AxisIn(Strict):
-    point: Vec3 = Field(default=_ORIGIN, description="a point on the axis (m)")
-    direction: Vec3 = Field(description="axis direction (its sign is the intensity's reference)")
-    pitch: Union[Finite, Literal["inf"], None] = Field(
-        default=None,
-        description='pitch λ (m); "inf" for a pure moment; omitted: the rule\'s own (0 for a '
-        "force axis, inf for a moment axis)",
-    )
-
-    def axis(self) -> Union[Line, Screw]:
-        if self.pitch is None:
-            return Line(self.point, self.direction)
-        lam = math.inf if self.pitch == "inf" else float(self.pitch)
-        return Screw(self.direction, self.point, lam)
-
-
-class DecomposeIn(WrenchIn):
-    rule: Literal["DEC1", "DEC2", "DEC3", "theorem1", "theorem2", "theorem3", "general"]
-    axes: list[AxisIn] = Field(min_length=2, max_length=2, description="the two target screws/axes")
-
-
-class SensorIn(Strict):
-    force: Vec3 = Field(description="F (N) in sensor axes")
-    moment: Vec3 = Field(description="M (N·m) about the sensor origin, sensor axes")
-    dz: Finite = Field(default=0.0, description="sensor origin above the surface along its z (m)")
-
-
-class SensorBatchIn(Strict):
-    forces: list[Vec3] = Field(min_length=1, max_length=200000)
-    moments: list[Vec3] = Field(min_length=1, max_length=200000)
-    dz: Finite = 0.0
-
-
-class LayoutIn(Strict):
-    d1: Finite = Field(default=HUMAN_LAYOUT.d1, gt=0)
-    d2: Finite = Field(default=HUMAN_LAYOUT.d2, gt=0)
-    s: Finite = Field(default=HUMAN_LAYOUT.s, gt=0)
-
-
-class ThreeSensorsIn(Strict):
-    R_A: Finite = Field(ge=0)
-    R_B: Finite = Field(ge=0)
-    R_C: Finite = Field(ge=0)
-    layout: LayoutIn = Field(default_factory=LayoutIn)
-
-
-class FootIn(Strict):
-    point: Vec3
-    force: Vec3
-
-
-class DoubleSupportIn(Strict):
-    right: FootIn
-    left: FootIn
 
 
 # -- helpers ----------------------------------------------------------------------------------
@@ -181,7 +97,7 @@ def screw(body: WrenchIn):
     return _finite(_screw_dict(body.wrench()))
 
 
-@router.post("/api/zmp")
+@router.post("/api/zmp", response_model=ZmpOut)
 async def zmp(body: ZmpIn):
     # ``async def`` on purpose: the work is ~0.1 ms of numpy with no I/O, cheaper on the event
     # loop than a hop to the thread pool. bench/bench_app.py on a quiet machine: p95 3.1 ms
@@ -195,7 +111,7 @@ async def zmp(body: ZmpIn):
     return _finite({
         "zmp": c.zmp,
         "explicit_zmp": explicit_zmp(w, g),
-        "construction": c.to_dict(),
+        "construction": c.as_dict(),
         "moment_at_zmp": c.moment_at_zmp,
     })
 
@@ -208,6 +124,8 @@ async def zmp_contacts(request: Request):
 
 
 def zmp_contacts_task(raw: bytes, progress=None) -> bytes:
+    """Worker task of ``POST /api/zmp/contacts``: validate the JSON body ``raw``, return the
+    JSON answer ``{zmp (3,), total_force (3,)}`` as bytes."""
     body = validate_json(ContactsIn, raw)
     P = np.array([c.point for c in body.contacts])
     F = np.array([c.force for c in body.contacts])
@@ -236,6 +154,8 @@ async def zmp_sensor_batch(request: Request):
 
 
 def zmp_sensor_batch_task(raw: bytes, progress=None) -> bytes:
+    """Worker task of the batch sensor CoP: validate ``raw`` (forces and moments (N, 3)),
+    return the JSON answer with the CoP of every row (NaN rows where F_z < 1 N) as bytes."""
     rows = (3, 200000, [[0.0, 0.0, 1.0]])
     body = validate_json(SensorBatchIn, raw, arrays={"forces": rows, "moments": rows})
     if len(body.forces) != len(body.moments):
@@ -263,7 +183,7 @@ def zmp_three_sensors(body: ThreeSensorsIn):
     })
 
 
-@router.post("/api/decompose")
+@router.post("/api/decompose", response_model=DecomposeOut)
 def decompose(body: DecomposeIn):
     """Decompose the wrench onto two axes/screws with a rule of seed 001 §IV (``rule``): DEC1,
     DEC2, DEC3, theorem1, theorem2, theorem3 or the general linear solve. Infeasible → 422 with
@@ -274,7 +194,7 @@ def decompose(body: DecomposeIn):
         a1, a2 = (a if isinstance(a, Screw) else Screw.on_axis(a, 0.0) for a in (a1, a2))
     if body.rule in ("DEC2", "DEC3", "theorem1", "theorem3") and isinstance(a2, Line):
         a2 = Screw.on_axis(a2, math.inf)
-    return _finite(RULES[body.rule](w, a1, a2).to_dict())
+    return _finite(RULES[body.rule](w, a1, a2).as_dict())
 
 
 def _cop_answer(rec, dz: float, step: int):
@@ -314,6 +234,8 @@ async def recording_cop(
 
 
 def recording_cop_task(args, progress=None) -> bytes:
+    """Worker task of the recording CoP: ``args = (data, dz, step)``, the uploaded recording,
+    the sensor height (m) and the subsampling step; returns the JSON answer as bytes."""
     data, dz, step = args
     return NumpyJSONResponse(_cop_answer(load_recording(data, dz=dz), dz, step)).body
 

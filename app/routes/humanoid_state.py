@@ -10,51 +10,18 @@ optionally joint rates, base velocity and acceleration in world axes, pushes, an
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Optional
-
 import numpy as np
-from pydantic import Field
 
-from ..schemas import Finite, Strict, Vec3
 from screwzmp.humanoids import load_humanoid
 
-__all__ = ["HumanoidStateIn", "humanoid_zmp_answer", "humanoid_summary"]
+from ..schemas import HumanoidStateIn
 
-Vec4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
-JointMap = Annotated[dict[str, Finite], Field(max_length=64)]
-
-
-class BaseIn(Strict):
-    position: Optional[Vec3] = Field(default=None, description="base origin (m, world); default: the "
-                                     "reference posture's, lowered so the lowest sole is on z = 0")
-    rpy: Optional[Vec3] = Field(default=None, description="roll, pitch, yaw (rad), R = Rz Ry Rx")
-    quaternion: Optional[Vec4] = Field(default=None, description="(x, y, z, w), instead of rpy")
-
-
-class TwistIn(Strict):
-    linear: Vec3 = Field(default=[0.0, 0.0, 0.0], description="of the base origin, world axes (m/s or m/s²)")
-    angular: Vec3 = Field(default=[0.0, 0.0, 0.0], description="world axes (rad/s or rad/s²)")
-
-
-class PushIn(Strict):
-    link: str = Field(description='a link of the robot, e.g. "torso_2_link"')
-    force: Vec3 = Field(description="force (N), world axes")
-    point: Vec3 = Field(description="point of application (m), world")
-
-
-class HumanoidStateIn(Strict):
-    joints: JointMap = Field(default_factory=dict, description="joint angles by name (rad)")
-    base: BaseIn = Field(default_factory=BaseIn)
-    velocities: JointMap = Field(default_factory=dict, description="joint rates by name (rad/s)")
-    accelerations: JointMap = Field(default_factory=dict, description="joint accelerations (rad/s²)")
-    base_velocity: TwistIn = Field(default_factory=TwistIn)
-    base_acceleration: TwistIn = Field(default_factory=TwistIn)
-    contact: Literal["auto", "left", "right", "double"] = Field(
-        default="auto", description="auto: the soles lying on the floor; left/right: single support")
-    pushes: list[PushIn] = Field(default_factory=list, max_length=16)
+__all__ = ["HumanoidStateIn", "humanoid_summary", "humanoid_zmp_answer"]
 
 
 def humanoid_summary(name: str) -> dict:
+    """The line of humanoid ``name`` in ``GET /api/models``: title, joint count and names,
+    ``nq``, ``nv``, total mass (kg) and its URL."""
     h = load_humanoid(name)
     return {"name": name, "kind": "humanoid", "title": h.spec.title, "n": len(h.joint_names),
             "nq": h.nq, "nv": h.nv, "joint_names": list(h.joint_names), "total_mass": h.total_mass,
@@ -90,7 +57,7 @@ def humanoid_zmp_answer(name: str, body: HumanoidStateIn) -> dict:
         "ground_wrench_centroidal": {"force": w2.force, "moment": w2.moment, "about": [0.0, 0.0, 0.0],
                                      "route": "rate of centroidal momentum − gravity"},
         "normal_force": r.normal_force, "com": r.com,
-        "support": poly.to_dict(), "soles_on_ground": h.soles_on_ground(q),
+        "support": poly.as_dict(), "soles_on_ground": h.soles_on_ground(q),
         "joint_torques": {n: float(tau[h._jv[n]]) for n in h.joint_names},
         "q": q, "state": "q = (base position, base quaternion x y z w, joints in joint_names order)",
         "joint_names": list(h.joint_names),

@@ -21,76 +21,23 @@ z up. Wrong lengths, NaN, unknown models or links answer 422 with a sentence.
 
 from __future__ import annotations
 
-from typing import Literal, Optional, Union
+from typing import Union
 
 import numpy as np
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
-from pydantic import Field, StrictInt, StrictStr
+
+from screwzmp.geometry import Plane
+from screwzmp.humanoids import HUMANOIDS, load_humanoid
+from screwzmp.models import BIPED_NAMES, load_biped
+from screwzmp.models.support import static_equilibrium
 
 from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
-from ..routes.humanoid_state import HumanoidStateIn, humanoid_summary, humanoid_zmp_answer
-from ..schemas import Finite, Strict, Vec3
-from screwzmp.humanoids import HUMANOIDS, load_humanoid
-from screwzmp.geometry import Plane, Wrench
-from screwzmp.models import BIPED_NAMES, ExternalWrench, load_biped
-from screwzmp.models.support import static_equilibrium
+from ..routes.humanoid_state import humanoid_summary, humanoid_zmp_answer
+from ..schemas import HumanoidStateIn, ModelZmpOut, PostureIn, StateIn, TrajectoryIn, ZmpStateIn
 
 router = APIRouter(tags=["models"])
-
-_ORIGIN = [0.0, 0.0, 0.0]
-JointVector = list[Finite]
-
-
-class ExternalIn(Strict):
-    link: Union[StrictStr, StrictInt] = Field(description='the link pushed: "link10", "stance_sole", or a seed link number')
-    force: Vec3 = Field(description="force (N), world axes")
-    moment: Vec3 = Field(default=_ORIGIN, description="moment (N·m) about `point`, world axes")
-    point: Vec3 = Field(default=_ORIGIN, description="point the force acts through (m), world")
-
-    def external(self) -> ExternalWrench:
-        f = np.asarray(self.force)
-        return ExternalWrench(self.link, Wrench(f, np.asarray(self.moment) + np.cross(self.point, f)))
-
-
-class SupportIn(Strict):
-    mode: Literal["single", "double"] = Field(default="single", description="single: the stance sole; "
-                                              "double: convex hull of both soles")
-    swing_sole: Optional[Vec3] = Field(default=None, description="(x, y, yaw) of the swing foot on the "
-                                       "ground [m, m, rad]; default: placed by the configuration q")
-
-
-class GroundIn(Strict):
-    point: Vec3 = Field(default=_ORIGIN)
-    normal: Vec3 = Field(default=[0.0, 0.0, 1.0], description="normal pointing out of the ground")
-
-
-class StateIn(Strict):
-    q: JointVector = Field(max_length=64, description="joint angles q1..qn (rad), seed numbering")
-    v: Optional[JointVector] = Field(default=None, max_length=64, description="joint velocities (rad/s); default 0")
-    a: Optional[JointVector] = Field(default=None, max_length=64, description="joint accelerations (rad/s²); default 0")
-    external: list[ExternalIn] = Field(default_factory=list, max_length=32,
-                                       description="external wrenches on links (a push, wires)")
-
-
-class ZmpStateIn(StateIn):
-    support: SupportIn = Field(default_factory=SupportIn)
-    ground: Optional[GroundIn] = Field(default=None, description="default: the floor z = 0 (support "
-                                       "analysis only on the floor)")
-
-
-class TrajectoryIn(Strict):
-    q: list[JointVector] = Field(min_length=1, max_length=20000, description="(N, n) joint angles (rad)")
-    v: Optional[list[JointVector]] = Field(default=None, max_length=20000)
-    a: Optional[list[JointVector]] = Field(default=None, max_length=20000)
-    support: SupportIn = Field(default_factory=SupportIn, description="single; or double with the "
-                               "swing sole placed explicitly (swing_sole), the same for every sample")
-
-
-class PostureIn(Strict):
-    q: JointVector = Field(max_length=64)
-    support: SupportIn = Field(default_factory=SupportIn)
 
 
 def _array(x, b, what):
@@ -120,13 +67,37 @@ def list_models():
     return NumpyJSONResponse({"models": out})
 
 
+def describe_biped(b) -> dict:
+    """Everything a client needs to know of the seed biped ``b``, as plain data (the
+    ``GET /api/models/{name}`` answer; was ``Biped.describe()``): joints, links, mass (kg), sole
+    (m), the seed's link masses ``ms``, roles, powered joints, gravity (m/s²), its URDF and frames."""
+    return {
+        "name": b.name,
+        "title": b.table.title,
+        "source": b.table.source,
+        "n": b.n,
+        "joint_names": list(b.joint_names),
+        "joints": b.joints,
+        "links": b.links,
+        "total_mass": b.total_mass,
+        "sole": b.sole,
+        "ms": [list(r) for r in b.table.ms],
+        "roles": dict(b.roles),
+        "powered": b.powered.tolist(),
+        "gravity": b.gravity.tolist(),
+        "urdf": f"urdf/{b.name}.urdf",
+        "frames": "world: origin under the stance (right) ankle, x forward, y left, z up; "
+                  "link frames: world turned by pi about x in the upright posture",
+    }
+
+
 @router.get("/api/models/{name}")
 def get_model(name: str):
     """Joints, links, mass, sole and topology of one model (a humanoid: joint names and
     limits, reference posture, sole contact patches)."""
     if name in HUMANOIDS:
         return NumpyJSONResponse(load_humanoid(name).describe())
-    return NumpyJSONResponse(load_biped(name).describe())
+    return NumpyJSONResponse(describe_biped(load_biped(name)))
 
 
 @router.get("/api/models/{name}/urdf", response_class=Response)
@@ -141,7 +112,7 @@ def get_urdf(name: str) -> Response:
     return Response(urdf_text(b.table), media_type="application/xml")
 
 
-@router.post("/api/models/{name}/zmp")
+@router.post("/api/models/{name}/zmp", response_model=ModelZmpOut)
 def model_zmp(name: str, body: Union[ZmpStateIn, HumanoidStateIn]):
     """The ZMP of the mechanism in the state (q, v, a) (seed eqs. 27.2-27.7) and its support
     analysis: inside → CoP = ZMP; outside → imaginary ZMP, CoP on the nearest edge,
@@ -162,7 +133,7 @@ def model_zmp(name: str, body: Union[ZmpStateIn, HumanoidStateIn]):
     r = b.zmp(body.q, body.v, body.a, ground=ground,
               external=[e.external() for e in body.external] or None,
               support=body.support.mode, swing_sole=body.support.swing_sole)
-    out = r.to_dict()
+    out = r.as_dict()
     out["model"] = name
     return NumpyJSONResponse(out)
 
@@ -177,24 +148,19 @@ async def model_zmp_trajectory(name: str, request: Request):
 
 
 def zmp_trajectory_task(args, progress=None) -> bytes:
+    """Worker task of the trajectory ZMP: ``args = (model name, raw JSON body)``; returns the
+    JSON answer (the ZMP (N, 3) and its assessment per sample) as bytes."""
     name, raw = args
     rows = (None, 20000, [[0.0]])
     body = validate_json(TrajectoryIn, raw, arrays={"q": rows, "v": rows, "a": rows})
     b = load_biped(name)
     Q = _array(body.q, b, "q")
-    support = body.support.mode
-    if support == "double":
-        if body.support.swing_sole is None:
-            from screwzmp.errors import InvalidInputError
-
-            raise InvalidInputError("along a trajectory, double support needs the swing sole's place: "
-                                    "support.swing_sole = (x, y, yaw)")
-        support = b.support_polygon(mode="double", swing_sole=body.support.swing_sole)
-    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"), support=support)
+    r = b.zmp_many(Q, _array(body.v, b, "v"), _array(body.a, b, "a"), support=body.support.mode,
+                   swing_sole=body.support.swing_sole)
     return NumpyJSONResponse({"model": name, "zmp": r.zmp, "valid": r.valid, "normal_force": r.normal_force,
             "forces": r.forces, "moments": r.moments, "margin": r.margin, "inside": r.inside,
             "cop": r.cop, "unbalanced_moment": r.unbalanced_moment,
-            "support": r.support.to_dict() if r.support is not None else None}).body
+            "support": r.support.as_dict() if r.support is not None else None}).body
 
 
 @router.post("/api/models/{name}/dynamics")
@@ -215,6 +181,6 @@ def model_static(name: str, body: PostureIn):
     """Static balance of a frozen posture: the CoM's vertical projection in the support polygon."""
     b = load_biped(name)
     s = static_equilibrium(b, body.q, mode=body.support.mode, swing_sole=body.support.swing_sole)
-    out = s.to_dict()
+    out = s.as_dict()
     out["model"] = name
     return NumpyJSONResponse(out)

@@ -23,18 +23,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, select, slider
+from screwzmp.constants import G
 from screwzmp.errors import ScrewZmpError
 from screwzmp.models import load_biped, push
 from screwzmp.models.postures import planted_accelerations, step_posture
 
+from . import LegendItem, Number, Output, Plot, select, slider
+
 TITLE = "ZMP, CoP and the imaginary ZMP of a biped"
 
 _PUSH_COLOR = 0x9467BD
-_G = 9.81
+_G = G
 
 
 def controls(params: dict) -> list:
+    """The controls of the ZMP, CoP and imaginary ZMP of the 14-link seed biped (seed 000, 27.1): the
+    support, the step and the lifted foot, the trunk's two angles (rad), the trunk and stance-ankle
+    accelerations (rad/s²) and the push at the chest (N)."""
     return [
         select("support", "support", [("double", "double: both feet on the ground"),
                                       ("single", "single: on the right foot")], "double", group="support"),
@@ -61,6 +66,7 @@ def controls(params: dict) -> list:
 
 
 def presets(params: dict) -> list:
+    """Named starting points: standing, one foot, leaning, a step, a push, a throw."""
     return [
         ("stand", "standing on both feet", {"support": "double"}),
         ("one_foot", "the same posture on one foot: an IZMP", {"support": "single", "lift": 0.05}),
@@ -150,6 +156,9 @@ def _sweep(b, q, a, ext, support, current: float) -> Plot:
 
 
 def update(values: dict, params: dict) -> Output:
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the ground reaction of
+    :meth:`screwzmp.models.Biped.zmp` at rest (q̇ = 0): the ZMP (m), whether it is inside the support
+    polygon, the imaginary ZMP when it is not, and the 3D scene."""
     from screwzmp import scenes
     from screwzmp.scenes import COLORS, css
 
@@ -179,8 +188,7 @@ def update(values: dict, params: dict) -> Output:
     try:
         r = b.zmp(q, None, a, external=ext, support=values["support"])
     except ScrewZmpError as exc:
-        exc.scene = cmds  # the figure without support, ZMP, CoP, force
-        raise
+        return Output.no_answer(exc, cmds)  # the figure without support, ZMP, CoP, force
     cmds += scenes.support_polygon("support", r.support)
     cmds += scenes.zmp_marker("zmp", r.zmp, radius=0.022, visible=bool(r.inside))
     cmds += scenes.izmp_marker("izmp", r.zmp, radius=0.022, visible=not r.inside)

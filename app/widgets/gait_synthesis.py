@@ -25,9 +25,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 from screwzmp.errors import ScrewZmpError
+from screwzmp.models.support import SupportPolygon
 from screwzmp.progress import report
+
+from . import LegendItem, Number, Output, Plot, checkbox, select, slider
 
 TITLE = "Synthesising a gait: the trunk compensates, the ZMP follows the law"
 
@@ -36,6 +38,9 @@ _COL = {"semi": "#1f77b4", "prev": "#ff7f0e", "law": "#555555"}
 
 
 def controls(params: dict) -> list:
+    """The controls of the semi-inverse gait synthesis, walked over several steps (seed 000, 27.2): the shown
+    instant, preview control beside it, the model (14 or 20 links), the synergy, double support, the ZMP
+    law of Fig. 27.16, the step length S (m), the half-step duration (s) and the correction passes."""
     laws = [("I", "I: Δx = 0"), ("II", "II: 0, then 3.5 cm at 0.3 s"), ("III", "III: 0, then 3.5 cm at 0.5 s"),
             ("IV", "IV: −2 cm until 0.2 s, then 0"), ("V", "V: −2 cm, 0 at 0.2 s, 3.5 cm at 0.6 s")]
     return [
@@ -67,6 +72,8 @@ _PASSES = [("0", "none: the plain cart-table plan"), ("1", "one (Kajita et al. 2
 
 
 def presets(params: dict) -> list:
+    """Named starting points: the seed's gait, the hip that stalls, the 20-link model, a cycle, law V, a
+    short step, a fast step."""
     return [
         ("seed", "the seed's example: law I, S = 0.6 m, T = 1.5 s", {"law": "I", "step": 0.6, "half": 0.75}),
         ("stall", "the stalling hip: human angles, S = 0.4 m",
@@ -120,8 +127,7 @@ def _figure(root: str, r, k: int, biped, offset, color: str) -> list:
     sole = np.asarray(biped.table.sole.corners())[:, :2]
     cmds += scenes.support_polygon(f"{root}/sole", sole)
     z = r.zmp[k]
-    inside = bool(np.all(np.isfinite(z)) and -biped.sole["heel"] <= z[0] <= biped.sole["toe"]
-                  and abs(z[1]) <= 0.5 * biped.sole["width"])
+    inside = bool(np.all(np.isfinite(z)) and SupportPolygon.of_sole(biped.sole).contains(z)[0])
     zz = np.nan_to_num(z)
     cmds += scenes.zmp_marker(f"{root}/zmp", zz, radius=0.014, visible=inside)
     cmds += scenes.izmp_marker(f"{root}/izmp", zz, radius=0.014, visible=not inside)
@@ -135,7 +141,7 @@ def _figure(root: str, r, k: int, biped, offset, color: str) -> list:
 def _on_sole(biped, z, foot, mirror) -> bool:
     """Is the world point z on the sole of the stance foot at ``foot`` (mirrored or not)?"""
     x, y = z[0] - foot[0], mirror * (z[1] - foot[1])
-    return bool(-biped.sole["heel"] <= x <= biped.sole["toe"] and abs(y) <= 0.5 * biped.sole["width"])
+    return bool(SupportPolygon.of_sole(biped.sole).contains([x, y])[0])
 
 
 def _camera(S: float) -> list:
@@ -194,7 +200,7 @@ def _hip_speed(biped, q, v) -> np.ndarray:
     m, d = biped.model, biped.data
     out = np.empty(len(q))
     for k, (qk, vk) in enumerate(zip(q, v)):
-        pin.forwardKinematics(m, d, biped.to_pin(qk), biped.to_pin(vk))
+        pin.forwardKinematics(m, d, biped.to_pin_order(qk), biped.to_pin_order(vk))
         out[k] = pin.getVelocity(m, d, j, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear[0]
     return out
 
@@ -258,7 +264,9 @@ def _plots(semi, w, prev, t: float, biped) -> list:
 
 
 def update(values: dict, params: dict, progress=None) -> Output:
-    from screwzmp import scenes
+    """The widget's answer for the control ``values`` and the lesson's ``params``: the synthesised joint
+    angles (rad), the ZMP against its law (m), the torques and the friction demand, and the walking biped
+    in 3D (runs as a job: ``progress`` reports)."""
     from screwzmp.models import load_biped
     from screwzmp.scenes import COLORS, css
     from screwzmp.synthesis import walk
@@ -332,8 +340,8 @@ def update(values: dict, params: dict, progress=None) -> Output:
         ]
         n = prev.corrections
         zp = prev.zmp
-        off = ((zp[:, 0] > b.sole["toe"]) | (zp[:, 0] < -b.sole["heel"])
-               | (np.abs(zp[:, 1]) > 0.5 * b.sole["width"])) & (prev.t > 0.5 * T2)
+        # a NaN coordinate counts as on the sole (nan → 0, the point under the ankle)
+        off = ~SupportPolygon.of_sole(b.sole).contains(np.nan_to_num(zp, nan=0.0)) & (prev.t > 0.5 * T2)
         late = f" and leaves the stance sole from t = {prev.t[np.argmax(off)]:.2f} s" if off.any() else ""
         msg += (f" Preview control, realised by the legs (trunk upright, knees bent, CoM at "
                 f"{prev.zc:.2f} m), misses it by {1000 * c['preview_control']['rms']:.0f} mm RMS "

@@ -30,11 +30,13 @@ from functools import lru_cache
 
 import numpy as np
 
+from screwzmp.checks import renamed
+from screwzmp.constants import G
 from screwzmp.errors import InvalidInputError
 
-__all__ = ["NominalHalfStep", "nominal_half_step", "SynthesisedHalfStep", "synthesised_half_step"]
+__all__ = ["NominalHalfStep", "SynthesisedHalfStep", "nominal_half_step", "synthesised_half_step"]
 
-_G = 9.81
+_G = G
 
 
 @dataclass(frozen=True)
@@ -59,7 +61,13 @@ class NominalHalfStep:
                 "cosine swing)", "T": self.T, "gamma": self.gamma, "p": self.p, "X": self.X,
                 "swing": self.swing}
 
+    @property
+    def half_step(self) -> float:
+        """The half-step's duration ``T`` (s), under the library's one name."""
+        return self.T
+
     def __call__(self, t):
+        """``(q, v, a)``, each (N, n), of the nominal half-step at times ``t`` (N,) s."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         N = t.shape[0]
         q = np.zeros((N, self.n))
@@ -102,11 +110,20 @@ class NominalHalfStep:
         return q, v, a
 
 
+def nominal_half_step(half_step: float = 0.75, X: float = 0.08, swing: float = 0.3, *,
+                      T: float | None = None) -> NominalHalfStep:
+    """The nominal half-step of duration ``half_step`` (s; its ``T``): hip travel ±``X`` (m) about
+    the middle of the stance sole, swing thigh ±``swing`` (rad). γ and the hip's mid-point p are
+    solved so that the nominal ZMP is, on average over the half-step, at the middle of the sole.
+    Cached (``nominal_half_step.cache_clear()`` empties it). ``T=``: deprecated old name."""
+    return _nominal_half_step(renamed(half_step, T, "half_step", "T", 0.75), X, swing)
+
+
+nominal_half_step.cache_clear = lambda: _nominal_half_step.cache_clear()
+
+
 @lru_cache(maxsize=16)
-def nominal_half_step(T: float = 0.75, X: float = 0.08, swing: float = 0.3) -> NominalHalfStep:
-    """The nominal half-step of duration ``T`` (s): hip travel ±``X`` (m) about the middle of the
-    stance sole, swing thigh ±``swing`` (rad). γ and the hip's mid-point p are solved so that
-    the nominal ZMP is, on average over the half-step, at the middle of the sole. Cached."""
+def _nominal_half_step(T: float, X: float, swing: float) -> NominalHalfStep:
     from screwzmp.models import load_biped
 
     for name, val, lo, hi in (("T", T, 0.2, 3.0), ("X", X, 0.0, 0.15), ("swing", swing, 0.0, 0.6)):
@@ -163,7 +180,14 @@ class SynthesisedHalfStep:
         self._poly = [BPoly.from_derivatives(t, np.stack([result.q[:, j], result.v[:, j], result.a[:, j]], axis=1))
                       for j in range(self.n)]
 
+    @property
+    def half_step(self) -> float:
+        """The half-step's duration ``T`` (s), under the library's one name."""
+        return self.T
+
     def __call__(self, t):
+        """``(q, v, a)``, each (N, n), of the synthesised half-step at times ``t`` (N,) s
+        (clipped to [0, T])."""
         t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.T)
         q = np.stack([p(t) for p in self._poly], axis=1)
         v = np.stack([p(t, 1) for p in self._poly], axis=1)
@@ -171,6 +195,8 @@ class SynthesisedHalfStep:
         return q, v, a
 
     def describe(self) -> dict:
+        """What the nominal is, as JSON: kind, title, T (s), ZMP law, step length (m), samples
+        and the largest ZMP error of the synthesis (m)."""
         r = self.result
         return {"kind": "synthesised", "title": f"semi-inverse synthesis (seed 27.2), ZMP law {self.law}, "
                 f"step {self.step_length:g} m", "T": self.T, "law": self.law,
@@ -178,12 +204,19 @@ class SynthesisedHalfStep:
                 "max_zmp_error": float(np.max(r.zmp_error))}
 
 
+def synthesised_half_step(law: str = "I", step_length: float = 0.4, half_step: float = 0.75,
+                          rate: float = 200.0, *, T: float | None = None) -> SynthesisedHalfStep:
+    """The 20-link half-step of duration ``half_step`` (s) synthesised with ZMP law ``law``
+    (Fig. 27.16) and step length ``step_length`` (m), sampled at ``rate`` (1/s) and interpolated
+    (cached: a synthesis takes seconds). ``T=``: deprecated old name of ``half_step``."""
+    return _synthesised_half_step(law, step_length, renamed(half_step, T, "half_step", "T", 0.75), rate)
+
+
+synthesised_half_step.cache_clear = lambda: _synthesised_half_step.cache_clear()
+
+
 @lru_cache(maxsize=4)
-def synthesised_half_step(law: str = "I", step_length: float = 0.4, T: float = 0.75,
-                          rate: float = 200.0) -> SynthesisedHalfStep:
-    """The 20-link half-step of duration ``T`` (s) synthesised with ZMP law ``law`` (Fig. 27.16)
-    and step length ``step_length`` (m), sampled at ``rate`` (1/s) and interpolated (cached: a
-    synthesis takes seconds)."""
+def _synthesised_half_step(law: str, step_length: float, T: float, rate: float) -> SynthesisedHalfStep:
     from screwzmp.models import load_biped
     from screwzmp.synthesis import synthesize
 

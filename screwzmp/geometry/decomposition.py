@@ -42,24 +42,24 @@ from typing import Any, Union
 
 import numpy as np
 
+from screwzmp.checks import TOL, as_vec3, cross3, unit
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_vec3, unit, cross3
 from screwzmp.geometry.frames import same_frame
 from screwzmp.geometry.line import Line
 from screwzmp.geometry.screw import Screw
 from screwzmp.geometry.wrench import Wrench
 
 __all__ = [
+    "RULES",
     "Decomposition",
     "dec1",
     "dec2",
     "dec3",
+    "decompose",
     "theorem1",
     "theorem2",
     "theorem3",
     "theorem3_moment_direction",
-    "decompose",
-    "RULES",
 ]
 
 AxisLike = Union[Line, Screw]
@@ -89,7 +89,9 @@ class Decomposition:
         """``components[0] + components[1]`` (equals ``wrench``, seed 001 eq. 5)."""
         return self.components[0] + self.components[1]
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
+        """The decomposition as JSON: rule, case, uniqueness and why, and the two component
+        wrenches with their intensities."""
         return {
             "rule": self.rule,
             "case": self.case,
@@ -109,6 +111,8 @@ class Decomposition:
                 for c, s in zip(self.components, self.screws)
             ],
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 # -- helpers ------------------------------------------------------------------------------

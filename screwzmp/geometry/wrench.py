@@ -22,12 +22,12 @@ from typing import Any, Iterable
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.checks import TOL, as_array, as_vec3, cross3, finite_scalar, norm3
 from screwzmp.errors import DecompositionError, DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import TOL, as_array, as_vec3, finite_scalar, cross3, norm3
 from screwzmp.geometry.frames import Frame, as_frame, frame_name, require_same_frame, same_frame
 from screwzmp.geometry.screw import Screw
 
-__all__ = ["Wrench", "FORCE_ATOL"]
+__all__ = ["FORCE_ATOL", "Wrench"]
 
 #: A force smaller than this (in newtons) counts as zero: the wrench is a pure moment.
 FORCE_ATOL = 1e-12
@@ -70,6 +70,16 @@ class Wrench:
         if not isinstance(force, pin.Force):
             raise InvalidInputError("from_pin expects a pinocchio pin.Force")
         return cls(force.linear, force.angular, frame)
+
+    @classmethod
+    def from_moment_about(cls, force: Any, moment: Any, point: Any, frame: Frame = None) -> "Wrench":
+        """The wrench of ``force`` f (3,) N with ``moment`` m_P (3,) N·m about ``point`` P (3,) m.
+
+        Stored about the frame's origin O: m_O = m_P + P × f (seed 001 eq. 2's moment transport;
+        all three in ``frame``'s coordinates, None = the world).
+        """
+        f = as_vec3(force, "force")
+        return cls(f, as_vec3(moment, "moment") + cross3(as_vec3(point, "point"), f), frame)
 
     # -- moments and frames -------------------------------------------------------------
     def moment_about(self, point: Any) -> np.ndarray:

@@ -46,15 +46,16 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pinocchio as pin
 
+from screwzmp.checks import finite_array
+from screwzmp.constants import GRAVITY
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, robots_dir
 from screwzmp.models.external import ExternalWrench
 from screwzmp.models.support import SupportPolygon, convex_polygon
 
-__all__ = ["Humanoid", "load_humanoid", "GRAVITY", "SOLE_LAYER", "rpy_quaternion"]
+__all__ = ["GRAVITY", "SOLE_LAYER", "Humanoid", "load_humanoid", "rpy_quaternion"]
 
-GRAVITY = np.array([0.0, 0.0, -9.81])
 #: Contact-patch thickness: collision points within this of the lowest one touch the ground (m).
 SOLE_LAYER = 0.005
 _SIDES = ("left", "right")
@@ -123,14 +124,17 @@ class Humanoid:
     # -- basics -------------------------------------------------------------------------
     @property
     def nq(self) -> int:
+        """Size of the pinocchio configuration q (free-flyer base: 7 + joints)."""
         return int(self.model.nq)
 
     @property
     def nv(self) -> int:
+        """Size of the pinocchio velocity v (free-flyer base: 6 + joints)."""
         return int(self.model.nv)
 
     @property
     def n(self) -> int:  # what scenes.biped expects of a model: its configuration size
+        """The configuration size, :attr:`nq` (what a scene of a model expects)."""
         return self.nq
 
     @property
@@ -151,6 +155,7 @@ class Humanoid:
 
     @functools.cached_property
     def limits(self) -> dict[str, tuple[float, float]]:
+        """(lower, upper) position limit of every joint by name (rad, or m for a prismatic one)."""
         lo, hi = self.model.lowerPositionLimit, self.model.upperPositionLimit
         return {n: (float(lo[i]), float(hi[i])) for n, i in self._jq.items()}
 
@@ -249,33 +254,28 @@ class Humanoid:
         return out
 
     def _state(self, q, v, a):
-        q = self._check(q, self.nq, "q")
-        v = np.zeros(self.nv) if v is None else self._check(v, self.nv, "v")
-        a = np.zeros(self.nv) if a is None else self._check(a, self.nv, "a")
+        q = finite_array(q, "q", self.nq)
+        v = np.zeros(self.nv) if v is None else finite_array(v, "v", self.nv)
+        a = np.zeros(self.nv) if a is None else finite_array(a, "a", self.nv)
         return q, v, a
-
-    @staticmethod
-    def _check(x, n, what):
-        x = np.asarray(x, dtype=float)
-        if x.shape[-1:] != (n,) or not np.all(np.isfinite(x)):
-            raise InvalidInputError(f"{what} must be {n} finite numbers", got=list(x.shape))
-        return x
 
     # -- kinematics ---------------------------------------------------------------------
     def com(self, q: Any) -> np.ndarray:
-        return np.array(pin.centerOfMass(self.model, self.data, self._check(q, self.nq, "q")))
+        """The centre of mass (3,) m in the world at configuration ``q`` (nq,)."""
+        return np.array(pin.centerOfMass(self.model, self.data, finite_array(q, "q", self.nq)))
 
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
+        """The world pose of frame ``frame`` at configuration ``q`` (nq,), as a ``pin.SE3``."""
         fid = self.model.getFrameId(frame)
         if fid >= self.model.nframes:
             raise ModelError(f"{self.name} has no frame {frame!r}", frame=frame)
-        pin.framesForwardKinematics(self.model, self.data, self._check(q, self.nq, "q"))
+        pin.framesForwardKinematics(self.model, self.data, finite_array(q, "q", self.nq))
         return pin.SE3(self.data.oMf[fid])
 
     def link_placements(self, q: Any) -> dict[str, pin.SE3]:
         """World placements of every URDF link (body frame) at ``q`` (for the 3D view)."""
         d = self.data
-        pin.framesForwardKinematics(self.model, d, self._check(q, self.nq, "q"))
+        pin.framesForwardKinematics(self.model, d, finite_array(q, "q", self.nq))
         return {f.name: pin.SE3(d.oMf[i]) for i, f in enumerate(self.model.frames)
                 if f.type == pin.FrameType.BODY}
 
@@ -284,7 +284,6 @@ class Humanoid:
         """Contact patch of one sole (k, 3) in the sole frame, from the foot's collision
         geometry (module doc); z ≈ the sole plane's offset (0 when the frame is on it)."""
         import trimesh
-        import yourdfpy
 
         u = _urdf_cached(str(self.source_urdf))
         link_name = self.spec.foot_links[side]
@@ -328,7 +327,7 @@ class Humanoid:
     def sole_points(self, q: Any) -> dict[str, np.ndarray]:
         """World points (k, 3) of each sole's contact patch at ``q``."""
         d = self.data
-        pin.framesForwardKinematics(self.model, d, self._check(q, self.nq, "q"))
+        pin.framesForwardKinematics(self.model, d, finite_array(q, "q", self.nq))
         out = {}
         for s in _SIDES:
             X = d.oMf[self._sole_fid[s]]
@@ -431,10 +430,10 @@ class Humanoid:
         if external:
             raise InvalidInputError("external wrenches along a trajectory are not supported for "
                                     "humanoids; compute one state at a time")
-        Q = np.atleast_2d(self._check(q, self.nq, "q"))
+        Q = np.atleast_2d(finite_array(q, "q", self.nq))
         N = Q.shape[0]
-        V = np.zeros((N, self.nv)) if v is None else np.atleast_2d(self._check(v, self.nv, "v"))
-        A = np.zeros((N, self.nv)) if a is None else np.atleast_2d(self._check(a, self.nv, "a"))
+        V = np.zeros((N, self.nv)) if v is None else np.atleast_2d(finite_array(v, "v", self.nv))
+        A = np.zeros((N, self.nv)) if a is None else np.atleast_2d(finite_array(a, "a", self.nv))
         if not (V.shape[0] == A.shape[0] == N):
             raise InvalidInputError("q, v and a need the same number of samples")
         m, d, rnea = self.model, self.data, pin.rnea
@@ -482,6 +481,8 @@ class Humanoid:
         return out
 
     def describe(self) -> dict:
+        """The humanoid as JSON: name, title, source, nq, nv, total mass (kg), joints and their
+        limits, feet."""
         lim = self.limits
         return {
             "name": self.name, "title": self.spec.title, "kind": "humanoid",

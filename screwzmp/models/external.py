@@ -18,11 +18,11 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from screwzmp.checks import finite_scalar
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Wrench
-from screwzmp.geometry._checks import finite_scalar
 
-__all__ = ["ExternalWrench", "push", "wire", "total_external"]
+__all__ = ["ExternalWrench", "push", "total_external", "wire"]
 
 
 @dataclass(frozen=True)

@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from screwzmp.checks import as_array, as_vec3
 from screwzmp.errors import InvalidInputError
-from screwzmp.geometry._checks import as_array, as_vec3
 
-__all__ = ["skew", "point_mass_inertia", "point_mass_angular_momentum"]
+__all__ = ["point_mass_angular_momentum", "point_mass_inertia", "skew"]
 
 
 def skew(p: Any) -> np.ndarray:

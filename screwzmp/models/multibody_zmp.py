@@ -24,9 +24,9 @@ import numpy as np
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.models.external import ExternalWrench
 from screwzmp.models.support import Assessment, SupportPolygon, assess, support_polygon
-from screwzmp.zmp import ZmpConstruction, construct_zmp, explicit_zmp, zmp_many
+from screwzmp.zmp import ZmpConstruction, construct_zmp, explicit_zmp, explicit_zmp_many
 
-__all__ = ["ZmpResult", "ZmpBatch", "multibody_zmp", "multibody_zmp_many"]
+__all__ = ["ZmpBatch", "ZmpResult", "multibody_zmp", "multibody_zmp_many"]
 
 
 def _is_floor(ground: Plane) -> bool:
@@ -67,7 +67,9 @@ class ZmpResult:
             return None if a is None else getattr(a, name)
         raise AttributeError(name)
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
+        """The result as JSON: the ZMP (3,), the ground wrench, the support polygon and the
+        assessment (inside, margin, unbalanced moment, nearest edge), the joint torques."""
         a = self.assessment
         return {
             "zmp": self.zmp.tolist(),
@@ -76,23 +78,26 @@ class ZmpResult:
                               "about": [0.0, 0.0, 0.0]},
             "normal_force": self.normal_force,
             "cop": None if a is None else np.asarray(a.cop).tolist(),
-            "support": None if self.support is None else self.support.to_dict(),
+            "support": None if self.support is None else self.support.as_dict(),
             "inside": None if a is None else a.inside,
             "izmp": None if a is None else a.izmp,
             "margin": None if a is None else a.margin,
             "distance_outside": None if a is None else a.distance_outside,
             "unbalanced_moment": None if a is None else a.unbalanced_moment,
             "unbalanced_moment_vector": None if a is None else np.asarray(a.unbalanced_moment_vector).tolist(),
-            "nearest_edge": None if a is None else [self.support.vertices[a.edge].tolist(),
-                                                    self.support.vertices[(a.edge + 1) % len(self.support.vertices)].tolist()],
+            "nearest_edge": None if a is None else [
+                self.support.vertices[a.edge].tolist(),
+                self.support.vertices[(a.edge + 1) % len(self.support.vertices)].tolist()],
             "torques": self.torques.tolist(),
             "unpowered_torques": self.torques[:2].tolist(),
             "com": self.com.tolist(),
             "construction": {k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v)
-                             for k, v in self.construction.to_dict().items()
+                             for k, v in self.construction.as_dict().items()
                              if k in ("P", "l", "l_norm", "pitch", "theta", "m_bar_n",
                                       "axis_point", "axis_direction")},
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 def multibody_zmp(biped, q: Any, v: Any = None, a: Any = None, ground: Plane | None = None,
@@ -141,18 +146,25 @@ class ZmpBatch:
 
 def multibody_zmp_many(biped, q: Any, v: Any = None, a: Any = None, ground: Plane | None = None,
                        external: Any = None, support: str | SupportPolygon = "single",
-                       invalid: str = "nan") -> ZmpBatch:
+                       invalid: str = "nan", swing_sole: Any = None) -> ZmpBatch:
     """Batch ZMP along a trajectory: ``q, v, a`` (N, n) → :class:`ZmpBatch`.
 
     One ``pin.rnea`` per sample, the rest vectorised (:meth:`Biped.ground_wrench_many`,
     :func:`screwzmp.zmp.zmp_many`, :func:`assess`). Samples without a ZMP (the ground would pull,
     or f·n = 0) are NaN with ``valid = False`` (``invalid="raise"`` raises instead). ``support``:
-    ``"single"``, or a :class:`SupportPolygon` fixed over the batch (double support along a
-    trajectory: build the polygon once from the placed feet).
+    ``"single"``, ``"double"`` with the swing sole placed explicitly (``swing_sole = (x, y,
+    yaw)``, the same for every sample), or a :class:`SupportPolygon` fixed over the batch.
     """
+    if isinstance(support, str) and support == "double":
+        if swing_sole is None:
+            from screwzmp.errors import InvalidInputError
+
+            raise InvalidInputError("along a trajectory, double support needs the swing sole's place: "
+                                    "support.swing_sole = (x, y, yaw)")
+        support = support_polygon(biped, None, "double", swing_sole=swing_sole)
     g = Plane.horizontal() if ground is None else ground
     F, M = biped.ground_wrench_many(q, v, a, external=external)
-    Z = zmp_many(F, M, ground=g, invalid=invalid)
+    Z = explicit_zmp_many(F, M, ground=g, invalid=invalid)
     fn = F @ g.in_world().normal
     valid = np.all(np.isfinite(Z), axis=1)
     poly = asmt = None

@@ -33,18 +33,18 @@ from typing import Any
 import numpy as np
 from scipy.spatial import ConvexHull
 
+from screwzmp.checks import as_array
 from screwzmp.errors import DegenerateGeometryError, InvalidInputError
-from screwzmp.geometry._checks import as_array
 
 __all__ = [
-    "SupportPolygon",
     "Assessment",
     "StaticBalance",
+    "SupportPolygon",
+    "assess",
     "convex_polygon",
+    "static_equilibrium",
     "support_polygon",
     "swing_sole_corners",
-    "assess",
-    "static_equilibrium",
 ]
 
 
@@ -78,7 +78,15 @@ class SupportPolygon:
 
     @classmethod
     def from_points(cls, points: Any, mode: str = "given", soles: dict | None = None) -> "SupportPolygon":
+        """The convex hull of ``points`` (k, 2 or 3; z ignored) as a support polygon."""
         return cls(convex_polygon(points), mode, dict(soles or {}))
+
+    @classmethod
+    def of_sole(cls, sole: dict) -> "SupportPolygon":
+        """One sole's rectangle about the point under its ankle: x from −heel to toe, |y| ≤ width/2
+        [m] (``sole`` as ``Biped.sole``: a dict with ``heel``, ``toe``, ``width``)."""
+        x0, x1, y = -sole["heel"], sole["toe"], 0.5 * sole["width"]
+        return cls.from_points([[x0, -y], [x1, -y], [x1, y], [x0, y]], "single")
 
     @property
     def edges(self) -> tuple[np.ndarray, np.ndarray]:
@@ -88,6 +96,7 @@ class SupportPolygon:
 
     @property
     def area(self) -> float:
+        """Area of the polygon (m²), from the shoelace formula on the counter-clockwise vertices."""
         x, y = self.vertices[:, 0], self.vertices[:, 1]
         return float(0.5 * (x @ np.roll(y, -1) - y @ np.roll(x, -1)))
 
@@ -137,13 +146,16 @@ class SupportPolygon:
         _, _, c, _ = self._closest(points)
         return np.column_stack([c, np.zeros(len(c))])
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
+        """The polygon as JSON: mode, vertices (k, 2) m, area (m²), the soles' corners."""
         return {
             "mode": self.mode,
             "vertices": self.vertices.tolist(),
             "area": self.area,
             "soles": {k: np.asarray(v).tolist() for k, v in self.soles.items()},
         }
+
+    to_dict = as_dict  # the earlier name
 
 
 def stance_sole_corners(biped) -> np.ndarray:
@@ -245,9 +257,13 @@ class StaticBalance:
     margin: float
     support: SupportPolygon
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
+        """The static balance as JSON: CoM (3,), its ground projection, inside, margin (m) and the
+        support polygon."""
         return {"com": self.com.tolist(), "projection": self.projection.tolist(),
-                "inside": self.inside, "margin": self.margin, "support": self.support.to_dict()}
+                "inside": self.inside, "margin": self.margin, "support": self.support.as_dict()}
+
+    to_dict = as_dict  # the earlier name
 
 
 def static_equilibrium(biped, q: Any, mode: str = "single", swing_sole: Any = None) -> StaticBalance:

@@ -34,12 +34,12 @@ from screwzmp.errors import InvalidInputError
 
 __all__ = [
     "AggregationResult",
+    "PracticalStability",
     "aggregation_matrix",
     "aggregation_test",
     "best_proven_levels",
     "implied_level_constants",
     "largest_proven_levels",
-    "PracticalStability",
     "practical_stability",
 ]
 
@@ -110,8 +110,8 @@ class AggregationResult:
 
     ``GV0`` (m,) the product; ``beta`` (m,) the β_i of eq. 27.77 with their signs (a row that
     fails has β_i ≤ 0); ``shrinkage_rate`` β = min β_i (1/s), a result only when the test passes
-    (then > 0) — **None** when it fails, since eq. 27.76 then bounds nothing; ``stable`` True iff every component of G·V_o is negative,
-    i.e. asymptotic stability in X̃(0) is PROVEN. ``stable`` False means NOT PROVEN, not unstable.
+    (then > 0) — **None** when it fails, since eq. 27.76 then bounds nothing; ``stable`` True iff
+    every component of G·V_o is negative, i.e. asymptotic stability in X̃(0) is PROVEN. ``stable`` False means NOT PROVEN, not unstable.
     ``failing`` lists the subsystems (numbered from 1) whose row is ≥ 0; ``verdict`` says it.
     """
 
@@ -125,6 +125,7 @@ class AggregationResult:
     verdict: str = ""
 
     def as_dict(self) -> dict:
+        """The test as plain data: G, V_o, G·V_o, the verdict and the rates (arrays as lists by the app)."""
         return {
             "G": self.G,
             "V0": self.V0,

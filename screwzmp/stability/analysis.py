@@ -61,6 +61,7 @@ from typing import Any, Sequence
 import numpy as np
 from scipy.linalg import block_diag
 
+from screwzmp.checks import check_deviations, positive_scalar
 from screwzmp.control.local import local_gains
 from screwzmp.errors import InvalidInputError, SolverError
 from screwzmp.progress import report
@@ -97,9 +98,9 @@ from screwzmp.stability.lyapunov import (
 )
 from screwzmp.stability.lyapunov_choice import (
     choose_lyapunov_matrices,
-    refine_lyapunov_matrices,
     pair_obstructions,
     perron_root,
+    refine_lyapunov_matrices,
 )
 from screwzmp.stability.mechanism import (
     COMPOSITE_POWERED,
@@ -116,20 +117,20 @@ from screwzmp.stability.subsystems import (
 )
 
 __all__ = [
-    "LAWS",
     "DEFAULT_DEVIATIONS",
+    "LAWS",
     "AnalysisParameters",
-    "SubsystemReport",
     "LawResult",
     "StabilityAnalysis",
+    "SubsystemReport",
     "analyse",
-    "build_model",
-    "global_feedback",
-    "open_loops",
-    "design_local_gains",
     "analyse_law",
     "analysis_notes",
+    "build_model",
     "closed_loop_rhs",
+    "design_local_gains",
+    "global_feedback",
+    "open_loops",
     "powered_local_gains",
 ]
 
@@ -161,44 +162,6 @@ LYAPUNOV_CHOICES = ("optimised", "balanced", "modal")
 # ---------------------------------------------------------------------------------------------
 # parameters
 # ---------------------------------------------------------------------------------------------
-
-def _positive(name, v):
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number", **{name: str(v)}) from None
-    if not np.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"{name} must be a positive number", **{name: v})
-    return v
-
-
-def _check_deviations(deviations):
-    devs = list(DEFAULT_DEVIATIONS if deviations is None else deviations)
-    if len(devs) != 8:
-        raise InvalidInputError(
-            "give eight allowed deviations: seven angles for S1..S7 and a pair (q2, q4) for S8*",
-            got=len(devs),
-        )
-    try:
-        out = [float(d) for d in devs[:7]]
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            "the first seven allowed deviations (S1..S7) are single angles in radians"
-        ) from None
-    try:
-        out.append(tuple(float(x) for x in devs[7]))
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            "the eighth allowed deviation is a pair (unpowered q2, ankle q4) in radians"
-        ) from None
-    flat = out[:7] + list(out[7])
-    if len(out[7]) != 2 or any(not np.isfinite(d) or d <= 0 for d in flat):
-        raise InvalidInputError("every allowed deviation must be a positive angle (rad)", deviations=flat)
-    if any(not MIN_DEVIATION <= d <= np.pi for d in flat):
-        raise InvalidInputError(f"every allowed deviation must lie between {MIN_DEVIATION:g} rad and π",
-                                deviations=flat)
-    return out
-
 
 def _check_groups(groups):
     """A partition of the subsystems 1..8 into groups (each group one subsystem of the test)."""
@@ -272,7 +235,7 @@ class AnalysisParameters:
         if not laws or any(law not in LAWS for law in laws):
             raise InvalidInputError("the control laws are 1, 2 and 3 (seed 000, 27.4.3)", laws=list(laws))
         for name in ("dt", "omega", "zeta", "omega_max", "powered_degree"):
-            p[name] = _positive(name, p[name])
+            p[name] = positive_scalar(p[name], name)
         k_zmp = float(p["k_zmp"])
         if not np.isfinite(k_zmp) or k_zmp < 0:
             raise InvalidInputError("k_zmp must be a non-negative number", k_zmp=k_zmp)
@@ -299,8 +262,8 @@ class AnalysisParameters:
             raise InvalidInputError("samples must be between 0 and 20000", samples=p["samples"])
         p["seed"] = int(p["seed"])
         if p["input_limit"] is not None:
-            p["input_limit"] = _positive("input_limit", p["input_limit"])
-        p["deviations"] = tuple(_check_deviations(p["deviations"]))
+            p["input_limit"] = positive_scalar(p["input_limit"], "input_limit")
+        p["deviations"] = tuple(check_deviations(p["deviations"], DEFAULT_DEVIATIONS, MIN_DEVIATION))
         p["groups"] = _check_groups(p["groups"])
         if p["decomposition"] != "seed" and (p["d1"] is not None or p["d2"] is not None):
             raise InvalidInputError(
@@ -318,6 +281,7 @@ class AnalysisParameters:
         return cls(laws=laws, **p)
 
     def as_dict(self) -> dict:
+        """The parameters as plain data (tuples as lists), as the REST answer echoes them."""
         d = asdict(self)
         d["deviations"] = [list(x) if isinstance(x, tuple) else x for x in self.deviations]
         d["groups"] = [list(g) for g in self.groups]
@@ -361,6 +325,7 @@ class SubsystemReport:
 
     @property
     def balanced_condition(self) -> float:  # the earlier name
+        """The earlier name of :attr:`condition_number`."""
         return self.condition_number
 
     @property
@@ -371,6 +336,7 @@ class SubsystemReport:
         return self.V0 * np.sqrt(np.diag(np.linalg.inv(self.H)))
 
     def as_dict(self) -> dict:
+        """This subsystem's report as plain data: its name, Π_i, cond(H_i), V_io and the reach of each coordinate."""
         s = self.subsystem
         reach = self.reach
         return {
@@ -425,24 +391,28 @@ class LawResult:
 
     @property
     def V0(self) -> np.ndarray:
+        """The levels V_io of the subsystems' regions, (N,)."""
         return np.array([s.V0 for s in self.subsystems])
 
     @property
     def proven(self) -> bool:
+        """True iff the aggregation test ran and G·V_o < 0 in every row (eq. 27.75)."""
         return self.test is not None and self.test.stable
 
     @property
     def verdict(self) -> str:
+        """One sentence for a learner: proven (with the rate and the worst cond(H_i)) or why not."""
         if not self.applicable:
             return f"NOT PROVEN: {self.reason} (this does not mean the system is unstable)"
         conds = [s.condition_number for s in self.subsystems]
         worst = int(np.nanargmax(conds))
-        return (self.test.verdict + f" cond(H_i), states in their own scales: "
+        return (self.test.verdict + " cond(H_i), states in their own scales: "
                 + ", ".join(f"{s.subsystem.name.split()[0]} {c:.2g}" for s, c in zip(self.subsystems, conds))
                 + f" (largest: {self.subsystems[worst].subsystem.name.split()[0]}).")
 
     @property
     def linearisation_verdict(self) -> str:
+        """One sentence on the linearised 26-state closed loop: stable or not, with its largest Re λ."""
         m = self.closed_loop_max_real
         if m < 0:
             return f"the linearised 26-state closed loop is stable (largest Re λ = {m:.3g} 1/s)"
@@ -450,6 +420,7 @@ class LawResult:
                 "this law does not hold the biped, whatever the aggregation test says")
 
     def as_dict(self) -> dict:
+        """This law's analysis as plain data (subsystems, G, V_o, verdicts)."""
         d = {
             "law": self.law,
             "description": self.description,
@@ -497,12 +468,14 @@ class StabilityAnalysis:
     notes: list[str] = field(default_factory=list)
 
     def law(self, k: int) -> LawResult:
+        """The result of control law ``k`` (1, 2 or 3); InvalidInputError if it was not analysed."""
         for r in self.laws:
             if r.law == k:
                 return r
         raise InvalidInputError(f"law {k} was not analysed", laws=[r.law for r in self.laws])
 
     def as_dict(self) -> dict:
+        """The whole analysis as plain data (the answer of POST /api/stability/analyse)."""
         return {
             "laws": [law.as_dict() for law in self.laws],
             "pendulum": self.pendulum,
@@ -984,7 +957,8 @@ def analysis_notes(model: Model, results: list[LawResult], params: AnalysisParam
         "(the seed prints 0.882 and 0.01387 for its own model)",
         f"D1 = {np.round(model.D1, 4).tolist()}, D2 = {np.round(model.D2, 4).tolist()} "
         + ("(locked-rest linearisation)" if params.d1 is None and params.d2 is None else "(given)"),
-        f"locked-rest linearisation gives ∂q̈_N/∂q_N = {model.J_locked[model.iN, model.mech.layout.q_idx[UNPOWERED]]:.3f} 1/s² "
+        "locked-rest linearisation gives ∂q̈_N/∂q_N = "
+        f"{model.J_locked[model.iN, model.mech.layout.q_idx[UNPOWERED]]:.3f} 1/s² "
         f"(pendulum formula: {c0:.3f})",
         "the test is sufficient, not necessary: 'not proven' is not 'unstable'",
         "subsystems of the test: " + "; ".join("+".join(model.subs[r].name.split()[0] for r in g)

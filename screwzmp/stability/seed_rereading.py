@@ -27,7 +27,7 @@ from scipy.optimize import least_squares
 from screwzmp.errors import InvalidInputError
 from screwzmp.stability import seed_example as se
 
-__all__ = ["CompositeReading", "composite_reading", "pendulum_from_constants", "READINGS"]
+__all__ = ["READINGS", "CompositeReading", "composite_reading", "pendulum_from_constants"]
 
 #: the two readings of the printed c_o* (1/s²)
 READINGS = (0.882, 8.82)
@@ -68,6 +68,7 @@ class CompositeReading:
     I_o: float
 
     def as_dict(self) -> dict:
+        """The rereading as plain data (the poles split into real and imaginary parts)."""
         return {"c0": self.c0, "gains": self.gains, "alpha": self.alpha, "H": self.H,
                 "max_relative_error": self.max_relative_error, "poles_real": self.poles.real,
                 "poles_imag": self.poles.imag, "V80_from_bounds": self.V80_from_bounds,

@@ -52,15 +52,27 @@ import numpy as np
 import pinocchio as pin
 
 from screwzmp.errors import InvalidInputError, SolverError
+from screwzmp.geometry.frames import axis_rotation, skew
 from screwzmp.progress import ProgressCallback, report
 from screwzmp.synthesis.gait_zmp import GaitZmp
 from screwzmp.synthesis.pelvis_synergy import pelvis_synergy
 from screwzmp.synthesis.synergy import prescribed_synergy
 from screwzmp.synthesis.zmp_laws import zmp_law
 
-__all__ = ["SynthesisResult", "TrunkModel", "ShootingGrid", "synthesize", "make_synergy", "shooting_grid",
-           "integrate", "newton_step", "solve_periodic", "multibody_check", "REPEAT_SIGNS",
-           "ZMP_TOLERANCE"]
+__all__ = [
+    "REPEAT_SIGNS",
+    "ZMP_TOLERANCE",
+    "ShootingGrid",
+    "SynthesisResult",
+    "TrunkModel",
+    "integrate",
+    "make_synergy",
+    "multibody_check",
+    "newton_step",
+    "shooting_grid",
+    "solve_periodic",
+    "synthesize",
+]
 
 #: Repeatability signs of (q9, q10, q̇9, q̇10) after a half-step (eq. 27.19, mirror y → −y).
 REPEAT_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
@@ -73,24 +85,6 @@ _MAX_PIECE = 0.05
 #: Largest RK4 step [s] (5 ms: the trunk angles differ from 1.25 ms steps by < 1e-7 rad).
 _MAX_STEP = 0.005
 _MAX_TRUNK = np.deg2rad(80.0)
-
-
-_EYE3 = np.eye(3)
-
-
-def _skew(k: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-
-
-def _rot(axis: np.ndarray, angle: np.ndarray, K=None, KK=None) -> np.ndarray:
-    """Rotation matrices about a fixed unit ``axis`` (3,) by ``angle`` (...,) → (..., 3, 3)
-    (Rodrigues; ``K`` = [axis]×, ``KK`` = K² may be passed precomputed)."""
-    if K is None:
-        K = _skew(axis)
-        KK = K @ K
-    s = np.sin(angle)[..., None, None]
-    c = np.cos(angle)[..., None, None]
-    return _EYE3 + s * K + (1.0 - c) * KK
 
 
 def _mv(R, x):
@@ -143,13 +137,13 @@ class TrunkModel:
         self.R_910, self.t_910 = M10.rotation.copy(), M10.translation.copy()
         self.a9 = np.asarray(b.table.link(b.index("trunk_sagittal") + 1).axis, float)
         self.a10 = np.asarray(b.table.link(b.index("trunk_frontal") + 1).axis, float)
-        self.K9, self.K10 = _skew(self.a9), _skew(self.a10)
+        self.K9, self.K10 = skew(self.a9), skew(self.a10)
         self.KK9, self.KK10 = self.K9 @ self.K9, self.K10 @ self.K10
         # composite inertia of the subtree of q9 (U) in joint-10's frame, arms at their posture
         q = np.zeros(b.n)
         q[self.i_arms] = self.arms
         d = m.createData()
-        pin.forwardKinematics(m, d, b.to_pin(q))
+        pin.forwardKinematics(m, d, b.to_pin_order(q))
         sub = [j for j in range(1, m.njoints) if self._in_subtree(m, j, self.j9)]
         Y = pin.Inertia.Zero()
         o10 = d.oMi[self.j10]
@@ -178,7 +172,7 @@ class TrunkModel:
         b = self.biped
         m = b.model
         d = b.data
-        Q, V, A = b.to_pin(q), b.to_pin(v), b.to_pin(a)
+        Q, V, A = b.to_pin_order(q), b.to_pin_order(v), b.to_pin_order(a)
         N = Q.shape[0]
         out = {k: np.empty((N, 3)) for k in ("p", "w", "al", "acc", "fL", "mL")}
         out["R"] = np.empty((N, 3, 3))
@@ -217,10 +211,10 @@ class TrunkModel:
         q9, q10, w9, w10 = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
         wP, aP = pre["w"], pre["al"]
         R9base, e9, o9, acc9 = pre["R9base"], pre["e9"], pre["o9"], pre["acc9"]
-        R9 = R9base @ _rot(self.a9, q9, self.K9, self.KK9)
+        R9 = R9base @ axis_rotation(self.a9, q9, self.K9, self.KK9)
         R10base = R9 @ self.R_910
         e10 = _mv(R10base, self.a10)
-        R10 = R10base @ _rot(self.a10, q10, self.K10, self.KK10)
+        R10 = R10base @ axis_rotation(self.a10, q10, self.K10, self.KK10)
         o10 = o9 + _mv(R9, self.t_910)
         om9 = wP + w9[..., None] * e9
         om10 = om9 + w10[..., None] * e10
@@ -301,7 +295,7 @@ class SynthesisResult:
     model: str = "vukobratovic14"
     method: str = "semi-inverse"
 
-    def to_dict(self) -> dict:
+    def as_dict(self) -> dict:
         """Plain data for the REST answer (lists, seed order, radians)."""
         return {
             "method": self.method, "model": self.model,
@@ -322,6 +316,8 @@ class SynthesisResult:
             "iterations": self.iterations,
         }
 
+    to_dict = as_dict  # the earlier name
+
 
 @dataclass
 class ShootingGrid:
@@ -340,10 +336,12 @@ class ShootingGrid:
 
     @property
     def K(self) -> int:
+        """The number of shooting pieces K."""
         return self.tg.shape[0]
 
     @property
     def J(self) -> int:
+        """The number of RK4 steps J of the longest piece."""
         return self.tg.shape[1] - 1
 
 
@@ -369,9 +367,8 @@ def shooting_grid(T: float, samples: np.ndarray, breaks) -> ShootingGrid:
             m = max(1, int(np.ceil((x1 - x0) / _MAX_STEP - 1e-9)))
             fine.extend(x0 + (x1 - x0) * np.arange(1, m + 1) / m)
         pieces.append(np.array(fine))
-    K = len(pieces)
     J = max(len(p) for p in pieces) - 1
-    tg = np.empty((K, J + 1))
+    tg = np.empty((len(pieces), J + 1))
     for k, p in enumerate(pieces):
         tg[k, : len(p)] = p
         tg[k, len(p):] = p[-1]
@@ -383,7 +380,7 @@ def _zmp_on_grid(law, grid: ShootingGrid):
     """The ZMP at every RK4 node and midpoint (K, J+1, 3), (K, J, 3). In single support the law
     is constant on each piece (its value inside the piece: right-continuous at the jumps, and a
     stage at the start of a piece uses the piece's own value); in double support it moves."""
-    K, J = grid.K, grid.J
+    J = grid.J
     mid = 0.5 * (grid.cuts[:-1] + grid.cuts[1:])
     const = law(mid)  # (K, 3)
     zn = np.repeat(const[:, None, :], J + 1, axis=1)

@@ -31,8 +31,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from screwzmp.errors import InvalidInputError
+from screwzmp.models.support import SupportPolygon
 
-__all__ = ["ZmpLaw", "SEED_LAWS", "SEED_HALF_STEP", "seed_law", "zmp_law"]
+__all__ = ["SEED_HALF_STEP", "SEED_LAWS", "ZmpLaw", "seed_law", "zmp_law"]
 
 #: The half-step duration T/2 the seed's breakpoints refer to [s].
 SEED_HALF_STEP = 0.75
@@ -120,6 +121,7 @@ class ZmpLaw:
         return out
 
     def as_dict(self) -> dict:
+        """The law as JSON: name, breakpoint times (s), dx, dy (m), duration (s), nominal ZMP (m)."""
         return {"name": self.name, "times": self.times.tolist(), "dx": self.dx.tolist(),
                 "dy": self.dy.tolist(), "duration": self.duration, "nominal": self.nominal.tolist()}
 
@@ -128,7 +130,7 @@ class ZmpLaw:
         about the point under the ankle; ``sole`` as ``Biped.sole``)."""
         x = self.nominal[0] + self.dx
         y = self.nominal[1] + self.dy
-        bad = (x < -sole["heel"]) | (x > sole["toe"]) | (np.abs(y) > 0.5 * sole["width"])
+        bad = ~SupportPolygon.of_sole(sole).contains(np.column_stack([x, y]))
         if np.any(bad):
             k = int(np.argmax(bad))
             raise InvalidInputError(

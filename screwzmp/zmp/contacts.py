@@ -22,17 +22,17 @@ from typing import Any, Callable
 
 import numpy as np
 
+from screwzmp.checks import as_array, finite_scalar
 from screwzmp.errors import GroundPullsError, InvalidInputError, ZmpUndefinedError
-from screwzmp.geometry._checks import as_array, finite_scalar
 
 __all__ = [
-    "zmp_from_contacts",
-    "zmp_from_contacts_many",
-    "double_support_zmp",
-    "center_of_pressure",
     "PressureCop",
+    "center_of_pressure",
+    "double_support_zmp",
     "pressure_cop",
     "pressure_cop_grid",
+    "zmp_from_contacts",
+    "zmp_from_contacts_many",
 ]
 
 

@@ -19,7 +19,8 @@ import pytest
 from app.lessons import all_lessons
 from app.mathtext import render_inline
 from tests.conftest import screenshot
-from tests.test_app_lessons import _right, _wrong
+from tests.helpers.lessons import right_answer as _right
+from tests.helpers.lessons import wrong_answer as _wrong
 
 pytestmark = pytest.mark.browser
 
@@ -156,7 +157,8 @@ def _answer_from_the_lab(page, lesson, ex):
         for k, v in ex.fixed.items():
             got = page.evaluate(
                 """([w, k]) => { const c = document.querySelector(w + ' [data-control="' + k + '"]');
-                   const i = c.querySelector('input[type=range], select, input[type=checkbox], input[type=radio]:checked');
+                   const i = c.querySelector(
+                     'input[type=range], select, input[type=checkbox], input[type=radio]:checked');
                    return i.type === 'checkbox' ? i.checked : i.value; }""", [widget, k])
             if isinstance(v, bool):
                 assert got is v, (k, got, v)
