@@ -111,7 +111,8 @@ class AggregationResult:
     ``GV0`` (m,) the product; ``beta`` (m,) the β_i of eq. 27.77 with their signs (a row that
     fails has β_i ≤ 0); ``shrinkage_rate`` β = min β_i (1/s), a result only when the test passes
     (then > 0) — **None** when it fails, since eq. 27.76 then bounds nothing; ``stable`` True iff
-    every component of G·V_o is negative, i.e. asymptotic stability in X̃(0) is PROVEN. ``stable`` False means NOT PROVEN, not unstable.
+    every component of G·V_o is negative, i.e. asymptotic stability in X̃(0) is PROVEN.
+    ``stable`` False means NOT PROVEN, not unstable.
     ``failing`` lists the subsystems (numbered from 1) whose row is ≥ 0; ``verdict`` says it.
     """
 
