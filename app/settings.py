@@ -23,6 +23,9 @@ instead of code. Defaults suit ``make serve`` on a laptop or a small classroom s
 ``SCREWZMP_BODY_TIMEOUT``       seconds a client may take to send a request body (20)
 ``SCREWZMP_PRELOAD``            1 (default): a heavy-work process imports the library and
                                 reads the lessons before it takes work; 0: on first use
+``SCREWZMP_WORKER_NICE``        how much lower the heavy-work processes' CPU priority is
+                                than the server's (``nice``, 0-19; default 10): light
+                                requests are scheduled first when the cores are busy
 ==============================  ===========================================================
 """
 
@@ -65,6 +68,7 @@ class Settings:
     allowed_hosts: tuple[str, ...] = field(default_factory=tuple)
     body_timeout: float = 20.0
     preload: bool = True
+    worker_nice: int = 10
 
     @classmethod
     def from_env(cls) -> "Settings":
@@ -88,6 +92,7 @@ class Settings:
             allowed_hosts=hosts,
             body_timeout=_float("SCREWZMP_BODY_TIMEOUT", 20.0),
             preload=os.environ.get("SCREWZMP_PRELOAD", "1").strip() not in ("0", "false", "no"),
+            worker_nice=max(0, min(19, _int("SCREWZMP_WORKER_NICE", 10))),
         )
 
 

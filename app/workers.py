@@ -156,12 +156,25 @@ def _import(name: str) -> Callable:
     return getattr(importlib.import_module(mod), fn)
 
 
+def _lower_priority() -> None:
+    """Give this worker process a lower CPU priority than the server (``SCREWZMP_WORKER_NICE``,
+    default 10): when the cores are busy with heavy work, the event loop that answers every
+    learner's light requests is scheduled first."""
+    from .settings import settings
+
+    try:
+        os.nice(max(0, int(settings.worker_nice)))
+    except (OSError, AttributeError):  # not allowed, or not a POSIX system: same priority
+        pass
+
+
 def _worker_main(conn, preload: tuple[str, ...]) -> None:  # pragma: no cover - runs in a child
     import signal
 
     from .limits import TimeLimitExceeded, cpu_time_limit
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the server, which stops us
+    _lower_priority()
     for name in preload:
         try:
             if ":" in name:
