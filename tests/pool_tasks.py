@@ -12,6 +12,11 @@ def echo(payload, progress=None):
     return {"payload": payload, "pid": os.getpid()}
 
 
+def niceness(_, progress=None):
+    """This process' nice value (its CPU priority: higher is lower priority)."""
+    return os.nice(0)
+
+
 def steps(n, progress=None):
     """``n`` steps of ~20 ms of CPU, each reporting progress; the pid that ran them."""
     for i in range(n):

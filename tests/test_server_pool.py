@@ -30,6 +30,19 @@ def run(coro):
     return run_in_thread(coro)
 
 
+def test_workers_run_at_a_lower_priority_than_the_server(pool):
+    """Heavy work yields the cores to the event loop (settings.worker_nice, default 10)."""
+    from app.settings import settings
+
+    mine = os.nice(0)
+
+    async def main():
+        return await (await pool.run(T + "niceness", None, owner="nice")).result()
+
+    theirs = run(main())
+    assert theirs == min(19, mine + settings.worker_nice) and theirs > mine
+
+
 def test_result_progress_and_errors_cross_the_process_boundary(pool):
     async def main():
         seen = []
