@@ -12,16 +12,19 @@ import argparse
 import os
 import sys
 
+from .settings import Settings
+
 
 def _parser() -> argparse.ArgumentParser:
+    env = Settings.from_env()  # the defaults: SCREWZMP_HOST, SCREWZMP_PORT, SCREWZMP_WORKERS
     p = argparse.ArgumentParser(prog="screwzmp", description="screwzmp: the ZMP course and its REST API")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("serve", help="serve the course and the API (uvicorn)")
-    s.add_argument("--host", default=os.environ.get("SCREWZMP_HOST", "127.0.0.1"),
+    s.add_argument("--host", default=env.host,
                    help="address to listen on (default 127.0.0.1; 0.0.0.0 for every interface)")
-    s.add_argument("--port", type=int, default=int(os.environ.get("SCREWZMP_PORT", "8000")),
+    s.add_argument("--port", type=int, default=env.port,
                    help="port (default 8000)")
-    s.add_argument("--workers", type=int, default=int(os.environ.get("SCREWZMP_WORKERS", "1") or 1),
+    s.add_argument("--workers", type=int, default=env.workers,
                    help="server processes sharing the port, each browser kept on one (default 1)")
     s.add_argument("--log-level", default="info", choices=["critical", "error", "warning", "info", "debug"])
     return p

@@ -16,11 +16,12 @@ its scenes.
 
 from __future__ import annotations
 
-import os
 import re
 import secrets
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from .settings import settings
 
 __all__ = ["COOKIE", "HEADER", "ClientCookieMiddleware", "client_id", "new_token", "worker_index"]
 
@@ -32,7 +33,7 @@ _SCOPE_KEY = "screwzmp.client"
 
 def worker_index() -> int:
     """This server process's index among ``SCREWZMP_WORKERS`` (0 when alone)."""
-    return int(os.environ.get("SCREWZMP_WORKER_INDEX", "0") or 0)
+    return settings.worker_index
 
 
 def new_token() -> str:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 import pathlib
 import re
 import threading
@@ -28,6 +27,7 @@ from screwzmp.errors import InvalidInputError
 
 from .exercises import Exercise, ExerciseSpecError, exercise_from_spec
 from .mathtext import MathError, escape, render_inline, render_markdown
+from .settings import settings
 from .widgets import get_widget
 
 __all__ = ["Lesson", "LessonError", "all_lessons", "get_lesson", "lessons_dir", "render_body"]
@@ -43,9 +43,8 @@ class LessonError(ValueError):
 def lessons_dir() -> pathlib.Path:
     """The folder of the lesson Markdown files: ``$SCREWZMP_LESSONS_DIR`` when set, else
     the wheel's ``lessons_data``, else the repository's ``lessons/``."""
-    env = os.environ.get("SCREWZMP_LESSONS_DIR")
-    if env:
-        return pathlib.Path(env)
+    if settings.lessons_dir:
+        return pathlib.Path(settings.lessons_dir)
     packaged = pathlib.Path(__file__).resolve().parent / "lessons_data"  # in a wheel (setup.py)
     if packaged.is_dir():
         return packaged

@@ -68,6 +68,7 @@ def serve_worker(index: int, ctl_fd: int) -> None:  # pragma: no cover - a child
     uvicorn_options = importlib.import_module(f"{__package__}.__main__").uvicorn_options
 
     os.environ["SCREWZMP_WORKER_INDEX"] = str(index)
+    importlib.import_module(f"{__package__}.settings").reload()
     ctl = socket.socket(fileno=ctl_fd)
     ctl.setblocking(False)
 

@@ -23,6 +23,10 @@ instead of code. Defaults suit ``make serve`` on a laptop or a small classroom s
 ``SCREWZMP_BODY_TIMEOUT``       seconds a client may take to send a request body (20)
 ``SCREWZMP_PRELOAD``            1 (default): a heavy-work process imports the library and
                                 reads the lessons before it takes work; 0: on first use
+``SCREWZMP_LESSONS_DIR``        the folder of the lesson Markdown files (default: the
+                                wheel's ``lessons_data``, else the repository's ``lessons/``)
+``SCREWZMP_WORKER_INDEX``       this server process's index among ``SCREWZMP_WORKERS`` (0);
+                                set by :mod:`app.multiworker` for the processes it starts
 ==============================  ===========================================================
 """
 
@@ -65,6 +69,8 @@ class Settings:
     allowed_hosts: tuple[str, ...] = field(default_factory=tuple)
     body_timeout: float = 20.0
     preload: bool = True
+    lessons_dir: str = ""
+    worker_index: int = 0
 
     @classmethod
     def from_env(cls) -> "Settings":
@@ -88,6 +94,8 @@ class Settings:
             allowed_hosts=hosts,
             body_timeout=_float("SCREWZMP_BODY_TIMEOUT", 20.0),
             preload=os.environ.get("SCREWZMP_PRELOAD", "1").strip() not in ("0", "false", "no"),
+            lessons_dir=os.environ.get("SCREWZMP_LESSONS_DIR", ""),
+            worker_index=_int("SCREWZMP_WORKER_INDEX", 0),
         )
 
 
