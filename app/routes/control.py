@@ -67,14 +67,7 @@ def simulate_task(body: SimulateIn, progress=None) -> bytes:
         local_on_compensating=body.local_on_compensating,
         nominal=synthesised_half_step() if body.nominal == "synthesised" else None,
     )
-    d = res.as_dict()
-    k = body.every
-    if k > 1:
-        n = len(res.t)
-        idx = np.unique(np.r_[np.arange(0, n, k), n - 1])
-        for key, val in list(d.items()):
-            if isinstance(val, np.ndarray) and val.shape[:1] == (n,):
-                d[key] = val[idx]
+    d = res.as_dict(every=body.every)
     d["margin"] = np.where(np.isfinite(d["margin"]), d["margin"], -1.0)
     d["friction_ratio"] = np.where(np.isfinite(d["friction_ratio"]), d["friction_ratio"], -1.0)
     d["sole"] = d["parameters"]["sole"]

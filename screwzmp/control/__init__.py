@@ -33,6 +33,7 @@ from screwzmp.control.simulation import (
     sensor_forces,
     simulate,
     simulate_half_step,
+    subsample_series,
 )
 from screwzmp.control.time_optimal import (
     TimeOptimalTrajectory,
@@ -79,6 +80,7 @@ __all__ = [
     "sensor_forces",
     "simulate",
     "simulate_half_step",
+    "subsample_series",
     "switch_time",
     "switching_curve",
     "switching_curve_through",

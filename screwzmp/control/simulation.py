@@ -74,6 +74,7 @@ __all__ = [
     "sensor_forces",
     "simulate",
     "simulate_half_step",
+    "subsample_series",
 ]
 
 
@@ -147,8 +148,12 @@ class SimulationResult:
             "ankle_drift": float(np.max(np.abs(self.dq[:, 3]))),
         }
 
-    def as_dict(self) -> dict:
-        """The result's arrays and scalars by name (the JSON answer of ``POST /api/control``)."""
+    def as_dict(self, every: int = 1) -> dict:
+        """The result's arrays and scalars by name (the JSON answer of ``POST /api/control``).
+
+        ``every`` > 1 keeps one sample in ``every`` of the time series, and the last one
+        (:func:`subsample_series`); the ``summary`` is always that of the full run.
+        """
         d = {k: getattr(self, k) for k in (
             "t", "q", "dq", "dq_dot", "v", "a", "zmp", "zmp_nominal", "zmp_deviation",
             "zmp_measured_deviation", "margin", "currents", "inputs", "torques", "d_currents",
@@ -156,7 +161,25 @@ class SimulationResult:
             "tip_time", "tip_edge", "parameters", "foot_angle", "after_tip")}
         d["joints"] = list(self.joints)
         d["summary"] = self.summary()
-        return d
+        return subsample_series(d, len(self.t), every)
+
+
+def subsample_series(series: dict, n: int, every: int) -> dict:
+    """Thin the time series of ``series`` for an answer: one sample in ``every``.
+
+    The time series are the NumPy arrays of ``series`` whose first axis has length ``n`` (one
+    row per sample); they keep samples 0, ``every``, 2 ``every``, ... and always the last one
+    (``n - 1``), so a thinned series still ends where the run ends. Every other value is kept
+    as it is; ``every`` = 1 keeps all samples. Returns a new dict with the same keys (``series``
+    is not modified).
+    """
+    out = dict(series)
+    if every > 1:
+        idx = np.unique(np.r_[np.arange(0, n, every), n - 1])
+        for key, val in series.items():
+            if isinstance(val, np.ndarray) and val.shape[:1] == (n,):
+                out[key] = val[idx]
+    return out
 
 
 def plant_for(nominal) -> HalfStepPlant:
