@@ -191,9 +191,11 @@ ACTUATOR_OF_JOINT_20LINK = MappingProxyType(
 )
 
 
-def actuator_for_joint(joint: str, model: str = "vukobratovic20") -> DcActuator | None:
-    """The Table 27.3 actuator driving ``joint`` ("q4", ...) of ``model``, or ``None`` if the
-    seed gives none (unpowered joints and the inactive DOFs the seed leaves out)."""
+def actuator_for_joint(joint: str, model="vukobratovic20") -> DcActuator | None:
+    """The Table 27.3 actuator driving ``joint`` ("q4", ...) of ``model`` (a
+    :class:`~screwzmp.models.biped.Biped` or its name), or ``None`` if the seed gives none
+    (unpowered joints and the inactive DOFs the seed leaves out)."""
+    model = getattr(model, "name", model)
     if model != "vukobratovic20":
         raise ModelError(
             "Table 27.3 assigns actuators to the 20-link model only", model=model

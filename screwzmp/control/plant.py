@@ -138,13 +138,23 @@ def _actuator(j: str) -> DcActuator:
     return ACTUATOR_OF_JOINT_20LINK[j]
 
 
-@lru_cache(maxsize=8)
-def half_step_plant(locked: tuple) -> HalfStepPlant:
-    """The plant with the non-actuated joints locked at ``locked`` (20 seed-order angles, rad;
-    a tuple so that the plant is cached)."""
-    from screwzmp.models import load_biped
+def half_step_plant(locked: tuple, biped=None) -> HalfStepPlant:
+    """The plant of ``biped`` with the non-actuated joints locked at ``locked`` (20 seed-order
+    angles, rad; a tuple so that the plant is cached). ``biped``: the 20-link
+    :class:`~screwzmp.models.biped.Biped` (default ``load_biped("vukobratovic20")``).
+    Cached (``half_step_plant.cache_clear()`` empties it)."""
+    if biped is None:
+        from screwzmp.models import load_biped
 
-    b = load_biped("vukobratovic20")
+        biped = load_biped("vukobratovic20")
+    return _half_step_plant(locked, biped)
+
+
+half_step_plant.cache_clear = lambda: _half_step_plant.cache_clear()
+
+
+@lru_cache(maxsize=8)
+def _half_step_plant(locked: tuple, b) -> HalfStepPlant:
     m = b.model
     locked_values = np.asarray(locked, float)
     if locked_values.shape != (b.n,):  # pragma: no cover - internal use

@@ -27,11 +27,15 @@ The seed's text leaves three choices open; each is an option of :class:`HalfStep
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from screwzmp.errors import InvalidInputError, ModelError
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout
+
+if TYPE_CHECKING:
+    from screwzmp.models.biped import Biped
 
 __all__ = [
     "ACTUATED_JOINTS",
@@ -79,27 +83,41 @@ def _num(name, value, lo, hi, unit=""):
     return v
 
 
+def _model_name(model) -> str:
+    """The name of ``model``: a biped's name, or a :class:`~screwzmp.models.biped.Biped`."""
+    if isinstance(model, str):
+        return model
+    from screwzmp.models.biped import Biped
+
+    if isinstance(model, Biped):
+        return model.name
+    raise InvalidInputError("the model is a Biped or the name of one", model=repr(model))
+
+
 @dataclass(frozen=True)
 class HalfStepSettings:
     """Everything :func:`~screwzmp.control.simulation.simulate` needs besides the nominal.
 
-    ``disturbance`` initial angle deviations ``{"q15": 0.2}`` (rad) of actuated joints (the
-    nominal velocities and currents are kept); ``omega_max`` Ω_max (rad/s²) of the ankle q4 and
-    the trunk q15 (the joints the seed varies), ``omega_other`` that of the other actuated
-    joints (None: the same); ``zmp_feedback``, ``k_zmp``, ``compensating_joint`` ("ankle" = q4,
-    "hip" = q6): eqs. 27.40-27.45; ``T`` the half-step (s), ``dt`` the sampling and integration
-    step (s); ``law``, ``acceleration``, ``local_on_compensating``: the readings (module text);
-    ``bandwidth`` the proximate law's linear-zone natural frequency (rad/s) at every joint but
-    the compensating one, which gets ``compensating_bandwidth`` while the ZMP feedback is on
-    (soft: a stiff local loop would refuse the accelerations the ZMP feedback asks of it);
-    ``force_feedback`` the k4 ΔP term of eq. 27.37; ``layout`` the sole sensors;
-    ``stop_on_tip``: True ends the run when the ZMP reaches an edge; False goes on with the
-    mechanism rotating about that edge (:mod:`~screwzmp.control.tipping`), flat again after it
-    lands (plastic impact), until the half-step ends, the foot turns beyond 0.35 rad, lifts off
-    or its centre of pressure reaches a corner.
+    ``model`` the 20-link biped simulated: a :class:`~screwzmp.models.biped.Biped`, or its name
+    (``"vukobratovic20"``, resolved with :func:`~screwzmp.models.biped.load_biped`; see
+    :attr:`biped`) — the library's one way to pass a model; ``disturbance`` initial angle
+    deviations ``{"q15": 0.2}`` (rad) of actuated joints (the nominal velocities and currents
+    are kept); ``omega_max`` Ω_max (rad/s²) of the ankle q4 and the trunk q15 (the joints the
+    seed varies), ``omega_other`` that of the other actuated joints (None: the same);
+    ``zmp_feedback``, ``k_zmp``, ``compensating_joint`` ("ankle" = q4, "hip" = q6): eqs.
+    27.40-27.45; ``T`` the half-step (s), ``dt`` the sampling and integration step (s); ``law``,
+    ``acceleration``, ``local_on_compensating``: the readings (module text); ``bandwidth`` the
+    proximate law's linear-zone natural frequency (rad/s) at every joint but the compensating
+    one, which gets ``compensating_bandwidth`` while the ZMP feedback is on (soft: a stiff local
+    loop would refuse the accelerations the ZMP feedback asks of it); ``force_feedback`` the k4
+    ΔP term of eq. 27.37; ``layout`` the sole sensors; ``stop_on_tip``: True ends the run when
+    the ZMP reaches an edge; False goes on with the mechanism rotating about that edge
+    (:mod:`~screwzmp.control.tipping`), flat again after it lands (plastic impact), until the
+    half-step ends, the foot turns beyond 0.35 rad, lifts off or its centre of pressure reaches
+    a corner.
     """
 
-    model: str = "vukobratovic20"
+    model: str | Biped = "vukobratovic20"
     disturbance: dict = field(default_factory=lambda: {"q15": 0.2})
     omega_max: float = 5.0
     omega_other: float | None = None
@@ -119,9 +137,9 @@ class HalfStepSettings:
 
     def __post_init__(self):
         s = object.__setattr__
-        if self.model != "vukobratovic20":
+        if _model_name(self.model) != "vukobratovic20":
             raise ModelError("the control example of seed 000 (27.3.3) uses the 20-link model "
-                             "'vukobratovic20'", model=self.model)
+                             "'vukobratovic20'", model=_model_name(self.model))
         s(self, "omega_max", _num("omega_max", self.omega_max, 0.1, 100.0, " rad/s²"))
         s(self, "omega_other", None if self.omega_other is None else
           _num("omega_other", self.omega_other, 0.1, 100.0, " rad/s²"))
@@ -157,6 +175,21 @@ class HalfStepSettings:
         return self.zmp_feedback and self.k_zmp > 0
 
     @property
+    def model_name(self) -> str:
+        """The name of the model (``"vukobratovic20"``), whether ``model`` is a name or a Biped."""
+        return _model_name(self.model)
+
+    @property
+    def biped(self) -> Biped:
+        """The model simulated: ``model`` itself when it is a
+        :class:`~screwzmp.models.biped.Biped`, else ``load_biped(model)``."""
+        if isinstance(self.model, str):
+            from screwzmp.models import load_biped
+
+            return load_biped(self.model)
+        return self.model
+
+    @property
     def half_step(self) -> float:
         """The half-step's duration (s): the field ``T`` under the library's one name."""
         return self.T
@@ -173,7 +206,8 @@ class HalfStepSettings:
     def as_dict(self) -> dict:
         """The settings as JSON, with the sensor layout, the effective ``omega_other`` and the
         compensating joint's name."""
-        d = asdict(self)
+        # the model by name (a Biped is not JSON, and asdict would deep-copy it)
+        d = asdict(self if isinstance(self.model, str) else replace(self, model=self.model_name))
         d["layout"] = {"d1": self.layout.d1, "d2": self.layout.d2, "s": self.layout.s}
         d["omega_other"] = self.omega_max if self.omega_other is None else self.omega_other
         d["compensating_joint_name"] = self.compensating_joint_name

@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -63,6 +64,9 @@ from screwzmp.control.tipping import EDGE_JOINT, FALL_ANGLE, edge_plant
 from screwzmp.errors import InvalidInputError
 from screwzmp.progress import report
 from screwzmp.zmp.sensors import HUMAN_LAYOUT, SensorLayout
+
+if TYPE_CHECKING:
+    from screwzmp.models.biped import Biped
 
 __all__ = [
     "ACTUATED_JOINTS",
@@ -182,10 +186,11 @@ def subsample_series(series: dict, n: int, every: int) -> dict:
     return out
 
 
-def plant_for(nominal) -> HalfStepPlant:
-    """The plant whose locked joints hold the nominal's values at t = 0."""
+def plant_for(nominal, biped=None) -> HalfStepPlant:
+    """The plant of ``biped`` (default ``load_biped("vukobratovic20")``) whose locked joints
+    hold the nominal's values at t = 0."""
     q0, _, _ = nominal(np.array([0.0]))
-    return half_step_plant(tuple(float(x) for x in q0[0]))
+    return half_step_plant(tuple(float(x) for x in q0[0]), biped)
 
 
 @dataclass(frozen=True)
@@ -230,7 +235,8 @@ def nominal_samples(plant: HalfStepPlant, nominal, dt: float, layout: SensorLayo
 
 def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> SimulationResult:
     """Simulate one single-support half-step of the 20-link biped (seed 000, example 27.3.3)
-    under ``settings`` (:class:`~screwzmp.control.settings.HalfStepSettings`) around
+    under ``settings`` (:class:`~screwzmp.control.settings.HalfStepSettings`; its ``model``, a
+    :class:`~screwzmp.models.biped.Biped` or a name, is the mechanism simulated) around
     ``nominal`` (default: :func:`~screwzmp.control.nominal.nominal_half_step` of duration T;
     any object with ``T``, ``__call__(t) -> (q, v, a)`` (N, 20) and ``describe()``).
     ``progress(fraction, message)`` is called every 5 % (may raise Cancelled)."""
@@ -238,7 +244,7 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     nominal = nominal_half_step(st.T) if nominal is None else nominal
     if abs(nominal.T - st.T) > 1e-12:
         raise InvalidInputError("the nominal's duration differs from T", T=st.T, nominal_T=nominal.T)
-    plant = plant_for(nominal)
+    plant = plant_for(nominal, st.biped)
     sensing = StanceFootSensing(plant.biped, st.layout)
     nom = nominal_samples(plant, nominal, st.dt, st.layout)
     ctrl = HalfStepController(plant, st)
@@ -371,7 +377,7 @@ def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp
     Returns (last sample, why the edge phase ended, the flat-foot state after a landing or
     None)."""
     if plant.time_varying:  # after the tip, the prescribed joints stay where they were
-        plant = half_step_plant(tuple(float(v) for v in nom.q[k0]))
+        plant = half_step_plant(tuple(float(v) for v in nom.q[k0]), plant.biped)
     ep = edge_plant(plant, edge)
     ed = ep.new_data()
     y = ep.flat_state(x)
@@ -473,7 +479,7 @@ def _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp,
 
 
 def simulate_half_step(
-    model: str = "vukobratovic20",
+    model: str | Biped = "vukobratovic20",
     disturbance: dict | None = None,
     omega_max: float = 5.0,
     omega_other: float | None = None,
@@ -496,8 +502,10 @@ def simulate_half_step(
 ) -> SimulationResult:
     """:func:`simulate` with the fields of :class:`~screwzmp.control.settings.HalfStepSettings`
     as keywords (their meaning is documented there; ``disturbance=None`` is the seed's
-    ``{"q15": 0.2}``). ``half_step`` is the settings' ``T``, the half-step's duration (s);
-    ``T=`` is its deprecated old name."""
+    ``{"q15": 0.2}``). ``model`` is the 20-link biped, as everywhere in the library a
+    :class:`~screwzmp.models.biped.Biped` or, for convenience, its name (resolved with
+    :func:`~screwzmp.models.biped.load_biped`). ``half_step`` is the settings' ``T``, the
+    half-step's duration (s); ``T=`` is its deprecated old name."""
     half_step = renamed(half_step, T, "half_step", "T", 0.75)
     st = HalfStepSettings(
         model=model, disturbance={"q15": 0.2} if disturbance is None else disturbance,
