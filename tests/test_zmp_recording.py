@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from screwzmp.errors import RecordingFormatError
+from screwzmp.errors import InvalidInputError, RecordingFormatError
 from screwzmp.zmp import bundled_recording, load_recording
 
 
@@ -46,3 +46,24 @@ def test_csv_with_units_is_converted_to_si():
 def test_malformed_files_get_readable_messages(text, message):
     with pytest.raises(RecordingFormatError, match=message):
         load_recording(text)
+
+
+def test_cop_series_keeps_one_sample_in_step_and_compares_on_all():
+    rec = bundled_recording("BDS00001")
+    full = rec.cop_series()
+    assert np.array_equal(full["cop"], rec.cop()[:, :2], equal_nan=True)
+    assert np.array_equal(full["time"], rec.time) and np.array_equal(full["cop_lab"], rec.cop_lab)
+    thin = rec.cop_series(step=7)
+    n = len(rec)
+    assert len(thin["cop"]) == len(thin["time"]) == len(thin["cop_lab"]) == -(-n // 7)
+    assert np.array_equal(thin["cop"], full["cop"][::7], equal_nan=True)
+    assert np.array_equal(thin["time"], rec.time[::7])
+    # the comparison with the lab is over every sample, not only the ones kept
+    assert thin["max_difference"] == full["max_difference"] < 1e-6
+    # without the lab's columns: no comparison
+    csv = "Fx,Fy,Fz,Mx,My,Mz\n" + "".join(f"{i},1,{700 + i},2,3,0\n" for i in range(10))
+    plain = load_recording(csv).cop_series(step=3)
+    assert set(plain) == {"time", "cop"} and plain["time"] is None and len(plain["cop"]) == 4
+    for bad in (0, -1, 1.5, True):
+        with pytest.raises(InvalidInputError):
+            rec.cop_series(step=bad)

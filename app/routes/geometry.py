@@ -198,20 +198,19 @@ def decompose(body: DecomposeIn):
 
 
 def _cop_answer(rec, dz: float, step: int):
-    cop = rec.cop(dz=dz)
+    series = rec.cop_series(dz=dz, step=step)  # one sample in step (Recording.cop_series)
     out = {
         "n": len(rec),
         "rate_hz": rec.rate_hz,
         # a file name, never a path on the server
         "source": rec.source if rec.source in ("upload", "text") else pathlib.PurePath(rec.source).name,
-        "time": None if rec.time is None else rec.time[::step],
-        "cop": cop[::step, :2],
+        "time": series["time"],
+        "cop": series["cop"],
         "dz": dz,
     }
-    if rec.cop_lab is not None:
-        d = cop[:, :2] - rec.cop_lab
-        out["cop_lab"] = rec.cop_lab[::step]
-        out["max_difference"] = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else None
+    if "cop_lab" in series:
+        out["cop_lab"] = series["cop_lab"]
+        out["max_difference"] = series["max_difference"]
     return out
 
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from screwzmp.errors import RecordingFormatError
+from screwzmp.errors import InvalidInputError, RecordingFormatError
 from screwzmp.zmp.sensors import sensor_cop
 
 __all__ = ["BUNDLED", "Recording", "bundled_recording", "load_recording"]
@@ -74,6 +74,24 @@ class Recording:
         """The library's CoP (N, 3) in plate axes from Fx..Mz (see
         :func:`screwzmp.zmp.sensors.sensor_cop`); samples with |Fz| ≤ ``min_fz`` N are NaN."""
         return sensor_cop(self.forces, self.moments, self.dz if dz is None else dz, min_fz, invalid)
+
+    def cop_series(self, dz: float | None = None, step: int = 1) -> dict:
+        """The CoP series for a plot, one sample in ``step`` (samples 0, ``step``, 2 ``step``, ...).
+
+        ``time`` (M,) s or None; ``cop`` (M, 2) the library's CoP (:meth:`cop`, plate axes, m,
+        NaN where |F_z| ≤ 1 N); and, when the file has its own CoP columns, ``cop_lab`` (M, 2)
+        and ``max_difference``, the largest |library - lab| coordinate difference over *all*
+        samples, not only the ones kept (m; None when no sample has both). M = ceil(N / step).
+        """
+        if isinstance(step, bool) or not isinstance(step, (int, np.integer)) or step < 1:
+            raise InvalidInputError("step must be a positive integer", step=repr(step))
+        cop = self.cop(dz=dz)
+        out = {"time": None if self.time is None else self.time[::step], "cop": cop[::step, :2]}
+        if self.cop_lab is not None:
+            d = cop[:, :2] - self.cop_lab
+            out["cop_lab"] = self.cop_lab[::step]
+            out["max_difference"] = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else None
+        return out
 
 
 def _err(msg: str, **values: Any) -> RecordingFormatError:
