@@ -26,6 +26,10 @@ instead of code. Defaults suit ``make serve`` on a laptop or a small classroom s
 ``SCREWZMP_WORKER_NICE``        how much lower the heavy-work processes' CPU priority is
                                 than the server's (``nice``, 0-19; default 10): light
                                 requests are scheduled first when the cores are busy
+``SCREWZMP_LESSONS_DIR``        the folder of the lesson Markdown files (default: the
+                                wheel's ``lessons_data``, else the repository's ``lessons/``)
+``SCREWZMP_WORKER_INDEX``       this server process's index among ``SCREWZMP_WORKERS`` (0);
+                                set by :mod:`app.multiworker` for the processes it starts
 ==============================  ===========================================================
 """
 
@@ -69,6 +73,8 @@ class Settings:
     body_timeout: float = 20.0
     preload: bool = True
     worker_nice: int = 10
+    lessons_dir: str = ""
+    worker_index: int = 0
 
     @classmethod
     def from_env(cls) -> "Settings":
@@ -93,6 +99,8 @@ class Settings:
             body_timeout=_float("SCREWZMP_BODY_TIMEOUT", 20.0),
             preload=os.environ.get("SCREWZMP_PRELOAD", "1").strip() not in ("0", "false", "no"),
             worker_nice=max(0, min(19, _int("SCREWZMP_WORKER_NICE", 10))),
+            lessons_dir=os.environ.get("SCREWZMP_LESSONS_DIR", ""),
+            worker_index=_int("SCREWZMP_WORKER_INDEX", 0),
         )
 
 
