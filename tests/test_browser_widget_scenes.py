@@ -84,16 +84,20 @@ def _differences(seen: list[dict], want: list[dict], atol=1e-5) -> list[str]:
     return out
 
 
-def _settled(get, timeout=8.0, want=None):
+def _settled(get, timeout=15.0, want=None):
     """Poll ``get()`` until it equals ``want`` (or, without ``want``, stops changing)."""
     t_end = time.monotonic() + timeout
-    last = get()
+    last, same_since = get(), time.monotonic()
     while time.monotonic() < t_end:
         time.sleep(0.15)
         now = get()
         if want is not None and not _differences(now, want):
             return now
-        if want is None and now == last and now:
+        if now != last:
+            same_since = time.monotonic()
+        # a large scene (a humanoid's meshes) arrives in several messages: "settled" means
+        # unchanged for a whole second, not between two polls
+        if want is None and now and time.monotonic() - same_since >= 1.0:
             return now
         last = now
     return last
