@@ -31,6 +31,36 @@ def test_lyapunov_region_states():
     assert "needle" in comp_out.message
 
 
+def test_a_stable_subsystem_keeps_its_region_when_another_loop_is_unstable():
+    """At p = 10 1/s the stance hip's loop (S2) is unstable, so the aggregation test cannot
+    start; the stance knee (S1) is stable and still has its own H_1 (eq. 27.70) and region."""
+    from screwzmp.stability import analyse
+
+    r = analyse(laws=[1], powered_degree=10.0, samples=0, groups="seed", decomposition="loaded")
+    law = r.law(1)
+    by_name = {s.subsystem.name.split()[0]: s for s in law.subsystems}
+    assert not law.applicable and law.test is None and "S2" in law.reason
+    s1, s2 = by_name["S1"], by_name["S2"]
+    assert s2.H is None and s2.limited_by == "unstable" and s2.pole_degree < 0
+    assert s1.H is not None and s1.pole_degree > 0 and np.isfinite(s1.V0) and s1.V0 > 0
+    # H_1 is a Lyapunov function of the decoupled loop: Ãᵀ H + H Ã is negative definite
+    Q = s1.A_cl.T @ s1.H + s1.H @ s1.A_cl
+    assert np.max(np.linalg.eigvalsh(0.5 * (Q + Q.T))) < 0
+
+
+def test_an_unstable_subsystem_is_shown_not_refused():
+    w = get_widget("lyapunov_region")
+    out = w.update(w.validate({"sub": "2", "omega": 10.0}, {}), {})
+    n = _numbers(out)
+    assert n["Pi"] > 0 and max(n["poles"]) > 0  # max Re σ, positive
+    assert out.scene and "no Lyapunov function exists" in out.message
+    grow = next(p for p in out.plots if p.id == "grow")
+    y = np.abs(np.asarray(grow.data[0]["y"]))
+    assert y.max() > 5 * y[0]  # the deviation grows
+    stable = w.update(w.validate({"sub": "1", "omega": 10.0}, {}), {})
+    assert "limited by" in stable.message and _numbers(stable)["V0"] > 0
+
+
 def test_aggregation_widget_seed_pass_and_fail():
     w = get_widget("aggregation_test")
     ok = w.update(w.validate({"source": "seed", "law": "3"}, {}), {})

@@ -104,21 +104,85 @@ def _shadow(H, V0, idx):
     return V0 * (L @ np.vstack([np.cos(th), np.sin(th)]))
 
 
+def _biped_scene(s, sub: int, deflection: np.ndarray, color: int) -> tuple[list, list]:
+    """The biped with the subsystem's joints marked (colour ``color``) and deflected by
+    ``deflection`` (rad, one per angle of the subsystem, magnified ×10), and the camera."""
+    from screwzmp import scenes
+    from screwzmp.models import load_biped
+
+    biped = load_biped("vukobratovic20")
+    q = biped.neutral()
+    for j, d in zip(s.joints, deflection):
+        q[biped.index(j)] += _MAGNIFY * d
+    cmds = list(scenes.biped("biped", biped, q, opacity=0.9))
+    cmds += scenes.biped("ghost", biped, biped.neutral(), opacity=0.15, color=0x999999)
+    pos = biped.joint_positions(q)
+    for j in s.joints:
+        cmds += scenes.point_marker(f"joints/{j}", pos[biped.index(j)], radius=0.035, color=color)
+    cmds += scenes.label("joints/label", f"S{sub}{'*' if s.composite else ''}",
+                         pos[biped.index(s.joints[-1])] + [0, -0.15, 0.05])
+    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
+        # biped_points are the joints: add the top of the head so that it is not cut off
+        np.vstack([scenes.biped_points(biped, biped.neutral()), [[0.0, 0.135, 1.8]]]),
+        direction=(0.35, -1.0, 0.3), margin=1.2)
+    return cmds, camera
+
+
+def _unstable(rep, sub: int, law: int, dev: float, time: float) -> Output:
+    """The answer when the subsystem's decoupled loop Ã_i has a pole with Re σ ≥ 0: no H_i solves
+    eq. 27.70 (Ã_iᵀH + HÃ_i = −G needs Ã_i Hurwitz), so there is no region; the plot shows the
+    decoupled loop leaving a small deviation instead, and the joints are drawn red."""
+    s = rep.subsystem
+    A = rep.A_cl
+    a = s.angle_index[0]
+    growth = max(-rep.pole_degree, 1e-3)  # max Re σ (1/s)
+    # three e-foldings, and at least one and a half turns of an oscillating unstable mode
+    omega_d = float(np.max(np.abs(rep.poles[rep.poles.real >= 0].imag), initial=0.0))
+    turns = 1.5 * 2 * np.pi / omega_d if omega_d > 0 else 0.0
+    t = np.linspace(0.0, min(max(3.0 / growth, turns), 5.0), 300)
+    x0 = np.zeros(s.order)
+    x0[a] = 0.1 * dev
+    X = np.array([expm(A * tk) @ x0 for tk in t])
+    k_now = int(np.clip(round(time * (len(t) - 1)), 0, len(t) - 1))
+    joint = s.joints[0]
+    shown = np.clip(X[k_now, list(s.angle_index)], -0.05, 0.05)  # the figure stays readable
+    cmds, camera = _biped_scene(s, sub, shown, 0xD62728)
+    grow = Plot("grow", [
+        {"x": t, "y": X[:, a], "type": "scatter", "mode": "lines", "name": f"Δ{joint}(t)",
+         "line": {"color": _LIMIT, "width": 3}},
+        {"x": t, "y": x0[a] * np.exp(growth * t), "type": "scatter", "mode": "lines",
+         "name": "e^(max Re σ · t) envelope", "line": {"color": "#444", "dash": "dash"}},
+        {"x": [t[k_now]] * 2, "y": [float(X[:, a].min()), float(X[:, a].max())], "type": "scatter",
+         "mode": "lines", "showlegend": False, "line": {"color": "#aaa", "dash": "dot"}},
+    ], {
+        "title": {"text": f"The decoupled loop of {s.name.split()[0]} is unstable: a deviation of "
+                          f"{x0[a]:.2g} rad grows"},
+        "xaxis": {"title": {"text": "t [s]"}}, "yaxis": {"title": {"text": f"Δ{joint} [rad]"}},
+        "legend": {"orientation": "h", "y": -0.25}, "height": 320,
+    })
+    numbers = [
+        Number("poles", "closed-loop poles, real parts", np.sort(rep.poles.real), "1/s", 2),
+        Number("Pi", "max Re σ of Ã_i (positive: unstable)", -rep.pole_degree, "1/s", 3),
+    ]
+    msg = (f"{s.name}, law {law}: the decoupled closed loop Ã_i has a pole with real part "
+           f"{-rep.pole_degree:+.2f} 1/s ≥ 0, so no Lyapunov function exists (eq. 27.70 needs every "
+           "pole in the left half-plane) and there is no region X̃_i to draw. Raise the design "
+           "degree p of the local loops.")
+    legend = [LegendItem(_LIMIT, "the subsystem's joints (3D; deflection ×10), and Δq(t)")]
+    return Output(scene=cmds, camera=camera, numbers=numbers, plots=[grow], legend=legend,
+                  message=msg)
+
+
 def update(values: dict, params: dict) -> Output:
     """The widget's answer for the control ``values`` and the lesson's ``params``: the subsystem's
     closed-loop poles, Π and its decay rate, the level sets of V with the region it proves (V0, the
     reachable deviation), V's decay over time, and the biped with the subsystem's joints."""
-    from screwzmp import scenes
-    from screwzmp.models import load_biped
-
     sub = int(values["sub"])
     law = int(values.get("law", "1"))
     rep = _analysis(law, sub, float(values["omega"]), float(values["dev"]), float(values["omega_max"]))
     s = rep.subsystem
     if rep.H is None:
-        from screwzmp.errors import InvalidInputError
-
-        raise InvalidInputError(f"{s.name} is not stable with these gains: no Lyapunov function")
+        return _unstable(rep, sub, law, float(values["dev"]), float(values["time"]))
     H, V0, A = rep.H, rep.V0, rep.A_cl
     a = s.angle_index[0]
     idx = [a, a + 1]
@@ -173,21 +237,7 @@ def update(values: dict, params: dict) -> Output:
         "legend": {"orientation": "h", "y": -0.25}, "height": 320,
     })
 
-    biped = load_biped("vukobratovic20")
-    q = biped.neutral()
-    for j, ai in zip(s.joints, s.angle_index):
-        q[biped.index(j)] += _MAGNIFY * X[k_now, ai]
-    cmds = list(scenes.biped("biped", biped, q, opacity=0.9))
-    cmds += scenes.biped("ghost", biped, biped.neutral(), opacity=0.15, color=0x999999)
-    pos = biped.joint_positions(q)
-    for j in s.joints:
-        cmds += scenes.point_marker(f"joints/{j}", pos[biped.index(j)], radius=0.035, color=0x1F77B4)
-    cmds += scenes.label("joints/label", f"S{sub}{'*' if s.composite else ''}", 
-                          pos[biped.index(s.joints[-1])] + [0, -0.15, 0.05])
-    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
-        # biped_points are the joints: add the top of the head so that it is not cut off
-        np.vstack([scenes.biped_points(biped, biped.neutral()), [[0.0, 0.135, 1.8]]]),
-        direction=(0.35, -1.0, 0.3), margin=1.2)
+    cmds, camera = _biped_scene(s, sub, [X[k_now, ai] for ai in s.angle_index], 0x1F77B4)
 
     poles = rep.poles
     numbers = [

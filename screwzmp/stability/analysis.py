@@ -839,12 +839,28 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
         scales.append(np.concatenate(sc))
     unstable = [(g, stability_degree(A)) for g, A in enumerate(A_dec) if stability_degree(A) <= 0]
     if unstable:
+        # the aggregation test cannot start, but every exponentially stable subsystem still has
+        # its own Lyapunov function and region (eq. 27.70-27.71): report them, so that a learner
+        # looking at one stable subsystem sees its region and not the failure of another
+        powered_joints = set(mech.powered)
+        how = "modal" if params.lyapunov == "modal" else "balanced"
         reports = []
         for g, sub in enumerate(subs):
             poles = np.linalg.eigvals(A_dec[g])
             Pi = stability_degree(A_dec[g])
-            reports.append(SubsystemReport(sub, gains[g], A_dec[g], poles, Pi, Pi, None, float("nan"),
-                                           "unstable" if Pi <= 0 else "", scales=scales[g]))
+            if Pi <= 0:
+                reports.append(SubsystemReport(sub, gains[g], A_dec[g], poles, Pi, Pi, None,
+                                               float("nan"), "unstable", scales=scales[g]))
+                continue
+            V = _lyapunov(A_dec[g], scales[g], how)
+            grp = model.groups[g]
+            cons = _constraints([model.subs[r] for r in grp], A_dec[g], [K[r] for r in grp],
+                                [devs[r] for r in grp], params, powered_joints)
+            V0, lim = level_constant(V.H, cons)
+            label = "modal" if how == "modal" else "balanced, γ = 0.95 Π"
+            reports.append(SubsystemReport(
+                sub, gains[g], A_dec[g], poles, V.pole_degree, V.rate, V.H, V0, lim,
+                scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), label, scales[g], V0))
         g, Pi = unstable[0]
         bad = (f"the decoupled subsystem {subs[g].name} is not exponentially stable "
                f"(max Re σ = {-Pi:.3g} 1/s)")
