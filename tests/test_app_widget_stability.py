@@ -111,3 +111,16 @@ def test_aggregation_widget_grouped_model_proves_law_1():
     assert np.all(np.asarray(n["GV0"]) < 0) and np.all(np.asarray(n["block"]) < 0)
     bars = next(p for p in out.plots if p.id == "beta")
     assert bars.data[0]["x"][0].startswith("S1+S2+S3+S7+S8*")
+
+
+def test_the_plotted_free_response_is_the_matrix_exponential():
+    """The widget's trajectory (one e^{AΔt}, then steps) against e^{A t_k} x0 at every t_k."""
+    from scipy.linalg import expm
+
+    from app.widgets.lyapunov_region import _analysis, _free_response
+
+    A = _analysis(1, 1, 100.0, 0.03, 5.0).A_cl
+    x0 = np.array([0.01, -0.2, 0.5])
+    t = np.linspace(0.0, 0.3, 301)
+    want = np.array([expm(A * tk) @ x0 for tk in t])
+    np.testing.assert_allclose(_free_response(A, x0, t), want, rtol=0, atol=1e-12)

@@ -104,6 +104,17 @@ def _shadow(H, V0, idx):
     return V0 * (L @ np.vstack([np.cos(th), np.sin(th)]))
 
 
+def _free_response(A: np.ndarray, x0: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """x(t_k) = e^{A t_k} x0 (shape (len(t), n)) on the uniform grid ``t`` starting at 0: one
+    matrix exponential Φ = e^{A Δt}, then x_{k+1} = Φ x_k (exact on the grid)."""
+    phi = expm(A * (t[1] - t[0]))
+    X = np.empty((len(t), len(x0)))
+    X[0] = x0
+    for k in range(1, len(t)):
+        X[k] = phi @ X[k - 1]
+    return X
+
+
 def _biped_scene(s, sub: int, deflection: np.ndarray, color: int) -> tuple[list, list]:
     """The biped with the subsystem's joints marked (colour ``color``) and deflected by
     ``deflection`` (rad, one per angle of the subsystem, magnified ×10), and the camera."""
@@ -142,7 +153,7 @@ def _unstable(rep, sub: int, law: int, dev: float, time: float) -> Output:
     t = np.linspace(0.0, min(max(3.0 / growth, turns), 5.0), 300)
     x0 = np.zeros(s.order)
     x0[a] = 0.1 * dev
-    X = np.array([expm(A * tk) @ x0 for tk in t])
+    X = _free_response(A, x0, t)
     k_now = int(np.clip(round(time * (len(t) - 1)), 0, len(t) - 1))
     joint = s.joints[0]
     shown = np.clip(X[k_now, list(s.angle_index)], -0.05, 0.05)  # the figure stays readable
@@ -193,7 +204,7 @@ def update(values: dict, params: dict) -> Output:
     x0 = V0 * Hi @ e / np.sqrt(e @ Hi @ e)
     horizon = 5.0 / max(rep.rate, 1e-3)
     t = np.linspace(0.0, horizon, 400)
-    X = np.array([expm(A * tk) @ x0 for tk in t])
+    X = _free_response(A, x0, t)
     V = np.sqrt(np.einsum("ki,ij,kj->k", X, H, X))
     k_now = int(np.clip(round(values["time"] * (len(t) - 1)), 0, len(t) - 1))
 
