@@ -11,6 +11,9 @@ Why RQ
     in, and needs nothing but Redis (Celery brings a broker/result-backend stack and its own
     process model; Ray is a cluster runtime). Workers run anywhere that reaches the Redis server:
     ``python -m app.rqueue worker --url redis://host:6379/0`` (one per core).
+    Fast lane: quick tasks (CPU limit ≤ 2 s, the formula check) go to the queue
+    ``screwzmp-quick``, which every worker empties before ``screwzmp``; a worker started with
+    ``--quick-only`` takes nothing else (start one so that a check never waits for a synthesis).
 
 Protocol (same task functions as :mod:`app.workers`: ``fn(payload, progress) -> result``)
     * the server enqueues :func:`run_task` ``(fn, payload, cpu_limit, key)`` on queue
@@ -41,6 +44,9 @@ from screwzmp.errors import Cancelled, ScrewZmpError
 __all__ = ["QUEUE_NAME", "RedisQueue", "run_task"]
 
 QUEUE_NAME = "screwzmp"
+#: the fast lane: tasks whose CPU limit is at most QUICK_LIMIT seconds
+QUICK_QUEUE_NAME = "screwzmp-quick"
+QUICK_LIMIT = 2.0
 _EV = "screwzmp:ev:"
 _CANCEL = "screwzmp:cancel:"
 _TTL = 300  # s the event list and the cancel flag live
@@ -108,6 +114,8 @@ def worker_main(argv: list[str]) -> None:  # pragma: no cover - a separate proce
     ap.add_argument("--url", default=None)
     ap.add_argument("--burst", action="store_true")
     ap.add_argument("--name", default=None)
+    ap.add_argument("--quick-only", action="store_true",
+                    help="take quick tasks only (formula checks): the fast lane")
     args = ap.parse_args(argv)
     from .settings import settings
 
@@ -117,7 +125,8 @@ def worker_main(argv: list[str]) -> None:  # pragma: no cover - a separate proce
         except Exception:
             pass
     conn = Redis.from_url(args.url or settings.redis_url)
-    worker = Worker([Queue(QUEUE_NAME, connection=conn)], connection=conn, name=args.name)
+    names = [QUICK_QUEUE_NAME] if args.quick_only else [QUICK_QUEUE_NAME, QUEUE_NAME]
+    worker = Worker([Queue(n, connection=conn) for n in names], connection=conn, name=args.name)
     worker.work(burst=args.burst, with_scheduler=False, logging_level="WARNING")
 
 
@@ -180,6 +189,7 @@ class RedisQueue:
         from rq import Queue
 
         return {"backend": "rq", "queued": Queue(QUEUE_NAME, connection=self._redis()).count,
+                "queued_quick": Queue(QUICK_QUEUE_NAME, connection=self._redis()).count,
                 "queue_limit": self.queue_limit}
 
     async def run(self, fn: str, payload: Any, *, owner: str = "", cpu_limit: Optional[float] = None,
@@ -208,7 +218,7 @@ class RedisQueue:
     def _enqueue(self, fn, payload, limit, key):
         from rq import Queue
 
-        q = Queue(QUEUE_NAME, connection=self._redis())
+        q = Queue(QUICK_QUEUE_NAME if limit <= QUICK_LIMIT else QUEUE_NAME, connection=self._redis())
         if q.count >= self.queue_limit:
             return None
         return q.enqueue(run_task, fn, payload, limit, key, job_id=key,

@@ -9,6 +9,9 @@ instead of code. Defaults suit ``make serve`` on a laptop or a small classroom s
                                 :mod:`app.multiworker`
 ``SCREWZMP_POOL``               heavy-work processes per server process (default: the
                                 number of cores divided by the server processes, at least 1)
+``SCREWZMP_QUICK_WORKERS``      heavy-work processes per server process kept for quick
+                                tasks only (CPU limit ≤ 2 s: formula checks), the fast
+                                lane; default 1, 0 to turn it off
 ``SCREWZMP_QUEUE``              ``local`` (the in-process pool, default) or ``rq`` (Redis
                                 Queue: heavy work goes to ``rq worker`` processes anywhere)
 ``SCREWZMP_REDIS_URL``          for ``rq`` (``redis://127.0.0.1:6379/0``)
@@ -63,6 +66,7 @@ class Settings:
     port: int = 8000
     workers: int = 1
     pool: int = 1
+    quick_workers: int = 1
     queue: str = "local"
     redis_url: str = "redis://127.0.0.1:6379/0"
     cpu_limit: float = 60.0
@@ -89,6 +93,7 @@ class Settings:
             port=_int("SCREWZMP_PORT", 8000),
             workers=workers,
             pool=pool,
+            quick_workers=max(0, _int("SCREWZMP_QUICK_WORKERS", 1)),
             queue=os.environ.get("SCREWZMP_QUEUE", "local").strip().lower() or "local",
             redis_url=os.environ.get("SCREWZMP_REDIS_URL", "redis://127.0.0.1:6379/0"),
             cpu_limit=_float("SCREWZMP_CPU_LIMIT", 60.0),

@@ -26,6 +26,11 @@ Limits
     * **Cancellation**: :meth:`Pool.cancel` removes a queued task at once; a running one is sent
       a cancel message, seen at its next progress call; a worker that has not stopped
       ``kill_after`` seconds (1 s) later is killed and replaced, so a cancel always takes.
+    * **Fast lane**: a task whose CPU limit is at most ``quick_limit`` seconds (the formula
+      check asks for 1 s) is *quick*. Quick tasks go ahead of the queue, and ``quick`` extra
+      worker processes (1 by default) take nothing else, so a formula check never waits behind
+      a running synthesis: its wait is bounded by other quick tasks (each ≤ ``quick_limit``).
+      Quick tasks have their own admission limit (``queue_limit`` waiting quick tasks).
     * **Admission**: at most ``queue_limit`` tasks wait for a free worker in this server
       process, and one ``owner`` (a browser, see :mod:`app.clients`) may have at most
       ``per_owner`` tasks queued or running; beyond either, :class:`ServerBusy` (503 with
@@ -253,6 +258,7 @@ class _Task:
     cancel_at: Optional[float] = None
     cancel_reason: str = ""
     done: bool = False
+    quick: bool = False
 
 
 @dataclass
@@ -264,6 +270,7 @@ class _Worker:
     pid: int = 0
     killed: bool = False
     over_limit: bool = False
+    quick: bool = False  # the fast lane's: takes quick tasks only
 
 
 def _cpu_seconds(pid: int) -> Optional[float]:
@@ -281,13 +288,16 @@ class Pool:
 
     ``cpu_limit``: default CPU seconds per task; ``queue_limit``: tasks that may wait for a
     worker; ``per_owner``: tasks one owner may have queued or running; ``kill_after``: seconds a
-    cancelled task may take to stop before its worker is killed.
+    cancelled task may take to stop before its worker is killed; ``quick``: worker processes
+    reserved for quick tasks (CPU limit ≤ ``quick_limit`` s), the fast lane.
     """
 
     def __init__(self, size: int = 1, *, cpu_limit: float = 60.0, queue_limit: int = 8,
                  per_owner: int = 3, kill_after: float = 1.0, preload: tuple[str, ...] = PRELOAD,
-                 start_method: str = "spawn") -> None:
+                 start_method: str = "spawn", quick: int = 1, quick_limit: float = 2.0) -> None:
         self.size = max(1, int(size))
+        self.quick = max(0, int(quick))
+        self.quick_limit = float(quick_limit)
         self.cpu_limit = float(cpu_limit)
         self.queue_limit = int(queue_limit)
         self.per_owner = int(per_owner)
@@ -314,6 +324,8 @@ class Pool:
             self._closing = False
             for _ in range(self.size):
                 self._spawn_locked()
+            for _ in range(self.quick):
+                self._spawn_locked(quick=True)
         self._watchdog = threading.Thread(target=self._watch, name="screwzmp-pool-watchdog",
                                           daemon=True)
         self._watchdog.start()
@@ -347,13 +359,13 @@ class Pool:
                 w.process.kill()
                 w.process.join(2.0)
 
-    def _spawn_locked(self) -> _Worker:
+    def _spawn_locked(self, quick: bool = False) -> _Worker:
         parent, child = self._ctx.Pipe(duplex=True)
         proc = self._ctx.Process(target=_worker_main, args=(child, self.preload),
                                  name="screwzmp-worker", daemon=True)
         proc.start()
         child.close()
-        w = _Worker(proc, parent, pid=proc.pid)
+        w = _Worker(proc, parent, pid=proc.pid, quick=quick)
         self._workers.append(w)
         threading.Thread(target=self._reader, args=(w,), name=f"screwzmp-pool-{proc.pid}",
                          daemon=True).start()
@@ -368,20 +380,27 @@ class Pool:
         if not self._started:
             self.start()
         loop = asyncio.get_running_loop()
-        task = _Task(next(self._ids), fn, payload, owner, cpu_limit or self.cpu_limit, loop,
-                     loop.create_future(), on_progress)
+        limit = cpu_limit or self.cpu_limit
+        task = _Task(next(self._ids), fn, payload, owner, limit, loop,
+                     loop.create_future(), on_progress, quick=limit <= self.quick_limit)
         with self._lock:
             if self._owners.get(owner, 0) >= self.per_owner:
                 self.stats["refused"] += 1
                 raise ServerBusy("you already have the most computations running that one page "
                                  "may have; wait for one to finish", retry_after=2)
-            idle = [w for w in self._workers if w.task is None and w.ready.is_set()]
-            if not idle and len(self._queue) >= self.queue_limit:
+            idle = [w for w in self._workers if w.task is None and w.ready.is_set()
+                    and (task.quick or not w.quick)]
+            waiting = sum(t.quick == task.quick for t in self._queue)
+            if not idle and waiting >= self.queue_limit:
                 self.stats["refused"] += 1
                 raise ServerBusy("the server is busy with other learners' computations; "
                                  "try again in a few seconds", retry_after=self._retry_after_locked())
             self._owners[owner] = self._owners.get(owner, 0) + 1
-            self._queue.append(task)
+            if task.quick:  # the fast lane: ahead of every waiting long task, after quick ones
+                at = next((i for i, t in enumerate(self._queue) if not t.quick), len(self._queue))
+                self._queue.insert(at, task)
+            else:
+                self._queue.append(task)
             self._dispatch_locked()
         return TaskHandle(self, task)
 
@@ -392,14 +411,20 @@ class Pool:
         """Queued and running task counts (for /api/health)."""
         with self._lock:
             return {"workers": len(self._workers), "ready": sum(w.ready.is_set() for w in self._workers),
+                    "quick_workers": sum(w.quick for w in self._workers),
                     "running": sum(w.task is not None for w in self._workers),
-                    "queued": len(self._queue), "queue_limit": self.queue_limit}
+                    "queued": len(self._queue), "queued_quick": sum(t.quick for t in self._queue),
+                    "queue_limit": self.queue_limit}
 
     def _dispatch_locked(self) -> None:
-        for w in self._workers:
+        # general workers first (a quick task at the head goes to one if it is free, leaving the
+        # fast lane open), then the fast lane's workers, which take quick tasks only
+        for w in sorted(self._workers, key=lambda w: w.quick):
             if not self._queue:
                 return
             if w.task is None and w.ready.is_set() and not w.killed:
+                if w.quick and not self._queue[0].quick:  # quick tasks are at the head, if any
+                    continue
                 task = self._queue.popleft()
                 try:
                     w.conn.send(("task", task.id, task.fn, task.payload, task.limit))
@@ -511,7 +536,7 @@ class Pool:
             if w in self._workers:
                 self._workers.remove(w)
                 if not self._closing:
-                    self._spawn_locked()
+                    self._spawn_locked(quick=w.quick)
             if task is not None:
                 if task.cancel_at is not None:
                     self.stats["cancelled"] += 1
@@ -590,7 +615,7 @@ def get_pool():
             else:
                 _pool = Pool(settings.pool, cpu_limit=settings.cpu_limit,
                              queue_limit=settings.queue_limit, per_owner=settings.per_client,
-                             preload=PRELOAD if settings.preload else ())
+                             preload=PRELOAD if settings.preload else (), quick=settings.quick_workers)
         return _pool
 
 

@@ -97,7 +97,7 @@ def test_cancel_of_a_task_stuck_in_c_kills_its_worker_and_a_new_one_takes_over(p
     dt, res = run(main())
     assert dt < pool.kill_after + 1.0 and pool.stats["killed"] == killed + 1
     assert res["payload"] == 1
-    assert pool.wait_ready(60) and pool.load()["workers"] == 2
+    assert pool.wait_ready(60) and pool.load()["workers"] == pool.size + pool.quick == 3
 
 
 def test_cpu_limit_soft_and_hard(pool):
@@ -135,3 +135,32 @@ def test_admission_per_owner_and_per_server(pool):
         return await (await pool.run(T + "echo", 2, owner="g")).result()
 
     assert run(main())["payload"] == 2
+
+
+def test_the_fast_lane_answers_a_quick_task_while_long_ones_fill_the_pool(pool):
+    """A task with a CPU limit of at most ``quick_limit`` s (the formula check's 1 s) goes to the
+    fast lane's own worker when every general worker is busy and long tasks wait: it does not
+    wait for them; long tasks never run on the fast lane."""
+    assert pool.quick == 1 and pool.load()["quick_workers"] == 1
+
+    async def main():
+        long_ = [await pool.run(T + "steps", 10_000, owner=f"long{i}") for i in range(3)]  # 2 run, 1 waits
+        await asyncio.sleep(0.3)
+        load = pool.load()
+        t0 = time.monotonic()
+        quick = await (await pool.run(T + "echo", "now", owner="learner", cpu_limit=1.0)).result()
+        waited = time.monotonic() - t0
+        quick_pids = {w.pid for w in pool._workers if w.quick}
+        long_pids = {h._task.worker.pid for h in long_ if h._task.worker is not None}
+        for h in long_:
+            h.cancel()
+        for h in long_:
+            with pytest.raises(Cancelled):
+                await h.result()
+        return load, quick, waited, quick_pids, long_pids
+
+    load, quick, waited, quick_pids, long_pids = run(main())
+    assert load["running"] == 2 and load["queued"] == 1  # the fast lane took no long task
+    assert quick["pid"] in quick_pids and not (long_pids & quick_pids)
+    assert waited < 2.0  # the long tasks run for minutes
+    assert pool.wait_ready(60)

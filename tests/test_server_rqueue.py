@@ -147,3 +147,39 @@ def test_two_workers_share_the_work_and_a_stuck_task_is_stopped(redis_url, rq_wo
     assert len(set(pids)) == 2 and os.getpid() not in pids
     assert dt < 5 and q.stats["killed"] == 1
     assert again["payload"] == 3
+
+
+def test_a_quick_task_goes_ahead_of_waiting_long_ones(redis_url, rq_workers):
+    """The fast lane through Redis: with both workers busy and long tasks waiting, a task with a
+    1-s CPU limit (a formula check) is on the quick queue, which every worker empties first."""
+    from rq import Queue
+
+    from app.rqueue import QUEUE_NAME, QUICK_QUEUE_NAME, RedisQueue
+    from screwzmp.errors import Cancelled
+
+    q = RedisQueue(redis_url, cpu_limit=30.0, queue_limit=8, per_owner=8, kill_after=0.5)
+    from redis import Redis
+
+    r = Redis.from_url(redis_url)
+
+    async def main():
+        busy = [await q.run("tests.pool_tasks:steps", 60, owner="x") for _ in range(2)]  # ~1.2 s each
+        waiting = [await q.run("tests.pool_tasks:steps", 60, owner="x") for _ in range(2)]
+        quick = await q.run("tests.pool_tasks:echo", "now", owner="y", cpu_limit=1.0)
+        on_quick = Queue(QUICK_QUEUE_NAME, connection=r).count
+        t0 = time.monotonic()
+        await quick.result()
+        quick_done = time.monotonic() - t0
+        t1 = time.monotonic()
+        for h in busy + waiting:
+            try:
+                await h.result()
+            except Cancelled:
+                pass
+        return on_quick, quick_done, time.monotonic() - t1 + quick_done
+
+    on_quick, quick_done, all_done = asyncio.run(main())
+    assert Queue(QUEUE_NAME, connection=r).count == 0
+    assert on_quick == 1
+    # the quick task ran when the first worker was free, before the two waiting long tasks
+    assert quick_done < all_done - 1.0
