@@ -38,6 +38,40 @@ def test_non_finite_floats_become_null():
     assert to_jsonable({"a": np.float64("nan"), "b": np.int64(3)}) == {"a": None, "b": 3}
 
 
+def _content():
+    """Answers as the routes build them: dicts of lists, tuples, numpy arrays and scalars,
+    sometimes with a NaN or an infinity."""
+    import numpy as np
+    from hypothesis import strategies as st
+    from hypothesis.extra.numpy import arrays
+
+    leaf = st.one_of(
+        st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6), st.booleans(),
+        st.none(), st.text(max_size=5),
+        st.floats(allow_nan=True, allow_infinity=True).map(np.float64),
+        st.integers(-100, 100).map(np.int64), st.booleans().map(np.bool_),
+        arrays(np.float64, st.integers(0, 6), elements=st.floats(allow_nan=True, allow_infinity=True)),
+        arrays(np.int64, st.integers(0, 4), elements=st.integers(-5, 5)),
+    )
+    return st.recursive(leaf, lambda kids: st.one_of(
+        st.lists(kids, max_size=4), st.tuples(kids, kids),
+        st.dictionaries(st.text(max_size=4), kids, max_size=4)), max_leaves=20)
+
+
+from hypothesis import given  # noqa: E402
+
+
+@given(_content())
+def test_the_fast_json_path_writes_what_the_careful_one_does(content):
+    """The answers' encoder (C encoder, numpy by ``default``, a slow path on NaN) gives the
+    same JSON as converting everything first with to_jsonable (non-finite floats as null)."""
+    import json
+
+    from app.jsonresp import dumps
+
+    assert json.loads(dumps(content)) == json.loads(json.dumps(to_jsonable(content), allow_nan=False))
+
+
 def test_job_progress_and_cancel_in_process(client):
     """The in-process job API (library callers): progress, cancel, event stream."""
     from app.jobs import ANY_OWNER, progress_callback, registry

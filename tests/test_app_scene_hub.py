@@ -275,3 +275,33 @@ def test_rest_routes(client):
     assert "http://" not in page and "https://" not in page  # no CDN
     assert client.get("/static/js/scene.js").status_code == 200
     assert client.get(f"/scene-test?page={p}").status_code == 200
+
+
+def test_the_hub_packs_exactly_what_meshcat_would_send():
+    """The hub packs with the C msgpack; the bytes must be meshcat's own ``umsgpack.packb`` of
+    every command of every lesson widget's scene (typed arrays as the same ext types)."""
+    import umsgpack
+
+    from app.lessons import all_lessons
+    from app.scene_hub import _lower_all, _pack
+    from app.widgets import get_widget
+
+    n = 0
+    for lesson in all_lessons():
+        for use in lesson.widgets.values():
+            w = get_widget(use.type)
+            if w.long:
+                continue
+            out = w.update(w.validate({}, use.params), use.params)
+            for d in _lower_all(out.camera + out.scene):
+                assert _pack(d) == umsgpack.packb(d), d.get("path")
+                n += 1
+    assert n > 1000
+
+
+def test_a_value_that_cannot_be_sent_is_refused_with_a_sentence():
+    from app.scene_hub import _pack
+    from screwzmp.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="cannot be sent"):
+        _pack({"type": "set_property", "path": "/meshcat/x", "property": "p", "value": object()})

@@ -24,6 +24,7 @@ params: ``steps`` (bool, default true: show the step control; false shows everyt
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -70,11 +71,12 @@ def ground_normal(alpha: float, beta: float) -> np.ndarray:
     return np.array([math.sin(beta) * math.cos(alpha), -math.sin(alpha), math.cos(beta) * math.cos(alpha)])
 
 
-def _sweep(w: Wrench, alpha: float, beta: float) -> tuple[float, list[Plot]]:
-    """The ZMP by both routes over a sweep of the ground's tilt α (β fixed): the largest distance
-    between them over the sweep (m; rounding only, so stated as a number rather than plotted)
-    and the plot of the coordinates."""
-    alphas = np.linspace(-0.5, 0.5, 51)
+@lru_cache(maxsize=256)
+def _sweep_points(force: tuple, moment: tuple, beta: float) -> tuple[np.ndarray, np.ndarray]:
+    """The ZMP by the construction and by eq. 15 on the 51 planes of the tilt sweep, (51, 3)
+    each (NaN where the plane has no ZMP); cached, since moving α alone does not change it."""
+    w = Wrench(force, moment)
+    alphas = _ALPHAS
     built = np.full((alphas.size, 3), np.nan)
     formula = np.full((alphas.size, 3), np.nan)
     for i, a in enumerate(alphas):  # 51 planes: one library call each (a few ms in all)
@@ -84,6 +86,20 @@ def _sweep(w: Wrench, alpha: float, beta: float) -> tuple[float, list[Plot]]:
             formula[i] = explicit_zmp(w, g)
         except ScrewZmpError:
             pass  # no ZMP on this plane (Remark 1): a gap in the curves
+    built.flags.writeable = False
+    formula.flags.writeable = False
+    return built, formula
+
+
+_ALPHAS = np.linspace(-0.5, 0.5, 51)
+
+
+def _sweep(w: Wrench, alpha: float, beta: float) -> tuple[float, list[Plot]]:
+    """The ZMP by both routes over a sweep of the ground's tilt α (β fixed): the largest distance
+    between them over the sweep (m; rounding only, so stated as a number rather than plotted)
+    and the plot of the coordinates."""
+    alphas = _ALPHAS
+    built, formula = _sweep_points(tuple(map(float, w.force)), tuple(map(float, w.moment)), float(beta))
     diff = np.linalg.norm(built - formula, axis=1)
     xs = alphas.tolist()
     coords = []

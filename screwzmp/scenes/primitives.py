@@ -22,10 +22,11 @@ Geometry conventions
 
 from __future__ import annotations
 
+import math
 import uuid
+from functools import lru_cache
 
 import meshcat.geometry as g
-import meshcat.transformations as tf
 import numpy as np
 from meshcat.commands import Delete, SetObject, SetProperty, SetTransform
 from meshcat.path import Path
@@ -103,11 +104,15 @@ def vec3(x, name: str = "vector") -> np.ndarray:
     return a
 
 
+@lru_cache(maxsize=8192)
+def _uuids_of(key: str) -> tuple[str, str, str]:
+    """The object, geometry and material UUIDs of the node ``key`` (name-based, so the same path
+    always gets the same UUIDs; cached: a slider move redraws the same paths)."""
+    return tuple(str(uuid.uuid5(_NAMESPACE, key + part)) for part in ("#object", "#geometry", "#material"))
+
+
 def _stable_uuids(obj: g.Object, path: Path) -> None:
-    key = path.lower()
-    obj.uuid = str(uuid.uuid5(_NAMESPACE, key + "#object"))
-    obj.geometry.uuid = str(uuid.uuid5(_NAMESPACE, key + "#geometry"))
-    obj.material.uuid = str(uuid.uuid5(_NAMESPACE, key + "#material"))
+    obj.uuid, obj.geometry.uuid, obj.material.uuid = _uuids_of(path.lower())
 
 
 def material(color: int, opacity: float = 1.0, kind: str = "lambert", **extra) -> g.Material:
@@ -153,18 +158,27 @@ def delete(path: str | Path) -> Delete:
 
 def rotation_y_to(direction: np.ndarray) -> np.ndarray:
     """A 3x3 rotation taking the unit ``y`` axis to the unit vector along ``direction``."""
+    # Rodrigues' formula about k = (y × d)/|y × d| with cos θ = y·d, sin θ = |y × d|, in plain
+    # floats (a 3-vector through numpy's cross and norm costs more than the arithmetic)
     d = np.asarray(direction, dtype=float)
-    n = np.linalg.norm(d)
-    if not np.isfinite(n) or n == 0.0:
+    if d.shape != (3,):
+        raise InvalidInputError("a direction must have 3 components", direction=d)
+    x, y, z = float(d[0]), float(d[1]), float(d[2])
+    n = math.sqrt(x * x + y * y + z * z)
+    if not math.isfinite(n) or n == 0.0:
         raise InvalidInputError("a direction must be a finite non-zero vector", direction=d)
-    d = d / n
-    y = np.array([0.0, 1.0, 0.0])
-    c = float(np.clip(y @ d, -1.0, 1.0))
-    axis = np.cross(y, d)
-    s = np.linalg.norm(axis)
+    x, y, z = x / n, y / n, z / n
+    c = min(1.0, max(-1.0, y))
+    s = math.hypot(x, z)
     if s < 1e-12:
         return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
-    return tf.rotation_matrix(np.arctan2(s, c), axis / s)[:3, :3]
+    kx, kz = z / s, -x / s  # the axis (k_y = 0)
+    v = 1.0 - c
+    return np.array([
+        [c + v * kx * kx, -s * kz, v * kx * kz],
+        [s * kz, c, -s * kx],
+        [v * kx * kz, s * kx, c + v * kz * kz],
+    ])
 
 
 def frame_matrix(origin, rotation=None, scale=None) -> np.ndarray:
