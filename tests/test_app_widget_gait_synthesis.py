@@ -72,3 +72,29 @@ def test_route_and_refusal(client):
     assert r.status_code == 200 and not r.json().get("error")
     r = client.post("/api/widgets/gait_synthesis", json={"values": {"law": "VI"}, "params": {}})
     assert r.status_code == 422
+
+
+def test_a_time_move_is_answered_from_the_server_cache_and_equals_the_worker_answer(client):
+    """The first update of a gait computes in a worker and its syntheses are copied back to the
+    server process; a time-slider move then needs no worker, and its answer is the one the
+    worker gives for the same values (the two routes agree)."""
+    from app.widgets.gait_synthesis import CACHE
+    from app.workers import get_pool
+
+    pool = get_pool()
+    body = {"values": {"law": "II", "step": 0.5, "half": 0.7, "time": 0.1}, "params": {}}
+    CACHE.clear()
+    done = pool.stats["done"]
+    r = client.post("/api/widgets/gait_synthesis", json=body)
+    assert r.status_code == 200 and not r.json()["error"], r.text
+    assert pool.stats["done"] == done + 1
+    keys = W.module.cache_keys(W.validate(body["values"], {}), {})
+    assert len(keys) == 2 and all(k in CACHE for k in keys)  # semi-inverse and preview control
+    moved = {**body, "values": {**body["values"], "time": 0.9}}
+    quick = client.post("/api/widgets/gait_synthesis", json=moved).json()
+    assert pool.stats["done"] == done + 1  # no worker for a time move
+    CACHE.clear()
+    slow = client.post("/api/widgets/gait_synthesis", json=moved).json()
+    assert pool.stats["done"] == done + 2
+    for k in ("numbers", "plots", "message", "error", "values"):
+        assert quick[k] == slow[k], k

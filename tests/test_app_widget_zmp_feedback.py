@@ -74,3 +74,28 @@ def test_the_synthesised_nominal_is_a_choice():
     assert n["tipped_fb"] is None and n["mean_dev_fb"] < 0.5  # cm
     curve = {p.id: p for p in out.plots}["curve"]
     assert "synthesised nominal" in curve.layout["title"]["text"]
+
+
+def test_a_time_move_needs_no_worker_once_the_runs_are_back_in_the_server(client):
+    """The two simulations come back from the worker with the first answer; moving the time
+    (or the trace) is then answered in the server and equals the worker's answer."""
+    from app.widgets import get_widget
+    from app.widgets.zmp_feedback import CACHE
+    from app.workers import get_pool
+
+    w = get_widget("zmp_feedback")
+    pool = get_pool()
+    body = {"values": {"omega": 6.0, "disturbance": 0.15, "time": 0.05}, "params": {}}
+    CACHE.clear()
+    done = pool.stats["done"]
+    assert client.post("/api/widgets/zmp_feedback", json=body).status_code == 200
+    assert pool.stats["done"] == done + 1
+    assert w.is_cached(w.validate(body["values"], {}), {})
+    moved = {**body, "values": {**body["values"], "time": 0.3, "trace": False}}
+    quick = client.post("/api/widgets/zmp_feedback", json=moved).json()
+    assert pool.stats["done"] == done + 1
+    CACHE.clear()
+    slow = client.post("/api/widgets/zmp_feedback", json=moved).json()
+    assert pool.stats["done"] == done + 2
+    for k in ("numbers", "plots", "message", "error"):
+        assert quick[k] == slow[k], k

@@ -195,7 +195,8 @@ def widget_task(args, progress=None):
     name, module, values, params = args
     widget = _widget_by_module(name, module)
     try:
-        return ("ok", widget.update(values, params, progress=progress))
+        out = widget.update(values, params, progress=progress)
+        return ("ok", out, widget.export_cache(values, params))
     except Cancelled:
         raise
     except ScrewZmpError as exc:
@@ -226,17 +227,22 @@ async def widget_update(name: str, body: WidgetIn, request: Request, job: Option
     Returns ``numbers``, ``plots`` (plotly figures), ``legend``, ``message`` and ``error`` (a
     sentence when the library says the situation has no answer, e.g. the ZMP does not exist);
     the scene commands are pushed to ``page``'s scene. A long widget (gait synthesis, ...)
-    computes in a worker process; a quick one in a thread of the server.
+    computes in a worker process — unless its heavy part for these values is already cached in
+    this process (:class:`app.widgets.ResultCache`: a time slider) — and a quick one in a thread
+    of the server.
     """
     widget = get_widget(name)
     if not widget.long:
         return await run_in_threadpool(_widget_update, name, body, job)
     t0 = time.perf_counter()
     values, params = await run_in_threadpool(_widget_values, widget, name, body)
+    if widget.is_cached(values, params):
+        return await run_in_threadpool(_widget_update, name, body, job)
     res = await run_heavy(request, f"{__name__}:widget_task",
                           (name, widget.module.__name__, values, params), job=job, raw=True)
     if res[0] == "ok":
         out, error, kind = res[1], None, None
+        widget.import_cache(res[2] if len(res) > 2 else None)
     else:
         _, out, error, kind = res
     return await run_in_threadpool(_widget_answer, name, body, values, out, error, kind, t0)

@@ -31,6 +31,11 @@ A module may set ``NAME`` to register under another type name than its own (``ag
 is the lessons' ``aggregation_test``). The framework itself (controls, ``Output``, the registry)
 is in :mod:`app.widgets._base`, re-exported here.
 
+A long widget may keep its heavy results in ``CACHE = ResultCache()`` with
+``cache_keys(values, params)``: the results a worker computed are copied back to the server
+process, and a move whose heavy part is cached there (a time slider) is answered in a thread of
+the server without the pool (:class:`app.widgets._base.ResultCache`).
+
 An optional client part ``app/static/js/widgets/<name>.js`` is loaded when present; it may
 register ``ScrewzmpCourse.widgetHooks[name] = {afterUpdate(el, response) {...}}``.
 """
@@ -43,6 +48,7 @@ from ._base import (
     Number,
     Output,
     Plot,
+    ResultCache,
     Widget,
     checkbox,
     get_widget,
@@ -58,6 +64,7 @@ __all__ = [
     "Number",
     "Output",
     "Plot",
+    "ResultCache",
     "Widget",
     "checkbox",
     "get_widget",

@@ -9,6 +9,8 @@ import importlib
 import inspect
 import math
 import pkgutil
+import threading
+from collections import OrderedDict
 from dataclasses import asdict, dataclass, field
 from types import ModuleType
 from typing import Any, Callable, Optional
@@ -184,6 +186,61 @@ class Output:
         return cls(scene=list(scene or []), error=exc.message, error_kind=exc.kind)
 
 
+class ResultCache:
+    """The results of a long widget's heavy part, by key (bounded: the least recently used
+    leave first).
+
+    A long widget's update runs in a worker process, where its cache fills; the route then
+    copies the entries that update used into the server process's cache (:meth:`export` in the
+    worker, :meth:`absorb` in the server). A later move whose heavy part is cached here (the
+    time slider, a display option) is answered in a thread of the server in milliseconds,
+    without the round trip through the pool. A widget module that uses one sets
+    ``CACHE = ResultCache()`` and ``cache_keys(values, params) -> list`` (the keys its update
+    for ``values`` reads; see :meth:`Widget.is_cached`)."""
+
+    def __init__(self, size: int = 32) -> None:
+        self.size = int(size)
+        self._items: "OrderedDict[Any, Any]" = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, key: Any, compute: Callable[[], Any]) -> Any:
+        """The result for ``key``, computed by ``compute()`` (and kept) when absent."""
+        with self._lock:
+            if key in self._items:
+                self._items.move_to_end(key)
+                return self._items[key]
+        value = compute()
+        self.put(key, value)
+        return value
+
+    def put(self, key: Any, value: Any) -> None:
+        """Keep ``value`` for ``key``."""
+        with self._lock:
+            self._items[key] = value
+            self._items.move_to_end(key)
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+
+    def __contains__(self, key: Any) -> bool:
+        with self._lock:
+            return key in self._items
+
+    def export(self, keys) -> dict:
+        """The entries for ``keys`` that are present (to send to another process)."""
+        with self._lock:
+            return {k: self._items[k] for k in keys if k in self._items}
+
+    def absorb(self, entries: dict | None) -> None:
+        """Keep every entry of ``entries`` (from :meth:`export` in another process)."""
+        for k, v in (entries or {}).items():
+            self.put(k, v)
+
+    def clear(self) -> None:
+        """Forget every result."""
+        with self._lock:
+            self._items.clear()
+
+
 @dataclass
 class Widget:
     """A registered widget: its module's ``controls``, ``presets`` and ``update`` functions
@@ -207,6 +264,31 @@ class Widget:
         for pid, label, vals in self.presets(params):
             out.append({"id": str(pid), "label": label, "values": self.validate(vals, params)})
         return out
+
+    # -- the heavy part's cache (long widgets; see ResultCache) ---------------------------------
+    def _cache_keys(self, values: dict, params: dict):
+        cache = getattr(self.module, "CACHE", None)
+        keys_of = getattr(self.module, "cache_keys", None)
+        if not isinstance(cache, ResultCache) or not callable(keys_of):
+            return None, None
+        return cache, list(keys_of(values, params))
+
+    def is_cached(self, values: dict, params: dict) -> bool:
+        """True when every heavy result the update for ``values`` needs is cached in this
+        process (the route then answers in a thread of the server instead of the pool)."""
+        cache, keys = self._cache_keys(values, params)
+        return cache is not None and bool(keys) and all(k in cache for k in keys)
+
+    def export_cache(self, values: dict, params: dict) -> dict | None:
+        """The cached heavy results the update for ``values`` used (in the worker)."""
+        cache, keys = self._cache_keys(values, params)
+        return None if cache is None else cache.export(keys)
+
+    def import_cache(self, entries: dict | None) -> None:
+        """Keep the heavy results a worker computed (in the server process)."""
+        cache = getattr(self.module, "CACHE", None)
+        if isinstance(cache, ResultCache):
+            cache.absorb(entries)
 
     def control_map(self, params: dict) -> dict[str, Control]:
         """The widget's controls for ``params``, by id."""

@@ -29,7 +29,7 @@ from screwzmp.errors import ScrewZmpError
 from screwzmp.models.support import SupportPolygon
 from screwzmp.progress import report
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
+from . import LegendItem, Number, Output, Plot, ResultCache, checkbox, select, slider
 
 TITLE = "Synthesising a gait: the trunk compensates, the ZMP follows the law"
 
@@ -88,7 +88,32 @@ def presets(params: dict) -> list:
     ]
 
 
-_CACHE: dict = {}
+CACHE = ResultCache(32)
+
+
+def _key(kind: str, law: str, S: float, T2: float, passes: int = 1, model: str = "vukobratovic14",
+         synergy: str = "pendulum", dsf: float = 0.0) -> tuple:
+    return (kind, law, S, T2, passes if kind == "prev" else None,
+            (model, synergy, dsf) if kind == "semi" else None)
+
+
+def _settings(values: dict) -> tuple:
+    """(law, S, T/2, model, synergy, double-support fraction, preview shown) of ``values``."""
+    model = values.get("model", "vukobratovic14")
+    dsf = 0.2 if values.get("double", False) else 0.0
+    preview = bool(values["preview"]) and model == "vukobratovic14" and dsf == 0.0
+    return (values["law"], round(values["step"], 4), round(values["half"], 4), model,
+            values.get("synergy", "pendulum"), dsf, preview)
+
+
+def cache_keys(values: dict, params: dict) -> list:
+    """The heavy results the update for ``values`` reads: the semi-inverse synthesis, and the
+    preview-control one when it is shown (the time slider changes neither)."""
+    law, S, T2, model, synergy, dsf, preview = _settings(values)
+    keys = [_key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf)]
+    if preview:
+        keys.append(_key("prev", law, S, T2, passes=int(values.get("passes", "1"))))
+    return keys
 
 
 def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float = 0.0, hi: float = 1.0,
@@ -102,19 +127,14 @@ def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float =
     from screwzmp.synthesis import synthesize
     from screwzmp.synthesis.preview import preview_synthesize
 
-    key = (kind, law, S, T2, passes if kind == "prev" else None,
-           (model, synergy, dsf) if kind == "semi" else None)
-    if key not in _CACHE:
-        cb = None if progress is None else (lambda f, m: progress(lo + (hi - lo) * f, m))
-        if len(_CACHE) > 32:
-            _CACHE.clear()
-        if kind == "semi":
-            _CACHE[key] = synthesize(load_biped(model), law, step_length=S, half_step=T2, progress=cb,
-                                     synergy=synergy, double_support_fraction=dsf)
-        else:
-            _CACHE[key] = preview_synthesize(None, law, step_length=S, half_step=T2, progress=cb,
-                                             corrections=passes)
-    return _CACHE[key]
+    cb = None if progress is None else (lambda f, m: progress(lo + (hi - lo) * f, m))
+    if kind == "semi":
+        return CACHE.get(_key(kind, law, S, T2, model=model, synergy=synergy, dsf=dsf),
+                         lambda: synthesize(load_biped(model), law, step_length=S, half_step=T2,
+                                            progress=cb, synergy=synergy, double_support_fraction=dsf))
+    return CACHE.get(_key(kind, law, S, T2, passes=passes),
+                     lambda: preview_synthesize(None, law, step_length=S, half_step=T2, progress=cb,
+                                                corrections=passes))
 
 
 def _figure(root: str, r, k: int, biped, offset, color: str) -> list:

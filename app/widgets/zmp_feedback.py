@@ -35,7 +35,7 @@ from screwzmp.control.curves import SEED_CLAIM, stored_curves
 from screwzmp.control.nominal import synthesised_half_step
 from screwzmp.progress import report
 
-from . import LegendItem, Number, Output, Plot, checkbox, select, slider
+from . import LegendItem, Number, Output, Plot, ResultCache, checkbox, select, slider
 
 TITLE = "Keeping the ZMP on the sole: local control vs ZMP feedback"
 
@@ -103,9 +103,17 @@ def presets(params: dict) -> list:
     ]
 
 
-@functools.lru_cache(maxsize=24)
+CACHE = ResultCache(24)
+
+
 def _run(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, joint: str,
          reading: str = "measured", nominal: str = "hand-made"):
+    key = (omega, disturbance, force, fb, k_zmp, joint, reading, nominal)
+    return CACHE.get(key, lambda: _simulate(*key))
+
+
+def _simulate(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, joint: str,
+              reading: str, nominal: str):
     opts = dict(READINGS[reading])
     if not fb:  # the local-only run shares the law; the other options concern the feedback
         opts = {"law": opts["law"]}
@@ -115,17 +123,31 @@ def _run(omega: float, disturbance: float, force: bool, fb: bool, k_zmp: float, 
                               nominal=nom, **opts)
 
 
-def _runs(values: dict, progress=None) -> dict:
+def _run_args(values: dict) -> dict:
+    """The arguments of :func:`_run` for the local-only and the ZMP-feedback runs."""
     key = (round(values["omega"], 4), round(values["disturbance"], 4), bool(values["force"]))
     reading = values.get("reading", "measured")
     nominal = values.get("nominal", "hand-made")
     out = {}
-    if nominal == "synthesised":
-        report(progress, 0.0, "synthesising the 20-link half-step (semi-inverse method)")
-    for i, (name, fb) in enumerate((("local", False), ("zmpfb", True))):
-        report(progress, 0.5 * i, f"simulating: {_NAMES[name]}")
+    for name, fb in (("local", False), ("zmpfb", True)):
         kz = round(values["k_zmp"], 4) if fb else 0.0
-        out[name] = _run(*key, fb, kz, values["joint"] if fb else "ankle", reading, nominal)
+        out[name] = (*key, fb, kz, values["joint"] if fb else "ankle", reading, nominal)
+    return out
+
+
+def cache_keys(values: dict, params: dict) -> list:
+    """The two simulations the update for ``values`` shows (the time slider and the trace
+    change neither)."""
+    return list(_run_args(values).values())
+
+
+def _runs(values: dict, progress=None) -> dict:
+    if values.get("nominal", "hand-made") == "synthesised":
+        report(progress, 0.0, "synthesising the 20-link half-step (semi-inverse method)")
+    out = {}
+    for i, (name, args) in enumerate(_run_args(values).items()):
+        report(progress, 0.5 * i, f"simulating: {_NAMES[name]}")
+        out[name] = _run(*args)
     report(progress, 1.0, "done")
     return out
 

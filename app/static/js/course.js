@@ -151,6 +151,15 @@
     layout.margin = m;
   }
 
+  /* Resolves after the browser has drawn the next frame (the 3D views render in it), or after
+     100 ms in a hidden tab, where no frame comes. */
+  function nextFrame() {
+    return new Promise((resolve) => {
+      const timer = setTimeout(resolve, 100);
+      requestAnimationFrame(() => setTimeout(() => { clearTimeout(timer); resolve(); }, 0));
+    });
+  }
+
   function renderPlots(box, plots) {
     if (!window.Plotly) return;
     const seen = new Set();
@@ -163,6 +172,10 @@
         div.dataset.plot = p.id;
         box.appendChild(div);
       }
+      // a figure the move did not change is not redrawn (Plotly's redraw costs tens of ms)
+      const key = JSON.stringify([p.data, p.layout, box.clientWidth]);
+      if (div._figure === key) return;
+      div._figure = key;
       const layout = Object.assign({}, PLOT_LAYOUT, p.layout || {});
       fitTitle(layout, box.clientWidth || 700);
       Plotly.react(div, p.data, layout, { displayModeBar: false, responsive: true });
@@ -251,8 +264,11 @@
         });
         if (r.ok && r.data) {
           renderNumbers(el.querySelector(".widget-numbers"), r.data.numbers);
-          renderPlots(el.querySelector(".widget-plots"), r.data.plots);
           renderLegend(el.querySelector(".legend"), r.data.legend);
+          // the 3D view first: its commands came on the websocket before this answer, and
+          // Plotly's redraw (tens of ms) would hold the frame that draws them
+          if (el._view && r.data.scene_forwarded) await nextFrame();
+          renderPlots(el.querySelector(".widget-plots"), r.data.plots);
           status.classList.toggle("error", !!r.data.error);
           status.innerHTML = r.data.error || r.data.message || "";
           const hook = Course.widgetHooks[name];

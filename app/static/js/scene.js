@@ -114,6 +114,7 @@
 
       // count what has been drawn: meshcat renders in its own animation loop when dirty
       this.rendered = 0;
+      this._renders = []; // [applied, time] of the last renders (when a count was first drawn)
       const render = viewer.render.bind(viewer);
       viewer.render = () => {
         render();
@@ -194,9 +195,13 @@
     }
 
     _rendered() {
+      const now = performance.now();
+      if (this.applied !== this.rendered) {
+        this._renders.push([this.applied, now]);
+        if (this._renders.length > 64) this._renders.shift();
+      }
       this.rendered = this.applied;
       if (this._waiters.length) {
-        const now = performance.now();
         const ready = this._waiters.filter((w) => this.rendered >= w.n);
         this._waiters = this._waiters.filter((w) => this.rendered < w.n);
         ready.forEach((w) => w.resolve(now));
@@ -276,7 +281,9 @@
     whenApplied(n) {
       return new Promise((resolve) => {
         if (this.rendered >= n) {
-          resolve(performance.now());
+          // already drawn: the time of the first render that included command n
+          const hit = this._renders.find((r) => r[0] >= n);
+          resolve(hit ? hit[1] : performance.now());
         } else {
           this._waiters.push({ n, resolve });
           this.viewer.set_dirty();
