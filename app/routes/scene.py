@@ -54,9 +54,11 @@ async def scene_socket(websocket: WebSocket, page_id: str) -> None:
 
 
 @router.post("/api/scene/{page_id}/wrench")
-def draw_wrench(page_id: str, body: WrenchGlyphIn) -> dict:
+async def draw_wrench(page_id: str, body: WrenchGlyphIn) -> dict:
     """Draw a wrench into a page's scene as in seed 001 Fig. 1b (arrow = force, discs = moment
     along the axis) and return where its parts are (metres, world)."""
+    # ``async def`` on purpose, as /api/zmp: under 1 ms of work with no I/O, cheaper on the event
+    # loop than a hop to the thread pool, and the page's websocket is fed without a thread switch
     check_page_id(page_id)
     w = Wrench(body.force, body.moment)
     scale = scenes.Scale(**body.scale.model_dump())

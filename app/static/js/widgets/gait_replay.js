@@ -30,7 +30,9 @@
     speed.addEventListener("change", (ev) => ev.stopPropagation());
     bar.append(btn, speed);
     ctl.appendChild(bar);
-    let timer = null, last = 0;
+    // the time is kept unrounded in `pos`: rounding each frame's small advance to the slider's
+    // step would lose it at a high frame rate (60 fps x 1/4 speed = 4 ms per frame < 10 ms step)
+    let timer = null, last = 0, pos = 0;
     function stop() {
       if (timer) cancelAnimationFrame(timer);
       timer = null;
@@ -41,10 +43,13 @@
       const dt = (now - last) / 1000;
       last = now;
       const max = Number(inp.max), min = Number(inp.min), step = Number(inp.step) || 0.01;
-      let t = Number(inp.value) + dt * Number(speed.value);
-      if (t > max) t = min;
-      inp.value = String(Math.round(t / step) * step);
-      inp.dispatchEvent(new Event("input", { bubbles: true }));
+      pos += dt * Number(speed.value);
+      if (pos > max) pos = min;
+      const shown = String(Math.round(pos / step) * step);
+      if (inp.value !== shown) {
+        inp.value = shown;
+        inp.dispatchEvent(new Event("input", { bubbles: true }));
+      }
       timer = requestAnimationFrame(tick);
     }
     btn.addEventListener("click", () => {
@@ -52,6 +57,7 @@
       btn.textContent = "❚❚ pause";
       el.dataset.playing = "true";
       last = performance.now();
+      pos = Number(inp.value);
       timer = requestAnimationFrame(tick);
     });
     inp.addEventListener("pointerdown", stop);
