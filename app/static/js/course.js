@@ -151,13 +151,10 @@
     layout.margin = m;
   }
 
-  /* Resolves after the browser has drawn the next frame (the 3D views render in it), or after
-     100 ms in a hidden tab, where no frame comes. */
-  function nextFrame() {
-    return new Promise((resolve) => {
-      const timer = setTimeout(resolve, 100);
-      requestAnimationFrame(() => setTimeout(() => { clearTimeout(timer); resolve(); }, 0));
-    });
+  /* Resolves once the 3D view has drawn `n` commands (view.whenApplied), or after 300 ms
+     (a hidden tab draws no frames; a reconnect may have replayed instead). */
+  function sceneDrawn(view, n) {
+    return Promise.race([view.whenApplied(n), new Promise((resolve) => setTimeout(resolve, 300))]);
   }
 
   function renderPlots(box, plots) {
@@ -257,6 +254,7 @@
         es = followJob(el, job);
       }
       el.classList.add("busy");
+      const applied0 = el._view ? el._view.applied : 0;
       try {
         const r = await postJSON(url, body, (s) => {
           status.classList.remove("error");
@@ -265,9 +263,10 @@
         if (r.ok && r.data) {
           renderNumbers(el.querySelector(".widget-numbers"), r.data.numbers);
           renderLegend(el.querySelector(".legend"), r.data.legend);
-          // the 3D view first: its commands came on the websocket before this answer, and
-          // Plotly's redraw (tens of ms) would hold the frame that draws them
-          if (el._view && r.data.scene_forwarded) await nextFrame();
+          // the 3D view first: the server pushed this move's commands on the websocket before
+          // answering, but the browser hands them to the page one task at a time, and Plotly's
+          // redraw and paint (tens to hundreds of ms) would hold the rest of them back
+          if (el._view && r.data.scene_forwarded) await sceneDrawn(el._view, applied0 + r.data.scene_forwarded);
           renderPlots(el.querySelector(".widget-plots"), r.data.plots);
           status.classList.toggle("error", !!r.data.error);
           status.innerHTML = r.data.error || r.data.message || "";
