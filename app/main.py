@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import importlib
 import logging
@@ -77,6 +78,17 @@ _lifespans = 0
 _lifespan_lock = threading.Lock()
 
 
+def _warm_lessons() -> None:
+    """Parse every lesson (cached by :func:`app.lessons.all_lessons`); a lesson that fails is
+    reported when it is asked for, as before."""
+    from .lessons import all_lessons
+
+    try:
+        all_lessons()
+    except Exception:  # pragma: no cover - a broken lesson file: its page says so
+        logging.getLogger("screwzmp.app").exception("the lessons could not be read at start-up")
+
+
 @contextlib.asynccontextmanager
 async def _lifespan(application: FastAPI):
     """Start the heavy-work executor with the (first) server of this process; stop it with the last."""
@@ -86,6 +98,9 @@ async def _lifespan(application: FastAPI):
         _lifespans += 1
         if _lifespans == 1:
             pool.start()
+    # read and render the lessons before the first request (2-4 s of CPU): done lazily, the first
+    # lesson request held the event loop, and every other client, for that long
+    await asyncio.to_thread(_warm_lessons)
     try:
         yield
     finally:

@@ -29,6 +29,7 @@ import asyncio
 import json
 import os
 import random
+import re
 import subprocess
 import sys
 import time
@@ -273,9 +274,15 @@ async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
         J = {**H, "Content-Type": "application/json"}
         await asyncio.sleep(random.uniform(0, 5))
         for path in (f"/lessons/{slug}", "/static/js/course.js", "/static/css/course.css"):
-            st, dt, _, _ = await _http(port, "GET", path, headers=H)
+            st, dt, hdr, _ = await _http(port, "GET", path, headers=H)
             lat["page"].append(dt)
             errs["5xx" if st >= 500 else "other"] += st != 200
+            # as a browser: keep the client cookie of the first answer and send it from then on
+            # (with SCREWZMP_WORKERS > 1 it names the server process that holds this learner)
+            m = re.search(rb"(?im)^set-cookie:\s*screwzmp_client=([^;\r\n]+)", hdr or b"")
+            if m and "Cookie" not in H:
+                H = {**H, "Cookie": f"screwzmp_client={m.group(1).decode()}"}
+                J = {**H, "Content-Type": "application/json"}
         quick = [w for w in d["widgets"] if not widgets[w["type"]]["long"]]
         page = f"class-{i}"
         ws = None

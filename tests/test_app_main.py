@@ -107,3 +107,16 @@ def test_a_finished_job_id_can_be_reused():
     with pytest.raises(Cancelled):
         run_with_job("fresh-1", work)
 
+
+
+def test_the_lessons_are_read_at_start_up_not_by_the_first_request(monkeypatch):
+    """Reading and rendering the lessons takes seconds of CPU: the server does it while it
+    starts, so that the first learner's page does not hold every other client."""
+    from fastapi.testclient import TestClient
+
+    import app.lessons as lessons
+    from app.main import app
+
+    monkeypatch.setattr(lessons, "_cache", {})
+    with TestClient(app):
+        assert len(lessons._cache) == len(list(lessons.lessons_dir().glob("[0-9]*-*.md"))) >= 10
