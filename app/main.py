@@ -35,7 +35,9 @@ from . import routes as routes_pkg
 from .clients import ClientCookieMiddleware
 from .heavy import ClientGone, validation_body
 from .jsonresp import NumpyJSONResponse, to_jsonable
+from .memory import idle_trimmer
 from .middleware import BodyTimeoutMiddleware, HostCheckMiddleware, SecurityHeadersMiddleware
+from .settings import settings
 from .workers import ServerBusy, TaskTimeLimit, WorkerLost, get_pool
 
 __all__ = ["app", "create_app"]
@@ -101,9 +103,11 @@ async def _lifespan(application: FastAPI):
     # read and render the lessons before the first request (2-4 s of CPU): done lazily, the first
     # lesson request held the event loop, and every other client, for that long
     await asyncio.to_thread(_warm_lessons)
+    trimmer = asyncio.ensure_future(idle_trimmer(settings.idle_trim))
     try:
         yield
     finally:
+        trimmer.cancel()
         with _lifespan_lock:
             _lifespans -= 1
             last = _lifespans == 0

@@ -25,6 +25,7 @@ import json
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from .memory import note_request
 from .settings import LOOPBACK_HOSTS, settings
 
 __all__ = ["CSP", "DOCS_CSP", "BodyTimeoutMiddleware", "HostCheckMiddleware", "SecurityHeadersMiddleware"]
@@ -57,6 +58,7 @@ class SecurityHeadersMiddleware:
         """ASGI entry: pass the request on and add the headers to the answer's start message."""
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
+        note_request()  # for the idle trim of app.memory
         extra = self._docs_headers if scope.get("path", "").startswith(_DOCS) else self._headers
 
         async def send_with_headers(message: Message) -> None:

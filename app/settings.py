@@ -12,6 +12,11 @@ instead of code. Defaults suit ``make serve`` on a laptop or a small classroom s
 ``SCREWZMP_QUICK_WORKERS``      heavy-work processes per server process kept for quick
                                 tasks only (CPU limit ≤ 2 s: formula checks), the fast
                                 lane; default 1, 0 to turn it off
+``SCREWZMP_RECYCLE_IDLE``       seconds a heavy-work process that ran tasks may stay idle
+                                before a fresh one replaces it (45; 0: never), so that
+                                the memory its work left goes back after a class
+``SCREWZMP_IDLE_TRIM``          seconds without a request after which the server process
+                                collects and trims its heap once (45; 0: never)
 ``SCREWZMP_QUEUE``              ``local`` (the in-process pool, default) or ``rq`` (Redis
                                 Queue: heavy work goes to ``rq worker`` processes anywhere)
 ``SCREWZMP_REDIS_URL``          for ``rq`` (``redis://127.0.0.1:6379/0``)
@@ -67,6 +72,8 @@ class Settings:
     workers: int = 1
     pool: int = 1
     quick_workers: int = 1
+    recycle_idle: float = 45.0
+    idle_trim: float = 45.0
     queue: str = "local"
     redis_url: str = "redis://127.0.0.1:6379/0"
     cpu_limit: float = 60.0
@@ -94,6 +101,8 @@ class Settings:
             workers=workers,
             pool=pool,
             quick_workers=max(0, _int("SCREWZMP_QUICK_WORKERS", 1)),
+            recycle_idle=max(0.0, _float("SCREWZMP_RECYCLE_IDLE", 45.0)),
+            idle_trim=max(0.0, _float("SCREWZMP_IDLE_TRIM", 45.0)),
             queue=os.environ.get("SCREWZMP_QUEUE", "local").strip().lower() or "local",
             redis_url=os.environ.get("SCREWZMP_REDIS_URL", "redis://127.0.0.1:6379/0"),
             cpu_limit=_float("SCREWZMP_CPU_LIMIT", 60.0),

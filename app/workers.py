@@ -31,6 +31,9 @@ Limits
       worker processes (1 by default) take nothing else, so a formula check never waits behind
       a running synthesis: its wait is bounded by other quick tasks (each ≤ ``quick_limit``).
       Quick tasks have their own admission limit (``queue_limit`` waiting quick tasks).
+    * **Recycling**: a worker that ran tasks and has then been idle ``recycle_idle`` seconds
+      (45, settings ``SCREWZMP_RECYCLE_IDLE``; 0: never) is replaced by a fresh process, so the
+      memory a class's work left in the workers goes back when the class stops computing.
     * **Admission**: at most ``queue_limit`` tasks wait for a free worker in this server
       process, and one ``owner`` (a browser, see :mod:`app.clients`) may have at most
       ``per_owner`` tasks queued or running; beyond either, :class:`ServerBusy` (503 with
@@ -271,6 +274,9 @@ class _Worker:
     killed: bool = False
     over_limit: bool = False
     quick: bool = False  # the fast lane's: takes quick tasks only
+    tasks: int = 0  # tasks started since the process started
+    idle_since: float = field(default_factory=time.monotonic)
+    retiring: bool = False
 
 
 def _cpu_seconds(pid: int) -> Optional[float]:
@@ -294,10 +300,12 @@ class Pool:
 
     def __init__(self, size: int = 1, *, cpu_limit: float = 60.0, queue_limit: int = 8,
                  per_owner: int = 3, kill_after: float = 1.0, preload: tuple[str, ...] = PRELOAD,
-                 start_method: str = "spawn", quick: int = 1, quick_limit: float = 2.0) -> None:
+                 start_method: str = "spawn", quick: int = 1, quick_limit: float = 2.0,
+                 recycle_idle: float = 45.0) -> None:
         self.size = max(1, int(size))
         self.quick = max(0, int(quick))
         self.quick_limit = float(quick_limit)
+        self.recycle_idle = float(recycle_idle)
         self.cpu_limit = float(cpu_limit)
         self.queue_limit = int(queue_limit)
         self.per_owner = int(per_owner)
@@ -312,7 +320,7 @@ class Pool:
         self._closing = False
         self._started = False
         self._watchdog: Optional[threading.Thread] = None
-        self.stats = {"done": 0, "cancelled": 0, "killed": 0, "timelimit": 0, "refused": 0}
+        self.stats = {"done": 0, "cancelled": 0, "killed": 0, "timelimit": 0, "refused": 0, "recycled": 0}
 
     # -- life cycle ---------------------------------------------------------------------------
     def start(self) -> "Pool":
@@ -433,6 +441,7 @@ class Pool:
                     self._finish_locked(task, exc=WorkerLost(f"the task could not be sent: {exc}"))
                     continue
                 w.task = task
+                w.tasks += 1
                 task.worker = w
                 task.started = time.monotonic()
                 task.cpu_at_start = _cpu_seconds(w.pid) or 0.0
@@ -469,6 +478,7 @@ class Pool:
             self._owners.pop(task.owner, None)
         if task.worker is not None and task.worker.task is task:
             task.worker.task = None
+            task.worker.idle_since = time.monotonic()
         fut = task.future
 
         def deliver() -> None:
@@ -552,10 +562,32 @@ class Pool:
         except Exception:  # pragma: no cover
             pass
 
+    def _recycle_locked(self, now: float) -> None:
+        """Replace the workers that ran tasks and have been idle ``recycle_idle`` seconds by fresh
+        ones: what a task left in a worker (its caches, a heap that Python does not give back)
+        goes with the process, so the pool's memory returns to its start-up size once a class
+        has stopped computing. One at a time, never while work waits."""
+        if self.recycle_idle <= 0 or self._queue or self._closing:
+            return
+        for w in self._workers:
+            if (w.task is None and w.tasks and not w.killed and not w.retiring and w.ready.is_set()
+                    and now - w.idle_since >= self.recycle_idle):
+                w.retiring = True
+                self._workers.remove(w)
+                self._spawn_locked(quick=w.quick)
+                self.stats["recycled"] = self.stats.get("recycled", 0) + 1
+                try:
+                    w.conn.send(("stop",))
+                except (OSError, ValueError):
+                    pass
+                return
+
     def _watch(self) -> None:
         while self._started:
             time.sleep(0.1)
             now = time.monotonic()
+            with self._lock:
+                self._recycle_locked(now)
             with self._lock:
                 busy = [(w, w.task) for w in self._workers if w.task is not None and not w.killed]
             for w, task in busy:
@@ -615,7 +647,8 @@ def get_pool():
             else:
                 _pool = Pool(settings.pool, cpu_limit=settings.cpu_limit,
                              queue_limit=settings.queue_limit, per_owner=settings.per_client,
-                             preload=PRELOAD if settings.preload else (), quick=settings.quick_workers)
+                             preload=PRELOAD if settings.preload else (), quick=settings.quick_workers,
+                             recycle_idle=settings.recycle_idle)
         return _pool
 
 

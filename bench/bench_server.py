@@ -358,10 +358,9 @@ async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
     await asyncio.gather(*[learner(i) for i in range(learners)])
     wall = time.monotonic() - t0
     rss1, cpu1 = _tree_rss_cpu(server_pid)
-    await asyncio.sleep(40)  # scenes are freed 30 s after their page closed
-    import gc
-
-    gc.collect()
+    # scenes are freed 30 s after their page closed; after 45 s without a request the server
+    # trims its heap (app.memory) and the idle heavy workers are replaced (SCREWZMP_RECYCLE_IDLE)
+    await asyncio.sleep(75)
     rss2, cpu2 = _tree_rss_cpu(server_pid)
     cores = (cpu1 - cpu0) / wall
     note = (f"{learners} learners, {seconds:g} s (shortened from 5 min), 2 cores shared with other "
@@ -375,7 +374,7 @@ async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
                                                   f"{errs['other']}, websocket failures {errs['ws']}"})
     res.append({"name": "classroom memory (server tree RSS, MB)", "value": round(rss2, 1),
                 "target": "back to baseline", "ok": rss2 < rss0 * 1.25 + 50,
-                "note": f"before {rss0:.0f} MB, at the end {rss1:.0f} MB, 40 s later {rss2:.0f} MB"})
+                "note": f"before {rss0:.0f} MB, at the end {rss1:.0f} MB, 75 s later {rss2:.0f} MB"})
     res.append({"name": "learners per core (this machine)", "value": round(learners / max(cores, 1e-3), 1),
                 "target": "informational", "ok": True, "note": note})
     return res

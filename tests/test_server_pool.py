@@ -164,3 +164,26 @@ def test_the_fast_lane_answers_a_quick_task_while_long_ones_fill_the_pool(pool):
     assert quick["pid"] in quick_pids and not (long_pids & quick_pids)
     assert waited < 2.0  # the long tasks run for minutes
     assert pool.wait_ready(60)
+
+
+def test_an_idle_worker_that_ran_tasks_is_replaced_by_a_fresh_process():
+    """What a task leaves in a worker (caches, heap) goes with the process: after
+    ``recycle_idle`` seconds without work a worker that ran tasks is replaced; one that never
+    ran a task is kept."""
+    p = Pool(1, quick=1, recycle_idle=0.5, preload=("tests.pool_tasks",)).start()
+    try:
+        assert p.wait_ready(60)
+        quick_pid = next(w.pid for w in p._workers if w.quick)
+
+        async def pid():
+            return (await (await p.run(T + "echo", 0, owner="r")).result())["pid"]
+
+        first = run(pid())
+        time.sleep(1.5)
+        assert p.wait_ready(60) and p.stats["recycled"] >= 1
+        second = run(pid())
+        assert second != first
+        assert quick_pid in {w.pid for w in p._workers}  # never used: not replaced
+        assert p.load()["workers"] == 2
+    finally:
+        p.close()
