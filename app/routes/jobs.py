@@ -66,7 +66,9 @@ async def job_events(job_id: str, request: Request):
                            "state": "pending"}
                     yield f"data: {json.dumps(msg)}\n\n"
                     return
-                await registry.wait_change(job_id, owner, -1, 1.0)
+                # woken by the job's start (the registry notifies its waiters), else at the end
+                # of the wait: no polling, so hundreds of waiting streams cost nothing meanwhile
+                await registry.wait_change(job_id, owner, -1, max(0.05, _WAIT_FOR_START - (loop.time() - t0) + 0.01))
                 continue
             snap = job.snapshot()
             if snap != last:
