@@ -56,7 +56,11 @@ def test_an_unstable_subsystem_is_shown_not_refused():
     assert out.scene and "no Lyapunov function exists" in out.message
     grow = next(p for p in out.plots if p.id == "grow")
     y = np.abs(np.asarray(grow.data[0]["y"]))
+    env = np.asarray(grow.data[1]["y"])
     assert y.max() > 5 * y[0]  # the deviation grows
+    # along the unstable mode σ ± iω: |Δq(t)| = e^{σt}|cos(ωt + φ)|·|v_q| stays under the
+    # envelope e^{σt}|v_q| and reaches it
+    assert np.all(y <= env + 1e-12) and y.max() > 0.9 * env[-1] * np.exp(-max(n["poles"]) * 0.35)
     stable = w.update(w.validate({"sub": "1", "omega": 10.0}, {}), {})
     assert "limited by" in stable.message and _numbers(stable)["V0"] > 0
 

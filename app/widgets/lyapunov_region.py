@@ -142,18 +142,23 @@ def _biped_scene(s, sub: int, deflection: np.ndarray, color: int) -> tuple[list,
 def _unstable(rep, sub: int, law: int, dev: float, time: float) -> Output:
     """The answer when the subsystem's decoupled loop Ã_i has a pole with Re σ ≥ 0: no H_i solves
     eq. 27.70 (Ã_iᵀH + HÃ_i = −G needs Ã_i Hurwitz), so there is no region; the plot shows the
-    decoupled loop leaving a small deviation instead, and the joints are drawn red."""
+    decoupled loop leaving a small deviation along its unstable mode instead (x0 = Re v of the
+    eigenvector v of the pole with the largest real part σ + iω, so Δq(t) = e^{σt}·Re(e^{iωt} v_q)
+    under the envelope e^{σt}|v_q|), and the joints are drawn red."""
     s = rep.subsystem
     A = rep.A_cl
     a = s.angle_index[0]
     growth = max(-rep.pole_degree, 1e-3)  # max Re σ (1/s)
+    lam, vecs = np.linalg.eig(A)
+    v = vecs[:, int(np.argmax(lam.real))]
+    v = v / v[a] if abs(v[a]) > 1e-12 else v / np.max(np.abs(v))  # v_q = 1: Δq(0) = x0[a]
     # three e-foldings, and at least one and a half turns of an oscillating unstable mode
     omega_d = float(np.max(np.abs(rep.poles[rep.poles.real >= 0].imag), initial=0.0))
     turns = 1.5 * 2 * np.pi / omega_d if omega_d > 0 else 0.0
     t = np.linspace(0.0, min(max(3.0 / growth, turns), 5.0), 300)
-    x0 = np.zeros(s.order)
-    x0[a] = 0.1 * dev
+    x0 = 0.1 * dev * v.real
     X = _free_response(A, x0, t)
+    env = 0.1 * dev * abs(v[a]) * np.exp(growth * t)
     k_now = int(np.clip(round(time * (len(t) - 1)), 0, len(t) - 1))
     joint = s.joints[0]
     shown = np.clip(X[k_now, list(s.angle_index)], -0.05, 0.05)  # the figure stays readable
@@ -161,13 +166,15 @@ def _unstable(rep, sub: int, law: int, dev: float, time: float) -> Output:
     grow = Plot("grow", [
         {"x": t, "y": X[:, a], "type": "scatter", "mode": "lines", "name": f"Δ{joint}(t)",
          "line": {"color": _LIMIT, "width": 3}},
-        {"x": t, "y": x0[a] * np.exp(growth * t), "type": "scatter", "mode": "lines",
-         "name": "e^(max Re σ · t) envelope", "line": {"color": "#444", "dash": "dash"}},
+        {"x": t, "y": env, "type": "scatter", "mode": "lines",
+         "name": "envelope ±e^(σt)", "line": {"color": "#444", "dash": "dash"}},
+        {"x": t, "y": -env, "type": "scatter", "mode": "lines", "showlegend": False,
+         "line": {"color": "#444", "dash": "dash"}},
         {"x": [t[k_now]] * 2, "y": [float(X[:, a].min()), float(X[:, a].max())], "type": "scatter",
          "mode": "lines", "showlegend": False, "line": {"color": "#aaa", "dash": "dot"}},
     ], {
-        "title": {"text": f"The decoupled loop of {s.name.split()[0]} is unstable: a deviation of "
-                          f"{x0[a]:.2g} rad grows"},
+        "title": {"text": f"The decoupled loop of {s.name.split()[0]} is unstable: a deviation "
+                          f"of {x0[a]:.2g} rad along its unstable mode grows as e^(σt), σ = {growth:.2f} 1/s"},
         "xaxis": {"title": {"text": "t [s]"}}, "yaxis": {"title": {"text": f"Δ{joint} [rad]"}},
         "legend": {"orientation": "h", "y": -0.25}, "height": 320,
     })
@@ -175,10 +182,10 @@ def _unstable(rep, sub: int, law: int, dev: float, time: float) -> Output:
         Number("poles", "closed-loop poles, real parts", np.sort(rep.poles.real), "1/s", 2),
         Number("Pi", "max Re σ of Ã_i (positive: unstable)", -rep.pole_degree, "1/s", 3),
     ]
-    msg = (f"{s.name}, law {law}: the decoupled closed loop Ã_i has a pole with real part "
+    msg = (f"{s.name}, law {law}: the decoupled closed loop $\\tilde A_i$ has a pole with real part "
            f"{-rep.pole_degree:+.2f} 1/s ≥ 0, so no Lyapunov function exists (eq. 27.70 needs every "
-           "pole in the left half-plane) and there is no region X̃_i to draw. Raise the design "
-           "degree p of the local loops.")
+           "pole in the left half-plane) and there is no region $\\tilde X_i$ to draw. Raise the "
+           "design degree $p$ of the local loops.")
     legend = [LegendItem(_LIMIT, "the subsystem's joints (3D; deflection ×10), and Δq(t)")]
     return Output(scene=cmds, camera=camera, numbers=numbers, plots=[grow], legend=legend,
                   message=msg)
