@@ -180,7 +180,7 @@ def _unstable(rep, sub: int, law: int, dev: float, time: float) -> Output:
     })
     numbers = [
         Number("poles", "closed-loop poles, real parts", np.sort(rep.poles.real), "1/s", 2),
-        Number("Pi", "max Re σ of Ã_i (positive: unstable)", -rep.pole_degree, "1/s", 3),
+        Number("Pi", "max Re σ of $\\tilde A_i$ (positive: unstable)", -rep.pole_degree, "1/s", 3),
     ]
     msg = (f"{s.name}, law {law}: the decoupled closed loop $\\tilde A_i$ has a pole with real part "
            f"{-rep.pole_degree:+.2f} 1/s ≥ 0, so no Lyapunov function exists (eq. 27.70 needs every "
