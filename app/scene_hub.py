@@ -193,6 +193,32 @@ def _ext(obj: Any) -> msgpack.ExtType:
 _PACKER_OPTIONS = {"default": _ext, "use_bin_type": True}
 
 
+#: first byte of a batched frame (0xC1 is the one byte msgpack never uses, so no plain message
+#: starts with it); then, for each message, its length (4 bytes, big-endian) and its bytes
+BATCH_MARK = b"\xc1"
+_BATCH_LIMIT = 1 << 20  # bytes of messages per batched frame
+
+
+def batch_frame(messages: list[bytes]) -> bytes:
+    """One websocket frame holding ``messages`` (see :data:`BATCH_MARK`); a single message is
+    sent as it is."""
+    if len(messages) == 1:
+        return messages[0]
+    return BATCH_MARK + b"".join(len(m).to_bytes(4, "big") + m for m in messages)
+
+
+def split_frame(frame: bytes) -> list[bytes]:
+    """The messages of a websocket frame (the inverse of :func:`batch_frame`)."""
+    if frame[:1] != BATCH_MARK:
+        return [frame]
+    out, i = [], 1
+    while i < len(frame):
+        n = int.from_bytes(frame[i:i + 4], "big")
+        out.append(frame[i + 4:i + 4 + n])
+        i += 4 + n
+    return out
+
+
 def _pack(data: dict) -> bytes:
     """The msgpack bytes of one lowered meshcat command: byte for byte what meshcat's own
     ``umsgpack.packb`` gives (tests/test_app_scene_hub.py checks every lesson scene), from the C
@@ -323,6 +349,19 @@ class _Connection:
         if m is not _RESYNC:
             self.nbytes -= len(m)
         return m
+
+    async def get_many(self, limit: int) -> list:
+        """Every queued message up to ``limit`` bytes (at least one), or ``[_RESYNC]``."""
+        first = await self.get()
+        if first is _RESYNC:
+            return [first]
+        out, size = [first], len(first)
+        while self.items and self.items[0] is not _RESYNC and size + len(self.items[0]) <= limit:
+            m = self.items.popleft()
+            self.nbytes -= len(m)
+            out.append(m)
+            size += len(m)
+        return out
 
 
 def _running_loop():
@@ -514,17 +553,31 @@ class SceneHub:
             page.disconnected = None
             conn.put([_RESYNC])  # the replay: the state as it is when the sender gets to it
 
+        batched = websocket.query_params.get("batch") == "1"
+
         async def pump() -> None:
             while True:
-                msg = await conn.get()
-                if msg is _RESYNC:
+                if batched:  # all that is queued in one frame: a move's commands land together
+                    msgs = await conn.get_many(_BATCH_LIMIT)
+                else:
+                    msgs = [await conn.get()]
+                if msgs[0] is _RESYNC:
                     with self._lock:
                         p = self._pages.get(page_id)
                         msgs = p.replay() if p is not None else [_RESET]
+                if not batched:
                     for m in msgs:
                         await websocket.send_bytes(m)
-                else:
-                    await websocket.send_bytes(msg)
+                    continue
+                chunk, size = [], 0
+                for m in msgs:
+                    if chunk and size + len(m) > _BATCH_LIMIT:
+                        await websocket.send_bytes(batch_frame(chunk))
+                        chunk, size = [], 0
+                    chunk.append(m)
+                    size += len(m)
+                if chunk:
+                    await websocket.send_bytes(batch_frame(chunk))
 
         async def drain() -> None:  # the client sends nothing we need; this sees the close
             while True:

@@ -305,3 +305,24 @@ def test_a_value_that_cannot_be_sent_is_refused_with_a_sentence():
 
     with pytest.raises(InvalidInputError, match="cannot be sent"):
         _pack({"type": "set_property", "path": "/meshcat/x", "property": "p", "value": object()})
+
+
+def test_a_batched_socket_gets_a_move_in_one_frame_and_the_same_messages(client):
+    """``/ws/scene/{page}?batch=1`` (the course page's): the commands one draw pushes arrive in
+    one frame (0xC1, then length-prefixed messages), byte for byte the messages an unbatched
+    socket gets one per frame."""
+    from app.scene_hub import BATCH_MARK, batch_frame, split_frame
+
+    assert split_frame(batch_frame([b"a"])) == [b"a"] and batch_frame([b"a"]) == b"a"
+    assert split_frame(batch_frame([b"ab", b"", b"c" * 300])) == [b"ab", b"", b"c" * 300]
+    p = pid()
+    with client.websocket_connect(f"/ws/scene/{p}?batch=1") as wb, client.websocket_connect(f"/ws/scene/{p}") as wu:
+        assert umsgpack.unpackb(wb.receive_bytes())["type"] == "delete"  # the replay of an empty scene
+        assert umsgpack.unpackb(wu.receive_bytes())["type"] == "delete"
+        n = hub.send(p, scenes.wrench_glyph("w", W, scenes.Scale()))
+        assert n > 3
+        frame = wb.receive_bytes()
+        assert frame[:1] == BATCH_MARK
+        got = split_frame(frame)
+        assert got == [wu.receive_bytes() for _ in range(n)]
+        assert all(umsgpack.unpackb(m)["path"].startswith("/meshcat/w") for m in got)

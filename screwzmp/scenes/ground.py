@@ -15,6 +15,8 @@ lifted by a hair along the normal so that it never flickers against the ground.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import meshcat.geometry as g
 import numpy as np
 
@@ -27,6 +29,7 @@ from screwzmp.scenes.primitives import (
     frame_matrix,
     material,
     mesh,
+    node,
     place,
     rotation_y_to,
     segment_matrix,
@@ -137,7 +140,16 @@ def support_polygon(path: str, polygon, plane=None, color: int = COLORS["support
     ``SupportPolygon`` is already convex and counter-clockwise)."""
     v, n = _polygon_points(polygon, plane)
     lifted = v + 2 * _LIFT * n
-    m = len(v)
+    # the same polygon is drawn again at every move of a slider that does not touch it (the
+    # soles of a walk under its time slider): its two meshes are built once
+    return list(_support_polygon_cmds(node(path).lower(), lifted.shape[0], lifted.tobytes(), int(color),
+                                      float(opacity), float(width)))
+
+
+@lru_cache(maxsize=512)
+def _support_polygon_cmds(path: str, m: int, lifted_bytes: bytes, color: int, opacity: float,
+                          width: float) -> tuple:
+    lifted = np.frombuffer(lifted_bytes, dtype=float).reshape(m, 3)
     faces = np.array([[0, i, i + 1] for i in range(1, m - 1)], dtype=np.uint32)
     fill = child(path, "fill")
     cmds = [
@@ -159,7 +171,7 @@ def support_polygon(path: str, polygon, plane=None, color: int = COLORS["support
         mesh(edges, g.TriangularMeshGeometry(np.vstack(verts), np.vstack(tris)), material(color)),
         place(edges, np.eye(4)),
     ]
-    return cmds
+    return tuple(cmds)
 
 
 def _tube(radius: float, segments: int = 8) -> tuple[np.ndarray, np.ndarray]:

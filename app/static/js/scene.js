@@ -45,7 +45,8 @@
 
   function socketUrl(pageId) {
     const proto = location.protocol === "https:" ? "wss:" : "ws:";
-    return proto + "//" + location.host + "/ws/scene/" + encodeURIComponent(pageId);
+    // batch=1: the server may put several commands in one frame (see onmessage)
+    return proto + "//" + location.host + "/ws/scene/" + encodeURIComponent(pageId) + "?batch=1";
   }
 
   function element_dispatch(el, name, detail) {
@@ -264,10 +265,26 @@
                          { pageId: this.pageId, reconnect: this.connections > 1 });
       };
       ws.onmessage = (msg) => {
-        try {
-          this.viewer.handle_command_bytearray(new Uint8Array(msg.data));
-        } catch (err) {
-          console.error("screwzmp scene: a command could not be applied", err);
+        const data = new Uint8Array(msg.data);
+        // a batched frame (app/scene_hub.py, BATCH_MARK): 0xC1, then [length (4 bytes, big-
+        // endian), msgpack command] for each; all applied in this task, so drawn in one frame
+        const parts = [];
+        if (data[0] === 0xc1) {
+          const dv = new DataView(data.buffer, data.byteOffset, data.byteLength);
+          for (let i = 1; i + 4 <= data.length;) {
+            const n = dv.getUint32(i);
+            parts.push(data.slice(i + 4, i + 4 + n));  // a copy: each command at offset 0, as unbatched
+            i += 4 + n;
+          }
+        } else {
+          parts.push(data);
+        }
+        for (const p of parts) {
+          try {
+            this.viewer.handle_command_bytearray(p);
+          } catch (err) {
+            console.error("screwzmp scene: a command could not be applied", err);
+          }
         }
       };
       ws.onclose = () => {
