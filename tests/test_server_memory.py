@@ -7,6 +7,7 @@ import asyncio
 import time
 
 import app.memory as memory
+from tests.helpers.asyncio_run import run as run_in_thread
 
 
 def test_the_trim_runs_once_after_an_idle_stretch_and_not_while_requests_come(monkeypatch):
@@ -27,7 +28,7 @@ def test_the_trim_runs_once_after_an_idle_stretch_and_not_while_requests_come(mo
         task.cancel()
         return busy, idle, len(calls)
 
-    assert asyncio.run(main()) == (0, 1, 2)
+    assert run_in_thread(main()) == (0, 1, 2)
 
 
 def test_trim_collects_and_asks_glibc():

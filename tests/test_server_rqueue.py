@@ -178,7 +178,7 @@ def test_a_quick_task_goes_ahead_of_waiting_long_ones(redis_url, rq_workers):
                 pass
         return on_quick, quick_done, time.monotonic() - t1 + quick_done
 
-    on_quick, quick_done, all_done = asyncio.run(main())
+    on_quick, quick_done, all_done = run_in_thread(main())
     assert Queue(QUEUE_NAME, connection=r).count == 0
     assert on_quick == 1
     # the quick task ran when the first worker was free, before the two waiting long tasks

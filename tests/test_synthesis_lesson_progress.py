@@ -7,6 +7,11 @@ from tests.conftest import screenshot
 
 @pytest.mark.browser
 def test_lesson6_shows_progress_while_synthesising(page):
+    # the live server runs in this process: forget the syntheses other tests left in its cache
+    # (a cached gait is answered at once, without a job, and shows no progress)
+    from app.widgets.gait_synthesis import CACHE
+
+    CACHE.clear()
     page.goto("/lessons/06-synthesising-a-gait")
     page.wait_for_load_state("networkidle")
     page.wait_for_function("() => { const e = document.getElementById('widget-gait'); "
