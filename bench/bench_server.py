@@ -194,8 +194,6 @@ async def phase_hostile(port) -> list[dict]:
             lat, _ = await _paced(port, "POST", "/api/zmp", ZMP_BODY, 20, 3.0, 5.0)
             lat_all.extend(lat)
 
-    bg = asyncio.ensure_future(background())
-    await asyncio.sleep(1.0)
     J = {"Content-Type": "application/json"}
     rows = json.dumps([["a", "b", "c"]] * 200_000)
     hostile = [
@@ -212,6 +210,10 @@ async def phase_hostile(port) -> list[dict]:
          b"x" * (4 * 2**20), {"Content-Type": "multipart/form-data; boundary=zz",
                               "Content-Length": str(140 * 2**20)}),
     ]
+    # the bodies are built before the measuring clients start: building them (about 1 s of this
+    # process's CPU) inside their event loop would delay them and count as the server's latency
+    bg = asyncio.ensure_future(background())
+    await asyncio.sleep(1.0)
     for name, method, path, body, headers in hostile:
         load = _load()
         st, dt, h, b = await _http(port, method, path, body, headers, timeout=30, send_limit=8 * 2**20)
