@@ -20,7 +20,8 @@ comes from this process (raw asyncio sockets for the latency phases, so the clie
 4. **Scaling**: 4 concurrent syntheses through a pool of 2 worker processes vs 1; target ratio
    ≤ 0.6.
 
-Environment: SCREWZMP_BENCH_PHASES (e.g. "light,hostile,class,scale"), the two above.
+Environment: SCREWZMP_BENCH_PHASES (e.g. "light,hostile,class,scale"), the two above, and
+SCREWZMP_BENCH_CLASS_REPEAT (1; 2 runs a second class on the same server: does memory settle?).
 """
 
 from __future__ import annotations
@@ -462,7 +463,14 @@ def main() -> list[dict]:
             if "hostile" in phases:
                 out += show(await phase_hostile(port))
             if "class" in phases:
-                out += show(await phase_class(port, server.pid, learners, class_s))
+                # SCREWZMP_BENCH_CLASS_REPEAT=2: a second class on the same server, to tell bounded
+                # caches (the memory after it stays where the first left it) from a leak (it grows)
+                for k in range(max(1, int(os.environ.get("SCREWZMP_BENCH_CLASS_REPEAT", "1")))):
+                    rows = await phase_class(port, server.pid, learners, class_s)
+                    for r in rows:
+                        if k:
+                            r["name"] += f" (class {k + 1})"
+                    out += show(rows)
             return out
 
         results += asyncio.run(run_all())
