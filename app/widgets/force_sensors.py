@@ -97,9 +97,10 @@ def update(values: dict, params: dict) -> Output:
     origin = np.array([0.0, 0.0, dz])
     cop = sensor_cop(F, M, dz=dz) + origin  # sensor axes = world axes, origin dz above the sole
     naive = np.array([-M[1] / F[2], M[0] / F[2], 0.0])
-    z15 = explicit_zmp(Wrench(F, M + np.cross(origin, F)), Plane.horizontal())
+    measured = Wrench.from_moment_about(F, M, origin)  # M about the sensor origin -> about O
+    z15 = explicit_zmp(measured, Plane.horizontal())
     cmds += point_marker("six/origin", origin, radius=0.01, color=COLORS["point"])
-    cmds += scenes.wrench_glyph("six/wrench", Wrench(F, M + np.cross(origin, F)), scale, near=origin)
+    cmds += scenes.wrench_glyph("six/wrench", measured, scale, near=origin)
     cmds += scenes.label("six/label", "sensor", origin + [0, 0.02, 0.02])
     cmds += zmp_marker("zmp", cop)
     cmds += cop_marker("cop_naive", naive, color=0x999999)

@@ -40,8 +40,14 @@ _I3 = np.eye(3)
 
 
 def skew(k: Any) -> np.ndarray:
-    """The cross-product matrix [k]× (3, 3) of ``k`` (3,): ``skew(k) @ x == k × x``."""
-    return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    """The cross-product matrix [k]× of ``k``: ``skew(k) @ x == k × x``; (3,) → (3, 3) and,
+    batched, (..., 3) → (..., 3, 3) (the inertia tensors' ``p̂``, :mod:`screwzmp.models.inertia`)."""
+    if np.ndim(k) == 1:  # the common case, kept cheap (axis_rotation calls it per joint)
+        return np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    p = np.asarray(k, dtype=float)
+    z = np.zeros(p.shape[:-1])
+    x, y, w = p[..., 0], p[..., 1], p[..., 2]
+    return np.stack([np.stack([z, -w, y], -1), np.stack([w, z, -x], -1), np.stack([-y, x, z], -1)], -2)
 
 
 def axis_rotation(axis: Any, angle: Any, K: Any = None, KK: Any = None) -> np.ndarray:

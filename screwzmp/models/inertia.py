@@ -19,16 +19,9 @@ import numpy as np
 
 from screwzmp.checks import as_array, as_vec3
 from screwzmp.errors import InvalidInputError
+from screwzmp.geometry.frames import skew  # p̂ x = p × x: (3,) → (3, 3), (N, 3) → (N, 3, 3)
 
 __all__ = ["point_mass_angular_momentum", "point_mass_inertia", "skew"]
-
-
-def skew(p: Any) -> np.ndarray:
-    """Skew matrices ``p̂`` with ``p̂ x = p × x``: (3,) → (3, 3), (N, 3) → (N, 3, 3)."""
-    p = np.asarray(p, dtype=float)
-    z = np.zeros(p.shape[:-1])
-    x, y, w = p[..., 0], p[..., 1], p[..., 2]
-    return np.stack([np.stack([z, -w, y], -1), np.stack([w, z, -x], -1), np.stack([-y, x, z], -1)], -2)
 
 
 def point_mass_inertia(masses: Any, points: Any, about: Any = None) -> np.ndarray:

@@ -24,6 +24,7 @@ import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 from scipy.optimize import least_squares
 
+from screwzmp.constants import G
 from screwzmp.errors import InvalidInputError
 from screwzmp.stability import seed_example as se
 
@@ -32,7 +33,7 @@ __all__ = ["READINGS", "CompositeReading", "composite_reading", "pendulum_from_c
 #: the two readings of the printed c_o* (1/s²)
 READINGS = (0.882, 8.82)
 #: the seed's mechanism mass (Table 27.2, 14-link total) and g
-_MASS, _G = 70.53, 9.81
+_MASS, _G = 70.53, G
 #: gain scales of the fit (V/rad, V·s/rad, V/rad, V·s/rad, V/A)
 _K_SCALE = np.array([1e3, 1e2, 1e3, 1e2, 1e-1])
 
