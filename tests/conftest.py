@@ -7,21 +7,18 @@
   downloaded browser). Without that binary the browser tests are skipped, except when
   ``SCREWZMP_REQUIRE_BROWSER=1`` (set by ``.ci/run``), where they fail.
 * ``page`` collects console errors and page errors in ``page.console_errors``; use
-  :func:`screenshot` to keep a picture in ``test-artifacts/screenshots/``.
+  ``tests.helpers.browser.screenshot`` to keep a picture in ``test-artifacts/screenshots/``.
 """
 
 from __future__ import annotations
 
 import os
-import pathlib
 import socket
 import threading
 import time
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-ARTIFACTS = ROOT / "test-artifacts" / "screenshots"
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
     "--no-sandbox",
@@ -95,10 +92,3 @@ def page(browser, live_server):
     yield pg
     context.close()
 
-
-def screenshot(page, name: str) -> pathlib.Path:
-    """Save a full-page screenshot as test-artifacts/screenshots/<name>.png and return its path."""
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    path = ARTIFACTS / f"{name}.png"
-    page.screenshot(path=str(path), full_page=True)
-    return path

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from app.lessons import all_lessons, lessons_dir
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 from tests.helpers.lessons import wrong_answer as _wrong
 
 pytestmark = pytest.mark.browser

@@ -18,7 +18,7 @@ import pytest
 
 from app.lessons import all_lessons
 from app.mathtext import render_inline
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 from tests.helpers.lessons import right_answer as _right
 from tests.helpers.lessons import wrong_answer as _wrong
 

@@ -4,7 +4,7 @@ between a ZMP inside the polygon (= CoP) and an imaginary ZMP, and the numbers f
 import numpy as np
 import pytest
 
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 
 pytestmark = pytest.mark.browser
 

@@ -3,7 +3,7 @@ explains a bad one."""
 
 import pytest
 
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 
 pytestmark = pytest.mark.browser
 

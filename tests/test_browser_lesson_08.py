@@ -3,7 +3,7 @@ tips over, as the simulation says."""
 
 import pytest
 
-from tests.conftest import ARTIFACTS, screenshot
+from tests.helpers.browser import ARTIFACTS, screenshot
 
 pytestmark = pytest.mark.browser
 

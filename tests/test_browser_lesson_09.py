@@ -4,7 +4,7 @@ way the rows of G·V_o say (up: the row passes; down: it fails)."""
 
 import pytest
 
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 
 pytestmark = pytest.mark.browser
 

@@ -5,7 +5,7 @@ and the robot lab shows an imaginary ZMP where the numbers say."""
 import numpy as np
 import pytest
 
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 
 pytestmark = pytest.mark.browser
 

@@ -17,7 +17,7 @@ import pytest
 from app.scene_hub import hub
 from screwzmp import scenes
 from screwzmp.geometry.wrench import Wrench
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 
 pytestmark = pytest.mark.browser
 

@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-from geometry_strategies import frames, unit3, vec3
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -23,6 +22,7 @@ from screwzmp.geometry import (
     theorem3,
     theorem3_moment_direction,
 )
+from tests.geometry_strategies import frames, unit3, vec3
 
 S = settings(deadline=None, max_examples=25)
 

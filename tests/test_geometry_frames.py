@@ -3,7 +3,6 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from geometry_strategies import frames, vec3
 from hypothesis import given, settings
 
 from screwzmp.errors import FrameMismatchError, InvalidInputError
@@ -15,6 +14,7 @@ from screwzmp.geometry.frames import (
     vector_from_world,
     vector_to_world,
 )
+from tests.geometry_strategies import frames, vec3
 
 S = settings(deadline=None, max_examples=40)
 

@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
-from geometry_strategies import frames, planes, rel_close, unit3, vec3
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from screwzmp.errors import DegenerateGeometryError, FrameMismatchError, InvalidInputError
 from screwzmp.geometry import Line, Plane
+from tests.geometry_strategies import frames, planes, rel_close, unit3, vec3
 
 S = settings(deadline=None, max_examples=60)
 

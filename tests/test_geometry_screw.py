@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 import pytest
-from geometry_strategies import frames, unit3, vec3
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from screwzmp.errors import InvalidInputError
 from screwzmp.geometry import Line, Screw
+from tests.geometry_strategies import frames, unit3, vec3
 
 S = settings(deadline=None, max_examples=60)
 pitches = st.floats(-2.0, 2.0)

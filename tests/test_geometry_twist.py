@@ -3,11 +3,11 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from geometry_strategies import frames, vec3
 from hypothesis import given, settings
 
 from screwzmp.errors import FrameMismatchError
 from screwzmp.geometry import Twist, Wrench
+from tests.geometry_strategies import frames, vec3
 
 S = settings(deadline=None, max_examples=60)
 

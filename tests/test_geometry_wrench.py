@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from geometry_strategies import frames, rel_close, unit3, vec3
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from screwzmp.errors import DegenerateGeometryError, FrameMismatchError, InvalidInputError
 from screwzmp.geometry import Screw, Wrench
+from tests.geometry_strategies import frames, rel_close, unit3, vec3
 
 S = settings(deadline=None, max_examples=60)
 

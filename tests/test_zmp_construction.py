@@ -5,13 +5,13 @@ import math
 
 import numpy as np
 import pytest
-from geometry_strategies import frames, ground_wrenches, rel_close
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from screwzmp.errors import GroundPullsError, ZmpUndefinedError
 from screwzmp.geometry import Plane, Wrench
 from screwzmp.zmp import construct_zmp, construct_zmp_many, explicit_zmp, explicit_zmp_many
+from tests.geometry_strategies import frames, ground_wrenches, rel_close
 
 S = settings(deadline=None, max_examples=80)
 

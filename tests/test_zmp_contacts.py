@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from geometry_strategies import rel_close, vec3
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -17,6 +16,7 @@ from screwzmp.zmp import (
     zmp_from_contacts,
     zmp_from_contacts_many,
 )
+from tests.geometry_strategies import rel_close, vec3
 
 S = settings(deadline=None, max_examples=60)
 

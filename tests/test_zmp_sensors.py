@@ -3,7 +3,6 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from geometry_strategies import rel_close, vec3
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -18,6 +17,7 @@ from screwzmp.zmp import (
     three_sensor_deviation,
     three_sensor_zmp,
 )
+from tests.geometry_strategies import rel_close, vec3
 
 S = settings(deadline=None, max_examples=60)
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from tests.conftest import screenshot
+from tests.helpers.browser import screenshot
 
 
 @pytest.mark.browser
