@@ -656,3 +656,88 @@ class SimulateOut(Answer):
     zmp_deviation: list[list[float]] = Field(default_factory=list, description="ZMP minus nominal (m)")
     tipped: Optional[bool] = Field(default=None, description="the foot tipped over an edge")
     summary: dict[str, Any] = Field(default_factory=dict)
+
+
+class ScrewOut(Answer):
+    """Answer of ``POST /api/screw``: the wrench's screw (seed 001 §III) and its Plücker coordinates."""
+
+    axis_point: list[float] = Field(description="the axis point closest to the origin (m)")
+    axis_direction: list[float] = Field(description="unit direction of the axis (along f)")
+    pitch: Optional[float] = Field(description="λ (m); null for a pure moment (λ = ∞)")
+    pure_moment: bool
+    intensity: float = Field(description="v = |f| (N)")
+    pseudo_intensity: Optional[float] = Field(default=None, description="v* = |m| of a pure moment (N·m)")
+    kind: str
+    plucker: list[float] = Field(description="(m; f) about the world origin")
+    plucker_order: str
+
+
+class ContactsZmpOut(Answer):
+    """Answer of ``POST /api/zmp/contacts`` (seed 002 (A), (B))."""
+
+    zmp: list[float] = Field(description="the ZMP (m) at the height asked")
+    total_force: list[float] = Field(description="the sum of the contact forces (N)")
+
+
+class ModelEntryOut(Answer):
+    """One model of ``GET /api/models``."""
+
+    name: str
+    kind: str = Field(description='"biped" or "humanoid"')
+    title: str
+    url: str = Field(description="its GET /api/models/{name}")
+
+
+class ModelsOut(Answer):
+    """Answer of ``GET /api/models``: one entry per model (the seed's bipeds, kind "biped", and the
+    real humanoids, kind "humanoid"), each with at least these keys."""
+
+    models: list[ModelEntryOut]
+
+
+class ModelOut(Answer):
+    """Answer of ``GET /api/models/{name}``: a seed biped (joints, links, mass, sole, roles, powered
+    joints, gravity, URDF) or a humanoid (nq, nv, limits, reference posture, sole patches)."""
+
+    name: str
+    title: str
+    total_mass: float = Field(description="kg")
+    joint_names: list[str]
+
+
+class JobOut(Answer):
+    """Answer of ``GET /api/jobs/{job_id}``: a long computation's progress."""
+
+    id: str
+    fraction: float = Field(description="0 to 1")
+    message: str
+    state: str
+
+
+class AnalyseOut(Answer):
+    """Answer of ``POST /api/stability/analyse`` (seed 27.4.3 from first principles)."""
+
+    laws: list[dict[str, Any]] = Field(description="per control law: subsystems, ξ, G, G·V_o, β, verdict")
+    pendulum: dict[str, Any]
+    composite: dict[str, Any]
+    parameters: dict[str, Any] = Field(description="the analysis' parameters, echoed")
+    notes: list[str]
+    sufficient_only: str
+
+
+class WidgetOut(Answer):
+    """Answer of ``POST /api/widgets/{name}``: what the widget shows for these control values (its
+    scene commands go to the page's scene, not into this answer)."""
+
+    widget: str
+    seq: Optional[int] = Field(description="the request's seq, echoed")
+    values: dict[str, Any] = Field(description="the control values used (validated)")
+    numbers: list[dict[str, Any]] = Field(description="labelled numbers: id, label, value, unit, ...")
+    plots: list[dict[str, Any]] = Field(description="Plotly figures: id, data, layout")
+    legend: list[dict[str, Any]] = Field(description="colour and label of what the scene shows")
+    message: str
+    error: Optional[str] = Field(description='"no answer here": the library\'s sentence, else null')
+    error_kind: Optional[str]
+    scene_commands: int = Field(description="scene commands of this update")
+    scene_forwarded: int = Field(description="of them, the ones the page's scene did not have yet")
+    server_ms: float

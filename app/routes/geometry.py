@@ -31,9 +31,11 @@ from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
 from ..schemas import (
     ContactsIn,
+    ContactsZmpOut,
     DecomposeIn,
     DecomposeOut,
     DoubleSupportIn,
+    ScrewOut,
     SensorBatchIn,
     SensorIn,
     ThreeSensorsIn,
@@ -89,7 +91,7 @@ def _screw_dict(w: Wrench):
 
 
 # -- routes -----------------------------------------------------------------------------------
-@router.post("/api/screw")
+@router.post("/api/screw", responses={200: {"model": ScrewOut}})
 def screw(body: WrenchIn):
     """The screw (axis point closest to the origin, unit direction along f, pitch λ; λ = ∞ is
     answered as ``pitch: null, pure_moment: true``), intensity v = |f|, pseudo-intensity v* of
@@ -116,7 +118,8 @@ async def zmp(body: ZmpIn):
     })
 
 
-@router.post("/api/zmp/contacts", max_body_size=MAX_BATCH_BODY, openapi_extra=json_body(ContactsIn))
+@router.post("/api/zmp/contacts", max_body_size=MAX_BATCH_BODY, openapi_extra=json_body(ContactsIn),
+             responses={200: {"model": ContactsZmpOut}})
 async def zmp_contacts(request: Request):
     """Seed 002 (A), (B): the ZMP at height p_z from N forces and moments measured at points
     (up to 10,000 contacts; validated and computed in a worker process)."""

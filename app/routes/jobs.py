@@ -13,6 +13,7 @@ from fastapi.responses import JSONResponse, StreamingResponse
 
 from ..clients import client_id
 from ..jobs import check_id, registry
+from ..schemas import JobOut
 
 router = APIRouter(tags=["jobs"])
 
@@ -27,7 +28,8 @@ def _not_found(job_id: str) -> JSONResponse:
                   "than 10 minutes ago)", "error": "not_found"})
 
 
-@router.get("/api/jobs/{job_id}", responses={404: {"description": "no such job of this client"}})
+@router.get("/api/jobs/{job_id}",
+            responses={200: {"model": JobOut}, 404: {"description": "no such job of this client"}})
 def job_status(job_id: str, request: Request):
     """The job's progress: ``{"id", "fraction" (0-1), "message", "state"}``."""
     job = registry.find(job_id, client_id(request))

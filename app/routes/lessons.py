@@ -32,7 +32,7 @@ from ..jsonresp import NumpyJSONResponse
 from ..lessons import all_lessons, get_lesson, goals_html, meta_html, render_body
 from ..mathtext import escape, render_inline
 from ..pagekit import page
-from ..schemas import AnswerIn, CheckOut, SolutionIn, SolutionOut, WidgetIn
+from ..schemas import AnswerIn, CheckOut, SolutionIn, SolutionOut, WidgetIn, WidgetOut
 from ..settings import settings
 from ..widgets import Output, get_widget, registry
 from ..workers import TaskTimeLimit, render_json
@@ -220,7 +220,7 @@ def _widget_by_module(name: str, module: str):
                   long="progress" in inspect.signature(mod.update).parameters, has_client=False)
 
 
-@router.post("/api/widgets/{name}", response_model=None)
+@router.post("/api/widgets/{name}", response_model=None, responses={200: {"model": WidgetOut}})
 async def widget_update(name: str, body: WidgetIn, request: Request, job: Optional[str] = Query(default=None)):
     """Recompute a widget for the given control values.
 

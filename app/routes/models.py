@@ -35,7 +35,16 @@ from screwzmp.models.support import static_equilibrium
 from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
 from ..routes.humanoid_state import humanoid_summary, humanoid_zmp_answer
-from ..schemas import HumanoidStateIn, ModelZmpOut, PostureIn, StateIn, TrajectoryIn, ZmpStateIn
+from ..schemas import (
+    HumanoidStateIn,
+    ModelOut,
+    ModelsOut,
+    ModelZmpOut,
+    PostureIn,
+    StateIn,
+    TrajectoryIn,
+    ZmpStateIn,
+)
 
 router = APIRouter(tags=["models"])
 
@@ -53,7 +62,7 @@ def _array(x, b, what):
     return np.asarray(x, dtype=float)
 
 
-@router.get("/api/models")
+@router.get("/api/models", responses={200: {"model": ModelsOut}})
 def list_models():
     """The seed's biped models (kind "biped") and the real humanoids (kind "humanoid")."""
     out = []
@@ -91,7 +100,7 @@ def describe_biped(b) -> dict:
     }
 
 
-@router.get("/api/models/{name}")
+@router.get("/api/models/{name}", responses={200: {"model": ModelOut}})
 def get_model(name: str):
     """Joints, links, mass, sole and topology of one model (a humanoid: joint names and
     limits, reference posture, sole contact patches)."""

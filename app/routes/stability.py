@@ -47,7 +47,7 @@ from screwzmp.stability import seed_example as se
 
 from ..heavy import run_heavy
 from ..jsonresp import NumpyJSONResponse
-from ..schemas import AggregationIn, AnalyseIn, CompositeIn
+from ..schemas import AggregationIn, AnalyseIn, AnalyseOut, CompositeIn
 
 router = APIRouter(tags=["stability"])
 
@@ -123,7 +123,7 @@ def analyse_task(body: AnalyseIn, progress=None) -> bytes:
     return NumpyJSONResponse(_analyse(body, progress).as_dict()).body
 
 
-@router.post("/api/stability/analyse")
+@router.post("/api/stability/analyse", responses={200: {"model": AnalyseOut}})
 async def analyse_route(body: AnalyseIn, request: Request, job: Optional[str] = Query(default=None)):
     """The full stability analysis of the nine-DOF sagittal biped (seed 27.4.3 from first
     principles): per law the decoupled subsystems (poles, Π, H, V_io), ξ, G, G·V_o, β, the
