@@ -143,7 +143,7 @@ def build(values: dict) -> tuple[Wrench, Screw, Screw]:
         w = Wrench(np.zeros(3), values["F"] * w_dir)
     else:
         f = values["F"] * w_dir
-        w = Wrench(f, np.cross(r, f) + values["lam"] * f)
+        w = Wrench.from_moment_about(f, values["lam"] * f, r)  # pitch λ, axis through r
     screws = []
     for i in (1, 2):
         om = _direction(values[f"th{i}"], values[f"psi{i}"])

@@ -86,7 +86,7 @@ def seed_figure(name: str, step: int = 4, tilt: float = 0.15) -> list:
 
         ground = Plane([0.0, 0.0, 0.0], [np.sin(tilt), 0.0, np.cos(tilt)])
         f = np.array([12.0, 5.0, 30.0])
-        w = Wrench(f, 0.5 * f + np.cross([0.1, 0.05, 0.4], f))  # pitch 0.5 m
+        w = Wrench.from_moment_about(f, 0.5 * f, [0.1, 0.05, 0.4])  # pitch 0.5 m, axis through that point
         res = construct_zmp(w, ground)
         sc = FIG6_SCALE
         mid = (res.P + res.zmp) / 2
