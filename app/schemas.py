@@ -741,3 +741,46 @@ class WidgetOut(Answer):
     scene_commands: int = Field(description="scene commands of this update")
     scene_forwarded: int = Field(description="of them, the ones the page's scene did not have yet")
     server_ms: float
+
+
+class PointZmpOut(Answer):
+    """Answer of ``POST /api/zmp/double-support``: the ZMP (m)."""
+
+    zmp: list[float]
+
+
+class SensorCopOut(Answer):
+    """Answer of ``POST /api/zmp/sensor``: the CoP (m, sensor axes; z = −dz)."""
+
+    cop: list[float]
+
+
+class ThreeSensorsOut(Answer):
+    """Answer of ``POST /api/zmp/three-sensors`` (seed 000 eq. 27.39)."""
+
+    zmp: list[float] = Field(description="the ZMP (m), sole frame, origin at the nominal point 0")
+    sensors: dict[str, list[float]] = Field(description="positions of A, B, C (m)")
+    sole: dict[str, float] = Field(description="the sole rectangle (m)")
+
+
+class DynamicsOut(Answer):
+    """Answer of ``POST /api/models/{name}/dynamics`` (seed eq. 27.27, seed numbering)."""
+
+    model: str
+    P: list[float] = Field(description="joint torques P = H q̈ + h (N·m)")
+    H: list[list[float]] = Field(description="the mass matrix H(q)")
+    h: list[float] = Field(description="the bias h(q, q̇)")
+    powered: list[bool]
+    unpowered_torques: list[float] = Field(description="P at the unpowered joints (the ground must supply them)")
+    ground_wrench: dict[str, list[float]] = Field(description="force (N) and moment about O (N·m)")
+
+
+class StaticOut(Answer):
+    """Answer of ``POST /api/models/{name}/static``: is the frozen posture statically balanced?"""
+
+    model: str
+    com: list[float] = Field(description="the centre of mass (m)")
+    projection: list[float] = Field(description="its vertical projection on the ground (m)")
+    inside: bool
+    margin: float = Field(description="signed distance to the support polygon's edge (m), + inside")
+    support: dict[str, Any] = Field(description="the support polygon")

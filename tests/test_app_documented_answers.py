@@ -14,10 +14,15 @@ DOCUMENTED = {
     ("post", "/api/screw"): "ScrewOut",
     ("post", "/api/zmp"): "ZmpOut",
     ("post", "/api/zmp/contacts"): "ContactsZmpOut",
+    ("post", "/api/zmp/double-support"): "PointZmpOut",
+    ("post", "/api/zmp/sensor"): "SensorCopOut",
+    ("post", "/api/zmp/three-sensors"): "ThreeSensorsOut",
     ("post", "/api/decompose"): "DecomposeOut",
     ("get", "/api/models"): "ModelsOut",
     ("get", "/api/models/{name}"): "ModelOut",
     ("post", "/api/models/{name}/zmp"): "ModelZmpOut",
+    ("post", "/api/models/{name}/dynamics"): "DynamicsOut",
+    ("post", "/api/models/{name}/static"): "StaticOut",
     ("post", "/api/synthesis"): "SynthesisOut",
     ("post", "/api/control/simulate"): "SimulateOut",
     ("post", "/api/stability/analyse"): "AnalyseOut",
@@ -51,6 +56,12 @@ def test_geometry_answers_match_their_models(client):
     body = {"contacts": [{"point": [0, 0.1, 0], "force": [0, 0, 100]},
                          {"point": [0.2, -0.1, 0], "force": [0, 0, 300], "moment": [0, 0, 1]}]}
     _ok(client, "post", "/api/zmp/contacts", "ContactsZmpOut", json=body)
+    _ok(client, "post", "/api/zmp/double-support", "PointZmpOut",
+        json={"right": {"point": [0, 0.1, 0], "force": [0, 0, 100]},
+              "left": {"point": [0.2, -0.1, 0], "force": [0, 0, 300]}})
+    _ok(client, "post", "/api/zmp/sensor", "SensorCopOut",
+        json={"force": [10, 0, 500], "moment": [5, -20, 0], "dz": 0.04})
+    _ok(client, "post", "/api/zmp/three-sensors", "ThreeSensorsOut", json={"R_A": 100, "R_B": 200, "R_C": 300})
 
 
 def test_model_answers_match_their_models(client):
@@ -58,6 +69,10 @@ def test_model_answers_match_their_models(client):
     assert {"biped", "humanoid"} <= {m.kind for m in listed.models}
     one = _ok(client, "get", "/api/models/vukobratovic14", "ModelOut")
     assert one.name == "vukobratovic14" and len(one.joint_names) == 14
+    dyn = _ok(client, "post", "/api/models/vukobratovic20/dynamics", "DynamicsOut", json={"q": [0.0] * 20})
+    assert len(dyn.P) == 20 and len(dyn.H) == 20
+    _ok(client, "post", "/api/models/vukobratovic14/static", "StaticOut",
+        json={"q": [0.0] * 14, "support": {"mode": "double"}})
 
 
 def test_widget_answers_match_their_model(client):

@@ -35,10 +35,13 @@ from ..schemas import (
     DecomposeIn,
     DecomposeOut,
     DoubleSupportIn,
+    PointZmpOut,
     ScrewOut,
     SensorBatchIn,
+    SensorCopOut,
     SensorIn,
     ThreeSensorsIn,
+    ThreeSensorsOut,
     WrenchIn,
     ZmpIn,
     ZmpOut,
@@ -136,13 +139,13 @@ def zmp_contacts_task(raw: bytes, progress=None) -> bytes:
     return _finite({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)}).body
 
 
-@router.post("/api/zmp/double-support")
+@router.post("/api/zmp/double-support", responses={200: {"model": PointZmpOut}})
 def zmp_double_support(body: DoubleSupportIn):
     """Seed 002's double-support formula (no contact moments, both feet at one height)."""
     return _finite({"zmp": double_support_zmp(body.right.point, body.right.force, body.left.point, body.left.force)})
 
 
-@router.post("/api/zmp/sensor")
+@router.post("/api/zmp/sensor", responses={200: {"model": SensorCopOut}})
 def zmp_sensor(body: SensorIn):
     """CoP of a 6-axis sensor / force plate in sensor axes: COPx = (−My − Fx·dz)/Fz,
     COPy = (Mx − Fy·dz)/Fz, COPz = −dz."""
@@ -174,7 +177,7 @@ def zmp_sensor_batch_task(raw: bytes, progress=None) -> bytes:
     return NumpyJSONResponse({"cop": cop}).body
 
 
-@router.post("/api/zmp/three-sensors")
+@router.post("/api/zmp/three-sensors", responses={200: {"model": ThreeSensorsOut}})
 def zmp_three_sensors(body: ThreeSensorsIn):
     """Seed 000 eq. 27.39: the ZMP (sole frame, origin at the nominal point 0) from the vertical
     forces of sensors A (heel, x = −d2), B and C (front, x = d1, y = ±s)."""

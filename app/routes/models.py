@@ -36,12 +36,14 @@ from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
 from ..routes.humanoid_state import humanoid_summary, humanoid_zmp_answer
 from ..schemas import (
+    DynamicsOut,
     HumanoidStateIn,
     ModelOut,
     ModelsOut,
     ModelZmpOut,
     PostureIn,
     StateIn,
+    StaticOut,
     TrajectoryIn,
     ZmpStateIn,
 )
@@ -172,7 +174,7 @@ def zmp_trajectory_task(args, progress=None) -> bytes:
             "support": r.support.as_dict() if r.support is not None else None}).body
 
 
-@router.post("/api/models/{name}/dynamics")
+@router.post("/api/models/{name}/dynamics", responses={200: {"model": DynamicsOut}})
 def model_dynamics(name: str, body: StateIn):
     """Seed eq. 27.27: P = H(q) q̈ + h(q, q̇) in the seed numbering (P[0:2]: unpowered joints)."""
     b = load_biped(name)
@@ -185,7 +187,7 @@ def model_dynamics(name: str, body: StateIn):
             "ground_wrench": {"force": w.force, "moment": w.moment}})
 
 
-@router.post("/api/models/{name}/static")
+@router.post("/api/models/{name}/static", responses={200: {"model": StaticOut}})
 def model_static(name: str, body: PostureIn):
     """Static balance of a frozen posture: the CoM's vertical projection in the support polygon."""
     b = load_biped(name)
