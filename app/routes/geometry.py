@@ -31,12 +31,17 @@ from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
 from ..schemas import (
     ContactsIn,
+    ContactsZmpOut,
     DecomposeIn,
     DecomposeOut,
     DoubleSupportIn,
+    PointZmpOut,
+    ScrewOut,
     SensorBatchIn,
+    SensorCopOut,
     SensorIn,
     ThreeSensorsIn,
+    ThreeSensorsOut,
     WrenchIn,
     ZmpIn,
     ZmpOut,
@@ -89,7 +94,7 @@ def _screw_dict(w: Wrench):
 
 
 # -- routes -----------------------------------------------------------------------------------
-@router.post("/api/screw")
+@router.post("/api/screw", responses={200: {"model": ScrewOut}})
 def screw(body: WrenchIn):
     """The screw (axis point closest to the origin, unit direction along f, pitch λ; λ = ∞ is
     answered as ``pitch: null, pure_moment: true``), intensity v = |f|, pseudo-intensity v* of
@@ -116,7 +121,8 @@ async def zmp(body: ZmpIn):
     })
 
 
-@router.post("/api/zmp/contacts", max_body_size=MAX_BATCH_BODY, openapi_extra=json_body(ContactsIn))
+@router.post("/api/zmp/contacts", max_body_size=MAX_BATCH_BODY, openapi_extra=json_body(ContactsIn),
+             responses={200: {"model": ContactsZmpOut}})
 async def zmp_contacts(request: Request):
     """Seed 002 (A), (B): the ZMP at height p_z from N forces and moments measured at points
     (up to 10,000 contacts; validated and computed in a worker process)."""
@@ -133,13 +139,13 @@ def zmp_contacts_task(raw: bytes, progress=None) -> bytes:
     return _finite({"zmp": zmp_from_contacts(P, F, T, height=body.height), "total_force": F.sum(axis=0)}).body
 
 
-@router.post("/api/zmp/double-support")
+@router.post("/api/zmp/double-support", responses={200: {"model": PointZmpOut}})
 def zmp_double_support(body: DoubleSupportIn):
     """Seed 002's double-support formula (no contact moments, both feet at one height)."""
     return _finite({"zmp": double_support_zmp(body.right.point, body.right.force, body.left.point, body.left.force)})
 
 
-@router.post("/api/zmp/sensor")
+@router.post("/api/zmp/sensor", responses={200: {"model": SensorCopOut}})
 def zmp_sensor(body: SensorIn):
     """CoP of a 6-axis sensor / force plate in sensor axes: COPx = (−My − Fx·dz)/Fz,
     COPy = (Mx − Fy·dz)/Fz, COPz = −dz."""
@@ -171,7 +177,7 @@ def zmp_sensor_batch_task(raw: bytes, progress=None) -> bytes:
     return NumpyJSONResponse({"cop": cop}).body
 
 
-@router.post("/api/zmp/three-sensors")
+@router.post("/api/zmp/three-sensors", responses={200: {"model": ThreeSensorsOut}})
 def zmp_three_sensors(body: ThreeSensorsIn):
     """Seed 000 eq. 27.39: the ZMP (sole frame, origin at the nominal point 0) from the vertical
     forces of sensors A (heel, x = −d2), B and C (front, x = d1, y = ±s)."""

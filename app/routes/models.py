@@ -35,7 +35,18 @@ from screwzmp.models.support import static_equilibrium
 from ..heavy import json_body, run_heavy, validate_json
 from ..jsonresp import NumpyJSONResponse
 from ..routes.humanoid_state import humanoid_summary, humanoid_zmp_answer
-from ..schemas import HumanoidStateIn, ModelZmpOut, PostureIn, StateIn, TrajectoryIn, ZmpStateIn
+from ..schemas import (
+    DynamicsOut,
+    HumanoidStateIn,
+    ModelOut,
+    ModelsOut,
+    ModelZmpOut,
+    PostureIn,
+    StateIn,
+    StaticOut,
+    TrajectoryIn,
+    ZmpStateIn,
+)
 
 router = APIRouter(tags=["models"])
 
@@ -53,7 +64,7 @@ def _array(x, b, what):
     return np.asarray(x, dtype=float)
 
 
-@router.get("/api/models")
+@router.get("/api/models", responses={200: {"model": ModelsOut}})
 def list_models():
     """The seed's biped models (kind "biped") and the real humanoids (kind "humanoid")."""
     out = []
@@ -91,7 +102,7 @@ def describe_biped(b) -> dict:
     }
 
 
-@router.get("/api/models/{name}")
+@router.get("/api/models/{name}", responses={200: {"model": ModelOut}})
 def get_model(name: str):
     """Joints, links, mass, sole and topology of one model (a humanoid: joint names and
     limits, reference posture, sole contact patches)."""
@@ -163,7 +174,7 @@ def zmp_trajectory_task(args, progress=None) -> bytes:
             "support": r.support.as_dict() if r.support is not None else None}).body
 
 
-@router.post("/api/models/{name}/dynamics")
+@router.post("/api/models/{name}/dynamics", responses={200: {"model": DynamicsOut}})
 def model_dynamics(name: str, body: StateIn):
     """Seed eq. 27.27: P = H(q) q̈ + h(q, q̇) in the seed numbering (P[0:2]: unpowered joints)."""
     b = load_biped(name)
@@ -176,7 +187,7 @@ def model_dynamics(name: str, body: StateIn):
             "ground_wrench": {"force": w.force, "moment": w.moment}})
 
 
-@router.post("/api/models/{name}/static")
+@router.post("/api/models/{name}/static", responses={200: {"model": StaticOut}})
 def model_static(name: str, body: PostureIn):
     """Static balance of a frozen posture: the CoM's vertical projection in the support polygon."""
     b = load_biped(name)
