@@ -17,6 +17,7 @@ import ast
 import os
 import pathlib
 import re
+import shutil
 import signal
 import site
 import socket
@@ -67,14 +68,52 @@ def _get(url: str, timeout: float = 120.0) -> tuple[int, bytes]:
         return r.status, r.read()
 
 
+def _source_files() -> list[str]:
+    """The files a fresh clone has (tracked, plus new files not ignored), relative to ROOT; without
+    git (an unpacked archive): every file outside the ignored build, cache and venv folders."""
+    try:
+        out = subprocess.run(["git", "-C", str(ROOT), "ls-files", "-co", "--exclude-standard", "-z"],
+                             check=True, capture_output=True, timeout=60).stdout.decode()
+        return [f for f in out.split("\0") if f and (ROOT / f).is_file()]
+    except (OSError, subprocess.CalledProcessError):
+        skip = {".git", ".venv", "build", "dist", "test-artifacts", ".pytest_cache", ".hypothesis", "__pycache__"}
+        return [p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*") if p.is_file()
+                and not skip.intersection(p.relative_to(ROOT).parts) and ".egg-info" not in p.as_posix()]
+
+
+def _clean_copy(dest: pathlib.Path) -> pathlib.Path:
+    """The repository's source files copied to ``dest`` — what a fresh clone holds. Building the
+    wheel in the working tree would let setuptools reuse ``build/lib`` (a module deleted from the
+    repository, or a lesson renamed, would still be shipped) and would leave ``build/`` behind."""
+    for f in _source_files():
+        target = dest / f
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / f, target)
+    return dest
+
+
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> pathlib.Path:
+    src = _clean_copy(tmp_path_factory.mktemp("src"))
     out = tmp_path_factory.mktemp("dist")
     # with this environment's setuptools and wheel (dev dependencies): no download
-    subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation",
+    subprocess.run([sys.executable, "-m", "pip", "wheel", str(src), "--no-deps", "--no-build-isolation",
                     "-q", "-w", str(out)], check=True, cwd=out, timeout=600, capture_output=True)
     (whl,) = out.glob("screwzmp-*.whl")
     return whl
+
+
+def test_wheel_is_built_from_the_sources_only(wheel):
+    """Nothing but the repository's own files goes into the wheel (no stale ``build/lib`` copy):
+    every module in it has its source file in the repository."""
+    names = zipfile.ZipFile(wheel).namelist()
+    sources = set(_source_files())
+    for n in names:
+        if not n.endswith(".py"):
+            continue
+        rel = n[len("screwzmp/"):]
+        src = ("app/" + rel[len("app/"):]) if rel.startswith("app/") else "screwzmp/" + rel
+        assert src in sources, f"{n} is in the wheel but {src} is not in the repository"
 
 
 def test_wheel_contents(wheel):
