@@ -3,10 +3,18 @@ named sole frames, loaded with pinocchio; the multibody ZMP by two routes, the s
 from the soles' contact geometry, the CoP / imaginary ZMP and the balance margin.
 
 Modules: ``robots`` (which robots, where example-robot-data keeps them), ``humanoid``
-(:class:`Humanoid`, :func:`load_humanoid`), ``postures`` (squat, lean, push on Talos).
+(:class:`Humanoid`, :func:`load_humanoid`; any other humanoid URDF with
+:func:`load_urdf_humanoid`), ``postures`` (squat, lean, push on Talos).
 """
 
-from screwzmp.humanoids.humanoid import GRAVITY, SOLE_LAYER, Humanoid, load_humanoid, rpy_quaternion
+from screwzmp.humanoids.humanoid import (
+    GRAVITY,
+    SOLE_LAYER,
+    Humanoid,
+    load_humanoid,
+    load_urdf_humanoid,
+    rpy_quaternion,
+)
 from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, humanoid_names, robots_dir
 
 __all__ = [
@@ -17,6 +25,7 @@ __all__ = [
     "HumanoidSpec",
     "humanoid_names",
     "load_humanoid",
+    "load_urdf_humanoid",
     "robots_dir",
     "rpy_quaternion",
 ]

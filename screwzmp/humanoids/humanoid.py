@@ -38,6 +38,7 @@ balance margin and the unbalanced moment (seed 000, 27.1.2-27.1.3).
 from __future__ import annotations
 
 import functools
+import hashlib
 import pathlib
 import tempfile
 import threading
@@ -54,7 +55,7 @@ from screwzmp.humanoids.robots import HUMANOIDS, HumanoidSpec, robots_dir
 from screwzmp.models.external import ExternalWrench
 from screwzmp.models.support import SupportPolygon, convex_polygon
 
-__all__ = ["GRAVITY", "SOLE_LAYER", "Humanoid", "load_humanoid", "rpy_quaternion"]
+__all__ = ["GRAVITY", "SOLE_LAYER", "Humanoid", "load_humanoid", "load_urdf_humanoid", "rpy_quaternion"]
 
 #: Contact-patch thickness: collision points within this of the lowest one touch the ground (m).
 SOLE_LAYER = 0.005
@@ -85,12 +86,16 @@ class Humanoid:
     def __init__(self, spec: HumanoidSpec) -> None:
         self.spec = spec
         self.name = spec.name
-        root = robots_dir()
-        self.source_urdf = root / spec.urdf
+        self.source_urdf = _data_path(spec.urdf)
         if not self.source_urdf.is_file():
-            raise ModelError(f"the URDF of {spec.name} is missing from example-robot-data",
+            where = "" if pathlib.Path(spec.urdf).is_absolute() else " from example-robot-data"
+            raise ModelError(f"the URDF of {spec.name} is missing{where}: {self.source_urdf}",
                              path=str(self.source_urdf))
-        model = pin.buildModelFromUrdf(str(self.source_urdf), pin.JointModelFreeFlyer())
+        try:
+            model = pin.buildModelFromUrdf(str(self.source_urdf), pin.JointModelFreeFlyer())
+        except (RuntimeError, ValueError) as e:
+            raise ModelError(f"pinocchio could not read the URDF of {spec.name}: {str(e)[:300]}",
+                             path=str(self.source_urdf)) from None
         self._sole_fid: dict[str, int] = {}
         for side in _SIDES:
             frame, parent, offset = spec.soles[side]
@@ -115,6 +120,7 @@ class Humanoid:
             if model.joints[model.getJointId(n)].nq != 1:
                 raise ModelError(f"{spec.name}: joint {n} is not a one-DOF joint")
         self.reference = self._reference_posture()
+        self.foot_links = {s: spec.foot_links.get(s) or self._foot_link(s) for s in _SIDES}
         self.sole_patches = {s: self._sole_patch(s) for s in _SIDES}
         self.reference = self.on_ground(self.reference)
 
@@ -148,9 +154,13 @@ class Humanoid:
     def _reference_posture(self) -> np.ndarray:
         q = pin.neutral(self.model)
         if self.spec.srdf and self.spec.posture:
-            pin.loadReferenceConfigurations(self.model, str(robots_dir() / self.spec.srdf), False)
+            pin.loadReferenceConfigurations(self.model, str(_data_path(self.spec.srdf)), False)
             if self.spec.posture in self.model.referenceConfigurations:
                 q = np.array(self.model.referenceConfigurations[self.spec.posture])
+            elif pathlib.Path(self.spec.srdf).is_absolute():
+                raise ModelError(f"the SRDF of {self.name} has no posture {self.spec.posture!r}",
+                                 posture=self.spec.posture,
+                                 available=sorted(self.model.referenceConfigurations.keys()))
         return q
 
     @functools.cached_property
@@ -280,13 +290,33 @@ class Humanoid:
                 if f.type == pin.FrameType.BODY}
 
     # -- soles ---------------------------------------------------------------------------
+    def _foot_link(self, side: str) -> str:
+        """The link whose collision geometry is the ``side`` sole's: the sole frame's own link
+        or the nearest one above it (URDF parent links) that has collision geometry."""
+        u = _urdf_cached(str(self.source_urdf))
+        parent_of = {j.child: j.parent for j in u.robot.joints}
+        frame, parent, _ = self.spec.soles[side]
+        link = parent if parent is not None else frame
+        if link not in u.link_map:  # an operational frame of the URDF: its parent body
+            f = self.model.frames[self.model.getFrameId(link)]
+            link = self.model.frames[f.parentFrame].name
+        seen = link
+        while link is not None:
+            lk = u.link_map.get(link)
+            if lk is not None and lk.collisions:
+                return link
+            link = parent_of.get(link)
+        raise ModelError(f"{self.name}: neither the link of the {side} sole frame ({seen}) nor a "
+                         "link above it has collision geometry, so the sole's contact patch (the "
+                         "support polygon) is unknown; name the foot link", side=side, link=seen)
+
     def _sole_patch(self, side: str) -> np.ndarray:
         """Contact patch of one sole (k, 3) in the sole frame, from the foot's collision
         geometry (module doc); z ≈ the sole plane's offset (0 when the frame is on it)."""
         import trimesh
 
         u = _urdf_cached(str(self.source_urdf))
-        link_name = self.spec.foot_links[side]
+        link_name = self.foot_links[side]
         link = u.link_map.get(link_name)
         if link is None or not link.collisions:
             raise ModelError(f"{self.name}: the foot link {link_name} has no collision geometry")
@@ -304,7 +334,7 @@ class Humanoid:
                 local = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * s
                 P = (T[:3, :3] @ local.T).T + T[:3, 3]
             elif gm.mesh is not None:
-                fn = _resolve(gm.mesh.filename)
+                fn = self._resolve(gm.mesh.filename)
                 m = trimesh.load(fn, force="mesh")
                 sc = np.asarray(gm.mesh.scale if gm.mesh.scale is not None else (1, 1, 1), float)
                 P = (T[:3, :3] @ (np.asarray(m.vertices) * sc).T).T + T[:3, 3]
@@ -465,15 +495,25 @@ class Humanoid:
         return multibody_zmp_many(self, Q, v, a, support=poly)
 
     # -- description and view ------------------------------------------------------------
+    def _resolve(self, fn: str) -> str:
+        """A mesh file name of the URDF as a path: ``package://`` (example-robot-data's, or a
+        package folder among ``spec.package_dirs`` or above the URDF), ``file://``, or relative
+        to the URDF's folder."""
+        return _resolve(fn, self.source_urdf.parent, self.spec.package_dirs)
+
     @functools.cached_property
     def urdf_path(self) -> pathlib.Path:
-        """A copy of the URDF with ``package://`` mesh paths resolved to files (for the view)."""
+        """A copy of the URDF with every mesh path resolved to an absolute file (for the view)."""
+        import re
+
         text = self.source_urdf.read_text()
-        root = robots_dir()
-        text = text.replace("package://example-robot-data/robots/", str(root) + "/")
+        text = re.sub(r'(<mesh\b[^>]*?\bfilename\s*=\s*)(["\'])(.*?)\2',
+                      lambda m: m.group(1) + m.group(2) + self._resolve(m.group(3)) + m.group(2), text)
         d = pathlib.Path(tempfile.gettempdir()) / "screwzmp-urdf"
         d.mkdir(exist_ok=True)
-        out = d / f"{self.name}.urdf"
+        registered = self.name in HUMANOIDS and HUMANOIDS[self.name] == self.spec
+        tag = "" if registered else "-" + hashlib.sha1(str(self.source_urdf).encode()).hexdigest()[:8]
+        out = d / f"{self.name}{tag}.urdf"
         if not out.exists() or out.read_text() != text:
             tmp = d / f"{self.name}.{threading.get_ident()}.tmp"
             tmp.write_text(text)
@@ -500,11 +540,31 @@ class Humanoid:
         }
 
 
-def _resolve(fn: str) -> str:
+def _data_path(p: str) -> pathlib.Path:
+    """A spec's file: an absolute path as it is, else relative to example-robot-data's robots/."""
+    path = pathlib.Path(p)
+    return path if path.is_absolute() else robots_dir() / path
+
+
+def _resolve(fn: str, base: pathlib.Path | None = None, package_dirs: Sequence = ()) -> str:
+    """A URDF mesh file name as a path (see :meth:`Humanoid._resolve`); unresolvable names are
+    returned as they are (reading them then fails with the file's name)."""
     if fn.startswith("package://example-robot-data/robots/"):
         return str(robots_dir() / fn[len("package://example-robot-data/robots/"):])
     if fn.startswith("file://"):
         return fn[7:]
+    if fn.startswith("package://"):
+        pkg, _, rest = fn[len("package://"):].partition("/")
+        roots = [pathlib.Path(d) for d in package_dirs]
+        if base is not None:
+            roots += [base, *base.parents]
+        for r in roots:
+            for cand in ((r / rest) if r.name == pkg else None, r / pkg / rest):
+                if cand is not None and cand.is_file():
+                    return str(cand)
+        return fn
+    if base is not None and not pathlib.Path(fn).is_absolute():
+        return str((base / fn).resolve())
     return fn
 
 
@@ -530,3 +590,48 @@ def load_humanoid(name: str) -> Humanoid:
         raise ModelError(f"no humanoid {name!r}; available: {', '.join(HUMANOIDS)}", name=name)
     with _LOCK:
         return _load(name)
+
+
+def load_urdf_humanoid(urdf: str | pathlib.Path, left_sole: str | tuple, right_sole: str | tuple, *,
+                       name: str | None = None, foot_links: Mapping[str, str] | None = None,
+                       srdf: str | pathlib.Path | None = None, posture: str | None = None,
+                       pitch_joints: Mapping[str, Sequence[str]] | None = None,
+                       package_dirs: Sequence[str | pathlib.Path] = (), title: str | None = None) -> Humanoid:
+    """Any humanoid URDF as a :class:`Humanoid`: loaded by pinocchio with a free-flyer base, its
+    two sole frames named.
+
+    ``left_sole`` / ``right_sole``: a frame (link) of the URDF lying on the sole, origin on the
+    sole plane, z along its normal (Romeo: ``"l_sole"``), or ``(frame, parent_frame, (x, y, z))``
+    to add one at an offset in a foot link. ``foot_links``: the links whose collision geometry
+    touches the ground (default: the nearest link with collision geometry at or above each sole
+    frame). ``srdf`` + ``posture``: a reference posture (e.g. ``"half_sitting"``; default
+    pinocchio's neutral one). ``pitch_joints``: per side, (hip pitch, knee, ankle pitch) for
+    :mod:`screwzmp.humanoids.postures`. ``package_dirs``: folders holding the ``package://``
+    packages of the mesh paths (the folders above the URDF are searched too).
+
+    Not cached: keep the object (building it reads the URDF and its collision meshes).
+    """
+    path = pathlib.Path(urdf).expanduser().resolve()
+
+    def sole(x, side):
+        if isinstance(x, str):
+            return (x, None, None)
+        if isinstance(x, (tuple, list)) and len(x) == 3 and isinstance(x[0], str) and isinstance(x[1], str):
+            off = np.asarray(x[2], dtype=float)
+            if off.shape != (3,) or not np.all(np.isfinite(off)):
+                raise InvalidInputError(f"the {side} sole's offset is 3 finite numbers (m)")
+            return (x[0], x[1], tuple(off.tolist()))
+        raise InvalidInputError(f"the {side} sole is a frame name, or (frame, parent frame, (x, y, z))",
+                                sole=repr(x))
+
+    spec = HumanoidSpec(
+        name=name or path.stem, title=title or f"{path.name} (URDF)", urdf=str(path),
+        srdf=None if srdf is None else str(pathlib.Path(srdf).expanduser().resolve()),
+        posture=posture, soles={"left": sole(left_sole, "left"), "right": sole(right_sole, "right")},
+        foot_links=dict(foot_links or {}), source=str(path),
+        pitch_joints={k: tuple(v) for k, v in (pitch_joints or {}).items()},
+        package_dirs=tuple(str(pathlib.Path(d).expanduser().resolve()) for d in package_dirs),
+    )
+    if srdf is not None and posture is None:
+        raise InvalidInputError("an SRDF is read for a posture: name it (e.g. posture='half_sitting')")
+    return Humanoid(spec)

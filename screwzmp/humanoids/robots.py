@@ -34,6 +34,9 @@ class HumanoidSpec:
     ``parent_frame``; ``foot_links``: the links whose collision geometry touches the ground;
     ``pitch_joints``: per leg, its (hip pitch, knee, ankle pitch) joints, all turning about the
     robot's y axis, knee flexion positive (used by :mod:`screwzmp.humanoids.postures`).
+    ``urdf`` and ``srdf`` may also be absolute paths (any humanoid URDF: see
+    :func:`screwzmp.humanoids.load_urdf_humanoid`); ``foot_links`` may then leave a side out (the
+    nearest link above the sole frame that has collision geometry).
     """
 
     name: str
@@ -46,6 +49,9 @@ class HumanoidSpec:
     source: str
     pitch_joints: dict = field(default_factory=dict)
     notes: dict = field(default_factory=dict)
+    #: where ``package://<name>/...`` mesh paths are looked up for a URDF of one's own (see
+    #: :func:`screwzmp.humanoids.load_urdf_humanoid`); example-robot-data's own are always found
+    package_dirs: tuple = ()
 
 
 HUMANOIDS: dict[str, HumanoidSpec] = {
