@@ -141,3 +141,29 @@ def test_lab_g1_and_route(client):
     r = client.post("/api/widgets/humanoid_lab", json={"values": {"robot": "g1", "squat": 0.4}, "params": {}})
     assert r.status_code == 200, r.text
     assert "g1: double support" in r.json()["message"]
+
+
+def test_replay_skeleton_and_number_order():
+    """The markers are joined into a stick figure (one line-segments object, by label), and the
+    numbers come time, ZMP, then plate 1's, then plate 2's (the page keeps that order)."""
+    from app.widgets.gait_replay import analysis
+    from screwzmp.scenes.gaitlab import SKELETON, marker_skeleton
+
+    t, rs, body = analysis("Gait")
+    pre = {p["id"]: p["values"] for p in REPLAY.preset_list({})}
+    out = REPLAY.update(REPLAY.validate(pre["double"], {}), {})
+    sk = [c for c in out.scene if c.path.lower() == "/meshcat/walk/markers/skeleton"]
+    assert sk, "no stick figure"
+    frame = int(round(pre["double"]["t"] * t.marker_rate))
+    cmd = marker_skeleton("walk", t, frame)[0]
+    pts = np.asarray(cmd.object.geometry.position, float).T  # (2 × pairs, 3)
+    labels = [s.upper() for s in t.marker_labels]
+    pairs = [(a, b) for a, b in SKELETON if a in labels and b in labels]
+    assert len(pts) == 2 * len(pairs) and len(pairs) >= 20
+    # the first pair, right shoulder – right elbow, at that frame
+    np.testing.assert_allclose(pts[0], t.markers[frame, labels.index("RSHO")], atol=1e-6)
+    np.testing.assert_allclose(pts[1], t.markers[frame, labels.index("RELB")], atol=1e-6)
+    ids = [n.id for n in out.numbers]
+    assert ids == ["time", "zmp", "fz1", "cop1", "tn1", "tilt1", "fz2", "cop2", "tn2", "tilt2"]
+    hidden = REPLAY.update(REPLAY.validate({**pre["double"], "markers": False}, {}), {})
+    assert not [c for c in hidden.scene if "/markers/" in c.path.lower()]

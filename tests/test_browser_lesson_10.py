@@ -63,6 +63,11 @@ def test_walk_replay_and_robot(page):
         assert c["visible"]
         np.testing.assert_allclose(c["p"][:2], rs[k].cop[i, :2], atol=1e-4)
     assert "double support" in page.locator("#widget-walk .widget-status").inner_text()
+    # the page started in single support (plate 1 unloaded): the numbers plate 1 gained since
+    # are in their place, not appended at the end
+    order = page.evaluate("() => [...document.querySelectorAll('#widget-walk .widget-numbers > [data-number]')]"
+                          ".map(e => e.dataset.number)")
+    assert order == ["time", "zmp", "fz1", "cop1", "tn1", "tilt1", "fz2", "cop2", "tn2", "tilt2"], order
     screenshot(page, f"lesson-{SLUG}-double")
     # play: the time advances by itself and the scene is redrawn
     seq = _seq(page, "walk")

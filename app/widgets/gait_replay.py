@@ -138,7 +138,7 @@ def _plots(t, rs, body, i) -> list:
                    "mode": "markers", "name": "ZMP now", "marker": {"size": 10, "color": css(COLORS["zmp"])}})
     f3 = Plot("top", tv, {
         "title": {"text": "Top view of the plates (lab x, y in m)"},
-        "xaxis": {"title": {"text": "x [m]"}, "range": [-0.45, 1.05]},
+        "xaxis": {"title": {"text": "x [m]"}, "range": [-0.45, 1.05], "constrain": "domain"},
         "yaxis": {"title": {"text": "y [m]"}, "range": [-0.7, 0.7], "scaleanchor": "x"},
         "legend": {"orientation": "h", "y": -0.3}, "height": 360})
     return [f1, f2, f3]
@@ -163,8 +163,13 @@ def update(values: dict, params: dict) -> Output:
     i = int(np.clip(round(values["t"] * t.analog_rate), 0, len(t) - 1))
     scene = trial_scene("walk", t, rs, body, i, show_markers=values["markers"],
                         show_trails=values["trails"])
-    scene += scenes.reference_scale("reference", GAIT_SCALE, origin=[-0.1, 0.65, 0.0], length=0.4)
+    # the scale in front of plate 1, to the right, where nobody walks (not behind the subject)
+    scene += scenes.reference_scale("reference", GAIT_SCALE, origin=[0.95, -0.3, 0.0], length=0.4)
+    # time and ZMP first, then plate 1's numbers, then plate 2's (the page keeps this order)
+    z = body.zmp[i]
     numbers = [Number("time", "time $t$", float(t.time[i]), "s", 3)]
+    if np.all(np.isfinite(z)):
+        numbers.append(Number("zmp", "ZMP of the whole body (lab)", z[:2].tolist(), "m", 3))
     loaded = []
     for k, r in enumerate(rs):
         if r.loaded[i]:
@@ -179,9 +184,6 @@ def update(values: dict, params: dict) -> Output:
         else:
             numbers.append(Number(f"fz{k + 1}", f"plate {k + 1}: normal force $F_z$ (unloaded)",
                                   float(r.normal_force[i]), "N", 1))
-    z = body.zmp[i]
-    if np.all(np.isfinite(z)):
-        numbers.append(Number("zmp", "ZMP of the whole body (lab)", z[:2].tolist(), "m", 3))
     phase = ("double support: the ZMP lies between the two CoPs" if len(loaded) == 2 else
              f"single support on plate {loaded[0] + 1}: the ZMP is that foot's CoP" if loaded else
              "no plate is loaded (the subject is off the plates): no ZMP measured")
@@ -192,6 +194,6 @@ def update(values: dict, params: dict) -> Output:
               LegendItem(css(COLORS["zmp"]), "ZMP of the whole body and its path"),
               LegendItem("#444", "markers on the subject")]
     cam = scenes.viewer_style(grid=False) + scenes.camera_frame(
-        [[-0.3, -0.6, 0.0], [0.95, 0.6, 1.5]], direction=(0.35, -1.0, 0.4), margin=0.8)
+        [[-0.3, -0.6, -0.2], [1.1, 0.6, 1.5]], direction=(0.35, -1.0, 0.4), margin=0.75)
     return Output(scene=scene, numbers=numbers, plots=_plots(t, rs, body, i), legend=legend,
                   message=f"t = {t.time[i]:.2f} s — {phase}.", camera=cam)

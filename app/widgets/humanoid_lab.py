@@ -149,11 +149,13 @@ def update(values: dict, params: dict) -> Output:
     ZMP when outside, and the robot in 3D."""
     h = load_humanoid(values["robot"])
     q, v, a = _state(h, values)
-    robot = scenes.ground_plane("floor", None, size=1.4, grid=0.1) + humanoid("robot", h, q)
+    robot = scenes.ground_plane("floor", None, size=1.4, grid=0.1) + humanoid("robot", h, q, opacity=0.55)
     point, f, ext = _push(h, q, values)
-    top = 1.6 if h.name == "talos" else 1.3
+    top = 1.75 if h.name == "talos" else 1.3
+    # from the robot's right, a little in front and above: a lean, a push from behind and the
+    # ZMP running to the toes are seen in profile, the support polygon from above
     cam = scenes.viewer_style(grid=False) + scenes.camera_frame(
-        [[-0.3, -0.35, 0.0], [0.3, 0.35, top]], direction=(1.0, -0.8, 0.35), margin=1.1)
+        [[-0.4, -0.3, 0.0], [0.4, 0.3, top]], direction=(0.3, -1.0, 0.4), margin=0.85)
     try:
         r = h.zmp(q, v, a, contact="auto", external=ext)
     except ScrewZmpError as exc:
@@ -161,7 +163,10 @@ def update(values: dict, params: dict) -> Output:
     w2 = h.ground_wrench_centroidal(q, v, a, external=ext)
     scene = robot + humanoid_zmp_scene("analysis", h, q, r)
     if ext:
-        scene += scenes.arrow_glyph("push", point - f / 400.0, f / 400.0, width=0.015, color=_PUSH_COLOR)
+        # 1 m per 250 N on the push's line of action, its tip 0.25 m before the pushed point (a
+        # force slides along its line; drawn up to the point, the arrow would be inside the torso)
+        tip = point - 0.25 * f / np.linalg.norm(f)
+        scene += scenes.arrow_glyph("push", tip - f / 250.0, f / 250.0, width=0.02, color=_PUSH_COLOR)
     W = h.total_mass * G
     numbers = [
         Number("zmp", "ZMP (world)" if r.inside else "imaginary ZMP (world)", r.zmp[:2].tolist(), "m", 3),

@@ -9,7 +9,10 @@ objects: a :class:`~screwzmp.gaitlab.C3dTrial` and its plates' reactions
 Layout under ``path`` (fixed, so replaying changes only placements and visibility):
 
 * ``plates/p<k>`` — plate k's working surface (a thin grey box, its top face at z = 0);
-* ``markers/m<j>`` — marker j (a small sphere; hidden while the cameras lost it);
+* ``markers/m<j>`` — marker j (a small sphere; hidden while the cameras lost it), and
+  ``markers/skeleton`` — thin lines between the markers of one body segment (shoulder–elbow–
+  wrist, pelvis, hip–knee–ankle, heel–toe ...: :data:`SKELETON`, by label), so that the cloud
+  reads as a person; a segment with a marker missing is not drawn;
 * ``wrench/p<k>`` — the ground reaction of plate k as a wrench glyph: the force arrow on the
   screw axis (anchored at the axis point nearest to the CoP), the two discs of the moment
   along the axis (the free moment makes the axis tilt, see the lesson); hidden when the plate
@@ -34,7 +37,9 @@ __all__ = [
     "FOOT_COLORS",
     "GAIT_SCALE",
     "MARKER_COLOR",
+    "SKELETON",
     "marker_cloud",
+    "marker_skeleton",
     "plates_floor",
     "trial_scene",
 ]
@@ -58,14 +63,61 @@ def plates_floor(path: str, trial) -> list:
     return cmds
 
 
-def marker_cloud(path: str, trial, frame: int, radius: float = 0.018) -> list:
-    """Every marker at video frame ``frame`` (hidden where it is missing)."""
+#: Pairs of marker labels joined by a line (the common lower-body / upper-body lab marker sets:
+#: Helen Hayes, Plug-in Gait). A label used twice in a file (a medial marker labelled as the
+#: lateral one) counts by its first occurrence; pairs whose labels a trial lacks are skipped.
+SKELETON = (
+    ("RSHO", "RELB"), ("RELB", "RWRI"), ("LSHO", "LELB"), ("LELB", "LWRI"),
+    ("RSHO", "C7"), ("LSHO", "C7"), ("RSHO", "IJ"), ("LSHO", "IJ"), ("IJ", "PX"),
+    ("RSHO", "RASI"), ("LSHO", "LASI"),
+    ("RASI", "LASI"), ("RASI", "VSAC"), ("LASI", "VSAC"), ("RASI", "SACR"), ("LASI", "SACR"),
+    ("RASI", "RPSI"), ("LASI", "LPSI"), ("RPSI", "LPSI"),
+    ("RASI", "RTHI"), ("RTHI", "RKNE"), ("RKNE", "RSHA"), ("RSHA", "RANK"), ("RKNE", "RTIB"),
+    ("RTIB", "RANK"), ("RANK", "RHEE"), ("RHEE", "RTOE"), ("RTOE", "RANK"),
+    ("LASI", "LTHI"), ("LTHI", "LKNE"), ("LKNE", "LSHA"), ("LSHA", "LANK"), ("LKNE", "LTIB"),
+    ("LTIB", "LANK"), ("LANK", "LHEE"), ("LHEE", "LTOE"), ("LTOE", "LANK"),
+)
+
+
+def _skeleton_pairs(labels) -> list[tuple[int, int]]:
+    first: dict[str, int] = {}
+    for j, name in enumerate(labels):
+        first.setdefault(str(name).strip().upper(), j)
+    return [(first[a], first[b]) for a, b in SKELETON if a in first and b in first]
+
+
+def marker_skeleton(path: str, trial, frame: int, color: int = MARKER_COLOR) -> list:
+    """Lines between the markers of each body segment at video frame ``frame`` (:data:`SKELETON`);
+    one line-segments object with a fixed number of segments (a segment with a missing marker
+    collapses to a point), so a replay only resends its points. Empty without such labels."""
+    pairs = _skeleton_pairs(trial.marker_labels)
+    if not pairs:
+        return []
+    X = trial.markers[frame]
+    pts = np.zeros((2 * len(pairs), 3))
+    for k, (a, b) in enumerate(pairs):
+        if np.all(np.isfinite(X[a])) and np.all(np.isfinite(X[b])):
+            pts[2 * k], pts[2 * k + 1] = X[a], X[b]
+        elif np.all(np.isfinite(X[a])):
+            pts[2 * k] = pts[2 * k + 1] = X[a]
+        elif np.all(np.isfinite(X[b])):
+            pts[2 * k] = pts[2 * k + 1] = X[b]
+    node = child(path, "markers/skeleton")
+    return [mesh(node, g.PointsGeometry(pts.astype(np.float32).T), material(color, 0.8, kind="line"),
+                 object_type=g.LineSegments), place(node, np.eye(4)), show(node, True)]
+
+
+def marker_cloud(path: str, trial, frame: int, radius: float = 0.018, skeleton: bool = True) -> list:
+    """Every marker at video frame ``frame`` (hidden where it is missing), with the lines of
+    :func:`marker_skeleton` (``skeleton=True``)."""
     cmds = []
     X = trial.markers[frame]
     for j in range(X.shape[0]):
         ok = bool(np.all(np.isfinite(X[j])))
         cmds += point_marker(child(path, f"markers/m{j}"), X[j] if ok else np.zeros(3), radius,
                              MARKER_COLOR, visible=ok)
+    if skeleton:
+        cmds += marker_skeleton(path, trial, frame)
     return cmds
 
 
@@ -100,7 +152,7 @@ def trial_scene(path: str, trial, reactions, body, i: int, scale: Scale = GAIT_S
         else:
             cmds += [show(wpath, False)]
         cmds += cop_marker(child(path, f"cop/p{k}"), r.cop[i] if loaded else np.zeros(3),
-                           r.plate.normal, 0.02, COLORS["cop"], visible=loaded)
+                           r.plate.normal, 0.035, COLORS["cop"], visible=loaded)
         tpath = child(path, f"trail/p{k}")
         st = _stance(r.loaded, i)
         pts = r.cop[st]
@@ -110,7 +162,7 @@ def trial_scene(path: str, trial, reactions, body, i: int, scale: Scale = GAIT_S
             cmds += [show(tpath, False)]
     z = body.zmp[i]
     has = bool(np.all(np.isfinite(z)))
-    cmds += zmp_marker(child(path, "zmp"), z if has else np.zeros(3), visible=has)
+    cmds += zmp_marker(child(path, "zmp"), z if has else np.zeros(3), radius=0.02, visible=has)
     ztrail = child(path, "zmp_trail")
     ok = np.isfinite(body.zmp[: i + 1, 0])
     pts = body.zmp[: i + 1][ok]

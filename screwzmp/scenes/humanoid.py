@@ -73,9 +73,12 @@ def humanoid_zmp_scene(path: str, h, q, result, scale: Scale | None = None) -> l
                          COLORS["left"] if side == "left" else COLORS["right"])
     a = result.assessment
     inside = bool(a.inside)
-    cmds += zmp_marker(child(path, "zmp"), result.zmp if inside else np.zeros(3), visible=inside)
-    cmds += izmp_marker(child(path, "izmp"), result.zmp if not inside else np.zeros(3), visible=not inside)
-    cmds += cop_marker(child(path, "cop"), a.cop)
+    # sized for a 1-2 m robot seen whole (the seed bipeds' defaults vanish under its feet)
+    cmds += zmp_marker(child(path, "zmp"), result.zmp if inside else np.zeros(3), radius=0.02,
+                       visible=inside)
+    cmds += izmp_marker(child(path, "izmp"), result.zmp if not inside else np.zeros(3), radius=0.02,
+                        visible=not inside)
+    cmds += cop_marker(child(path, "cop"), a.cop, radius=0.035)
     cmds += com_marker(child(path, "com"), result.com)
     wp = child(path, "ground_wrench")
     cmds += wrench_glyph(wp, W, s, near=a.cop if not inside else result.zmp)

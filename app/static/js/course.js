@@ -99,25 +99,27 @@
     return values;
   }
 
+  // The rows follow the order of `numbers` on every answer: a number that appears later (a
+  // force plate becoming loaded) takes its place among the others instead of going to the end.
   function renderNumbers(dl, numbers) {
-    const seen = new Set();
-    numbers.forEach((n) => {
-      seen.add(n.id);
+    const seen = new Set(numbers.map((n) => n.id));
+    dl.querySelectorAll("[data-number]").forEach((row) => {
+      if (!seen.has(row.dataset.number)) row.remove();
+    });
+    numbers.forEach((n, idx) => {
       let row = dl.querySelector(`[data-number="${CSS.escape(n.id)}"]`);
       if (!row) {
         row = document.createElement("div");
         row.className = "number";
         row.dataset.number = n.id;
         row.innerHTML = "<dt></dt><dd><span class=\"value\"></span> <span class=\"unit\"></span></dd>";
-        dl.appendChild(row);
       }
+      const at = dl.querySelectorAll(":scope > [data-number]")[idx];
+      if (at !== row) dl.insertBefore(row, at || null);
       const dt = row.querySelector("dt");
       if (dt.dataset.label !== n.label) { dt.innerHTML = n.label; dt.dataset.label = n.label; }
       row.querySelector(".value").textContent = fmt(n.value, n.digits);
       row.querySelector(".unit").textContent = n.unit || "";
-    });
-    dl.querySelectorAll("[data-number]").forEach((row) => {
-      if (!seen.has(row.dataset.number)) row.remove();
     });
   }
 
