@@ -68,6 +68,15 @@ def _get(url: str, timeout: float = 120.0) -> tuple[int, bytes]:
         return r.status, r.read()
 
 
+def _post_json(url: str, body: dict, timeout: float = 300.0) -> tuple[int, dict]:
+    import json
+
+    req = urllib.request.Request(url, data=json.dumps(body).encode(), method="POST",
+                                 headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(req, timeout=timeout) as r:
+        return r.status, json.loads(r.read())
+
+
 def _source_files() -> list[str]:
     """The files a fresh clone has (tracked, plus new files not ignored), relative to ROOT; without
     git (an unpacked archive): every file outside the ignored build, cache and venv folders."""
@@ -193,6 +202,14 @@ def test_wheel_in_a_fresh_venv_serves_every_lesson(wheel, tmp_path):
                      "/api/models/vukobratovic14/urdf", "/api/recordings/c3d/Gait?step=100"):
             status, body = _get(base + path)
             assert status == 200 and body, path
+        # the widgets compute from the installed package: the bundled C3D trial, a seed biped,
+        # Talos from example-robot-data (its meshes decimated for the view)
+        for name, values in (("gait_replay", {"t": 2.6}), ("humanoid_lab", {"lean": 0.1}),
+                             ("biped_zmp", {})):
+            status, out = _post_json(f"{base}/api/widgets/{name}", {"values": values, "params": {}})
+            assert status == 200 and out.get("numbers"), (name, out)
+        status, out = _post_json(f"{base}/api/models/talos/zmp", {"joints": {"leg_left_4_joint": 1.0}})
+        assert status == 200 and "zmp" in out
     finally:
         os.killpg(proc.pid, signal.SIGTERM)
         try:
