@@ -217,3 +217,50 @@ def test_wheel_in_a_fresh_venv_serves_every_lesson(wheel, tmp_path):
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait(30)
+
+
+def _norm(name: str) -> str:
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def test_every_import_is_a_declared_dependency():
+    """The fresh-venv test borrows this environment's packages (``--no-deps``), so it would not
+    notice a module the code imports but the wheel does not declare: every third-party import of
+    ``screwzmp/`` and ``app/`` must come from a declared dependency (the optional ``queue`` extra
+    counts, the ``dev`` one — test tools — does not), or from a dependency of one."""
+    import importlib.metadata as md
+
+    def names(dist: str) -> list[str]:
+        try:
+            reqs = md.requires(dist) or []
+        except md.PackageNotFoundError:
+            return []
+        return [_norm(re.match(r"[A-Za-z0-9_.-]+", r).group(0)) for r in reqs
+                if not re.search(r"""extra\s*==\s*["']dev["']""", r)]
+
+    declared = set(names("screwzmp"))
+    closure, todo = set(declared), list(declared)
+    while todo:
+        for n in names(todo.pop()):
+            if n not in closure:
+                closure.add(n)
+                todo.append(n)
+    where = md.packages_distributions()
+    extra = {"pinocchio": ["pin"]}  # cmeel's layout: the module is not in the file list's top level
+    missing = []
+    for root in ("screwzmp", "app"):
+        for path in (ROOT / root).rglob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text(), str(path))):
+                if isinstance(node, ast.Import):
+                    mods = [a.name for a in node.names]
+                elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                    mods = [node.module]
+                else:
+                    continue
+                for m in (x.split(".")[0] for x in mods):
+                    if m in sys.stdlib_module_names or m in ("screwzmp", "app", "__future__"):
+                        continue
+                    dists = {_norm(d) for d in where.get(m, []) + extra.get(m, [])}
+                    if not dists & closure:
+                        missing.append(f"{path.relative_to(ROOT)}: {m} (from {sorted(dists) or '?'})")
+    assert not missing, "imports not covered by the declared dependencies:\n" + "\n".join(sorted(set(missing)))
