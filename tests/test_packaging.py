@@ -230,15 +230,17 @@ def test_every_import_is_a_declared_dependency():
     counts, the ``dev`` one — test tools — does not), or from a dependency of one."""
     import importlib.metadata as md
 
-    def names(dist: str) -> list[str]:
+    def names(dist: str, skip_extra: str = r"[^\"']+") -> list[str]:
+        """The distributions ``dist`` requires, but those only of an extra matching ``skip_extra``
+        (for our dependencies: every extra — only what they always install counts)."""
         try:
             reqs = md.requires(dist) or []
         except md.PackageNotFoundError:
             return []
         return [_norm(re.match(r"[A-Za-z0-9_.-]+", r).group(0)) for r in reqs
-                if not re.search(r"""extra\s*==\s*["']dev["']""", r)]
+                if not re.search(r"""extra\s*==\s*["'](""" + skip_extra + r""")["']""", r)]
 
-    declared = set(names("screwzmp"))
+    declared = set(names("screwzmp", skip_extra="dev"))
     closure, todo = set(declared), list(declared)
     while todo:
         for n in names(todo.pop()):
