@@ -140,7 +140,7 @@ def _plots(t, rs, body, i) -> list:
         "title": {"text": "Top view of the plates (lab x, y in m)"},
         "xaxis": {"title": {"text": "x [m]"}, "range": [-0.45, 1.05], "constrain": "domain"},
         "yaxis": {"title": {"text": "y [m]"}, "range": [-0.7, 0.7], "scaleanchor": "x"},
-        "legend": {"orientation": "h", "y": -0.3}, "height": 360})
+        "legend": {"orientation": "h", "y": -0.3}, "height": 460})
     return [f1, f2, f3]
 
 
