@@ -86,3 +86,18 @@ def test_no_platform_and_inconsistent_are_422(client, tmp_path):
 def test_bad_options_are_422(client):
     assert _post(client, GAIT.read_bytes(), step=0).status_code == 422
     assert _post(client, GAIT.read_bytes(), min_fz=-1).status_code == 422
+
+
+def test_upload_bounds(client, monkeypatch):
+    """Bounded in size (a body over 32 MB is refused before it is read: 413) and in samples (a
+    sentence in a 422: the bound is the route's, passed to the worker)."""
+    from app.routes import recordings_c3d
+    from screwzmp.gaitlab import MAX_C3D_BYTES
+
+    big = GAIT.read_bytes() + bytes(MAX_C3D_BYTES)
+    r = _post(client, big)
+    assert r.status_code == 413
+    monkeypatch.setattr(recordings_c3d, "MAX_ANALOG_SAMPLES", 1000)
+    r = _post(client, GAIT.read_bytes(), step=10)
+    assert r.status_code == 422
+    assert "4870 analog samples; at most 1000" in r.json()["detail"]
