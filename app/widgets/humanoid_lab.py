@@ -163,9 +163,10 @@ def update(values: dict, params: dict) -> Output:
     w2 = h.ground_wrench_centroidal(q, v, a, external=ext)
     scene = robot + humanoid_zmp_scene("analysis", h, q, r)
     if ext:
-        # 1 m per 250 N on the push's line of action, its tip 0.25 m before the pushed point (a
-        # force slides along its line; drawn up to the point, the arrow would be inside the torso)
-        tip = point - 0.25 * f / np.linalg.norm(f)
+        # 1 m per 250 N on the push's line of action, its tip just outside the torso, before the
+        # pushed point (a force slides along its line; drawn up to the point, the arrow would be
+        # inside the torso): Talos' torso is ~0.4 m deep, G1's ~0.15 m
+        tip = point - (0.22 if h.name == "talos" else 0.1) * f / np.linalg.norm(f)
         scene += scenes.arrow_glyph("push", tip - f / 250.0, f / 250.0, width=0.02, color=_PUSH_COLOR)
     W = h.total_mass * G
     numbers = [
