@@ -6,9 +6,14 @@ The fresh venv gets the wheel with ``--no-deps --no-index``. Its dependencies (p
 example-robot-data's 400 MB of meshes, ...) come from the environment running the tests: a
 ``.pth`` line adds this interpreter's site-packages *after* the venv's own (a path line in a
 ``.pth`` file does not run that directory's own ``.pth`` files, so the editable install of the
-repository stays out; cmeel's hook that finds pinocchio is run explicitly). A full install from
-the registry takes > 10 minutes on a loaded machine; set ``SCREWZMP_WHEEL_FULL_INSTALL=1`` to
-install the dependencies from the index instead (CI with a fast registry).
+repository stays out; cmeel's hook that finds pinocchio is run explicitly); this default mode took
+~2 minutes. A full install from the registry took 19 minutes (a 1.5 GB venv) on the shared
+2-core machine; set ``SCREWZMP_WHEEL_FULL_INSTALL=1`` to install the dependencies from the index
+instead (CI with a fast registry). Since the default mode borrows the packages, a separate test
+checks that every third-party import is a declared dependency.
+
+The wheel is built from a clean copy of the repository's files (what a fresh clone holds), not in
+the working tree, where setuptools would reuse a stale ``build/lib``.
 """
 
 from __future__ import annotations
