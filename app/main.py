@@ -36,7 +36,12 @@ from .clients import ClientCookieMiddleware
 from .heavy import ClientGone, validation_body
 from .jsonresp import NumpyJSONResponse, to_jsonable
 from .memory import idle_trimmer
-from .middleware import BodyTimeoutMiddleware, HostCheckMiddleware, SecurityHeadersMiddleware
+from .middleware import (
+    BodyTimeoutMiddleware,
+    HostCheckMiddleware,
+    JsonTooLargeMiddleware,
+    SecurityHeadersMiddleware,
+)
 from .settings import settings
 from .workers import ServerBusy, TaskTimeLimit, WorkerLost, get_pool
 
@@ -221,6 +226,7 @@ def create_app() -> FastAPI:
             setup(application)
     application.openapi = lambda: _openapi(application)
     # outermost last: host check, then headers, client cookie, body timeout
+    application.add_middleware(JsonTooLargeMiddleware)
     application.add_middleware(BodyTimeoutMiddleware)
     application.add_middleware(ClientCookieMiddleware)
     application.add_middleware(SecurityHeadersMiddleware)

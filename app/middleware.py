@@ -12,6 +12,10 @@
 * :class:`HostCheckMiddleware` — when the server listens beyond loopback, a request whose
   ``Host`` is not in ``SCREWZMP_ALLOWED_HOSTS`` (or a loopback name) is answered 400 (DNS
   rebinding: another site's page cannot talk to the server under its own name).
+* :class:`JsonTooLargeMiddleware` — a body over a route's limit is refused by Starlette's own body
+  limiter with a plain-text "Content Too Large" before the app's handlers run; this rewrites that
+  413 into the app's JSON refusal (``detail`` a sentence, ``error`` ``http_413``), as every other
+  refusal is.
 * :class:`BodyTimeoutMiddleware` — a client has ``SCREWZMP_BODY_TIMEOUT`` seconds (20) to send
   its request body; a slower one gets 408 and is disconnected (uvicorn already times out idle
   keep-alive connections, ``timeout_keep_alive``, and a slow header, ``h11_max_incomplete_event_size``).
@@ -28,7 +32,14 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from .memory import note_request
 from .settings import LOOPBACK_HOSTS, settings
 
-__all__ = ["CSP", "DOCS_CSP", "BodyTimeoutMiddleware", "HostCheckMiddleware", "SecurityHeadersMiddleware"]
+__all__ = [
+    "CSP",
+    "DOCS_CSP",
+    "BodyTimeoutMiddleware",
+    "HostCheckMiddleware",
+    "JsonTooLargeMiddleware",
+    "SecurityHeadersMiddleware",
+]
 
 CSP = ("default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
        "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; "
@@ -161,6 +172,44 @@ class BodyTimeoutMiddleware:
                         "headers": [(b"content-type", b"application/json"), (b"connection", b"close"),
                                     (b"content-length", str(len(body)).encode())]})
             await send({"type": "http.response.body", "body": body})
+
+
+TOO_LARGE_BODY = json.dumps({"detail": "the request body is larger than this route accepts",
+                             "error": "http_413"}).encode()
+
+
+class JsonTooLargeMiddleware:
+    """Answer a 413 that is not JSON (Starlette's body limiter's plain text) with the app's JSON
+    sentence; every other answer passes untouched."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """ASGI entry: pass the request on, rewriting a plain-text 413 into JSON."""
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        rewriting = False
+
+        async def rewriting_send(message: Message) -> None:
+            nonlocal rewriting
+            if message["type"] == "http.response.start" and message["status"] == 413:
+                headers = dict(message.get("headers", []))
+                if not headers.get(b"content-type", b"").startswith(b"application/json"):
+                    rewriting = True
+                    kept = [(k, v) for k, v in message.get("headers", [])
+                            if k not in (b"content-type", b"content-length")]
+                    await send({**message, "headers": kept + [
+                        (b"content-type", b"application/json"),
+                        (b"content-length", str(len(TOO_LARGE_BODY)).encode())]})
+                    return
+            if rewriting and message["type"] == "http.response.body":
+                if not message.get("more_body", False):
+                    await send({"type": "http.response.body", "body": TOO_LARGE_BODY})
+                return
+            await send(message)
+
+        await self.app(scope, receive, rewriting_send)
 
 
 class _SlowClient(HTTPException):

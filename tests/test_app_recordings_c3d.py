@@ -96,7 +96,7 @@ def test_upload_bounds(client, monkeypatch):
 
     big = GAIT.read_bytes() + bytes(MAX_C3D_BYTES)
     r = _post(client, big)
-    assert r.status_code == 413
+    assert r.status_code == 413 and r.json()["error"] == "http_413" and "larger" in r.json()["detail"]
     monkeypatch.setattr(recordings_c3d, "MAX_ANALOG_SAMPLES", 1000)
     r = _post(client, GAIT.read_bytes(), step=10)
     assert r.status_code == 422

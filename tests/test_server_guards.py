@@ -88,7 +88,9 @@ def test_the_costly_formula_is_answered_within_its_time_limit(client, monkeypatc
 def test_bodies_are_bounded_before_they_are_read(client):
     big = b"[" + b"1," * 200_000 + b"1]"
     r = client.post("/api/zmp", content=big, headers={"content-type": "application/json"})
-    assert r.status_code == 413
+    # refused from its Content-Length by Starlette's limiter, answered in the app's JSON all the same
+    assert r.status_code == 413 and r.headers["content-type"] == "application/json"
+    assert r.json() == {"detail": "the request body is larger than this route accepts", "error": "http_413"}
 
     def chunks():  # no Content-Length: cut off at the limit
         for _ in range(1000):
@@ -97,7 +99,7 @@ def test_bodies_are_bounded_before_they_are_read(client):
     r = client.post("/api/zmp", content=chunks(), headers={"content-type": "application/json"})
     assert r.status_code == 413 and "larger" in r.json()["detail"]
     r = client.post("/api/recordings/cop", files={"file": ("big.csv", b"0" * (21 * 1024 * 1024))})
-    assert r.status_code == 413
+    assert r.status_code == 413 and "larger" in r.json()["detail"]
 
 
 def test_invalid_batch_gets_a_short_422(client):
