@@ -10,8 +10,10 @@ from screwzmp.errors import InvalidInputError
 from screwzmp.stability.lyapunov import (
     Constraint,
     closed_loop,
+    condition_floor,
     level_constant,
     lyapunov_function,
+    modal_lyapunov_function,
     place_gains,
     stability_degree,
 )
@@ -78,3 +80,21 @@ def test_balanced_solve_gives_the_same_h():
     V2 = lyapunov_function(Acl, G0=G0, scales=sc)
     np.testing.assert_allclose(V2.H, V1.H, rtol=1e-6, atol=1e-9 * np.abs(V1.H).max())
     assert V2.rate == pytest.approx(V1.rate, rel=1e-6)
+
+
+def test_the_condition_floor_bounds_every_lyapunov_matrix_and_is_one_for_a_normal_loop():
+    rng = np.random.default_rng(3)
+    # a normal (symmetric) Hurwitz loop: ‖e^{At}‖ ≤ 1, H = I is admissible, the floor is 1
+    Q = np.linalg.qr(rng.normal(size=(4, 4)))[0]
+    assert condition_floor(Q @ np.diag([-1.0, -2.0, -5.0, -9.0]) @ Q.T) == pytest.approx(1.0, abs=1e-9)
+    # a strongly non-normal loop: every H it admits has cond(H) ≥ the floor > 1
+    A = np.array([[-1.0, 400.0, 0.0], [0.0, -2.0, 50.0], [0.0, 0.0, -3.0]])
+    s = np.array([1.0, 0.1, 3.0])
+    floor = condition_floor(A, s)
+    assert floor > 100
+    from screwzmp.stability.lyapunov import scaled_condition
+    for margin in (0.5, 0.05):
+        H = lyapunov_function(A, margin=margin).H
+        assert scaled_condition(H, s) >= floor * (1 - 1e-9)
+    assert scaled_condition(modal_lyapunov_function(A).H, s) >= floor * (1 - 1e-9)
+    assert condition_floor(np.array([[0.1]])) == float("inf")

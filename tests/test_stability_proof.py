@@ -59,6 +59,12 @@ def test_default_analysis_proves_law_1(default):
         assert np.isfinite(s.condition_number) and s.condition_number >= 1
         assert s.as_dict()["condition_number"] == s.condition_number
         assert 0 < s.V0 <= s.V0_allowed * (1 + 1e-12)  # the regions only shrink
+        # the loop forces part of the needle: no Lyapunov matrix has cond below the floor
+        assert 1 <= s.condition_floor <= s.condition_number * (1 + 1e-9)
+        assert s.as_dict()["condition_floor"] == s.condition_floor
+    # ξ does not depend on the units in exact arithmetic: recomputed in other units it agrees
+    assert law.roundoff < 1e-6
+    assert law.as_dict()["xi_roundoff"] == law.roundoff
     # the certified region, stated in radians: the stance chain reaches the foot edge's
     # allowed ±0.01 rad and the ankle's ±0.0107 rad
     chain = law.subsystems[0]

@@ -18,10 +18,14 @@
 "stable": true means G·V_o < 0 PROVES asymptotic stability in X̃(0); false means NOT PROVEN —
 the test is sufficient, not necessary, so it never says "unstable"; then ``shrinkage_rate`` (β) is
 null (the β_i keep their signs). Every subsystem of the analysis carries ``condition_number``
-(cond(H_i) with each state in its own scale), ``condition_number_si`` and ``reach`` (the largest
+(cond(H_i) with each state in its own scale), ``condition_floor`` (a lower bound of that number
+for ANY Lyapunov matrix of the subsystem's loop: its largest transient growth, squared),
+``condition_number_si`` and ``reach`` (the largest
 deviation of each state inside X̃_i: rad, rad/s, A); each law carries ``closed_loop_max_real``
 (the eigenvalue check), ``block_abscissa`` (a lower bound of each G_ii, whatever H_i),
-``obstructions`` and ``groups`` (the subsystems of the test, as groups of S1..S8*); each
+``obstructions``, ``xi_roundoff`` (how much the linear ξ changes when recomputed in other units:
+the round-off the ill-conditioned H_i bring) and ``groups`` (the subsystems of the test, as
+groups of S1..S8*); each
 subsystem's ``V0`` is the level the test used and ``V0_allowed`` the largest its limits allow
 (smaller when the regions were shrunk to pass). Units SI, radians. Bad input answers 422 with a
 sentence.

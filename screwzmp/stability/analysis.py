@@ -89,6 +89,7 @@ from screwzmp.stability.lyapunov import (
     Constraint,
     LyapunovFunction,
     closed_loop,
+    condition_floor,
     level_constant,
     lyapunov_function,
     modal_lyapunov_function,
@@ -100,6 +101,7 @@ from screwzmp.stability.lyapunov_choice import (
     choose_lyapunov_matrices,
     pair_obstructions,
     perron_root,
+    prefer_conditioned,
     refine_lyapunov_matrices,
 )
 from screwzmp.stability.mechanism import (
@@ -306,7 +308,10 @@ class SubsystemReport:
     certified rate of V (used in G), H (eq. 27.70) and how it was chosen, V_io (eq. 27.71) and
     what limits it, the condition number of H with every state scaled to its own range
     (``condition_number``) and in SI units, and the certified region: the largest deviation of
-    each state inside X̃_i (``reach``: rad, rad/s, A)."""
+    each state inside X̃_i (``reach``: rad, rad/s, A). ``condition_floor`` is a lower bound of
+    cond(H) for ANY Lyapunov matrix of this decoupled loop in the same scaled units
+    (:func:`~screwzmp.stability.lyapunov.condition_floor`: its largest transient growth,
+    squared): how much of ``condition_number`` the loop forces and how much the choice adds."""
 
     subsystem: Subsystem
     gains: np.ndarray
@@ -322,6 +327,7 @@ class SubsystemReport:
     lyapunov: str = ""
     scales: np.ndarray | None = None
     V0_allowed: float = float("nan")
+    condition_floor: float = float("nan")
 
     @property
     def balanced_condition(self) -> float:  # the earlier name
@@ -359,6 +365,7 @@ class SubsystemReport:
             "limited_by": self.limited_by,
             "condition_number": self.condition_number,
             "condition_number_si": self.condition_number_si,
+            "condition_floor": self.condition_floor,
             "balanced_condition": self.condition_number,
             "lyapunov": self.lyapunov,
             "scales": self.scales,
@@ -388,6 +395,7 @@ class LawResult:
     block_abscissa: list[float] = field(default_factory=list)
     groups: list = field(default_factory=list)
     permutation: np.ndarray | None = None
+    roundoff: float = float("nan")
 
     @property
     def V0(self) -> np.ndarray:
@@ -437,6 +445,8 @@ class LawResult:
             "linear_perron_root": self.linear_perron,
             "obstructions": self.obstructions,
             "condition_numbers": [s.condition_number for s in self.subsystems],
+            "condition_floors": [s.condition_floor for s in self.subsystems],
+            "xi_roundoff": self.roundoff,
             "block_abscissa": self.block_abscissa,
             "groups": self.groups,
         }
@@ -860,7 +870,8 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
             label = "modal" if how == "modal" else "balanced, γ = 0.95 Π"
             reports.append(SubsystemReport(
                 sub, gains[g], A_dec[g], poles, V.pole_degree, V.rate, V.H, V0, lim,
-                scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), label, scales[g], V0))
+                scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), label, scales[g], V0,
+                condition_floor(A_dec[g], scales[g])))
         g, Pi = unstable[0]
         bad = (f"the decoupled subsystem {subs[g].name} is not exponentially stable "
                f"(max Re σ = {-Pi:.3g} 1/s)")
@@ -876,6 +887,7 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
         if max(blk_abs) < 0:  # otherwise some G_ii ≥ 0 whatever H_i: nothing to tune for
             report(progress, f0 + 0.1 * (f1 - f0), f"law {law}: tuning the Lyapunov matrices")
             choice = refine_lyapunov_matrices(A_dec, couplings, blocks, scales, choice)
+        choice = prefer_conditioned(A_dec, couplings, blocks, scales, choice)
         lyap, labels, lmethod = choice.functions, choice.labels, choice.method
     else:
         lyap = [_lyapunov(A, s, params.lyapunov) for A, s in zip(A_dec, scales)]
@@ -891,7 +903,8 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
         V0, lim = level_constant(V.H, cons)
         reports.append(SubsystemReport(
             sub, gains[g], A_dec[g], np.linalg.eigvals(A_dec[g]), V.pole_degree, V.rate, V.H, V0, lim,
-            scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), labels[g], scales[g], V0))
+            scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), labels[g], scales[g], V0,
+            condition_floor(A_dec[g], scales[g])))
     H_list = [s.H for s in reports]
     V0 = np.array([s.V0 for s in reports])
     # coupling, step 1: linear at every nominal
@@ -899,6 +912,7 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
     for C in couplings:
         xb = block_bounds(C, blocks, H_list)
         xi_lin = xb if xi_lin is None else np.maximum(xi_lin, xb)
+    roundoff = _roundoff_check(couplings, blocks, H_list, xi_lin)
     # step 2: exact coupling at sampled states (in the largest allowed regions)
     corr = np.zeros(len(blocks))
     viol = 0
@@ -941,7 +955,22 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
     obstr = pair_obstructions(G, [s.subsystem.name.split()[0] for s in reports])
     return LawResult(law, LAWS[law], reports, est, test, proven, max_re, True, "", design,
                      lmethod, perron_root(G_lin), obstr[:5], blk_abs,
-                     [list(g) for g in params.groups], perm)
+                     [list(g) for g in params.groups], perm, roundoff)
+
+
+def _roundoff_check(couplings, blocks, H_list, xi_lin) -> float:
+    """Largest relative change of the linear ξ (eq. 27.73) when it is recomputed in other
+    units: each subsystem's states rescaled so that its H has a unit diagonal (x = T z,
+    H_z = T H T, C_z = T⁻¹ C T). In exact arithmetic ξ does not depend on the units, so the
+    change measures the round-off that an ill-conditioned H brings into G."""
+    t = np.concatenate([1.0 / np.sqrt(np.diag(H)) for H in H_list])
+    Hz = [H * t[a:b, None] * t[None, a:b] for H, (a, b) in zip(H_list, blocks)]
+    xi_z = None
+    for C in couplings:
+        xb = block_bounds(C * t[None, :] / t[:, None], blocks, Hz)
+        xi_z = xb if xi_z is None else np.maximum(xi_z, xb)
+    scale = np.maximum(np.abs(xi_lin), 1e-12 * max(1.0, float(np.max(np.abs(xi_lin)))))
+    return float(np.max(np.abs(xi_z - xi_lin) / scale))
 
 
 def closed_loop_rhs(fb: Feedback, law: int, K: Sequence[np.ndarray], nominal: int = 0):
@@ -992,8 +1021,20 @@ def analysis_notes(model: Model, results: list[LawResult], params: AnalysisParam
         conds = [s.condition_number for s in res.subsystems]
         if np.any(np.isfinite(conds)):
             worst = int(np.nanargmax(conds))
+            ws = res.subsystems[worst]
             notes.append(f"law {res.law}: largest cond(H_i) in scaled units {conds[worst]:.2g} "
-                         f"({res.subsystems[worst].subsystem.name})")
+                         f"({ws.subsystem.name}); no Lyapunov matrix of that decoupled loop can "
+                         f"have less than {ws.condition_floor:.2g} in these units (its largest "
+                         "transient growth max_t ‖e^{Ãt}‖, squared), so that much of the "
+                         "needle is the loop's; the remaining factor "
+                         f"{conds[worst] / ws.condition_floor:.2g} is the price of the shape that "
+                         "makes the Perron root of G smallest")
+        if np.isfinite(res.roundoff):
+            notes.append(f"law {res.law}: the linear ξ recomputed in other units (each H_i with a "
+                         f"unit diagonal) changes by at most {res.roundoff:.1g} (relative): the "
+                         "verdict does not rest on round-off" if res.roundoff < 1e-3 else
+                         f"law {res.law}: the linear ξ recomputed in other units changes by up to "
+                         f"{res.roundoff:.1g} (relative): round-off from ill-conditioned H_i matters")
         for r, a in enumerate(res.block_abscissa):
             if a >= 0:
                 notes.append(

@@ -25,6 +25,12 @@
   non-normal closed loop.
 * :func:`scaled_condition` — cond(D H D), the condition number of H with every state measured
   in its own scale (rad, rad/s, A of the allowed region): the number reported beside verdicts.
+* :func:`condition_floor` — how small that number can be for *any* Lyapunov function of the
+  loop: if ``V = xᵀHx`` does not increase along ``ẋ = Ãx``, then
+  ``λ_min(H)|x(t)|² ≤ V(t) ≤ V(0) ≤ λ_max(H)|x(0)|²``, so ``‖e^{Ãt}‖² ≤ cond(H)`` for every t.
+  The largest transient growth of the loop (in the same scaled units) is therefore a lower
+  bound of cond(D H D) for every admissible H: a non-normal loop forces a needle, whatever
+  the method that chooses H.
 """
 
 from __future__ import annotations
@@ -42,6 +48,7 @@ __all__ = [
     "Constraint",
     "LyapunovFunction",
     "closed_loop",
+    "condition_floor",
     "level_constant",
     "lqr_gains",
     "lyapunov_function",
@@ -277,3 +284,30 @@ def scaled_condition(H, scales=None) -> float:
     H = np.asarray(H, dtype=float)
     d = _check_scales(scales, H.shape[0])
     return float(np.linalg.cond(H * d[:, None] * d[None, :]))
+
+
+def condition_floor(A_cl, scales=None, per_octave: int = 4) -> float:
+    """A lower bound of cond(D H D) (D = diag(scales)) valid for **every** H with
+    ``ÃᵀH + HÃ ≤ 0`` — every Lyapunov matrix of the loop, optimised or not (module text):
+    ``max_t ‖D⁻¹ e^{Ãt} D‖₂²`` over instants from 0.01/|σ|_max to 10/Π, ``per_octave`` per
+    doubling of t (``per_octave`` matrix exponentials, then squarings: e^{2Ãt} = (e^{Ãt})²);
+    the maximum over a grid is below the supremum, so the bound stays valid. ``A_cl`` (n, n)
+    Hurwitz; returns ``inf`` if it is not (no such H exists)."""
+    from scipy.linalg import expm
+
+    A = np.asarray(A_cl, dtype=float)
+    d = _check_scales(scales, A.shape[0])
+    ev = np.linalg.eigvals(A)
+    if not np.all(ev.real < 0):
+        return float("inf")
+    Az = A * d[None, :] / d[:, None]
+    t0 = 0.01 / float(np.max(np.abs(ev)))
+    t1 = 10.0 / float(-np.max(ev.real))
+    octaves = int(np.ceil(np.log2(t1 / t0)))
+    best = 1.0
+    for j in range(int(per_octave)):
+        E = expm(Az * (t0 * 2.0 ** (j / per_octave)))
+        for _ in range(octaves + 1):
+            best = max(best, float(np.linalg.norm(E, 2)))
+            E = E @ E
+    return best**2

@@ -45,6 +45,7 @@ __all__ = [
     "linear_aggregation_matrix",
     "pair_obstructions",
     "perron_root",
+    "prefer_conditioned",
     "refine_lyapunov_matrices",
 ]
 
@@ -285,3 +286,52 @@ def refine_lyapunov_matrices(A_dec: Sequence[np.ndarray], couplings: Sequence[np
               "D⁻¹diag(e^θ)D⁻¹ + 2γH_i (one weight per state and the shift γ < Π_i) by Powell's "
               f"method on the Perron root of the linearised G ({first:.4g} → {best:.4g} 1/s)")
     return LyapunovChoice(funcs, labels, start.perron_start, best, method)
+
+
+def prefer_conditioned(A_dec: Sequence[np.ndarray], couplings: Sequence[np.ndarray], blocks,
+                       scales: Sequence[np.ndarray], start: LyapunovChoice,
+                       tolerance: float = 1e-3) -> LyapunovChoice:
+    """Among choices that make the test (practically) as strong, take the best conditioned.
+
+    For each subsystem in turn, the candidates of :data:`CANDIDATES` (and the balanced solve
+    with γ = 0.2 Π) replace its H_i when the Perron root of the linearised G stays within
+    ``tolerance``·|root| of ``start``'s and cond(D H_i D) is smaller. A subsystem that the
+    coupling hardly touches (the frontal trunk, say) then gets a round ellipsoid instead of a
+    needle that only a subsystem on the Perron root's path would need."""
+    from screwzmp.stability.lyapunov import scaled_condition
+
+    funcs, labels = list(start.functions), list(start.labels)
+    base = perron_root(linear_aggregation_matrix(A_dec, couplings, blocks, funcs))
+    limit = base + tolerance * abs(base)
+    changed = []
+    for i, (A, sc) in enumerate(zip(A_dec, scales)):
+        cands = _candidates(A, sc)
+        try:
+            extra = lyapunov_function(A, G0=np.diag(1.0 / np.asarray(sc) ** 2), margin=0.8, scales=sc)
+            np.linalg.cholesky(extra.H)
+            cands.append(("balanced, γ = 0.2 Π", extra))
+        except (ScrewZmpError, np.linalg.LinAlgError):
+            pass
+        best_c = scaled_condition(funcs[i].H, sc)
+        for label, v in cands:
+            c = scaled_condition(v.H, sc)
+            if not c < 0.5 * best_c:
+                continue
+            trial = list(funcs)
+            trial[i] = v
+            try:
+                root = perron_root(linear_aggregation_matrix(A_dec, couplings, blocks, trial))
+            except np.linalg.LinAlgError:
+                continue
+            if root <= limit:
+                funcs, best_c = trial, c
+                labels[i] = label + " (better conditioned, as strong)"
+                if i not in changed:
+                    changed.append(i)
+    if not changed:
+        return start
+    root = perron_root(linear_aggregation_matrix(A_dec, couplings, blocks, funcs))
+    method = (start.method + "; then, where the Perron root stays within "
+              f"{tolerance:g}·|root| ({base:.4g} → {root:.4g} 1/s), the best-conditioned candidate "
+              "(subsystem(s) " + ", ".join(str(i + 1) for i in changed) + ")")
+    return LyapunovChoice(funcs, labels, start.perron_start, root, method)
