@@ -12,8 +12,10 @@
 * The gain curve k_ZMP → (mean ZMP deviation, ankle drift) at Ω_max = 3, 5, 7 for each reading of
   eqs. 27.43-27.45 (:mod:`screwzmp.control.curves`), against the seed's "about 1 cm at
   k_ZMP = 0.5, ankle not affected much": one row per reading and Ω (no target; the figures are
-  the result), for the hand-made and the synthesised nominal. ``python -m bench control``
-  prints them.
+  the result), for the hand-made and the synthesised nominal, each row opening with where the
+  curve stands against the seed's mark (:func:`screwzmp.control.curves.seed_mark`: the value at
+  k_ZMP = 0.5, the least gain from which it stays ≤ 1 cm, the ankle there). ``python -m bench
+  control`` prints them.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from bench.timing import best_of
 from screwzmp.control import nominal as _nominal
 from screwzmp.control import plant as _plant
 from screwzmp.control import simulate_half_step
-from screwzmp.control.curves import SEED_CLAIM, k_zmp_curves
+from screwzmp.control.curves import SEED_CLAIM, k_zmp_curves, seed_mark
 
 
 def _loadavg() -> str:
@@ -73,11 +75,14 @@ def _curve_rows(nominal=None, label: str = "hand-made") -> list[dict]:
                 else:
                     cells.append(f"k={p['k_zmp']:g}: {100 * p['mean_zmp_deviation']:.2f} cm, "
                                  f"ankle {p['ankle_drift']:.3f} rad")
+            mark = seed_mark(pts)
             rows.append({
                 "name": f"control: k_ZMP curve, {label} nominal, reading '{name}', Ω = {om} rad/s² "
                         "(mean |ΔZMP|, max |Δq4|)",
                 "ratio": None, "target": None, "ok": True,
-                "note": "; ".join(cells) + f" — seed: {SEED_CLAIM['text']}",
+                "seed_mark": mark["text"],
+                "note": "SEED'S MARK: " + mark["text"] + " | curve: " + "; ".join(cells)
+                        + f" — seed: {SEED_CLAIM['text']}",
             })
     return rows
 

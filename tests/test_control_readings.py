@@ -95,3 +95,17 @@ def test_a_reading_that_does_not_exist_is_refused(kw):
         HalfStepSettings(**kw)
     with pytest.raises(InvalidInputError):
         reading_options("nonsense")
+
+
+def test_the_seed_s_mark_on_the_stored_curves():
+    from screwzmp.control.curves import seed_mark
+
+    r = stored_curves()["hand-made"]["readings"]
+    m = seed_mark(r["measured"]["curves"]["3"])
+    assert m["at_seed_gain"]["mean_zmp_deviation"] > 0.02  # 2.76 cm at the seed's 0.5, not 1 cm
+    assert 0.95 < m["reaches"]["k_zmp"] < 1.0 and m["reaches"]["interpolated"]
+    assert m["ankle_there"] > 0.1  # the ankle gives up its tracking: the seed's "not affected much" fails
+    c = seed_mark(r["commanded"]["curves"]["3"])
+    assert c["reaches"] is None and c["best"]["mean_zmp_deviation"] > 0.02 and "never" in c["text"]
+    b = seed_mark(r["bang-bang"]["curves"]["5"])
+    assert b["reaches"] is None and b["best"] is None and "every run tips" in b["text"]

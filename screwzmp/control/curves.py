@@ -28,6 +28,7 @@ __all__ = [
     "SEED_CLAIM",
     "curve_point",
     "k_zmp_curves",
+    "seed_mark",
     "stored_curves",
 ]
 
@@ -81,6 +82,57 @@ def k_zmp_curves(readings=tuple(READINGS), omegas=OMEGAS, ks=K_ZMP_GRID, nominal
     nom = nominal_half_step() if nominal is None else nominal
     return {"readings": out, "ks": list(ks), "omegas": list(omegas), "seed_claim": SEED_CLAIM,
             "nominal": nom.describe() if hasattr(nom, "describe") else {"kind": type(nom).__name__}}
+
+
+def seed_mark(points: list[dict], claim: dict = SEED_CLAIM) -> dict:
+    """Where one curve stands against the seed's mark (about 1 cm at k_ZMP = 0.5).
+
+    ``points`` the points of one curve (:func:`curve_point`, rising k_ZMP). Returns
+    ``at_seed_gain``: the point at the seed's k_ZMP (or None if it is not on the grid);
+    ``reaches``: where the curve comes down to the seed's 1 cm for good — from the first grid
+    run from which every later run holds the foot flat within 1 cm, the crossing interpolated
+    linearly from the run before it when that one held the foot flat too
+    (``{"k_zmp", "mean_zmp_deviation", "ankle_drift", "interpolated"}``), or None;
+    ``ankle_there``: the ankle drift there (rad); ``best``: the flat-foot run with the smallest mean deviation
+    (or None when every run tips); and ``text``, one sentence."""
+    target = claim["mean_zmp_deviation"]
+    at = next((p for p in points if abs(p["k_zmp"] - claim["k_zmp"]) < 1e-12), None)
+    reaches = None
+    for i, p in enumerate(points):
+        if all(not q["tipped"] and q["mean_zmp_deviation"] <= target for q in points[i:]):
+            reaches = dict(p)
+            prev = points[i - 1] if i > 0 else None
+            if prev is not None and not prev["tipped"]:
+                # the crossing of the seed's 1 cm, interpolated linearly between the two runs
+                d0, d1 = prev["mean_zmp_deviation"], p["mean_zmp_deviation"]
+                w = (d0 - target) / (d0 - d1) if d0 != d1 else 1.0
+                reaches = {"k_zmp": prev["k_zmp"] + w * (p["k_zmp"] - prev["k_zmp"]),
+                           "mean_zmp_deviation": target,
+                           "ankle_drift": prev["ankle_drift"] + w * (p["ankle_drift"] - prev["ankle_drift"]),
+                           "interpolated": True}
+            break
+    flat = [p for p in points if not p["tipped"]]
+    best = min(flat, key=lambda p: p["mean_zmp_deviation"]) if flat else None
+    if at is None:
+        head = f"k_ZMP = {claim['k_zmp']:g} not computed"
+    elif at["tipped"]:
+        head = f"at the seed's k_ZMP = {claim['k_zmp']:g} the foot tips ({at['tip_edge']}, {at['tip_time']:.3f} s)"
+    else:
+        head = (f"at the seed's k_ZMP = {claim['k_zmp']:g}: {100 * at['mean_zmp_deviation']:.2f} cm "
+                f"(seed: about {100 * target:g} cm), ankle {at['ankle_drift']:.3f} rad")
+    if reaches is not None:
+        how = "interpolated between the grid's runs" if reaches.get("interpolated") else "a run of the grid"
+        tail = (f"{100 * target:g} cm reached at k_ZMP ≈ {reaches['k_zmp']:.3g} ({how}; "
+                f"{100 * reaches['mean_zmp_deviation']:.2f} cm, ankle {reaches['ankle_drift']:.3f} rad "
+                "there) and not exceeded for larger gains")
+    elif best is not None:
+        tail = (f"never ≤ {100 * target:g} cm (least {100 * best['mean_zmp_deviation']:.2f} cm at "
+                f"k_ZMP = {best['k_zmp']:g}, ankle {best['ankle_drift']:.3f} rad)")
+    else:
+        tail = "every run tips"
+    return {"at_seed_gain": at, "reaches": reaches,
+            "ankle_there": None if reaches is None else reaches["ankle_drift"], "best": best,
+            "text": head + "; " + tail}
 
 
 def stored_curves() -> dict:
