@@ -4,7 +4,9 @@
   0.2 rad, Ω_max = 5 rad/s², ZMP feedback through the ankle, k_ZMP = 0.5; 750 samples of 1 ms,
   RK4 with four ABA calls per step, one RNEA (the model's ground wrench) and one reduced CRBA
   (the two-body model) per sample): simulated time / wall-clock time, best of 7 after a
-  warm-up. Target (issue 13): at least 8x real time on a quiet machine. The load average
+  warm-up (the nominal's samples — inverse dynamics and ground wrenches of the 751 nominal
+  states, ~16 ms — are computed once per nominal and kept, like the reduced model; the cold start
+  below includes them). Target (issue 13): at least 8x real time on a quiet machine. The load average
   (``/proc/loadavg``) is printed beside it, and the same ratio from the process's CPU time (what a
   quiet machine would give, minus cache effects of the neighbours).
 * The same without ZMP feedback (local control only, Ω_max = 3 rad/s²): informative.

@@ -46,7 +46,7 @@ def sensor_forces(force, moment, layout: SensorLayout = HUMAN_LAYOUT) -> np.ndar
     return np.linalg.solve(A, rhs[..., None])[..., 0] if rhs.ndim > 1 else np.linalg.solve(A, rhs)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Reading:
     """One sample's measurement: ``force``, ``moment`` (3,) world, about O; ``fz`` (N);
     ``zmp`` (2,) (x, y) m (NaN at lift-off); ``margin`` (m, -inf at lift-off); ``sensors`` (3,)

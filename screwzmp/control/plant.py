@@ -67,11 +67,13 @@ class HalfStepPlant:
     def __post_init__(self):
         D = np.diag
         object.__setattr__(self, "_W", np.block([[D(-self.Bm), D(self.Kt)], [D(self.a32), D(self.a33)]]))
+        object.__setattr__(self, "_n", len(self.joints))
+        object.__setattr__(self, "_aba", pin.aba)
 
     @property
     def n(self) -> int:
         """Number of actuated joints (8)."""
-        return len(self.joints)
+        return self._n
 
     def index(self, joint: str) -> int:
         """Plant-order index of ``joint`` (e.g. ``"q4"``)."""
@@ -93,10 +95,10 @@ class HalfStepPlant:
         """:meth:`derivative` with ``b3 u`` (8,) given (the integrator holds it over a step).
         One product ``W (q̇; i)`` gives both the motor torques ``K_t i - B_m q̇`` and the
         armature's ``a32 q̇ + a33 i``."""
-        n = self.n
-        w = self.W @ x[n:]
-        return np.concatenate((x[n:2 * n], pin.aba(self.rmodel, data, x[:n], x[n:2 * n], w[:n]),
-                               w[n:] + bu))
+        n = self._n
+        v = x[n:2 * n]
+        w = self._W @ x[n:]
+        return np.concatenate((v, self._aba(self.rmodel, data, x[:n], v, w[:n]), w[n:] + bu))
 
     @property
     def W(self) -> np.ndarray:
@@ -112,7 +114,7 @@ class HalfStepPlant:
     def measure(self, data: pin.Data, x: np.ndarray, j: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """(q̈ (8,), P (8,)) at state ``x`` (24,): :meth:`acceleration` and :meth:`joint_torque`
         in one pass."""
-        n = self.n
+        n = self._n
         tau = self._W[:n] @ x[n:]
         a = pin.aba(self.rmodel, data, x[:n], x[n:2 * n], tau).copy()
         return a, tau - self.Jm * a

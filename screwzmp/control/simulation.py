@@ -47,7 +47,8 @@ Deviations are always "actual minus nominal": Δq, Δq̇, Δi, ΔP (joint torque
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -215,7 +216,26 @@ class NominalSamples:
 
 
 def nominal_samples(plant: HalfStepPlant, nominal, dt: float, layout: SensorLayout) -> NominalSamples:
-    """Sample ``nominal`` every ``dt`` over its duration and derive the nominal inputs."""
+    """Sample ``nominal`` every ``dt`` over its duration and derive the nominal inputs.
+
+    The samples of the last few (plant, nominal, dt, layout) are kept (read-only arrays): the
+    inverse dynamics and ground wrenches of 751 nominal states cost ~16 ms, a tenth of a whole
+    run, and the gain curves run the same nominal 36 times."""
+    try:
+        return _nominal_samples_cached(plant, nominal, float(dt), layout)
+    except TypeError:  # an unhashable nominal or layout: no cache
+        return _nominal_samples(plant, nominal, dt, layout)
+
+
+@lru_cache(maxsize=8)
+def _nominal_samples_cached(plant, nominal, dt, layout) -> NominalSamples:
+    out = _nominal_samples(plant, nominal, dt, layout)
+    for f in fields(out):
+        getattr(out, f.name).setflags(write=False)
+    return out
+
+
+def _nominal_samples(plant: HalfStepPlant, nominal, dt: float, layout: SensorLayout) -> NominalSamples:
     b = plant.biped
     N = int(round(nominal.T / dt))
     t = np.arange(N + 1) * dt
@@ -468,8 +488,8 @@ def _result(plant, nom, st, nominal, sensing, m, Q, V, A, cur_o, u_o, tq_o, zmp,
                       "y_max": 0.5 * sole["width"]}
     params["nominal"] = nominal.describe() if hasattr(nominal, "describe") else {"kind": type(nominal).__name__}
     return SimulationResult(
-        t=nom.t[sl], q=q, dq=q - nom.q[sl], dq_dot=v - nom.v[sl], v=v, a=a, zmp=zmp,
-        zmp_nominal=nom.zmp[sl], zmp_deviation=zmp[:, :2] - nom.zmp[sl, :2],
+        t=nom.t[sl].copy(), q=q, dq=q - nom.q[sl], dq_dot=v - nom.v[sl], v=v, a=a, zmp=zmp,
+        zmp_nominal=nom.zmp[sl].copy(), zmp_deviation=zmp[:, :2] - nom.zmp[sl, :2],
         zmp_measured_deviation=zmp_meas[sl], margin=sensing.margins(zmp), currents=cur,
         inputs=inp, torques=tq_o[:, out], d_currents=cur - nom.current[sl][:, out],
         d_inputs=inp - nom.input[sl][:, out], zmp_input=uz_o[sl], sensors=sens_o[sl],
