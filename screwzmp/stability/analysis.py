@@ -34,7 +34,11 @@ steps, each with its equations:
    states need it), G (27.75), the test G·V_o < 0 (27.74) — when it fails on the largest
    regions but G is Hurwitz, on the largest shrunk regions that pass (a linear programme) —,
    β (27.77) only when it passes, pairs that block any V_o, and the **independent check**: the
-   eigenvalues of the full 26-state linearised closed loop.
+   eigenvalues of the full 26-state linearised closed loop. Its sub-steps: :func:`law_setup`
+   (open loops, local gains, closed loops, the subsystems of the test), :func:`decoupled_models`
+   (Ã_i and the state scales), :func:`lyapunov_matrices` (H_i), :func:`subsystem_report` (V_io,
+   cond(H_i) and its floor), :func:`coupling_numbers` (ξ and the round-off check),
+   :func:`aggregation_step` (G, the test, the shrunk regions).
 6. :func:`analysis_notes` — sentences for the report.
 
 Subsystems of the test (``groups``): the seed's eight (``"seed"``: S1..S7 powered, S8* the
@@ -123,17 +127,24 @@ __all__ = [
     "LAWS",
     "AnalysisParameters",
     "LawResult",
+    "LawSetup",
     "StabilityAnalysis",
     "SubsystemReport",
+    "aggregation_step",
     "analyse",
     "analyse_law",
     "analysis_notes",
     "build_model",
     "closed_loop_rhs",
+    "coupling_numbers",
+    "decoupled_models",
     "design_local_gains",
     "global_feedback",
+    "law_setup",
+    "lyapunov_matrices",
     "open_loops",
     "powered_local_gains",
+    "subsystem_report",
 ]
 
 LAWS = {1: "local + force feedback + ZMP feedback", 2: "local + ZMP feedback", 3: "local only"}
@@ -802,15 +813,33 @@ def group_subsystem(model: Model, g: int) -> Subsystem:
     )
 
 
-def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int,
-                rng: np.random.Generator, progress=None, frac=(0.2, 1.0)) -> LawResult:
-    """Step 5: the aggregation test of one law and the eigenvalue check (module text).
+@dataclass
+class LawSetup:
+    """What one law's analysis shares between its sub-steps (step 5a): the local gains K and
+    how they were designed, the closed loops A_full (26 × 26, one per nominal) and their largest
+    Re λ, the subsystems of the test (``subs``, their stacked ``gains``), the permutation
+    ``perm`` that stacks their states group after group, their ``blocks`` in the permuted
+    vector, each block's spectral abscissa ``blk_abs``, and (``"loaded"``) the locked blocks."""
 
-    The subsystems of the test are the groups of ``params.groups`` (the seed's eight, or
-    groups of them); their states are stacked group after group (the permutation ``perm`` of
-    the 26-state vector), the local gains stay those of the model's eight subsystems."""
-    f0, f1 = frac
-    mech = model.mech
+    law: int
+    K: list[np.ndarray]
+    design: list[str]
+    K_local: np.ndarray
+    A_full: list[np.ndarray]
+    max_re: float
+    perm: np.ndarray
+    blocks: list[tuple[int, int]]
+    blk_abs: list[float]
+    subs: list[Subsystem]
+    gains: list[np.ndarray]
+    A_locked: list[np.ndarray] | None
+
+
+def law_setup(model: Model, fb: Feedback, params: AnalysisParameters, law: int) -> LawSetup:
+    """Step 5a: the law's open loops (step 3), local gains (step 4), closed loops and the
+    subsystems of the test. ``blk_abs``: G_ii ≥ μ_H(Ã_i) + μ_H(C_ii) ≥ μ_H(A_ii) ≥ α(A_ii) for
+    every H_i and every split, so a diagonal block with α(A_ii) ≥ 0 makes row i fail whatever
+    is chosen."""
     A_open, A_locked = open_loops(fb, law)
     K, design = design_local_gains(model, params, A_open)
     K_local = local_feedback_matrix([s.B for s in model.subs], K)
@@ -818,102 +847,115 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
     max_re = float(max(spectral_abscissa(A) for A in A_full))
     gidx = model.group_index
     perm = np.concatenate(gidx)
-    sizes = [len(I) for I in gidx]
-    starts = np.cumsum([0] + sizes)
+    starts = np.cumsum([0] + [len(I) for I in gidx])
     blocks = [(int(starts[g]), int(starts[g + 1])) for g in range(len(gidx))]
-    # G_ii ≥ μ_H(Ã_i) + μ_H(C_ii) ≥ μ_H(A_ii) ≥ α(A_ii) for every H_i and every split: a diagonal
-    # block of the full loop with α(A_ii) ≥ 0 makes row i fail whatever is chosen
     blk_abs = [float(max(spectral_abscissa(A[np.ix_(I, I)]) for A in A_full)) for I in gidx]
     subs = [group_subsystem(model, g) for g in range(len(gidx))]
     gains = [np.concatenate([K[r] for r in grp]) for grp in model.groups]
-    # decoupled closed loops of the subsystems of the test
+    return LawSetup(law, K, design, K_local, A_full, max_re, perm, blocks, blk_abs, subs, gains,
+                    A_locked)
+
+
+def decoupled_models(model: Model, params: AnalysisParameters, setup: LawSetup
+                     ) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Step 5b: the decoupled closed loop Ã_i of each subsystem of the test (module text:
+    ``"seed"``, ``"loaded"`` or ``"block"``) and its state scales (:func:`_scales`)."""
+    K = setup.K
     A_dec = []
-    for g, (grp, I) in enumerate(zip(model.groups, gidx)):
+    for g, (grp, I) in enumerate(zip(model.groups, model.group_index)):
         if params.decomposition == "seed":
             A_dec.append(block_diag(*[closed_loop(model.subs[r].A, model.subs[r].B, K[r]) for r in grp]))
         elif params.decomposition == "loaded":
-            A_dec.append(A_locked[g] - block_diag(*[np.outer(model.subs[r].B, K[r]) for r in grp]))
+            A_dec.append(setup.A_locked[g] - block_diag(*[np.outer(model.subs[r].B, K[r]) for r in grp]))
         else:
-            A_dec.append(A_full[0][np.ix_(I, I)].copy())
-    devs = params.deviations
+            A_dec.append(setup.A_full[0][np.ix_(I, I)].copy())
     scales = []
     for grp in model.groups:
         sc = []
         for r in grp:
             sub = model.subs[r]
-            act = mech.actuators[sub.joints[-1]]
             w = params.omega
             if params.gain_design == "full" and not sub.composite and (r + 1) not in (params.gains or {}):
                 w = (params.subsystem_degrees or {}).get(r + 1, params.powered_degree)
-            sc.append(_scales(sub, devs[r], w, act.a23))
+            sc.append(_scales(sub, params.deviations[r], w, model.mech.actuators[sub.joints[-1]].a23))
         scales.append(np.concatenate(sc))
-    unstable = [(g, stability_degree(A)) for g, A in enumerate(A_dec) if stability_degree(A) <= 0]
-    if unstable:
-        # the aggregation test cannot start, but every exponentially stable subsystem still has
-        # its own Lyapunov function and region (eq. 27.70-27.71): report them, so that a learner
-        # looking at one stable subsystem sees its region and not the failure of another
-        powered_joints = set(mech.powered)
-        how = "modal" if params.lyapunov == "modal" else "balanced"
-        reports = []
-        for g, sub in enumerate(subs):
-            poles = np.linalg.eigvals(A_dec[g])
-            Pi = stability_degree(A_dec[g])
-            if Pi <= 0:
-                reports.append(SubsystemReport(sub, gains[g], A_dec[g], poles, Pi, Pi, None,
-                                               float("nan"), "unstable", scales=scales[g]))
-                continue
-            V = _lyapunov(A_dec[g], scales[g], how)
-            grp = model.groups[g]
-            cons = _constraints([model.subs[r] for r in grp], A_dec[g], [K[r] for r in grp],
-                                [devs[r] for r in grp], params, powered_joints)
-            V0, lim = level_constant(V.H, cons)
-            label = "modal" if how == "modal" else "balanced, γ = 0.95 Π"
-            reports.append(SubsystemReport(
-                sub, gains[g], A_dec[g], poles, V.pole_degree, V.rate, V.H, V0, lim,
-                scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), label, scales[g], V0,
-                condition_floor(A_dec[g], scales[g])))
-        g, Pi = unstable[0]
-        bad = (f"the decoupled subsystem {subs[g].name} is not exponentially stable "
-               f"(max Re σ = {-Pi:.3g} 1/s)")
-        return LawResult(law, LAWS[law], reports, None, None, None, max_re, False, bad, design,
-                         block_abscissa=blk_abs, groups=[list(g) for g in params.groups],
-                         permutation=perm)
-    A_dec_full = block_diag(*A_dec)
-    A_full_p = [A[np.ix_(perm, perm)] for A in A_full]
-    couplings = [A - A_dec_full for A in A_full_p]
-    # H_i (eq. 27.70), chosen to make the test strongest
+    return A_dec, scales
+
+
+def subsystem_report(model: Model, params: AnalysisParameters, setup: LawSetup, g: int,
+                     A_cl: np.ndarray, scales: np.ndarray, V: LyapunovFunction | None,
+                     label: str) -> SubsystemReport:
+    """Step 5c: one subsystem's report — its region V_io (eq. 27.71, the limits of
+    :func:`_constraints`), cond(H_i) in its own scales and in SI, the condition floor; an
+    unstable subsystem (``V`` None) gets its poles only."""
+    sub, gains = setup.subs[g], setup.gains[g]
+    poles = np.linalg.eigvals(A_cl)
+    if V is None:
+        Pi = stability_degree(A_cl)
+        return SubsystemReport(sub, gains, A_cl, poles, Pi, Pi, None, float("nan"), "unstable",
+                               scales=scales)
+    grp = model.groups[g]
+    cons = _constraints([model.subs[r] for r in grp], A_cl, [setup.K[r] for r in grp],
+                        [params.deviations[r] for r in grp], params, set(model.mech.powered))
+    V0, lim = level_constant(V.H, cons)
+    return SubsystemReport(sub, gains, A_cl, poles, V.pole_degree, V.rate, V.H, V0, lim,
+                           scaled_condition(V.H, scales), float(np.linalg.cond(V.H)), label,
+                           scales, V0, condition_floor(A_cl, scales))
+
+
+def _unstable_law(model, params, setup: LawSetup, A_dec, scales) -> LawResult:
+    """Step 5c': a decoupled subsystem is not exponentially stable, so the aggregation test
+    cannot start; every stable subsystem still has its own Lyapunov function and region
+    (eqs. 27.70-27.71), reported so that a learner looking at one stable subsystem sees its
+    region and not the failure of another."""
+    how = "modal" if params.lyapunov == "modal" else "balanced"
+    label = "modal" if how == "modal" else "balanced, γ = 0.95 Π"
+    reports = []
+    for g, (A, sc) in enumerate(zip(A_dec, scales)):
+        V = _lyapunov(A, sc, how) if stability_degree(A) > 0 else None
+        reports.append(subsystem_report(model, params, setup, g, A, sc, V, label))
+    g = next(g for g, A in enumerate(A_dec) if stability_degree(A) <= 0)
+    bad = (f"the decoupled subsystem {setup.subs[g].name} is not exponentially stable "
+           f"(max Re σ = {-stability_degree(A_dec[g]):.3g} 1/s)")
+    return LawResult(setup.law, LAWS[setup.law], reports, None, None, None, setup.max_re, False, bad,
+                     setup.design, block_abscissa=setup.blk_abs,
+                     groups=[list(g) for g in params.groups], permutation=setup.perm)
+
+
+def lyapunov_matrices(params: AnalysisParameters, setup: LawSetup, A_dec, couplings, scales,
+                      progress=None, at: float = 0.0) -> tuple[list[LyapunovFunction], list[str], str]:
+    """Step 5d: H_i (eq. 27.70) for every subsystem of the test — ``"optimised"``: the best of
+    four shapes on the Perron root of G, refined by Powell when no block forbids it, then the
+    best-conditioned of equally strong choices (:mod:`~screwzmp.stability.lyapunov_choice`);
+    otherwise every H_i balanced or modal. Returns (functions, labels, the method's sentence)."""
+    blocks = setup.blocks
     if params.lyapunov == "optimised":
         choice = choose_lyapunov_matrices(A_dec, couplings, blocks, scales)
-        if max(blk_abs) < 0:  # otherwise some G_ii ≥ 0 whatever H_i: nothing to tune for
-            report(progress, f0 + 0.1 * (f1 - f0), f"law {law}: tuning the Lyapunov matrices")
+        if max(setup.blk_abs) < 0:  # otherwise some G_ii ≥ 0 whatever H_i: nothing to tune for
+            report(progress, at, f"law {setup.law}: tuning the Lyapunov matrices")
             choice = refine_lyapunov_matrices(A_dec, couplings, blocks, scales, choice)
         choice = prefer_conditioned(A_dec, couplings, blocks, scales, choice)
-        lyap, labels, lmethod = choice.functions, choice.labels, choice.method
-    else:
-        lyap = [_lyapunov(A, s, params.lyapunov) for A, s in zip(A_dec, scales)]
-        labels = ["modal" if params.lyapunov == "modal" else "balanced, γ = 0.95 Π"] * len(lyap)
-        lmethod = f"every H_i {labels[0]}"
-    powered_joints = set(mech.powered)
-    reports: list[SubsystemReport] = []
-    for g, sub in enumerate(subs):
-        V = lyap[g]
-        grp = model.groups[g]
-        cons = _constraints([model.subs[r] for r in grp], A_dec[g], [K[r] for r in grp],
-                            [devs[r] for r in grp], params, powered_joints)
-        V0, lim = level_constant(V.H, cons)
-        reports.append(SubsystemReport(
-            sub, gains[g], A_dec[g], np.linalg.eigvals(A_dec[g]), V.pole_degree, V.rate, V.H, V0, lim,
-            scaled_condition(V.H, scales[g]), float(np.linalg.cond(V.H)), labels[g], scales[g], V0,
-            condition_floor(A_dec[g], scales[g])))
+        return choice.functions, choice.labels, choice.method
+    lyap = [_lyapunov(A, s, params.lyapunov) for A, s in zip(A_dec, scales)]
+    labels = ["modal" if params.lyapunov == "modal" else "balanced, γ = 0.95 Π"] * len(lyap)
+    return lyap, labels, f"every H_i {labels[0]}"
+
+
+def coupling_numbers(model: Model, fb: Feedback, params: AnalysisParameters, setup: LawSetup,
+                     reports: list[SubsystemReport], couplings, A_dec_full, rng, progress=None,
+                     frac=(0.0, 1.0)) -> tuple[CouplingEstimate, float]:
+    """Step 5e: ξ (eqs. 27.73, 27.80) — the exact induced norms of the linearised coupling at
+    every nominal, raised where exact states sampled in the largest allowed regions need it —
+    and the round-off check of the linear part (:func:`_roundoff_check`)."""
+    f0, f1 = frac
+    blocks, perm, law = setup.blocks, setup.perm, setup.law
     H_list = [s.H for s in reports]
     V0 = np.array([s.V0 for s in reports])
-    # coupling, step 1: linear at every nominal
     xi_lin = None
     for C in couplings:
         xb = block_bounds(C, blocks, H_list)
         xi_lin = xb if xi_lin is None else np.maximum(xi_lin, xb)
     roundoff = _roundoff_check(couplings, blocks, H_list, xi_lin)
-    # step 2: exact coupling at sampled states (in the largest allowed regions)
     corr = np.zeros(len(blocks))
     viol = 0
     if params.samples:
@@ -926,7 +968,7 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
                    f"{km + 1}/{len(model.mechs)}")
             acc0, P0 = mk.nominal()
             acc, P = mk.accelerations_many(mk.x0 + Xs)
-            cs = fb.derivative(acc - acc0, P - P0, Xs, law, K_local)[:, perm] - Xp @ A_dec_full.T
+            cs = fb.derivative(acc - acc0, P - P0, Xs, law, setup.K_local)[:, perm] - Xp @ A_dec_full.T
             ck, vk = sampled_correction(Xp, cs, blocks, H_list, xi_lin)
             corr = np.maximum(corr, ck)
             viol += vk
@@ -938,23 +980,55 @@ def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int
         f"state(s), raised where {params.samples} exact states sampled in X̃ needed it ({viol} did); "
         "an estimate from samples, not a bound proven over all of X̃"
     )
-    est = CouplingEstimate(xi, xi_lin, corr, params.samples, viol, method)
-    G = aggregation_matrix([s.rate for s in reports], xi)
+    return CouplingEstimate(xi, xi_lin, corr, params.samples, viol, method), roundoff
+
+
+def aggregation_step(reports: list[SubsystemReport], est: CouplingEstimate):
+    """Step 5f: G (eq. 27.75), the test G·V_o < 0 (eq. 27.74) and, when it fails on the largest
+    allowed regions but G is Hurwitz, the test on the largest shrunk regions that pass (any
+    {V_i ≤ c ≤ V_io} is still a valid region, eq. 27.71; the sampled ξ covered the larger
+    ones). Returns (test, the levels that would pass or None, the reports with their levels)."""
+    G = aggregation_matrix([s.rate for s in reports], est.xi)
+    V0 = np.array([s.V0 for s in reports])
     test = aggregation_test(G, V0)
     proven = None if test.stable else largest_proven_levels(G, V0)
     if not test.stable and proven is not None:
-        # the test fails on the largest allowed regions but passes on smaller ones: the regions
-        # are shrunk (any {V_i ≤ c ≤ V_io} is still a valid region, eq. 27.71; the sampled ξ
-        # covered the larger ones) and the test is the one on the shrunk regions
         best = best_proven_levels(G, V0)
         best = proven if best is None else best
         test = aggregation_test(G, best)
         reports = [replace(s, V0=float(v), limited_by=s.limited_by + "; shrunk so that G·V_o < 0")
                    for s, v in zip(reports, best)]
-    G_lin = -np.diag([s.rate for s in reports]) + xi_lin
-    obstr = pair_obstructions(G, [s.subsystem.name.split()[0] for s in reports])
-    return LawResult(law, LAWS[law], reports, est, test, proven, max_re, True, "", design,
-                     lmethod, perron_root(G_lin), obstr[:5], blk_abs,
+    return test, proven, reports
+
+
+def analyse_law(model: Model, fb: Feedback, params: AnalysisParameters, law: int,
+                rng: np.random.Generator, progress=None, frac=(0.2, 1.0)) -> LawResult:
+    """Step 5: the aggregation test of one law and the eigenvalue check (module text), in
+    named sub-steps: :func:`law_setup`, :func:`decoupled_models`, :func:`lyapunov_matrices`,
+    :func:`subsystem_report`, :func:`coupling_numbers`, :func:`aggregation_step`.
+
+    The subsystems of the test are the groups of ``params.groups`` (the seed's eight, or
+    groups of them); their states are stacked group after group (the permutation ``perm`` of
+    the 26-state vector), the local gains stay those of the model's eight subsystems."""
+    f0, f1 = frac
+    setup = law_setup(model, fb, params, law)
+    A_dec, scales = decoupled_models(model, params, setup)
+    if any(stability_degree(A) <= 0 for A in A_dec):
+        return _unstable_law(model, params, setup, A_dec, scales)
+    A_dec_full = block_diag(*A_dec)
+    perm = setup.perm
+    couplings = [A[np.ix_(perm, perm)] - A_dec_full for A in setup.A_full]
+    lyap, labels, lmethod = lyapunov_matrices(params, setup, A_dec, couplings, scales, progress,
+                                              f0 + 0.1 * (f1 - f0))
+    reports = [subsystem_report(model, params, setup, g, A, sc, V, lab)
+               for g, (A, sc, V, lab) in enumerate(zip(A_dec, scales, lyap, labels))]
+    est, roundoff = coupling_numbers(model, fb, params, setup, reports, couplings, A_dec_full, rng,
+                                     progress, frac)
+    test, proven, reports = aggregation_step(reports, est)
+    G_lin = -np.diag([s.rate for s in reports]) + est.linear
+    obstr = pair_obstructions(test.G, [s.subsystem.name.split()[0] for s in reports])
+    return LawResult(law, LAWS[law], reports, est, test, proven, setup.max_re, True, "", setup.design,
+                     lmethod, perron_root(G_lin), obstr[:5], setup.blk_abs,
                      [list(g) for g in params.groups], perm, roundoff)
 
 
