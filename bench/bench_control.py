@@ -65,6 +65,38 @@ def _speedup_over_former(repeat: int = 5) -> float | None:
     return old / new
 
 
+def _pinocchio_share(cpu_run: float, n_samples: int, repeat: int = 2000) -> dict:
+    """CPU time of the pinocchio calls one sample makes (4 ABA on the reduced model — RK4's k1
+    is the measured acceleration —, one RNEA on the full model for the ground wrench, one CRBA
+    for the two-body model) against the whole sample's CPU time (``cpu_run / n_samples``)."""
+    import numpy as np
+    import pinocchio as pin
+
+    from screwzmp.control.nominal import nominal_half_step
+    from screwzmp.control.simulation import plant_for
+
+    plant = plant_for(nominal_half_step())
+    d, rm = plant.new_data(), plant.rmodel
+    q, v, tau = np.full(plant.n, 0.1), np.zeros(plant.n), np.zeros(plant.n)
+    full = plant.biped.model
+    fd = full.createData()
+    qf = plant.q_locked.copy()
+    zf = np.zeros(full.nv)
+
+    def one():
+        for _ in range(4):
+            pin.aba(rm, d, q, v, tau)
+        pin.rnea(full, fd, qf, zf, zf)
+        pin.crba(rm, d, q)
+
+    one()
+    c0 = time.process_time()
+    for _ in range(repeat):
+        one()
+    pin_us = (time.process_time() - c0) / repeat * 1e6
+    return {"sample_us": cpu_run / n_samples * 1e6, "pinocchio_us": pin_us}
+
+
 def _curve_rows(nominal=None, label: str = "hand-made") -> list[dict]:
     data = k_zmp_curves(nominal=nominal)
     rows = []
@@ -104,6 +136,7 @@ def main() -> list[dict]:
     load1 = _loadavg()
     wall_local = best_of(lambda: simulate_half_step(omega_max=3.0, zmp_feedback=False), 5)
     speedup = _speedup_over_former()
+    share = _pinocchio_share(cpu, len(r.t) - 1)
     rows = [
         {
             "name": "control: 0.75 s half-step, ZMP feedback (simulated / wall time)",
@@ -113,6 +146,18 @@ def main() -> list[dict]:
             "note": f"{wall * 1e3:.0f} ms wall for {T:.2f} s simulated, {len(r.t) - 1} RK4 steps "
                     f"of 1 ms; load average {load0}-{load1} (2 cores); from CPU time: "
                     f"{T / cpu:.1f}x ({cpu * 1e3:.0f} ms)",
+        },
+        {
+            "name": "control: where a sample's CPU time goes (pinocchio's share)",
+            "ratio": share["pinocchio_us"] / share["sample_us"],
+            "target": None,
+            "ok": True,
+            "note": f"{share['sample_us']:.0f} µs CPU per 1 ms sample, of which "
+                    f"{share['pinocchio_us']:.0f} µs in pinocchio (4 ABA, 1 RNEA, 1 CRBA); the rest "
+                    "is Python and numpy on 8-element arrays (~100 small operations per sample: "
+                    "controller, sensing, RK4 bookkeeping). 8x real time needs <= 125 µs per "
+                    "sample; pinocchio alone would allow "
+                    f"{1e3 / share['pinocchio_us']:.0f}x",
         },
         {
             "name": "control: the half-step against the former single-function simulation "
