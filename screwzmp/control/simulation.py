@@ -253,113 +253,147 @@ def _nominal_samples(plant: HalfStepPlant, nominal, dt: float, layout: SensorLay
                           sensor_forces(fw, mw, layout))
 
 
-def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> SimulationResult:
-    """Simulate one single-support half-step of the 20-link biped (seed 000, example 27.3.3)
-    under ``settings`` (:class:`~screwzmp.control.settings.HalfStepSettings`; its ``model``, a
-    :class:`~screwzmp.models.biped.Biped` or a name, is the mechanism simulated) around
-    ``nominal`` (default: :func:`~screwzmp.control.nominal.nominal_half_step` of duration T;
-    any object with ``T``, ``__call__(t) -> (q, v, a)`` (N, 20) and ``describe()``).
-    ``progress(fraction, message)`` is called every 5 % (may raise Cancelled)."""
-    st = settings
-    nominal = nominal_half_step(st.T) if nominal is None else nominal
-    if abs(nominal.T - st.T) > 1e-12:
-        raise InvalidInputError("the nominal's duration differs from T", T=st.T, nominal_T=nominal.T)
+@dataclass
+class _Run:
+    """One half-step run: its settings, plant, sensing, nominal samples and controller, and
+    the per-sample outputs the phases fill in place (state X, acceleration A, input u, ZMP,
+    measured ZMP deviation, ZMP input, sensor readings, ground force, the foot's rotation
+    about an edge and the joint that carries it)."""
+
+    st: HalfStepSettings
+    plant: HalfStepPlant
+    sensing: StanceFootSensing
+    nom: NominalSamples
+    ctrl: HalfStepController
+    progress: object
+    X: np.ndarray
+    A: np.ndarray
+    u_o: np.ndarray
+    zmp: np.ndarray
+    zmp_meas: np.ndarray
+    uz_o: np.ndarray
+    sens_o: np.ndarray
+    force_o: np.ndarray
+    foot: np.ndarray
+    foot_joint: np.ndarray
+
+    @property
+    def N(self) -> int:
+        """The number of control periods (samples 0..N)."""
+        return len(self.nom.t) - 1
+
+
+def _start(st: HalfStepSettings, nominal, progress) -> _Run:
+    """The plant (prescribing the joints outside Table 27.3 when the nominal moves them), the
+    sensing, the nominal samples, the controller and the empty outputs."""
     plant = plant_for(nominal, st.biped)
     sensing = StanceFootSensing(plant.biped, st.layout)
     nom = nominal_samples(plant, nominal, st.dt, st.layout)
     ctrl = HalfStepController(plant, st)
     n = plant.n
     N = len(nom.t) - 1
-    dt = st.dt
     others = np.setdiff1d(np.arange(plant.biped.n), plant.seed_index)
     if np.max(np.ptp(nom.q[:, others], axis=0)) > 1e-9:
         # the nominal moves joints outside Table 27.3 (the synthesised gait's lateral sway):
         # prescribe them instead of locking them
-        plant = PrescribedPlant(plant, nominal, dt, N)
+        plant = PrescribedPlant(plant, nominal, st.dt, N)
+    return _Run(st, plant, sensing, nom, ctrl, progress, np.empty((N + 1, 3 * n)),
+                np.empty((N + 1, n)), np.empty((N + 1, n)), np.zeros((N + 1, 3)),
+                np.empty((N + 1, 2)), np.zeros(N + 1), np.empty((N + 1, 3)), np.empty((N + 1, 3)),
+                np.zeros(N + 1), np.full(N + 1, -1))
+
+
+def _flat_phase(run: _Run, k_start: int, x: np.ndarray):
+    """The flat-foot phase from sample ``k_start`` at state ``x`` (24,): measure (acceleration,
+    joint torques, ground wrench, ZMP, sensors), control (eq. 27.37 + 27.45), integrate one
+    sample (RK4, zero-order hold; k1 is the measured derivative). Returns (last sample, the
+    edge the ZMP reached or None, the state there)."""
+    plant, nom, st = run.plant, run.nom, run.st
+    X, A, u_o, zmp, zmp_meas, uz_o = run.X, run.A, run.u_o, run.zmp, run.zmp_meas, run.uz_o
+    sens_o, force_o, sensing, ctrl, progress = run.sens_o, run.force_o, run.sensing, run.ctrl, run.progress
+    n, N, dt = plant.n, run.N, st.dt
     tv = plant.time_varying
-
-    # ---- initial state (plant order): disturbed angles, nominal velocities and currents ------
-    q0 = nom.q_p[0].copy()
-    for j, val in st.disturbance.items():
-        q0[plant.index(j)] += val
-    x = np.concatenate((q0, nom.v_p[0], nom.current[0]))
-
-    # ---- outputs ------------------------------------------------------------------------------
-    X = np.empty((N + 1, 3 * n))          # the state per sample
-    A = np.empty((N + 1, n))
-    u_o = np.empty((N + 1, n))
-    zmp = np.zeros((N + 1, 3))
-    zmp_meas = np.empty((N + 1, 2))
-    uz_o = np.zeros(N + 1)
-    sens_o = np.empty((N + 1, 3))
-    force_o = np.empty((N + 1, 3))
     xn = np.hstack((nom.q_p, nom.v_p, nom.current))
     qf = plant.q_locked.copy()
     vf = np.zeros_like(qf)
     af = np.zeros_like(qf)
     fi = plant.full_index
     rd = plant.new_data()
-    tipped, t_tip, edge = False, None, None
-    last = N
     step_report = max(1, N // 20)
     deriv = plant.derivative_bu
     rhs = plant.rhs
     W_arm = plant.W[n:]          # (8, 16): a32 q̇ + a33 i from (q̇; i)
     b3 = plant.b3
     read = sensing.read
+    for k in range(k_start, N + 1):
+        X[k] = x
+        q, v = x[:n], x[n:2 * n]
+        a, P = plant.measure(rd, x, 2 * k)
+        A[k] = a
+        if tv:
+            Qf, Vf, Af = plant.full_state(2 * k, q, v, a)
+        else:
+            qf[fi], vf[fi], af[fi] = q, v, a
+            Qf, Vf, Af = qf, vf, af
+        r = read(Qf, Vf, Af, nom.sensors[k])
+        zmp[k, :2] = r.zmp
+        zmp_meas[k] = r.measured_deviation
+        sens_o[k] = r.sensors
+        force_o[k] = r.force
+        if r.margin <= 0:
+            u_o[k] = nom.input[k]
+            return k, sensing.edge(r.zmp, r.fz), x
+        if k == N:
+            u_o[k] = nom.input[k]
+            return k, None, x
+        dx = x - xn[k]
+        du, uz = ctrl(q, dx[:n], dx[n:2 * n], dx[2 * n:], P - nom.torque[k],
+                      r.fz, r.measured_deviation, nom.zmp[k])
+        u = nom.input[k] + du
+        u_o[k] = u
+        uz_o[k] = uz
+        bu = b3 * u
+        k1 = np.concatenate((v, a, W_arm @ x[n:] + bu))
+        if tv:
+            j = 2 * k
+            x = rk4_step(lambda y: rhs(rd, y, bu, j), x, dt, k1, lambda y: rhs(rd, y, bu, j + 1),
+                         lambda y: rhs(rd, y, bu, j + 2))
+        else:
+            x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
+        if not math.isfinite(x @ x):
+            raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
+        if k % step_report == 0:
+            report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
+    return N, None, x  # pragma: no cover - the loop returns
 
-    def flat(k_start, x):
-        """The flat-foot phase from sample ``k_start``: (last sample, edge reached or None)."""
-        for k in range(k_start, N + 1):
-            X[k] = x
-            q, v = x[:n], x[n:2 * n]
-            # -- measure: acceleration, joint torques, ground wrench, ZMP, sensors -----------------
-            a, P = plant.measure(rd, x, 2 * k)
-            A[k] = a
-            if tv:
-                Qf, Vf, Af = plant.full_state(2 * k, q, v, a)
-            else:
-                qf[fi], vf[fi], af[fi] = q, v, a
-                Qf, Vf, Af = qf, vf, af
-            r = read(Qf, Vf, Af, nom.sensors[k])
-            zmp[k, :2] = r.zmp
-            zmp_meas[k] = r.measured_deviation
-            sens_o[k] = r.sensors
-            force_o[k] = r.force
-            if r.margin <= 0:
-                u_o[k] = nom.input[k]
-                return k, sensing.edge(r.zmp, r.fz), x
-            if k == N:
-                u_o[k] = nom.input[k]
-                return k, None, x
-            # -- control (eq. 27.37 + 27.45) ---------------------------------------------------------
-            dx = x - xn[k]
-            du, uz = ctrl(q, dx[:n], dx[n:2 * n], dx[2 * n:], P - nom.torque[k],
-                          r.fz, r.measured_deviation, nom.zmp[k])
-            u = nom.input[k] + du
-            u_o[k] = u
-            uz_o[k] = uz
-            # -- integrate one sample (RK4, zero-order hold; k1 is the measured derivative) ----------
-            bu = b3 * u
-            k1 = np.concatenate((v, a, W_arm @ x[n:] + bu))
-            if tv:
-                j = 2 * k
-                x = rk4_step(lambda y: rhs(rd, y, bu, j), x, dt, k1, lambda y: rhs(rd, y, bu, j + 1),
-                             lambda y: rhs(rd, y, bu, j + 2))
-            else:
-                x = rk4_step(lambda y: deriv(rd, y, bu), x, dt, k1)
-            if not math.isfinite(x @ x):
-                raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
-            if k % step_report == 0:
-                report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
-        return N, None, x  # pragma: no cover - the loop returns
 
-    foot = np.zeros(N + 1)
-    foot_joint = np.full(N + 1, -1)
+def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> SimulationResult:
+    """Simulate one single-support half-step of the 20-link biped (seed 000, example 27.3.3)
+    under ``settings`` (:class:`~screwzmp.control.settings.HalfStepSettings`; its ``model``, a
+    :class:`~screwzmp.models.biped.Biped` or a name, is the mechanism simulated) around
+    ``nominal`` (default: :func:`~screwzmp.control.nominal.nominal_half_step` of duration T;
+    any object with ``T``, ``__call__(t) -> (q, v, a)`` (N, 20) and ``describe()``).
+    ``progress(fraction, message)`` is called every 5 % (may raise Cancelled).
+
+    Phases: flat foot (:func:`_flat_phase`); when the ZMP reaches an edge, either the end
+    (``stop_on_tip``) or the foot rotating about that edge (:func:`_on_the_edge`) until it
+    lands flat again (then flat foot again), falls, lifts off or the half-step ends."""
+    st = settings
+    nominal = nominal_half_step(st.T) if nominal is None else nominal
+    if abs(nominal.T - st.T) > 1e-12:
+        raise InvalidInputError("the nominal's duration differs from T", T=st.T, nominal_T=nominal.T)
+    run = _start(st, nominal, progress)
+    plant, nom, N = run.plant, run.nom, run.N
+    # initial state (plant order): disturbed angles, nominal velocities and currents
+    q0 = nom.q_p[0].copy()
+    for j, val in st.disturbance.items():
+        q0[plant.index(j)] += val
+    x = np.concatenate((q0, nom.v_p[0], nom.current[0]))
+    tipped, t_tip, edge = False, None, None
     events = []
     k_start = 0
     while True:
-        last, reached, x = flat(k_start, x)
+        last, reached, x = _flat_phase(run, k_start, x)
         if reached is None:
             break
         if not tipped:
@@ -367,35 +401,42 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
         if st.stop_on_tip or reached not in EDGE_JOINT:
             break
         k_edge = last
-        last, why, landed = _on_the_edge(plant, reached, sensing, nom, ctrl, st, x, last, X, A, u_o,
-                                         zmp, zmp_meas, uz_o, sens_o, force_o, foot, progress)
-        foot_joint[k_edge:last + 1] = plant.biped.index(EDGE_JOINT[reached][0])
+        last, why, landed = _on_the_edge(run, reached, x, last)
+        run.foot_joint[k_edge:last + 1] = plant.biped.index(EDGE_JOINT[reached][0])
         events.append(f"on the {reached} from {nom.t[k_edge]:.3f} s: {why}")
         if landed is None or last >= N:
             break
         x, k_start = landed, last + 1
-    after_tip = "; ".join(events) if events else None
-    m = last + 1
-    Xs = X[:m]
-    Q, V, I = Xs[:, :n], Xs[:, n:2 * n], Xs[:, 2 * n:]
-    tq = plant.joint_torque(V, I, A[:m])
-    res = _result(plant, nom, st, nominal, sensing, m, Q, V, A, I, u_o, tq, zmp, zmp_meas,
-                  uz_o, sens_o, force_o, tipped, t_tip, edge)
-    res.foot_angle = foot[:m]
-    res.after_tip = after_tip
-    on = np.nonzero(foot_joint[:m] >= 0)[0]
-    res.q[on, foot_joint[on]] += foot[on]
-    res.dq[on, foot_joint[on]] += foot[on]
+    res = _finish(run, nominal, last + 1, tipped, t_tip, edge)
+    res.after_tip = "; ".join(events) if events else None
     report(progress, 1.0, "tipped" if tipped else "done")
     return res
 
 
-def _on_the_edge(plant, edge, sensing, nom, ctrl, st, x, k0, X, A, u_o, zmp, zmp_meas, uz_o,
-                 sens_o, force_o, foot, progress) -> tuple[int, str]:
+def _finish(run: _Run, nominal, m: int, tipped, t_tip, edge) -> SimulationResult:
+    """The result of the first ``m`` samples, the foot's rotation added to the edge's joint."""
+    n = run.plant.n
+    Xs = run.X[:m]
+    Q, V, I = Xs[:, :n], Xs[:, n:2 * n], Xs[:, 2 * n:]
+    tq = run.plant.joint_torque(V, I, run.A[:m])
+    res = _result(run.plant, run.nom, run.st, nominal, run.sensing, m, Q, V, run.A, I, run.u_o,
+                  tq, run.zmp, run.zmp_meas, run.uz_o, run.sens_o, run.force_o, tipped, t_tip, edge)
+    foot, foot_joint = run.foot, run.foot_joint
+    res.foot_angle = foot[:m]
+    on = np.nonzero(foot_joint[:m] >= 0)[0]
+    res.q[on, foot_joint[on]] += foot[on]
+    res.dq[on, foot_joint[on]] += foot[on]
+    return res
+
+
+def _on_the_edge(run: _Run, edge: str, x: np.ndarray, k0: int) -> tuple[int, str, np.ndarray | None]:
     """Go on from the tip sample ``k0`` (flat-foot state ``x``) with the mechanism rotating about
     ``edge`` (:mod:`~screwzmp.control.tipping`), same controller; fill the outputs in place.
     Returns (last sample, why the edge phase ended, the flat-foot state after a landing or
     None)."""
+    plant, nom, st, sensing, ctrl = run.plant, run.nom, run.st, run.sensing, run.ctrl
+    X, A, u_o, zmp, zmp_meas, uz_o = run.X, run.A, run.u_o, run.zmp, run.zmp_meas, run.uz_o
+    sens_o, force_o, foot, progress = run.sens_o, run.force_o, run.foot, run.progress
     if plant.time_varying:  # after the tip, the prescribed joints stay where they were
         plant = half_step_plant(tuple(float(v) for v in nom.q[k0]), plant.biped)
     ep = edge_plant(plant, edge)
