@@ -43,14 +43,15 @@ class ProximateLaw:
         self.kpv = kp / kv
         self.two_m_om = 2 * margin * om
         self.om_kv = om / kv
+        self._neg_kpv, self._neg_om = -self.kpv, -om   # negations once, not per sample
 
     def __call__(self, a, b):
         """u* (8,) rad/s² for the errors ``a`` = Δq (rad) and ``b`` = Δq̇ (rad/s), (8,) each:
         the proximate time-optimal law, saturated at ±Ω."""
         absa = np.abs(a)
         far = -np.sign(a) * (np.sqrt(self.two_m_om * absa) - self.om_kv)
-        v_ref = np.where(absa <= self.lin, -self.kpv * a, far)
-        return np.minimum(np.maximum(self.kv * (v_ref - b), -self.om), self.om)
+        v_ref = np.where(absa <= self.lin, self._neg_kpv * a, far)
+        return np.minimum(np.maximum(self.kv * (v_ref - b), self._neg_om), self.om)
 
 
 class HalfStepController:
