@@ -28,6 +28,7 @@ def test_lyapunov_region_states():
     comp_out = w.update(w.validate({"sub": "8", "dev": 0.01}, {}), {})
     comp = _numbers(comp_out)
     assert comp["reach"] <= 0.01 + 1e-9 and comp["cond"] > 1e6  # the needle-shaped composite
+    assert 1e6 < comp["cond_floor"] <= comp["cond"]  # ... and no H of its loop could be round
     assert "needle" in comp_out.message
 
 
@@ -112,6 +113,7 @@ def test_aggregation_widget_grouped_model_proves_law_1():
     n = _numbers(out)
     assert n["proven"] == "yes" and n["rate"] > 0 and n["eig"] < 0
     assert len(n["cond"]) == 4 and "cond(H_i)" in out.message and "NOT PROVEN" not in out.message
+    assert np.all(np.asarray(n["cond_floor"]) <= np.asarray(n["cond"]) * (1 + 1e-9))
     assert np.all(np.asarray(n["GV0"]) < 0) and np.all(np.asarray(n["block"]) < 0)
     bars = next(p for p in out.plots if p.id == "beta")
     assert bars.data[0]["x"][0].startswith("S1+S2+S3+S7+S8*")

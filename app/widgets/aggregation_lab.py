@@ -148,6 +148,9 @@ def update(values: dict, params: dict) -> Output:
                               lr.closed_loop_max_real, "1/s", 3))
         numbers.append(Number("cond", "cond($H_i$), states in their own scales",
                               np.array([s.condition_number for s in lr.subsystems]), "", 2))
+        numbers.append(Number("cond_floor", "a lower bound of cond($H_i$) for ANY Lyapunov matrix of each "
+                              "subsystem's loop", np.array([s.condition_floor for s in lr.subsystems]),
+                              "", 2))
         numbers.append(Number("block", "largest Re λ of each subsystem's own block of the full loop "
                               "(a lower bound of $G_{ii}$)", np.array(lr.block_abscissa), "1/s", 3))
         extra = (" The linearised closed loop is " +

@@ -266,13 +266,17 @@ def update(values: dict, params: dict) -> Output:
         Number("reach", f"largest |Δ{joint}| in $\\tilde X_i$", float(np.sqrt(e @ Hi @ e) * V0), "rad", 4),
         Number("reach_v", f"largest |Δ{joint}'| in $\\tilde X_i$", float(rep.reach[a + 1]), "rad/s", 4),
         Number("cond", "cond($H_i$), each state in its own scale", rep.condition_number, "", 2),
+        Number("cond_floor", "a lower bound of cond($H$) for ANY Lyapunov matrix of this loop (its largest "
+               "transient growth, squared)", rep.condition_floor, "", 2),
         Number("cond_si", "cond($H_i$) in SI units", rep.condition_number_si, "", 2),
         Number("choice", "$H_i$ chosen as", rep.lyapunov, ""),
     ]
     msg = (f"{s.name}, law {law}: $\\tilde X_i$ is limited by {rep.limited_by}. Every trajectory of the "
            f"decoupled loop that starts in $\\tilde X_i$ stays in it and $V_i$ shrinks at least as "
            f"$e^{{-{rep.rate:.2f}\\,t}}$. cond($H_i$) = {rep.condition_number:.2g} with each state in its "
-           "own scale" + (" — a needle-shaped region: every coupling into it is amplified in the test."
+           "own scale" + (" — a needle-shaped region: every coupling into it is amplified in the test; "
+                          f"no Lyapunov matrix of this loop could be rounder than cond "
+                          f"{rep.condition_floor:.2g}."
                           if rep.condition_number > 1e6 else "."))
     if dev > 4 * q_edge:
         msg += (f" The region reaches only {q_edge:.2g} rad of the allowed ±{dev:g} rad (the plot is "
