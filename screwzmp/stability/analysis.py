@@ -427,7 +427,8 @@ class LawResult:
         worst = int(np.nanargmax(conds))
         return (self.test.verdict + " cond(H_i), states in their own scales: "
                 + ", ".join(f"{s.subsystem.name.split()[0]} {c:.2g}" for s, c in zip(self.subsystems, conds))
-                + f" (largest: {self.subsystems[worst].subsystem.name.split()[0]}).")
+                + f" (largest: {self.subsystems[worst].subsystem.name.split()[0]}, whose loop admits no "
+                f"Lyapunov matrix below {self.subsystems[worst].condition_floor:.2g}).")
 
     @property
     def linearisation_verdict(self) -> str:
