@@ -338,7 +338,7 @@ async def phase_class(port, server_pid, learners, seconds) -> list[dict]:
                 if random.random() < 0.5:
                     path, body = "/api/synthesis", SYNTH
                 else:
-                    path, body = "/api/control/simulate", b'{"T": 0.4, "every": 10}'
+                    path, body = "/api/control/simulate", b'{"half_step": 0.4, "every": 10}'
                 t0 = time.monotonic()
                 for _ in range(20):  # as the page does: wait Retry-After, send again
                     st, _, h, _ = await _http(port, "POST", path, body, J, timeout=300)

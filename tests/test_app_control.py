@@ -37,7 +37,7 @@ def test_simulate_defaults_are_the_seed_example_with_progress(client):
     d = r.json()
     p = d["parameters"]
     assert p["omega_max"] == 5.0 and p["zmp_feedback"] and p["k_zmp"] == 0.5
-    assert p["compensating_joint"] == "ankle" and p["disturbance"] == {"q15": 0.2} and p["T"] == 0.75
+    assert p["compensating_joint"] == "ankle" and p["disturbance"] == {"q15": 0.2} and p["half_step"] == 0.75
     N = len(d["t"])
     assert N == 751 and not d["tipped"]
     assert np.shape(d["dq"]) == (N, 20) and np.shape(d["zmp"]) == (N, 3)

@@ -32,9 +32,10 @@ def test_the_split_simulation_reproduces_the_former_one(kw):
         a, b = getattr(new, name), getattr(old, name)
         scale = max(1.0, float(np.nanmax(np.abs(b))))
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * scale, err_msg=name)
+    renamed = {"T": "half_step"}  # issue 16: the half-step's duration has one name
     for key, val in old.parameters.items():
         if key != "nominal":
-            assert new.parameters[key] == val, key
+            assert new.parameters[renamed.get(key, key)] == val, key
 
 
 def test_the_intended_change_no_flat_foot_samples_after_tipping():

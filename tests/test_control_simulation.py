@@ -179,7 +179,7 @@ def test_progress_and_cancel():
 
 
 @pytest.mark.parametrize("kw", [
-    {"omega_max": 0.0}, {"omega_max": float("nan")}, {"k_zmp": -1.0}, {"T": 10.0},
+    {"omega_max": 0.0}, {"omega_max": float("nan")}, {"k_zmp": -1.0}, {"half_step": 10.0},
     {"compensating_joint": "knee"}, {"disturbance": {"q3": 0.1}}, {"disturbance": {"q15": 2.0}},
     {"law": "fuzzy"}, {"dt": 0.1},
 ])

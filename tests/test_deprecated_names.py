@@ -30,3 +30,13 @@ def test_python_old_names():
     assert np.array_equal(b.from_pin(b.to_pin_order(q)), q)
     r = b.static_equilibrium(b.neutral())
     assert r.to_dict() == r.as_dict()
+
+
+def test_control_half_step_is_one_name():
+    """The control package says ``half_step`` too (fields, answers); ``T`` stays a read-only alias."""
+    from screwzmp.control import HalfStepSettings
+
+    st = HalfStepSettings(half_step=0.6)
+    assert st.half_step == st.T == 0.6 and "T" not in st.as_dict() and st.as_dict()["half_step"] == 0.6
+    nom = nominal_half_step(0.6)
+    assert nom.half_step == nom.T == 0.6 and nom.describe()["half_step"] == 0.6

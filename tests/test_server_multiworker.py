@@ -106,7 +106,7 @@ def test_a_page_stays_on_its_process(two_workers):
 
     # a job started on one connection is followed from another (a short simulation)
     req = urllib.request.Request(base + "/api/control/simulate?job=mw-job-1",
-                                 data=json.dumps({"T": 0.2, "every": 10}).encode(),
+                                 data=json.dumps({"half_step": 0.2, "every": 10}).encode(),
                                  headers={"content-type": "application/json"})
     assert opener.open(req, timeout=120).status == 200
     assert json.loads(opener.open(base + "/api/jobs/mw-job-1").read())["state"] == "done"

@@ -41,10 +41,10 @@ _G = G
 
 @dataclass(frozen=True)
 class NominalHalfStep:
-    """The nominal: ``T`` (s) and the parameters; :meth:`__call__` gives (q, v, a) in the seed
-    order (N, 20) for times ``t`` (N,)."""
+    """The nominal: ``half_step`` T (s) and the parameters; :meth:`__call__` gives (q, v, a) in the
+    seed order (N, 20) for times ``t`` (N,)."""
 
-    T: float
+    half_step: float
     gamma: float          # frontal lean of the stance leg (rad)
     p: float              # point the hip swings over, x (m), ahead of the ankle
     X: float              # half travel of the hip (m)
@@ -58,13 +58,13 @@ class NominalHalfStep:
     def describe(self) -> dict:
         """What this nominal is, as plain data (the simulation's ``parameters["nominal"]``)."""
         return {"kind": "hand-made", "title": "hand-made smooth half-step (inverted-pendulum hip, "
-                "cosine swing)", "T": self.T, "gamma": self.gamma, "p": self.p, "X": self.X,
+                "cosine swing)", "half_step": self.half_step, "gamma": self.gamma, "p": self.p, "X": self.X,
                 "swing": self.swing}
 
     @property
-    def half_step(self) -> float:
-        """The half-step's duration ``T`` (s), under the library's one name."""
-        return self.T
+    def T(self) -> float:
+        """The half-step's duration (s) under its old name: read-only alias of ``half_step``."""
+        return self.half_step
 
     def __call__(self, t):
         """``(q, v, a)``, each (N, n), of the nominal half-step at times ``t`` (N,) s."""
@@ -73,7 +73,7 @@ class NominalHalfStep:
         q = np.zeros((N, self.n))
         v = np.zeros_like(q)
         a = np.zeros_like(q)
-        T = self.T
+        T = self.half_step
         # frontal, constant
         q[:, 2] = -self.gamma
         q[:, 7] = self.gamma
@@ -175,31 +175,31 @@ class SynthesisedHalfStep:
         self.law = law
         self.step_length = float(step_length)
         t = np.asarray(result.t, float)
-        self.T = float(t[-1])
+        self.half_step = float(t[-1])
         self.n = result.q.shape[1]
         self._poly = [BPoly.from_derivatives(t, np.stack([result.q[:, j], result.v[:, j], result.a[:, j]], axis=1))
                       for j in range(self.n)]
 
     @property
-    def half_step(self) -> float:
-        """The half-step's duration ``T`` (s), under the library's one name."""
-        return self.T
+    def T(self) -> float:
+        """The half-step's duration (s) under its old name: read-only alias of ``half_step``."""
+        return self.half_step
 
     def __call__(self, t):
         """``(q, v, a)``, each (N, n), of the synthesised half-step at times ``t`` (N,) s
         (clipped to [0, T])."""
-        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.T)
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.half_step)
         q = np.stack([p(t) for p in self._poly], axis=1)
         v = np.stack([p(t, 1) for p in self._poly], axis=1)
         a = np.stack([p(t, 2) for p in self._poly], axis=1)
         return q, v, a
 
     def describe(self) -> dict:
-        """What the nominal is, as JSON: kind, title, T (s), ZMP law, step length (m), samples
+        """What the nominal is, as JSON: kind, title, half_step T (s), ZMP law, step length (m), samples
         and the largest ZMP error of the synthesis (m)."""
         r = self.result
         return {"kind": "synthesised", "title": f"semi-inverse synthesis (seed 27.2), ZMP law {self.law}, "
-                f"step {self.step_length:g} m", "T": self.T, "law": self.law,
+                f"step {self.step_length:g} m", "half_step": self.half_step, "law": self.law,
                 "step_length": self.step_length, "samples": int(len(r.t)),
                 "max_zmp_error": float(np.max(r.zmp_error))}
 

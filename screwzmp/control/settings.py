@@ -105,7 +105,7 @@ class HalfStepSettings:
     are kept); ``omega_max`` Ω_max (rad/s²) of the ankle q4 and the trunk q15 (the joints the
     seed varies), ``omega_other`` that of the other actuated joints (None: the same);
     ``zmp_feedback``, ``k_zmp``, ``compensating_joint`` ("ankle" = q4, "hip" = q6): eqs.
-    27.40-27.45; ``T`` the half-step (s), ``dt`` the sampling and integration step (s); ``law``,
+    27.40-27.45; ``half_step`` the half-step's duration T (s; ``T`` is kept as a read-only alias), ``dt`` the sampling and integration step (s); ``law``,
     ``acceleration``, ``local_on_compensating``: the readings (module text); ``bandwidth`` the
     proximate law's linear-zone natural frequency (rad/s) at every joint but the compensating
     one, which gets ``compensating_bandwidth`` while the ZMP feedback is on (soft: a stiff local
@@ -124,7 +124,7 @@ class HalfStepSettings:
     zmp_feedback: bool = True
     k_zmp: float = 0.5
     compensating_joint: str = "ankle"
-    T: float = 0.75
+    half_step: float = 0.75
     dt: float = 1e-3
     law: str = "proximate"
     acceleration: str = "measured"
@@ -144,7 +144,7 @@ class HalfStepSettings:
         s(self, "omega_other", None if self.omega_other is None else
           _num("omega_other", self.omega_other, 0.1, 100.0, " rad/s²"))
         s(self, "k_zmp", _num("k_zmp", self.k_zmp, 0.0, 2.0))
-        s(self, "T", _num("T", self.T, 0.2, 3.0, " s"))
+        s(self, "half_step", _num("half_step", self.half_step, 0.2, 3.0, " s"))
         s(self, "dt", _num("dt", self.dt, 1e-4, 5e-3, " s"))
         s(self, "bandwidth", _num("bandwidth", self.bandwidth, 1.0, 200.0, " rad/s"))
         s(self, "compensating_bandwidth", _num("compensating_bandwidth", self.compensating_bandwidth,
@@ -190,9 +190,9 @@ class HalfStepSettings:
         return self.model
 
     @property
-    def half_step(self) -> float:
-        """The half-step's duration (s): the field ``T`` under the library's one name."""
-        return self.T
+    def T(self) -> float:
+        """The half-step's duration (s) under its old name: read-only alias of ``half_step``."""
+        return self.half_step
 
     @property
     def compensating_joint_name(self) -> str:

@@ -237,7 +237,7 @@ def _nominal_samples_cached(plant, nominal, dt, layout) -> NominalSamples:
 
 def _nominal_samples(plant: HalfStepPlant, nominal, dt: float, layout: SensorLayout) -> NominalSamples:
     b = plant.biped
-    N = int(round(nominal.T / dt))
+    N = int(round(nominal.half_step / dt))
     t = np.arange(N + 1) * dt
     qn, vn, an = nominal(t)
     si = plant.seed_index
@@ -363,7 +363,7 @@ def _flat_phase(run: _Run, k_start: int, x: np.ndarray):
         if not math.isfinite(x @ x):
             raise InvalidInputError("the simulation diverged (non-finite state)", t=float(nom.t[k]))
         if k % step_report == 0:
-            report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.T:.2f} s")
+            report(progress, k / N, f"t = {nom.t[k]:.3f} s of {st.half_step:.2f} s")
     return N, None, x  # pragma: no cover - the loop returns
 
 
@@ -379,9 +379,10 @@ def simulate(settings: HalfStepSettings, nominal=None, progress=None) -> Simulat
     (``stop_on_tip``) or the foot rotating about that edge (:func:`_on_the_edge`) until it
     lands flat again (then flat foot again), falls, lifts off or the half-step ends."""
     st = settings
-    nominal = nominal_half_step(st.T) if nominal is None else nominal
-    if abs(nominal.T - st.T) > 1e-12:
-        raise InvalidInputError("the nominal's duration differs from T", T=st.T, nominal_T=nominal.T)
+    nominal = nominal_half_step(st.half_step) if nominal is None else nominal
+    if abs(nominal.half_step - st.half_step) > 1e-12:
+        raise InvalidInputError("the nominal's duration differs from the half-step's",
+                                half_step=st.half_step, nominal_half_step=nominal.half_step)
     run = _start(st, nominal, progress)
     plant, nom, N = run.plant, run.nom, run.N
     # initial state (plant order): disturbed angles, nominal velocities and currents
@@ -571,7 +572,7 @@ def simulate_half_step(
     st = HalfStepSettings(
         model=model, disturbance={"q15": 0.2} if disturbance is None else disturbance,
         omega_max=omega_max, omega_other=omega_other, zmp_feedback=zmp_feedback, k_zmp=k_zmp,
-        compensating_joint=compensating_joint, T=half_step, dt=dt, law=law, acceleration=acceleration,
+        compensating_joint=compensating_joint, half_step=half_step, dt=dt, law=law, acceleration=acceleration,
         local_on_compensating=local_on_compensating, bandwidth=bandwidth,
         compensating_bandwidth=compensating_bandwidth, force_feedback=force_feedback,
         layout=layout, stop_on_tip=stop_on_tip)
