@@ -105,7 +105,8 @@ class HalfStepSettings:
     are kept); ``omega_max`` Ω_max (rad/s²) of the ankle q4 and the trunk q15 (the joints the
     seed varies), ``omega_other`` that of the other actuated joints (None: the same);
     ``zmp_feedback``, ``k_zmp``, ``compensating_joint`` ("ankle" = q4, "hip" = q6): eqs.
-    27.40-27.45; ``half_step`` the half-step's duration T (s; ``T`` is kept as a read-only alias), ``dt`` the sampling and integration step (s); ``law``,
+    27.40-27.45; ``half_step`` the half-step's duration T (s; ``T`` is kept as a read-only alias),
+    ``dt`` the sampling and integration step (s); ``law``,
     ``acceleration``, ``local_on_compensating``: the readings (module text); ``bandwidth`` the
     proximate law's linear-zone natural frequency (rad/s) at every joint but the compensating
     one, which gets ``compensating_bandwidth`` while the ZMP feedback is on (soft: a stiff local
