@@ -89,10 +89,7 @@ def _analyse(body: AnalyseIn, progress=None):
     if body.nominal == "half-step":
         from screwzmp.control.nominal import nominal_half_step
 
-        nom = nominal_half_step()
-        t = np.linspace(0.0, nom.T, body.nominal_samples)
-        q, v, a = nom(t)
-        nominal = list(zip(q, v, a))
+        nominal = nominal_half_step().states(body.nominal_samples)
     gains = None if body.gains is None else {int(k): v for k, v in body.gains.items()}
     degrees = (None if body.subsystem_degrees is None
                else {int(k): v for k, v in body.subsystem_degrees.items()})

@@ -66,6 +66,13 @@ class NominalHalfStep:
         """The half-step's duration (s) under its old name: read-only alias of ``half_step``."""
         return self.half_step
 
+    def states(self, samples: int) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """The nominal at ``samples`` evenly spaced instants of [0, T]: a list of ``(q, v, a)``,
+        each (n,), in the seed order (the nominal states a stability analysis linearises about,
+        seed 000, 27.4.3)."""
+        q, v, a = self(np.linspace(0.0, self.half_step, int(samples)))
+        return list(zip(q, v, a))
+
     def __call__(self, t):
         """``(q, v, a)``, each (N, n), of the nominal half-step at times ``t`` (N,) s."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
