@@ -49,3 +49,13 @@ def test_the_swing_foot_clears_the_ground_and_lands_at_the_end():
 def test_bad_durations():
     with pytest.raises(InvalidInputError):
         nominal_half_step(T=0.05)
+
+
+def test_states_sample_the_nominal_evenly():
+    """``states(n)``: the (q, v, a) at n evenly spaced instants of [0, T], as the analysis takes them."""
+    nom = nominal_half_step()
+    states = nom.states(5)
+    q, v, a = nom(np.linspace(0.0, nom.half_step, 5))
+    assert len(states) == 5
+    for k, (qk, vk, ak) in enumerate(states):
+        assert np.array_equal(qk, q[k]) and np.array_equal(vk, v[k]) and np.array_equal(ak, a[k])
