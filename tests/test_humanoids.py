@@ -177,3 +177,12 @@ def test_postures_on_every_robot(robot):
     q = one_foot(robot, 0.5)
     assert robot.soles_on_ground(q) == {"left": True, "right": False}
     assert robot.support_polygon(q).mode == "single"
+
+
+def test_joint_values_by_name():
+    """``joint_values(q)`` reads back what ``configuration(joints)`` wrote, by joint name."""
+    h = load_humanoid("talos")
+    name = h.joint_names[3]
+    q = h.configuration({name: 0.2})
+    values = h.joint_values(q)
+    assert set(values) == set(h.joint_names) and values[name] == pytest.approx(0.2)

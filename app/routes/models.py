@@ -102,12 +102,33 @@ def describe_biped(b) -> dict:
     }
 
 
+def describe_humanoid(h) -> dict:
+    """The humanoid ``h`` as plain data (the ``GET /api/models/{name}`` answer for a robot; was
+    ``Humanoid.describe()``): name, title, source, nq, nv, total mass (kg), joints and their
+    limits, the reference posture, the soles' contact patches (m, in each sole's frame)."""
+    ref = h.reference
+    return {
+        "name": h.name, "title": h.spec.title, "kind": "humanoid",
+        "source": h.spec.source, "nq": h.nq, "nv": h.nv,
+        "total_mass": h.total_mass,
+        "joint_names": list(h.joint_names),
+        "limits": {k: list(v) for k, v in h.limits.items()},
+        "reference": {"name": h.spec.posture or "neutral",
+                      "joints": h.joint_values(ref),
+                      "base_position": ref[:3].tolist(),
+                      "base_quaternion": ref[3:7].tolist()},
+        "soles": {s: {"frame": h.spec.soles[s][0],
+                      "patch": h.sole_patches[s][:, :2].tolist()} for s in ("left", "right")},
+        "state": "q = (base position, base quaternion x y z w, joints in joint_names order)",
+    }
+
+
 @router.get("/api/models/{name}", responses={200: {"model": ModelOut}})
 def get_model(name: str):
     """Joints, links, mass, sole and topology of one model (a humanoid: joint names and
     limits, reference posture, sole contact patches)."""
     if name in HUMANOIDS:
-        return NumpyJSONResponse(load_humanoid(name).describe())
+        return NumpyJSONResponse(describe_humanoid(load_humanoid(name)))
     return NumpyJSONResponse(describe_biped(load_biped(name)))
 
 

@@ -520,24 +520,11 @@ class Humanoid:
             tmp.replace(out)
         return out
 
-    def describe(self) -> dict:
-        """The humanoid as JSON: name, title, source, nq, nv, total mass (kg), joints and their
-        limits, feet."""
-        lim = self.limits
-        return {
-            "name": self.name, "title": self.spec.title, "kind": "humanoid",
-            "source": self.spec.source, "nq": self.nq, "nv": self.nv,
-            "total_mass": self.total_mass,
-            "joint_names": list(self.joint_names),
-            "limits": {k: list(v) for k, v in lim.items()},
-            "reference": {"name": self.spec.posture or "neutral",
-                          "joints": {k: float(self.reference[i]) for k, i in self._jq.items()},
-                          "base_position": self.reference[:3].tolist(),
-                          "base_quaternion": self.reference[3:7].tolist()},
-            "soles": {s: {"frame": self.spec.soles[s][0],
-                          "patch": self.sole_patches[s][:, :2].tolist()} for s in _SIDES},
-            "state": "q = (base position, base quaternion x y z w, joints in joint_names order)",
-        }
+    def joint_values(self, q: Any) -> dict[str, float]:
+        """The joints' values (rad or m) of the configuration ``q`` (nq,), by joint name (the base's
+        seven coordinates left out)."""
+        q = np.asarray(q, dtype=float)
+        return {k: float(q[i]) for k, i in self._jq.items()}
 
 
 def _data_path(p: str) -> pathlib.Path:
