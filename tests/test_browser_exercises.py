@@ -1,5 +1,6 @@
-"""The new exercises of issue 11 in headless Chromium: the design tasks and the derivations,
-and the exercises of the new content (capture point, sole torsion, a real walk) since the linter.
+"""Every exercise of the course in headless Chromium: first the new ones of issue 11 (the design
+tasks, the derivations, the exercises of the new content: capture point, sole torsion, a real
+walk), then all the others (``OTHERS``), which got their titles and hint ladders since.
 
 For every one of them, as a learner sees it: a wrong answer gets the first rung of the hint
 ladder, a second wrong answer the escalated rung (a different hint); the "Show the solution"
@@ -95,56 +96,92 @@ def test_new_exercises_escalate_and_accept(page, slug):
     page.goto(f"/lessons/{slug}")
     page.wait_for_load_state("networkidle")
     for eid in NEW[slug]:
-        ex = lesson.exercises[eid]
-        box = page.locator(f"#exercise-{eid}")
-        box.scroll_into_view_if_needed()
-        title = box.locator(".exercise-title").inner_text()
-        assert title.startswith(f"Exercise {ex.number} — "), title
-        badge = BADGE.get(ex.kind)
-        assert (badge in title) if badge else not any(b in title for b in BADGE.values()), title
-        show = box.locator(".show-solution")
-        solution = box.locator(".solution")
-        assert show.is_hidden() and solution.is_hidden()
-
-        wrong = _wrong(ex, lesson)
-        rungs = ex.ladder
-        hints = []
-        for attempt in range(1, ex.solution_after + 1):
-            _fill(page, ex, wrong)
-            fb = _submit(page, ex, "wrong")
-            hint = box.locator(".feedback .hint")
-            assert hint.count() == 1, fb.inner_text()
-            level = int(hint.get_attribute("data-level"))
-            assert level == min(attempt, len(rungs)), (eid, attempt, level)
-            head = _plain(rungs[level - 1])
-            if len(head) >= 8:
-                assert head in hint.inner_text(), (eid, head, hint.inner_text())
-            hints.append(hint.inner_html())
-            if ex.kind == "design":  # the outcome of the design, criterion by criterion
-                marks = box.locator(".feedback ul.criteria li")
-                assert marks.count() == len(ex.run_check(ex.design_values(wrong)).criteria)
-                assert box.locator(".feedback ul.criteria li.unmet").count() >= 1
-            # the solution is offered only once the ladder is through, and shown only on request
-            assert show.is_visible() == (attempt >= ex.solution_after), (eid, attempt)
-            assert solution.is_hidden()
-        assert hints[0] != hints[1], f"{eid}: the second hint did not escalate"
-        show.click()
-        page.wait_for_selector(f"#exercise-{eid} .solution:not([hidden])", timeout=15000)
-        text = solution.inner_text()
-        assert text.startswith("Solution") and ("The answer" in text or "One design" in text), text
-        if ex.explanation:
-            assert _plain(ex.explanation)[:20] in text or "<math" in solution.inner_html()
-        assert show.is_hidden()
-
-        if ex.kind == "design":
-            _answer_from_the_lab(page, lesson, ex)
-        else:
-            _fill(page, ex, _right(ex))
-            _submit(page, ex, "right")
-        assert "done" in box.get_attribute("class")
-        assert "Right." in box.locator(".feedback").inner_text()
+        _escalate_and_accept(page, lesson, lesson.exercises[eid])
     screenshot(page, f"exercises-{slug}")
     assert page.console_errors == [], page.console_errors
+
+
+def _others(slug):
+    """The exercises of a lesson that NEW does not list, in the order the page shows them."""
+    lesson = _lesson(slug)
+    order = sorted(lesson.exercises.values(), key=lambda e: int(e.number.split(".")[1]))
+    return [e.id for e in order if e.id not in NEW.get(slug, [])]
+
+
+OTHERS = {l.slug: _others(l.slug) for l in all_lessons() if _others(l.slug)}
+
+
+@pytest.mark.parametrize("slug", list(OTHERS))
+def test_every_other_exercise_escalates_and_accepts(page, slug):
+    """The exercises that were there before issue 11 got their titles and hint ladders since: the
+    same walk as the new ones (wrong → nudge, wrong → stronger hint, the solution only when asked,
+    right accepted), so that every exercise of the course is driven through a browser."""
+    lesson = _lesson(slug)
+    page.goto(f"/lessons/{slug}")
+    page.wait_for_load_state("networkidle")
+    for eid in OTHERS[slug]:
+        _escalate_and_accept(page, lesson, lesson.exercises[eid])
+    assert page.console_errors == [], page.console_errors
+
+
+def test_every_exercise_is_walked_in_a_browser():
+    """NEW and OTHERS together are every exercise of every lesson."""
+    for lesson in all_lessons():
+        walked = NEW.get(lesson.slug, []) + OTHERS.get(lesson.slug, [])
+        assert sorted(walked) == sorted(lesson.exercises), lesson.slug
+
+
+def _escalate_and_accept(page, lesson, ex):
+    """Wrong twice (the first rung, then a different, stronger one; the solution button hidden until
+    the ladder is through), show the solution, then the right answer (a design task from the lab)."""
+    eid = ex.id
+    box = page.locator(f"#exercise-{eid}")
+    box.scroll_into_view_if_needed()
+    title = box.locator(".exercise-title").inner_text()
+    assert title.startswith(f"Exercise {ex.number} — "), title
+    badge = BADGE.get(ex.kind)
+    assert (badge in title) if badge else not any(b in title for b in BADGE.values()), title
+    show = box.locator(".show-solution")
+    solution = box.locator(".solution")
+    assert show.is_hidden() and solution.is_hidden()
+
+    wrong = _wrong(ex, lesson)
+    rungs = ex.ladder
+    hints = []
+    for attempt in range(1, ex.solution_after + 1):
+        _fill(page, ex, wrong)
+        fb = _submit(page, ex, "wrong")
+        hint = box.locator(".feedback .hint")
+        assert hint.count() == 1, fb.inner_text()
+        level = int(hint.get_attribute("data-level"))
+        assert level == min(attempt, len(rungs)), (eid, attempt, level)
+        head = _plain(rungs[level - 1])
+        if len(head) >= 8:
+            assert head in hint.inner_text(), (eid, head, hint.inner_text())
+        hints.append(hint.inner_html())
+        if ex.kind == "design":  # the outcome of the design, criterion by criterion
+            marks = box.locator(".feedback ul.criteria li")
+            assert marks.count() == len(ex.run_check(ex.design_values(wrong)).criteria)
+            assert box.locator(".feedback ul.criteria li.unmet").count() >= 1
+        # the solution is offered only once the ladder is through, and shown only on request
+        assert show.is_visible() == (attempt >= ex.solution_after), (eid, attempt)
+        assert solution.is_hidden()
+    assert hints[0] != hints[1], f"{eid}: the second hint did not escalate"
+    show.click()
+    page.wait_for_selector(f"#exercise-{eid} .solution:not([hidden])", timeout=15000)
+    text = solution.inner_text()
+    assert text.startswith("Solution") and ("The answer" in text or "One design" in text), text
+    if ex.explanation:
+        assert _plain(ex.explanation)[:20] in text or "<math" in solution.inner_html()
+    assert show.is_hidden()
+
+    if ex.kind == "design":
+        _answer_from_the_lab(page, lesson, ex)
+    else:
+        _fill(page, ex, _right(ex))
+        _submit(page, ex, "right")
+    assert "done" in box.get_attribute("class")
+    assert "Right." in box.locator(".feedback").inner_text()
 
 
 def _answer_from_the_lab(page, lesson, ex):
