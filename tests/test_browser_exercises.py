@@ -31,7 +31,7 @@ NEW = {
     "03-zmp-by-construction": ["derive_plane", "twist", "design_tilt"],
     "04-zmp-cop-and-the-imaginary-zmp": ["ankle_limit", "warning", "design_edge"],
     "05-measuring-the-zmp": ["derive_depth", "design_cells"],
-    "06-synthesising-a-gait": ["lipm_derive", "capture", "design_gait"],
+    "06-synthesising-a-gait": ["fig18", "lipm_derive", "capture", "design_gait"],
     "07-double-support-and-friction": ["sum_vertical", "corners", "gait_mu", "gait_twist", "design_transfer"],
     "08-keeping-the-zmp-where-it-belongs": ["design_feedback"],
     "09-is-it-stable": ["derive_row", "design_soft"],

@@ -25,7 +25,7 @@ from tests.scene_model import ViewerModel, same_view
 CASES = [(l.slug, inst, use.type) for l in all_lessons() for inst, use in l.widgets.items()]
 #: widgets whose update runs for seconds on new values: fewer, shorter sequences
 SLOW = {"gait_synthesis", "lyapunov_region", "aggregation_test", "zmp_feedback", "double_support",
-        "biped_zmp"}
+        "biped_zmp", "zmp_laws"}
 
 
 class _Recorder:
