@@ -55,3 +55,13 @@ def test_route(client):
     assert not body.get("error") and len(body["plots"]) == 3
     r = client.post("/api/widgets/zmp_laws", json={"values": {"law": "VI"}, "params": {}})
     assert r.status_code == 422
+
+
+def test_the_lesson_exercise_names_the_law_the_library_leans_furthest_forward():
+    from app.lessons import all_lessons
+    from app.widgets.zmp_laws import LAWS, syntheses
+
+    ex = next(l for l in all_lessons() if l.number == 6).exercises["fig18"]
+    rs = syntheses("pendulum")
+    forward = min(LAWS, key=lambda law: rs[law].q[:, 8].min())
+    assert ex.choices[int(ex.answer)].startswith(f"Law {forward}:")

@@ -123,7 +123,8 @@ def _plots(rs: dict, drawn: str, t: float) -> list:
     qlo, qhi = float(np.rad2deg(r.q[:, 2:8]).min()) - 3, float(np.rad2deg(r.q[:, 2:8]).max()) + 3
     syn.append(_cursor(t, qlo, qhi))
     fig15 = Plot("synergy", syn, {
-        "title": {"text": f"Fig. 27.15: the prescribed synergy, the legs' joints q3-q8 ({r.synergy.kind})"},
+        "title": {"text": f"Fig. 27.15: the prescribed synergy, the legs' joints q3-q8 ({r.synergy.kind}; "
+                           "numbers of Fig. 27.13)"},
         "xaxis": {"title": {"text": "t [s]"}}, "yaxis": {"title": {"text": "angle [deg]"}, "range": [qlo, qhi]},
         "legend": {"orientation": "h", "y": -0.3}, "height": 320})
     return [fig16, fig18, fig15]
@@ -144,20 +145,22 @@ def _scene(r, k: int) -> tuple[list, list]:
     sole = np.asarray(b.table.sole.corners())[:, :2]
     cmds += scenes.support_polygon("sole", sole)
     pos, ax = b.joint_positions(q), b.joint_axes(q)
-    view = np.array([0.9, -1.0, 0.35])
+    view = np.array([0.9, -1.0, 0.45])
     for j, col in ((8, COLORS["lever"]), (9, COLORS["izmp"])):
         d = ax[j] / np.linalg.norm(ax[j])
         d = d if d @ view >= 0 else -d
-        cmds += scenes.arrow_glyph(f"axes/q{j + 1}", pos[j] - 0.2 * d, 0.45 * d, width=0.012, color=col)
-        cmds += scenes.label(f"labels/q{j + 1}", f"q{j + 1}", pos[j] + 0.32 * d, col)
+        cmds += scenes.arrow_glyph(f"axes/q{j + 1}", pos[j] - 0.25 * d, 0.6 * d, width=0.014, color=col)
+        cmds += scenes.label(f"labels/q{j + 1}", f"q{j + 1}", pos[j] + 0.42 * d, col)
     z = r.zmp[k]
     inside = bool(SupportPolygon.of_sole(b.sole).contains(z)[0])
     cmds += scenes.zmp_marker("zmp", z, radius=0.014, visible=inside)
     cmds += scenes.izmp_marker("izmp", z, radius=0.014, visible=not inside)
     cmds += scenes.point_marker("law", r.zmp_reference[k] + [0, 0, 0.004], radius=0.008, color=0x777777)
-    body = np.vstack([biped_points(b, q), [[-0.15, -0.2, 0.0], [0.35, 0.2, 0.0]]])
-    camera = scenes.viewer_style(grid=True, background="light") + scenes.camera_frame(
-        body, direction=tuple(view), margin=1.05)
+    body = biped_points(b, q)
+    head = [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]
+    body = np.vstack([body, [head, [-0.15, -0.2, 0.0], [0.35, 0.2, 0.0]]])
+    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
+        body, direction=tuple(view), margin=1.1)
     return cmds, camera
 
 
@@ -182,7 +185,7 @@ def update(values: dict, params: dict, progress=None) -> Output:
                "m", 3),
         Number("trunk_now", f"law {drawn}: $q_9$, $q_{{10}}$ at $t$", np.rad2deg(r.q[k, 8:10]), "deg", 1),
         Number("q9_range", f"law {drawn}: $q_9$ over the half-step (min, max)",
-               [float(q9[drawn].min()), float(q9[drawn].max())], "deg", 1),
+               [round(float(q9[drawn].min()), 1), round(float(q9[drawn].max()), 1)], "deg", 1),
         Number("q10_max", f"law {drawn}: largest $q_{{10}}$", float(np.rad2deg(r.q[:, 9]).max()), "deg", 1),
         Number("zmp_error", "largest |ZMP − law| over the five laws (full dynamics)",
                max(float(x.zmp_error.max()) for x in rs.values()), "m", 2),
