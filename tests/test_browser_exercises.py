@@ -94,7 +94,7 @@ def _submit(page, ex, cls=None, timeout=60000):
 def test_new_exercises_escalate_and_accept(page, slug):
     lesson = _lesson(slug)
     page.goto(f"/lessons/{slug}")
-    page.wait_for_load_state("networkidle")
+    page.wait_for_load_state("networkidle", timeout=180000)  # long widgets compute first
     for eid in NEW[slug]:
         _escalate_and_accept(page, lesson, lesson.exercises[eid])
     screenshot(page, f"exercises-{slug}")
@@ -118,7 +118,7 @@ def test_every_other_exercise_escalates_and_accepts(page, slug):
     right accepted), so that every exercise of the course is driven through a browser."""
     lesson = _lesson(slug)
     page.goto(f"/lessons/{slug}")
-    page.wait_for_load_state("networkidle")
+    page.wait_for_load_state("networkidle", timeout=180000)  # long widgets compute first
     for eid in OTHERS[slug]:
         _escalate_and_accept(page, lesson, lesson.exercises[eid])
     assert page.console_errors == [], page.console_errors
@@ -226,7 +226,7 @@ def test_design_answers_are_validated_by_the_lab(page, client):
     lesson = _lesson(slug)
     ex = lesson.exercises["design_edge"]
     page.goto(f"/lessons/{slug}")
-    page.wait_for_load_state("networkidle")
+    page.wait_for_load_state("networkidle", timeout=180000)  # long widgets compute first
     _fill(page, ex, {"push_x": 9999.0, "push_y": 0.0})
     page.locator("#exercise-design_edge button[type=submit]").click()
     page.wait_for_timeout(500)

@@ -9,7 +9,11 @@ params: ``figure`` (default ``"001-fig2"``), one of :data:`FIGURES`:
   :mod:`screwzmp.scenes.seed_figures`;
 * seed 000: ``"000-fig27.3"`` (Figs. 27.2-27.3: ZMP and CoP in the three cases, on the 14-link
   biped pushed at the chest), ``"000-fig27.13"`` (the 14-link biped of Table 27.1 with its joints numbered, Figs.
-  27.13-27.14), ``"000-fig27.22"`` (the 20-link biped of Table 27.2, Fig. 27.22).
+  27.13-27.14), ``"000-fig27.20a"`` / ``"000-fig27.20b"`` (the two-body model of the ZMP
+  compensation by the stance hip / ankle of the 20-link biped, with m, J_k*, ℓ, L and the gain of
+  eq. 27.40 from :func:`screwzmp.control.zmp_feedback.two_body_of`), ``"000-fig27.22"`` (the
+  20-link biped of Table 27.2, Fig. 27.22), ``"000-fig27.25"`` (its nine sagittal DOFs of the
+  stability example, renumbered 1'-9' with their actuators of Table 27.3).
 
 or ``figures`` (a list of them): then a menu picks one. One more control: whether to show
 the labels. The decompositions are computed (the numbers under the
@@ -27,7 +31,7 @@ from . import LegendItem, Number, Output, checkbox, select
 TITLE = "A figure of the seeds, redrawn"
 
 FIGURES = ("001-fig1a", "001-fig2", "001-fig3a", "001-fig3b", "001-fig4a", "001-fig4b", "001-fig5", "001-fig6",
-           "000-fig27.3", "000-fig27.13", "000-fig27.22")
+           "000-fig27.3", "000-fig27.13", "000-fig27.20a", "000-fig27.20b", "000-fig27.22", "000-fig27.25")
 
 _TITLES = {
     "001-fig1a": "Seed 001, Fig. 1a: a screw",
@@ -40,7 +44,10 @@ _TITLES = {
     "001-fig6": "Seed 001, Fig. 6: the ZMP constructed from the ground wrench",
     "000-fig27.3": "Seed 000, Figs. 27.2-27.3: ZMP and CoP — balanced, unbalanced (IZMP), on a pinpoint",
     "000-fig27.13": "Seed 000, Figs. 27.13-27.14: the 14-link biped and its joints",
+    "000-fig27.20a": "Seed 000, Fig. 27.20a: the ZMP compensated by the hip — two bodies hinged at q6",
+    "000-fig27.20b": "Seed 000, Fig. 27.20b: the ZMP compensated by the ankle — two bodies hinged at q4",
     "000-fig27.22": "Seed 000, Fig. 27.22: the 20-link biped and its joints",
+    "000-fig27.25": "Seed 000, Fig. 27.25: the nine sagittal degrees of freedom of the stability example",
 }
 
 
@@ -133,6 +140,38 @@ def update(values: dict, params: dict) -> Output:
                   LegendItem(css(COLORS["cop"]), "centre of pressure"),
                   LegendItem(css(COLORS["force"]), "the ground reaction, at the CoP"),
                   LegendItem("#9467bd", "the push at the chest")]
+    elif name in ("000-fig27.20a", "000-fig27.20b"):
+        from screwzmp.control.settings import COMPENSATING_JOINTS
+        from screwzmp.models import load_biped
+        from screwzmp.scenes.seed_figures import fig27_20
+
+        joint = COMPENSATING_JOINTS["hip" if name.endswith("a") else "ankle"]
+        scene, cam, tb = fig27_20(load_biped("vukobratovic20"), joint)
+        numbers = [Number("m", "upper body's mass $m$ (all the joint carries)", tb.m, "kg", 2),
+                   Number("J", "its inertia about the axis, $J_k^*$", tb.J, "kg·m²", 2),
+                   Number("ell", "$\\ell = |kC|$ (normal to the axis)", tb.ell, "m", 3),
+                   Number("L", "$L = |Ok|$", tb.L, "m", 3),
+                   Number("cos", "$\\cos(\\varphi - \\alpha)$", tb.cos_phi_alpha, "", 3),
+                   Number("gain", "$\\Delta P_{ZMP}/M_{ZMP} = 1/(1 + m\\ell L\\cos(\\varphi-\\alpha)/J_k^*)$ "
+                          "(eq. 27.40)", tb.gain, "", 3)]
+        legend = [LegendItem(css(COLORS["lever"]), "the compensating joint $k$ and its axis"),
+                  LegendItem(css(COLORS["com"]), "C: mass centre of the upper body"),
+                  LegendItem(css(COLORS["cop"]), "$\\ell$: from $k$ to C"),
+                  LegendItem(css(COLORS["normal"]), "$L$: from the ZMP point O to $k$"),
+                  LegendItem(css(COLORS["zmp"]), "O: the nominal ZMP point"),
+                  LegendItem(css(COLORS["support"]), "the stance sole")]
+    elif name == "000-fig27.25":
+        from screwzmp.control.actuators import SEED_9DOF_TO_20LINK, TABLE_27_3_JOINTS
+        from screwzmp.models import load_biped
+        from screwzmp.scenes.seed_figures import fig27_25
+
+        act = {j: kind for kind, js in TABLE_27_3_JOINTS.items() for j in js}
+        scene, cam = fig27_25(load_biped("vukobratovic20"), dict(SEED_9DOF_TO_20LINK), act)
+        numbers = [Number("n", "degrees of freedom of the example ($n$)", len(SEED_9DOF_TO_20LINK), "", 0),
+                   Number("m", "powered ($m$), with the motors M1/M2 of Table 27.3", len(act), "", 0)]
+        legend = [LegendItem(css(COLORS["lever"]), "a powered joint: its new number, the 20-link joint, its motor"),
+                  LegendItem(css(COLORS["izmp"]), "1': the unpowered rotation about the sole's edge"),
+                  LegendItem(css(COLORS["link"]), "the 20-link biped (translucent)")]
     else:
         from screwzmp.models import load_biped
         from screwzmp.scenes.seed_figures import joint_map

@@ -53,6 +53,7 @@ __all__ = [
     "TwoBodyModel",
     "two_body_gain",
     "two_body_model",
+    "two_body_of",
     "zmp_correction_torque",
     "zmp_input",
     "zmp_moment",
@@ -108,6 +109,24 @@ def two_body_model(axis, joint_point, mass, com, inertia_about_com, zmp_point) -
     J, kappa, ell, L = _two_body(a, pk, m, c, Ic, o)
     cos_pa = kappa / (m * ell * L) if ell * L > 1e-15 else 1.0
     return TwoBodyModel(m, J, ell, L, cos_pa, kappa, a, pk, c, o)
+
+
+def two_body_of(biped, q, joint, zmp_point=(0.0, 0.0, 0.0)) -> TwoBodyModel:
+    """The two-body model of Fig. 27.20 of a :class:`~screwzmp.models.Biped` at the angles ``q``
+    (n,) (seed order, rad) for its joint ``joint`` (a name such as ``"q4"`` or a seed number):
+    the upper body is everything the joint carries (the subtree beyond it, as the stance foot is
+    the model's root), O = ``zmp_point`` (3,) (default the contact origin under the ankle)."""
+    import pinocchio as pin
+
+    qq = np.asarray(q, float)
+    m, d = biped.model, biped.data
+    pin.crba(m, d, biped.to_pin_order(qq), pin.Convention.WORLD)
+    j = biped.joint_id(joint)
+    Y = d.oYcrb[j]
+    k = biped.index(joint)
+    axis = biped.joint_axes(qq)[k]
+    point = biped.joint_positions(qq)[k]
+    return two_body_model(axis, point, Y.mass, Y.lever, Y.inertia, zmp_point)
 
 
 def _two_body(a, pk, m, c, Ic, o):

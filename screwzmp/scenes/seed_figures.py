@@ -246,3 +246,65 @@ def fig27_3(model, push_ok: float = 60.0, push_tip: float = 130.0, height: float
     pts = np.array([[-0.35, com[1], -0.1], [2 * gap + 0.45, com[1], 2.0]])
     cam = viewer_style(grid=False) + camera_frame(pts, direction=(0.15, -1.0, 0.25), margin=1.0)
     return cmds, cam, results
+
+
+def fig27_20(model, joint: str, q=None, zmp_point=(0.0, 0.0, 0.0)):
+    """Seed 000 Fig. 27.20, the two-body model of the ZMP compensation by one joint (a: the hip,
+    b: the ankle), on ``model`` in posture ``q`` (default upright): every other joint frozen, the
+    upper body (everything ``joint`` carries: mass m, mass centre C, J_k* about the axis) turns
+    about the joint's axis, at L from the nominal ZMP point O; ℓ = |kC|. Returns (commands,
+    camera, :class:`~screwzmp.control.zmp_feedback.TwoBodyModel`)."""
+    from screwzmp.control.zmp_feedback import two_body_of
+    from screwzmp.scenes.biped import biped, biped_points
+    from screwzmp.scenes.ground import point_marker, support_polygon, zmp_marker
+
+    q = np.zeros(model.n) if q is None else np.asarray(q, float)
+    tb = two_body_of(model, q, joint, zmp_point)
+    k, c, o, a = tb.joint_point, tb.com, tb.zmp_point, tb.axis
+    view = np.array([1.0, -0.9, 0.35])
+    d = a if a @ view >= 0 else -a
+    cmds = biped("biped", model, q, opacity=0.35)
+    sole = np.asarray(model.table.sole.corners())[:, :2]
+    cmds += support_polygon("sole", sole)
+    cmds += arrow_glyph("axis", k - 0.2 * d, 0.4 * d, width=0.012, color=COLORS["lever"])
+    cmds += label("labels/axis", f"k = {joint}", k + 0.3 * d, COLORS["lever"])
+    cmds += arrow_glyph("ell", k, c - k, width=0.009, color=COLORS["cop"])
+    cmds += label("labels/ell", "ℓ", k + 0.55 * (c - k) + 0.06 * d, COLORS["cop"])
+    cmds += point_marker("C", c, radius=0.025, color=COLORS["com"])
+    cmds += label("labels/C", "C (m, J*)", c + 0.08 * d, COLORS["com"])
+    cmds += zmp_marker("O", o, radius=0.016)
+    cmds += label("labels/O", "O", o - 0.08 * d, COLORS["zmp"])
+    if np.linalg.norm(k - o) > 1e-6:
+        cmds += arrow_glyph("L", o, k - o, width=0.009, color=COLORS["normal"])
+        cmds += label("labels/L", "L", o + 0.5 * (k - o) - 0.08 * d, COLORS["normal"])
+    body = np.vstack([biped_points(model, q), c, o])
+    body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])
+    cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
+    return cmds, cam, tb
+
+
+def fig27_25(model, joints: dict, actuators: dict | None = None, q=None, axis_length: float = 0.18):
+    """Seed 000 Fig. 27.25, the mechanism of the stability example redrawn: ``model`` (the 20-link
+    biped) with only the joints of the analysis, renumbered — ``joints`` maps the seed's new
+    numbers 1..9 to the model's joint names — each an arrow along its world axis labelled with
+    its new number (and its actuator type from ``actuators``, number -> "M1"/"M2"); the
+    unpowered one pink. Returns (commands, camera)."""
+    from screwzmp.scenes.biped import biped, biped_points
+
+    q = np.zeros(model.n) if q is None else np.asarray(q, float)
+    cmds = biped("biped", model, q, opacity=0.4)
+    pos, ax = model.joint_positions(q), model.joint_axes(q)
+    view = np.array([1.0, -0.9, 0.35])
+    act = actuators or {}
+    for new, name in sorted(joints.items()):
+        i = model.index(name)
+        col = COLORS["lever"] if model.powered[i] else COLORS["izmp"]
+        d = ax[i] / np.linalg.norm(ax[i])
+        d = d if d @ view >= 0 else -d
+        cmds += arrow_glyph(f"joints/{new}", pos[i], axis_length * d, width=0.01, color=col)
+        text = f"{new}' ({name}{', ' + act[new] if new in act else ''})"
+        cmds += label(f"labels/{new}", text, pos[i] + 1.3 * axis_length * d, col)
+    body = np.vstack([biped_points(model, q), pos])
+    body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])
+    cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
+    return cmds, cam
