@@ -166,7 +166,10 @@ def update(values: dict, params: dict) -> Output:
         from screwzmp.scenes.seed_figures import fig27_25
 
         act = {j: kind for kind, js in TABLE_27_3_JOINTS.items() for j in js}
-        scene, cam = fig27_25(load_biped("vukobratovic20"), dict(SEED_9DOF_TO_20LINK), act)
+        b = load_biped("vukobratovic20")
+        q = np.zeros(b.n)
+        q[[10, 11, 12]] = (-0.4, 0.8, -0.4)   # the swing leg lifted, knee forward: the legs apart
+        scene, cam = fig27_25(b, dict(SEED_9DOF_TO_20LINK), act, q=q)
         numbers = [Number("n", "degrees of freedom of the example ($n$)", len(SEED_9DOF_TO_20LINK), "", 0),
                    Number("m", "powered ($m$), with the motors M1/M2 of Table 27.3", len(act), "", 0)]
         legend = [LegendItem(css(COLORS["lever"]), "a powered joint: its new number, the 20-link joint, its motor"),

@@ -296,6 +296,7 @@ def fig27_25(model, joints: dict, actuators: dict | None = None, q=None, axis_le
     pos, ax = model.joint_positions(q), model.joint_axes(q)
     view = np.array([1.0, -0.9, 0.35])
     act = actuators or {}
+    placed: list = []
     for new, name in sorted(joints.items()):
         i = model.index(name)
         col = COLORS["lever"] if model.powered[i] else COLORS["izmp"]
@@ -303,7 +304,10 @@ def fig27_25(model, joints: dict, actuators: dict | None = None, q=None, axis_le
         d = d if d @ view >= 0 else -d
         cmds += arrow_glyph(f"joints/{new}", pos[i], axis_length * d, width=0.01, color=col)
         text = f"{new}' ({name}{', ' + act[new] if new in act else ''})"
-        cmds += label(f"labels/{new}", text, pos[i] + 1.3 * axis_length * d, col)
+        # joints at one point (the trunk's two) get their labels one above the other
+        same = sum(1 for p in placed if np.linalg.norm(p - pos[i]) < 0.01)
+        placed.append(pos[i])
+        cmds += label(f"labels/{new}", text, pos[i] + 1.3 * axis_length * d + [0.0, 0.0, 0.08 * same], col)
     body = np.vstack([biped_points(model, q), pos])
     body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])
     cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
