@@ -155,6 +155,7 @@ def _choose(page, inst, kind, key, value) -> dict:
         }""", [inst, kind, key, value])
 
 
+@pytest.mark.timeout(900)  # lesson 6 walks two long widgets' menus: 17 choices, several syntheses
 @pytest.mark.parametrize("lesson", LESSONS, ids=[l.slug[:2] for l in LESSONS])
 def test_every_example_shows_what_a_fresh_view_shows(browser, live_server, lesson):
     ctx = browser.new_context(viewport={"width": 1280, "height": 900}, base_url=live_server)
