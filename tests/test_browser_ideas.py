@@ -1,5 +1,5 @@
 """The ideas of issue 11 in Chromium: what a learner sees in the capture-point lab (lessons 4, 6),
-the torsion lab (lesson 7) and a redrawn seed figure (lesson 2)."""
+the torsion lab (lesson 7), redrawn seed figures (lessons 2, 6, 8)."""
 
 import pytest
 
@@ -44,3 +44,23 @@ def test_lesson_2_figure_menu(page):
     page.wait_for_selector('[data-instance="figs"][data-updated]', timeout=60000)
     assert "DEC1" in page.locator("#widget-figs .widget-status").inner_text()
     assert "DEC3" in _pick(page, "figs", "001-fig5", "select[name=figure]")
+
+
+def test_lesson_6_the_seed_figures_of_the_five_laws(page):
+    """Figs. 27.15-27.18 redrawn: three plots, the five laws compared in the status line; the seed's
+    human synergy is a choice away and swings the trunk far more."""
+    page.goto("/lessons/06-synthesising-a-gait", timeout=240000)
+    page.wait_for_selector('[data-instance="laws"][data-updated]', timeout=240000)
+    msg = page.locator("#widget-laws .widget-status").inner_text()
+    assert "law II leans the trunk furthest forward" in msg and "sweeps 3.5°" in msg
+    assert page.locator("#widget-laws .widget-plots .js-plotly-plot").count() == 3
+    msg = _pick(page, "laws", "seed")
+    assert "human joint angles" in msg and "sweeps 34.1°" in msg
+
+
+def test_lesson_8_the_two_body_model_of_fig_27_20(page):
+    page.goto("/lessons/08-keeping-the-zmp-where-it-belongs", timeout=240000)
+    page.wait_for_selector('[data-instance="twobody"][data-updated]', timeout=120000)
+    assert "by the hip" in page.locator("#widget-twobody .widget-status").inner_text()
+    assert "by the ankle" in _pick(page, "twobody", "000-fig27.20b", "select[name=figure]")
+    assert "0.920" in page.locator("#widget-twobody .widget-numbers").inner_text()
