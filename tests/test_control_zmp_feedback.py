@@ -117,3 +117,27 @@ def test_zmp_input_realises_eqs_27_42_to_27_45(act):
 def test_degenerate_axis():
     with pytest.raises(DegenerateGeometryError):
         two_body_model([0, 0, 0], np.zeros(3), 1.0, np.ones(3), np.eye(3), np.zeros(3))
+
+
+@pytest.mark.parametrize("joint", ["q4", "q6"])
+def test_two_body_of_a_biped_is_the_subtree_the_joint_carries(joint):
+    """two_body_of (the seed figure's numbers) equals the model built by hand from pinocchio's
+    composite inertia of the joint's subtree, at a posture of the nominal half-step."""
+    from screwzmp.control.nominal import nominal_half_step
+    from screwzmp.control.zmp_feedback import two_body_of
+    from screwzmp.models import load_biped
+
+    b = load_biped("vukobratovic20")
+    q = nominal_half_step()(np.array([0.3]))[0][0]
+    o = np.array([0.02, -0.01, 0.0])
+    k = b.index(joint)
+    m, d = b.model, b.data
+    pin.forwardKinematics(m, d, b.to_pin(q))
+    pin.crba(m, d, b.to_pin(q))
+    jid = m.getJointId(joint)
+    Y = d.oMi[jid].act(d.Ycrb[jid])
+    want = two_body_model(b.joint_axes(q)[k], b.joint_positions(q)[k], Y.mass, Y.lever, Y.inertia, o)
+    got = two_body_of(b, q, joint, o)
+    for f in ("m", "J", "ell", "L", "kappa", "gain"):
+        assert getattr(got, f) == pytest.approx(getattr(want, f), rel=1e-9, abs=1e-12), f
+    assert got.m < b.total_mass
