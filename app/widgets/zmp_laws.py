@@ -141,7 +141,7 @@ def _scene(r, k: int) -> tuple[list, list]:
 
     b = load_biped("vukobratovic14")
     q = r.q[k]
-    cmds = scenes.biped("figure", b, q, opacity=0.55)
+    cmds = scenes.biped("figure", b, q, opacity=0.4)
     sole = np.asarray(b.table.sole.corners())[:, :2]
     cmds += scenes.support_polygon("sole", sole)
     pos, ax = b.joint_positions(q), b.joint_axes(q)
@@ -153,8 +153,8 @@ def _scene(r, k: int) -> tuple[list, list]:
         cmds += scenes.label(f"labels/q{j + 1}", f"q{j + 1}", pos[j] + 0.42 * d, col)
     z = r.zmp[k]
     inside = bool(SupportPolygon.of_sole(b.sole).contains(z)[0])
-    cmds += scenes.zmp_marker("zmp", z, radius=0.014, visible=inside)
-    cmds += scenes.izmp_marker("izmp", z, radius=0.014, visible=not inside)
+    cmds += scenes.zmp_marker("zmp", z, radius=0.02, visible=inside)
+    cmds += scenes.izmp_marker("izmp", z, radius=0.02, visible=not inside)
     cmds += scenes.point_marker("law", r.zmp_reference[k] + [0, 0, 0.004], radius=0.008, color=0x777777)
     body = biped_points(b, q)
     head = [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]
