@@ -8,6 +8,7 @@ from __future__ import annotations
 import contextlib
 import io
 import pathlib
+import re
 
 import pytest
 
@@ -187,3 +188,20 @@ def test_range_max_keeps_the_top_grid_point_reachable():
 
 def test_client_font_is_served(client):
     assert client.get("/static/fonts/NotoSansMath-Regular.woff2").status_code == 200
+
+
+@pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
+def test_lesson_images_are_served(path, client):
+    """Every image a lesson shows (e.g. seed 000's Fig. 27.21, drawn as SVG) is served by the app."""
+    html = client.get(f"/lessons/{parse_lesson(path).slug}").text
+    for src in re.findall(r'<img[^>]* src="([^"]+)"', html):
+        r = client.get(src)
+        assert r.status_code == 200 and r.headers["content-type"].startswith("image/"), src
+
+
+def test_fig_27_21_is_in_lesson_8(client):
+    html = client.get("/lessons/08-keeping-the-zmp-where-it-belongs").text
+    assert 'src="/static/img/fig27_21.svg"' in html
+    svg = client.get("/static/img/fig27_21.svg").text
+    for label in ("local control", "global ZMP feedback", "unpowered", "force sensors A, B, C", "eq. 27.45"):
+        assert label in svg
