@@ -69,6 +69,9 @@ def test_20_link_cycle_with_phases(client):
     assert law["double"]["transfer"] == "linear" and law["single"]["name"] == "I"
     assert d["zmp_error_max"] < 1e-3 and d["repeatability_max"] < 1e-6
     assert len(d["vertical_moment"]) == len(t)
+    # the twist's friction demand in both phases (double support: couple or torsion, the cheaper)
+    assert all(x is not None for x in d["torsion_demand"])
+    assert set(d["feet"]["twist_by"]) == {"", "couple", "torsion"}
     w = d["walk"]
     n = len(t)
     assert len(w["t"]) == 4 * (n - 1) + 1 and np.isclose(w["t"][-1], 4 * 0.75)

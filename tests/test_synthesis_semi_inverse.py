@@ -248,3 +248,29 @@ def test_vertical_friction_moment_by_the_link_sum(biped, results):
         p = r.zmp[k]
         assert np.isclose(m[2] - (p[0] * f[1] - p[1] * f[0]), r.vertical_moment[k], atol=1e-8)
     assert np.all(np.isfinite(r.torsion_demand)) and np.all(r.torsion_demand >= 0)
+
+
+def test_double_support_twist_by_a_friction_couple_or_torsion(ds):
+    """In double support the seed's split gives the feet pure forces with no moment about the
+    vertical; the M_V the motion needs comes from a friction couple between the feet (c ⊥ the
+    line between their pressure centres) or from torsion under both soles, and the cheaper is the
+    torsion demand there (finite at every sample: the twist is accounted for in both phases)."""
+    r = ds
+    dbl = r.phase == "double"
+    f = r.feet
+    assert np.all(np.isfinite(r.torsion_demand)) and np.all(r.torsion_demand >= 0)
+    pa, pb, c = f["p_a"][dbl], f["p_b"][dbl], f["couple"][dbl]
+    d = pa - pb
+    assert np.allclose(d[:, 0] * c[:, 1] - d[:, 1] * c[:, 0], r.vertical_moment[dbl], atol=1e-9)
+    assert np.allclose(np.sum(d * c, axis=1), 0.0, atol=1e-9)  # the least couple: across the feet
+    light = np.minimum(f["R_a"][dbl], f["R_b"][dbl])
+    with np.errstate(divide="ignore"):
+        assert np.allclose(f["twist_demand_couple"][dbl], np.linalg.norm(c, axis=1) / light)
+    assert np.allclose(r.torsion_demand[dbl], np.minimum(f["twist_demand_couple"][dbl],
+                                                         f["twist_demand_torsion"][dbl]))
+    by = f["twist_by"][dbl]
+    # both feet loaded (mid double support): the couple's lever, the feet's distance, wins
+    mid = (light > 0.3 * r.vertical_reaction[dbl])
+    assert mid.any() and np.all(by[mid] == "couple")
+    assert by[0] == "torsion"  # the front foot still carries nothing at touch-down
+    assert np.all(np.isnan(f["couple"][~dbl]))

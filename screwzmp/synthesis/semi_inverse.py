@@ -262,9 +262,11 @@ class SynthesisResult:
     moment about the vertical axis through the ZMP that friction must supply (eqs. 27.13,
     27.15: assumed available, not imposed); ``torsion_demand`` (N,) the least friction
     coefficient that moment needs from a uniformly loaded sole about the ZMP,
-    |M_V| / (R_z ρ̄), ρ̄ the sole's mean distance from the ZMP (single support only; NaN in
-    double support); ``feet`` (dict, double support: each foot's vertical and friction force by
-    eqs. 27.20-27.26, NaN elsewhere); ``repeatability`` (4,) residuals of eq. 27.19 (trunk
+    |M_V| / (R_z ρ̄), ρ̄ the sole's mean distance from the ZMP (single support; in double
+    support the cheaper of a friction couple between the feet and torsion under both soles,
+    see :func:`_double_support_twist`); ``feet`` (dict, double support: each foot's vertical
+    and friction force by eqs. 27.20-27.26, the couple that gives M_V and both demands, NaN
+    elsewhere); ``repeatability`` (4,) residuals of eq. 27.19 (trunk
     sagittal, frontal and their rates); ``trunk`` (2,) the seed numbers of the compensating
     joints; ``law`` (:class:`~screwzmp.synthesis.gait_zmp.GaitZmp`), ``synergy``;
     ``iterations`` (Newton); ``method`` "semi-inverse"; ``model`` the biped's name.
@@ -535,6 +537,41 @@ def _mean_distance(sole: dict, p: np.ndarray, n: int = 24) -> np.ndarray:
     return np.mean(np.linalg.norm(G[None, :, :] - p[:, None, :], axis=-1), axis=1)
 
 
+def _double_support_twist(sole: dict, law, dist: dict, MV: np.ndarray, Rz: np.ndarray):
+    """Where M_V comes from in double support, and the friction it needs.
+
+    The seed's split (27.20-27.26) makes each foot's reaction a pure force through its pressure
+    centre, with friction in proportion to the load (27.23): those forces have no moment about
+    the vertical through the ZMP. The motion needs M_V (the trunk's two joints are spent on the
+    horizontal rows, eq. 27.24), and two feet can give it in two ways:
+
+    * a **friction couple** — ``+c`` under foot a, ``−c`` under foot b, ``c ⊥ (p_a − p_b)``,
+      ``|c| = |M_V| / |p_a − p_b|`` (the least such couple): both reactions stay pure forces
+      (27.20 holds), but the friction no longer follows the load (27.23 does not). The twist
+      alone needs ``|c| / min(R_a, R_b)`` — cheap when both feet carry weight (lever ≈ the
+      distance between the feet), impossible as one foot unloads;
+    * **torsion** under the soles, shared in proportion to their loads: the twist alone needs
+      ``|M_V| / (R_z ρ̄)``, ρ̄ the smaller of the soles' mean distances from their pressure
+      centres (the single-support measure of :class:`SynthesisResult`; 27.20 does not hold).
+
+    Returns ``(demand, parts)``: the smaller of the two demands per sample (the
+    ``torsion_demand`` of a double-support sample) and the arrays ``couple`` (M, 2) [N],
+    ``twist_demand_couple``, ``twist_demand_torsion`` (M,) and ``twist_by`` ("couple" |
+    "torsion", the cheaper)."""
+    pa, pb = np.asarray(dist["p_a"]), np.asarray(dist["p_b"])
+    d = pa - pb
+    dd = np.sum(d * d, axis=1)
+    c = (MV / dd)[:, None] * np.stack([-d[:, 1], d[:, 0]], axis=1)
+    light = np.minimum(dist["R_a"], dist["R_b"])
+    by_couple = np.where(light > 0, np.linalg.norm(c, axis=1) / np.where(light > 0, light, 1.0), np.inf)
+    front = np.array([law.step_length, law.step_width])
+    rho = np.minimum(_mean_distance(sole, pa), _mean_distance(sole, (pb - front) * [1.0, -1.0]))
+    by_torsion = np.abs(MV) / (Rz * rho)
+    parts = {"couple": c, "twist_demand_couple": by_couple, "twist_demand_torsion": by_torsion,
+             "twist_by": np.where(by_couple <= by_torsion, "couple", "torsion")}
+    return np.minimum(by_couple, by_torsion), parts
+
+
 def multibody_check(biped, trunk: TrunkModel, syn, law, samples: np.ndarray, xs: np.ndarray,
                     arms: np.ndarray) -> dict:
     """The synthesised motion at the samples, checked with the full multibody dynamics: the
@@ -585,6 +622,14 @@ def multibody_check(biped, trunk: TrunkModel, syn, law, samples: np.ndarray, xs:
                 ("R_a", "R_b", "T_a", "T_b", "p_a", "p_b")}
         for k in feet:
             feet[k][dbl] = dist[k]
+        torsion[dbl], twist = _double_support_twist(biped.sole, law, dist, MV[dbl], fz[dbl])
+        feet.update({k: np.full((len(samples),) + np.shape(v)[1:], np.nan) for k, v in twist.items()
+                     if k != "twist_by"})
+        for k, v in twist.items():
+            if k != "twist_by":
+                feet[k][dbl] = v
+        feet["twist_by"] = np.full(len(samples), "", dtype=object)
+        feet["twist_by"][dbl] = twist["twist_by"]
         feet["rear"] = "a (the stance foot of single support)"
         feet["front"] = "b (the foot that has just landed)"
     return {"q": Q, "v": V, "a": A, "zmp_reference": zref, "zmp": zb.zmp, "zmp_error": err,
