@@ -161,3 +161,17 @@ def test_refuses_a_plan_the_legs_cannot_reach():
     far behind; the leg would have to stretch, and the library says so instead of answering."""
     with pytest.raises(SolverError, match="legs cannot carry"):
         preview_synthesize(None, "I", step_length=0.7, half_step=2.0, corrections=0)
+
+
+def test_preview_reports_the_vertical_friction_moment(both):
+    """M_V along the preview-control gait too (27.13/27.15): the vertical moment of the ground
+    wrench about the motion's own multibody ZMP, checked by the seed's sum over links."""
+    from screwzmp.models.link_sum import gravito_inertial_wrench
+
+    b, _, p = both
+    assert p.vertical_moment.shape == p.t.shape and "vertical_moment" in p.as_dict()
+    for k in (5, 30, 60):
+        f, m = gravito_inertial_wrench(b, p.q[k], p.v[k], p.a[k])
+        f, m = -f, -m
+        z = p.zmp[k]
+        assert np.isclose(m[2] - (z[0] * f[1] - z[1] * f[0]), p.vertical_moment[k], atol=1e-8)

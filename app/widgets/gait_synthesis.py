@@ -45,7 +45,7 @@ def controls(params: dict) -> list:
             ("IV", "IV: −2 cm until 0.2 s, then 0"), ("V", "V: −2 cm, 0 at 0.2 s, 3.5 cm at 0.6 s")]
     return [
         slider("time", "show the walk at $t$ (four half-steps)", 0.0, 3.6, 0.3, step=0.01, unit="s",
-               group="view"),
+               group="view", play=7.2),  # a player: the walk at half speed
         checkbox("preview", "preview control beside it (14-link, single support)", True, group="view"),
         select("model", "biped", _MODELS, "vukobratovic14", group="the gait"),
         select("synergy", "the legs' synergy", _SYNERGIES, "pendulum", group="the gait",
@@ -340,6 +340,9 @@ def update(values: dict, params: dict, progress=None) -> Output:
         Number("mu_need", "friction needed, max $|T|/R_z$", float(semi.friction_demand.max()), "", 2),
         Number("mv_max", "vertical friction moment $M_V$ about the ZMP, max $|M_V|$ (27.13)",
                float(np.max(np.abs(semi.vertical_moment))), "N m", 1),
+        Number("mv_mu", "friction $M_V$ alone needs, max (sole torsion; double support: "
+               "the cheaper of a couple between the feet and torsion)",
+               float(np.nanmax(semi.torsion_demand)), "", 2),
     ]
     msg = (f"Law {law}, {model[-2:]} links, {semi.synergy.kind} synergy"
            f"{', double support 20 %' if dsf else ''}: the trunk keeps the multibody ZMP on the law "
@@ -357,6 +360,8 @@ def update(values: dict, params: dict, progress=None) -> Output:
                    [1000 * prev.passes[0]["max"], 1000 * prev.passes[0]["rms"]], "mm", 0),
             Number("prev_q10", "preview control: q10 from / to (q9 stays 0)",
                    np.rad2deg([prev.q[:, 9].min(), prev.q[:, 9].max()]), "deg", 1),
+            Number("prev_mv", "preview control: max $|M_V|$ about its own ZMP (27.13)",
+                   float(np.nanmax(np.abs(prev.vertical_moment))), "N m", 1),
         ]
         n = prev.corrections
         zp = prev.zmp

@@ -81,7 +81,9 @@ class PreviewResult:
 
     ``t``, ``q``, ``v``, ``a``, ``zmp_reference``, ``zmp`` (full multibody), ``zmp_error``,
     ``torques``, ``ground_force``, ``ground_moment``, ``vertical_reaction``,
-    ``friction_demand`` as :class:`~screwzmp.synthesis.semi_inverse.SynthesisResult`;
+    ``friction_demand``, ``vertical_moment`` (M_V about the vertical through the motion's own
+    multibody ZMP, eqs. 27.13/27.15: friction must supply it here too, nothing imposes it) as
+    :class:`~screwzmp.synthesis.semi_inverse.SynthesisResult`;
     ``com_plan`` (N, 3) planned CoM (x, y, z_c) and ``zmp_cart`` (N, 3) the cart-table ZMP of
     the last plan (the one realised); ``repeatability`` (4,) residuals of (27.19) — not imposed
     here, reported; ``zc`` [m] the cart height (= the model's CoM height); ``realise`` "legs" or
@@ -104,6 +106,7 @@ class PreviewResult:
     ground_moment: np.ndarray
     vertical_reaction: np.ndarray
     friction_demand: np.ndarray
+    vertical_moment: np.ndarray
     com_plan: np.ndarray
     zmp_cart: np.ndarray
     repeatability: np.ndarray
@@ -120,7 +123,8 @@ class PreviewResult:
                 "zmp_reference": self.zmp_reference, "zmp": self.zmp, "zmp_error": self.zmp_error,
                 "torques": self.torques, "powered": self.powered, "ground_force": self.ground_force,
                 "ground_moment": self.ground_moment, "vertical_reaction": self.vertical_reaction,
-                "friction_demand": self.friction_demand, "com_plan": self.com_plan,
+                "friction_demand": self.friction_demand, "vertical_moment": self.vertical_moment,
+                "com_plan": self.com_plan,
                 "zmp_cart": self.zmp_cart, "repeatability": self.repeatability, "zc": self.zc,
                 "realise": self.realise, "corrections": self.corrections,
                 "passes": list(self.passes), "law": self.law.as_dict()}
@@ -243,6 +247,8 @@ def preview_synthesize(biped=None, law="I", step_length: float = 0.6, half_step:
     err = np.linalg.norm(zb.zmp[:, :2] - zref[:, :2], axis=1)
     P = biped.inverse_dynamics(Q, V, A)
     F = zb.forces
+    p = zb.zmp
+    MV = zb.moments[:, 2] - (p[:, 0] * F[:, 1] - p[:, 1] * F[:, 0])  # (m_O − p × f)_z, eq. 27.15
     x = np.array([Q[:, 8], Q[:, 9], V[:, 8], V[:, 9]]).T
     rep = np.array([x[-1, 0] - x[0, 0], -x[-1, 1] - x[0, 1], x[-1, 2] - x[0, 2], -x[-1, 3] - x[0, 3]])
     plan = np.column_stack([com[:, 0, 0], com[:, 1, 0], np.full(nS + 1, zc)])
@@ -251,7 +257,7 @@ def preview_synthesize(biped=None, law="I", step_length: float = 0.6, half_step:
                          torques=P, powered=np.asarray(biped.powered).copy(), ground_force=F,
                          ground_moment=zb.moments, vertical_reaction=F[:, 2],
                          friction_demand=np.linalg.norm(F[:, :2], axis=1) / F[:, 2],
-                         com_plan=plan, zmp_cart=zcart, repeatability=rep, zc=zc, law=lw,
+                         vertical_moment=MV, com_plan=plan, zmp_cart=zcart, repeatability=rep, zc=zc, law=lw,
                          realise=realise, corrections=corrections, passes=tuple(passes))
 
 
