@@ -10,11 +10,17 @@
   ratio to the 14-link half-step. Target ≤ 2.
 * Preview control of the 14-link half-step (informative, no target).
 
-Seconds depend on the machine's load: ``/proc/loadavg`` is read before and after and reported
-beside every figure; the ratios are measured in the same run.
+Seconds depend on the machine's load: every row gives the wall time (best of the runs) and the
+process's CPU time (``time.process_time``, best of the same runs: what the synthesis itself
+costs, whatever else the cores do), with ``/proc/loadavg`` read before and after that row; the
+targets are judged on the CPU time when the machine is loaded (load average above the core
+count), on the wall time otherwise. The ratios are measured in the same run.
 """
 
 from __future__ import annotations
+
+import os
+import time
 
 import numpy as np
 import pinocchio as pin
@@ -33,16 +39,34 @@ def _load() -> str:
         return "n/a"
 
 
+def _timed(fn, repeat: int = 3) -> tuple[float, float, str]:
+    """(best wall time, best CPU time [s], the load average before → after) of ``repeat`` calls."""
+    before = _load()
+    wall = cpu = float("inf")
+    for _ in range(repeat):
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall = min(wall, time.perf_counter() - w0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu, f"load average {before} → {_load()}"
+
+
+def _loaded() -> bool:
+    try:
+        return os.getloadavg()[0] > (os.cpu_count() or 1)
+    except OSError:  # pragma: no cover - not Unix
+        return False
+
+
 def main() -> list[dict]:
     """Time the semi-inverse synthesis of both seed bipeds (ZMP law V); returns the rows."""
-    load0 = _load()
     b = load_biped("vukobratovic14")
     b20 = load_biped("vukobratovic20")
     synthesize(b, "V")  # warm-up (imports, caches)
     synthesize(b20, "V")
-    t_syn = best_of(lambda: synthesize(b, "V"), 3)
-    t_20 = best_of(lambda: synthesize(b20, "V"), 3)
-    t_cyc = best_of(lambda: walk(synthesize(b, "V", double_support_fraction=0.2), 2), 3)
+    w14, c14, l14 = _timed(lambda: synthesize(b, "V"))
+    w20, c20, l20 = _timed(lambda: synthesize(b20, "V"))
+    wcy, ccy, lcy = _timed(lambda: walk(synthesize(b, "V", double_support_fraction=0.2), 2))
     m, d = b.model, b.data
     rng = np.random.default_rng(0)
     Q, V, A = (rng.normal(size=(1000, b.n)) * s for s in (0.3, 1.0, 3.0))
@@ -52,22 +76,26 @@ def main() -> list[dict]:
             pin.rnea(m, d, Q[k], V[k], A[k])
 
     t_rnea = best_of(bare, 5) / 1000.0
-    t_prev = best_of(lambda: preview_synthesize(b, "V"), 2)
-    load = f"load average {load0} before, {_load()} after (2 cores)"
+    wpr, cpr, lpr = _timed(lambda: preview_synthesize(b, "V"), 2)
+    loaded = _loaded()
+    v14, v20, vcy = (c14, c20, ccy / c14) if loaded else (w14, w20, wcy / w14)
+    judged = "CPU time (machine loaded)" if loaded else "wall time"
     return [
-        {"name": "semi-inverse half-step, 14-link (law V, 100 samples/s)", "value": round(t_syn, 3),
-         "target": 0.5, "ok": bool(t_syn <= 0.5),
-         "note": f"seconds; = {t_syn / t_rnea:.0f} bare pin.rnea calls of the 14-link model "
-                 f"({t_rnea * 1e6:.1f} µs each, same run); {load}"},
-        {"name": "semi-inverse half-step, 20-link (law V, 100 samples/s)", "value": round(t_20, 3),
-         "target": 2.0, "ok": bool(t_20 <= 2.0),
-         "note": f"seconds; {t_20 / t_syn:.2f} × the 14-link half-step; {load}"},
-        {"name": "cycle with double support (20 %) / 14-link half-step", "value": round(t_cyc / t_syn, 3),
-         "target": 2.0, "ok": bool(t_cyc / t_syn <= 2.0),
-         "note": f"ratio, same run ({t_cyc:.3f} s for the half-cycle synthesis and the walk of "
-                 f"two half-steps); {load}"},
-        {"name": "preview-control half-step (law V, 100 samples/s)", "value": round(t_prev, 3),
-         "target": None, "ok": True, "note": "seconds, informative (8 half-steps previewed twice: "
-                 f"plain and one two-stage correction; each plan realised by whole-body IK and "
-                 f"checked by the multibody ZMP); {load}"},
+        {"name": "semi-inverse half-step, 14-link (law V, 100 samples/s)", "value": round(v14, 3),
+         "target": 0.5, "ok": bool(v14 <= 0.5),
+         "note": f"seconds, {judged}; wall {w14:.3f} s, CPU {c14:.3f} s; = {c14 / t_rnea:.0f} bare "
+                 f"pin.rnea calls of the 14-link model ({t_rnea * 1e6:.1f} µs each, same run); {l14}"},
+        {"name": "semi-inverse half-step, 20-link (law V, 100 samples/s)", "value": round(v20, 3),
+         "target": 2.0, "ok": bool(v20 <= 2.0),
+         "note": f"seconds, {judged}; wall {w20:.3f} s, CPU {c20:.3f} s; {c20 / c14:.2f} × the "
+                 f"14-link half-step (CPU); {l20}"},
+        {"name": "cycle with double support (20 %) / 14-link half-step", "value": round(vcy, 3),
+         "target": 2.0, "ok": bool(vcy <= 2.0),
+         "note": f"ratio, {judged}, same run (wall {wcy:.3f} s, CPU {ccy:.3f} s for the "
+                 f"half-cycle synthesis and the walk of two half-steps; wall ratio {wcy / w14:.2f}, "
+                 f"CPU ratio {ccy / c14:.2f}); {lcy}"},
+        {"name": "preview-control half-step (law V, 100 samples/s)", "value": round(wpr, 3),
+         "target": None, "ok": True, "note": "seconds (wall), informative (8 half-steps previewed "
+                 "twice: plain and one two-stage correction; each plan realised by whole-body IK "
+                 f"and checked by the multibody ZMP); CPU {cpr:.3f} s; {lpr}"},
     ]
