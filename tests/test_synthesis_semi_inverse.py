@@ -169,13 +169,27 @@ def test_a_moving_hip_needs_little_trunk_swing(biped, short_steps):
 
 
 def test_mid_sole_nominal_zmp_now_has_a_periodic_solution(biped):
-    """The seed's step (S = 0.6 m): with the moving hip a nominal ZMP at mid-sole (6 cm ahead of
-    the ankle) is walkable with the same synergy (made for the ZMP under the ankle); the
-    human-angle synergy has no periodic solution there."""
+    """The seed's step (S = 0.6 m), nominal ZMP at mid-sole (6 cm ahead of the ankle): the
+    pendulum synergy made for that nominal point (the default) walks it with the trunk within a
+    few degrees of upright; the synergy made for the ZMP under the ankle walks it too, bent
+    forward by ~22° (the trunk's weight must move the ZMP 6 cm); the human-angle synergy, whose
+    hip stalls, has no periodic solution there."""
     r = synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0))
     assert np.max(r.zmp_error) < 1e-3 and np.max(np.abs(r.repeatability)) < 1e-6
+    q9 = np.rad2deg(r.q[:, 8])
+    assert np.ptp(q9) <= 10 and np.max(np.abs(q9)) <= 6
+    same = synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0), synergy_options={"nominal_x": 0.0})
+    assert -26 < np.rad2deg(same.q[:, 8]).mean() < -18 and np.ptp(np.rad2deg(same.q[:, 8])) <= 10
     with pytest.raises(SolverError, match="no periodic solution"):
         synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0), synergy="human-angles")
+
+
+@pytest.mark.parametrize("x", [-0.06, 0.18])
+def test_a_periodic_solution_from_heel_to_toe(biped, x):
+    """With the synergy made for the nominal point, a periodic gait exists for a nominal ZMP
+    anywhere on the sole (heel −6 cm to toe +18 cm), S = 0.6 m."""
+    r = synthesize(biped, "I", step_length=0.6, nominal=(x, 0.0))
+    assert np.max(r.zmp_error) < 1e-3 and np.max(np.abs(r.repeatability)) < 1e-6
 
 
 @pytest.fixture(scope="module")

@@ -687,7 +687,12 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     from the rear to the front foot by ``transfer`` ("linear" | "smooth" | "cosine",
     :mod:`~screwzmp.synthesis.gait_zmp`); ``synergy_options`` passed to
     :func:`~screwzmp.synthesis.pelvis_synergy.pelvis_synergy` (e.g. ``hip_speed_variation``,
-    ``sway``).
+    ``sway``). The pendulum synergy is made for the law's nominal ZMP: unless ``synergy_options``
+    says otherwise (``nominal_x`` or ``hip_offset``), its hip offset is the one whose motion with
+    the trunk upright has, on average, the ZMP at ``nominal[0]`` (the hip over the nominal point,
+    as a person's is over the part of the foot that carries the weight); ``nominal_x=0`` keeps
+    the synergy made for the ZMP under the ankle (then a nominal ZMP at mid-sole costs a trunk
+    bent forward by some 22°, S = 0.6 m).
 
     Steps: the synergy; the shooting grid (:func:`shooting_grid`); the prescribed part on it
     (one RNEA per node); Newton on the repeatability conditions (:func:`solve_periodic`,
@@ -715,9 +720,16 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     if np.isfinite(half_step) and 0.3 <= half_step <= 3.0 and half_step * rate > MAX_SAMPLES:
         raise InvalidInputError(f"at most {MAX_SAMPLES} samples per half-step: lower the rate",
                                 rate=rate, half_step=half_step)
+    nom = np.asarray(nominal, dtype=float)
+    if nom.shape != (2,) or not np.all(np.isfinite(nom)):
+        raise InvalidInputError("the nominal ZMP point is (x, y) on the ground [m]",
+                                nominal=np.asarray(nominal).tolist())
+    options = dict(synergy_options or {})
+    if synergy == "pendulum" and "nominal_x" not in options and "hip_offset" not in options:
+        options["nominal_x"] = float(nom[0])
     report(progress, 0.0, "prescribing the leg synergy")
     syn = make_synergy(biped, synergy, step_length, half_step, double_support_fraction,
-                       swing_foot, **(synergy_options or {}))
+                       swing_foot, **options)
     T2 = syn.half_step
     T_ss = getattr(syn, "single_support", T2)
     single = zmp_law(law, T_ss, nominal)
