@@ -7,8 +7,12 @@
   "transfer": "smooth", "method": "semi-inverse" | "preview" | "both"}`` →
   ``{"t" [N], "phase" [N] ("single" | "double"), "q", "v", "a" [N][n], "zmp_reference" [N][3],
   "zmp" [N][3] (full multibody), "zmp_law_per_phase", "torques" [N][n], "vertical_reaction",
-  "friction_demand", "vertical_moment" (M_V), "torsion_demand", "feet" (double support),
+  "friction_demand", "vertical_moment" (M_V), "torsion_demand" (the friction M_V alone needs),
+  "feet" (double support: each foot's share by eqs. 27.20-27.26, and the friction ``couple``
+  between the feet or the torsion that gives M_V, ``twist_by`` the cheaper),
   "repeatability", "trunk_joints", ...}`` in the seed's joint numbering, radians; with
+  ``"arms": "passive"`` also ``"passive_arms"`` (the same half-step with unpowered arms: the
+  trunk's change and the arms' swing, any law, with or without double support); with
   ``"phases": "cycle"`` also ``"walk"``: ``steps`` half-steps in a row in world coordinates
   (:mod:`screwzmp.synthesis.walk`), with the phase and stance side of every sample.
   ``method="both"`` adds ``"preview"`` (Kajita's preview control on the same model, step and law,
