@@ -163,3 +163,15 @@ def test_preview_com_height_lets_a_slow_step_be_planned(client):
     assert len(d["t"]) == 151 and d["passes"][-1]["max"] < 0.04
     r = client.post("/api/synthesis", json={**body, "preview_com_height": 0.1})
     assert r.status_code == 422 and "com_height" in r.json()["detail"]
+
+
+def test_passive_arms_offered_for_a_law_with_a_jump(client):
+    """``"arms": "passive"``: the same half-step with unpowered arms; law IV jumps at 0.2 s (the
+    problem is cut there); the trunk's frontal compensation changes by more than 1°, the reason
+    it is offered."""
+    body = {"model": "vukobratovic14", "zmp_law": "IV", "step_length": 0.4, "rate": 50, "arms": "passive"}
+    r = client.post("/api/synthesis", json=body)
+    assert r.status_code == 200, r.text
+    pa = r.json()["passive_arms"]
+    assert pa["offer"] is True and pa["trunk_frontal_change"] > np.deg2rad(1.0)
+    assert np.asarray(pa["arms_passive"]).shape == (len(r.json()["t"]), 4)
