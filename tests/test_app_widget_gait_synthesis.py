@@ -98,3 +98,19 @@ def test_a_time_move_is_answered_from_the_server_cache_and_equals_the_worker_ans
     assert pool.stats["done"] == done + 2
     for k in ("numbers", "plots", "message", "error", "values"):
         assert quick[k] == slow[k], k
+
+
+def test_the_double_support_transfer_is_the_one_picked():
+    """Double support with the linear transfer: the walk's prescribed ZMP (the grey marker) is
+    the library's linear law at that instant, and the message names the transfer."""
+    vals = W.validate({"law": "I", "time": 0.7, "preview": False, "double": True, "step": 0.4,
+                       "transfer": "linear"}, {})
+    out = W.update(vals, {})
+    w = walk(synthesize(None, "I", step_length=0.4, double_support_fraction=0.2, transfer="linear"), 4)
+    k = int(np.argmin(np.abs(w.t - 0.7)))
+    assert w.phase[k] == "double" and "linear transfer" in out.message
+    tf = _transforms(out)
+    law_key = [p for p in tf if p.startswith("/meshcat/semi/law")][0]
+    assert np.allclose(tf[law_key][:2, 3], w.zmp_reference[k, :2], atol=1e-9)
+    smooth = walk(synthesize(None, "I", step_length=0.4, double_support_fraction=0.2), 4)
+    assert not np.allclose(smooth.zmp_reference[k, :2], w.zmp_reference[k, :2], atol=1e-3)

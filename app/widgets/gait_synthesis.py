@@ -55,6 +55,10 @@ def controls(params: dict) -> list:
                     "(14-link, single support)"),
         checkbox("double", "double support: 20 % of each half-step, the ZMP moves to the front foot",
                  False, group="the gait"),
+        select("transfer", "double support: how the ZMP travels to the front foot", _TRANSFERS, "smooth",
+               group="the gait", help="along the straight line from the rear foot's point to the front "
+                    "foot's, with its progress λ(s) over the phase s ∈ [0, 1]: smooth 3s² − 2s³ (rate "
+                    "continuous too), linear s (its rate jumps at both ends), cosine (1 − cos πs)/2"),
         select("law", "ZMP law (Fig. 27.16)", laws, "I", group="the gait"),
         slider("step", "step length $S$", 0.4, 0.7, 0.6, step=0.05, unit="m", group="the gait"),
         slider("half", "half-step $T/2$", 0.6, 0.9, 0.75, step=0.05, unit="s", group="the gait"),
@@ -66,6 +70,7 @@ def controls(params: dict) -> list:
 
 _MODELS = [("vukobratovic14", "14 links (Table 27.1)"), ("vukobratovic20", "20 links (Table 27.2)")]
 _SYNERGIES = [("pendulum", "hip keeps moving (pendulum-like)"), ("human-angles", "human angles (hip stalls)")]
+_TRANSFERS = [("smooth", "smooth: 3s² − 2s³"), ("linear", "linear: s"), ("cosine", "cosine: (1 − cos πs)/2")]
 _STEPS = 4  # half-steps of the walk
 _PASSES = [("0", "none: the plain cart-table plan"), ("1", "one (Kajita et al. 2003)"),
            ("3", "three")]
@@ -92,25 +97,26 @@ CACHE = ResultCache(32)
 
 
 def _key(kind: str, law: str, S: float, T2: float, passes: int = 1, model: str = "vukobratovic14",
-         synergy: str = "pendulum", dsf: float = 0.0) -> tuple:
+         synergy: str = "pendulum", dsf: float = 0.0, transfer: str = "smooth") -> tuple:
     return (kind, law, S, T2, passes if kind == "prev" else None,
-            (model, synergy, dsf) if kind == "semi" else None)
+            (model, synergy, dsf, transfer if dsf else "smooth") if kind == "semi" else None)
 
 
 def _settings(values: dict) -> tuple:
-    """(law, S, T/2, model, synergy, double-support fraction, preview shown) of ``values``."""
+    """(law, S, T/2, model, synergy, double-support fraction, preview shown, transfer) of
+    ``values``."""
     model = values.get("model", "vukobratovic14")
     dsf = 0.2 if values.get("double", False) else 0.0
     preview = bool(values["preview"]) and model == "vukobratovic14" and dsf == 0.0
     return (values["law"], round(values["step"], 4), round(values["half"], 4), model,
-            values.get("synergy", "pendulum"), dsf, preview)
+            values.get("synergy", "pendulum"), dsf, preview, values.get("transfer", "smooth"))
 
 
 def cache_keys(values: dict, params: dict) -> list:
     """The heavy results the update for ``values`` reads: the semi-inverse synthesis, and the
     preview-control one when it is shown (the time slider changes neither)."""
-    law, S, T2, model, synergy, dsf, preview = _settings(values)
-    keys = [_key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf)]
+    law, S, T2, model, synergy, dsf, preview, transfer = _settings(values)
+    keys = [_key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf, transfer=transfer)]
     if preview:
         keys.append(_key("prev", law, S, T2, passes=int(values.get("passes", "1"))))
     return keys
@@ -118,9 +124,9 @@ def cache_keys(values: dict, params: dict) -> list:
 
 def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float = 0.0, hi: float = 1.0,
             passes: int = 1, model: str = "vukobratovic14", synergy: str = "pendulum",
-            dsf: float = 0.0):
+            dsf: float = 0.0, transfer: str = "smooth"):
     """The synthesis of (law, S, T/2) by ``kind`` ("semi" on ``model`` with ``synergy`` and a
-    double-support fraction ``dsf``, or "prev" with ``passes`` two-stage corrections), computed
+    double-support fraction ``dsf`` and its ZMP ``transfer``, or "prev" with ``passes`` two-stage corrections), computed
     once (the library reports its progress into [lo, hi] of the page's bar) and kept for the
     time slider."""
     from screwzmp.models import load_biped
@@ -129,9 +135,11 @@ def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float =
 
     cb = None if progress is None else (lambda f, m: progress(lo + (hi - lo) * f, m))
     if kind == "semi":
-        return CACHE.get(_key(kind, law, S, T2, model=model, synergy=synergy, dsf=dsf),
+        transfer = transfer if dsf else "smooth"
+        return CACHE.get(_key(kind, law, S, T2, model=model, synergy=synergy, dsf=dsf, transfer=transfer),
                          lambda: synthesize(load_biped(model), law, step_length=S, half_step=T2,
-                                            progress=cb, synergy=synergy, double_support_fraction=dsf))
+                                            progress=cb, synergy=synergy, double_support_fraction=dsf,
+                                            transfer=transfer))
     return CACHE.get(_key(kind, law, S, T2, passes=passes),
                      lambda: preview_synthesize(None, law, step_length=S, half_step=T2, progress=cb,
                                                 corrections=passes))
@@ -299,7 +307,8 @@ def update(values: dict, params: dict, progress=None) -> Output:
     b = load_biped(model)
     report(progress, 0.0, "semi-inverse synthesis (multiple shooting)")
     try:
-        semi = _cached("semi", law, S, T2, progress, 0.0, 0.75, model=model, synergy=synergy, dsf=dsf)
+        semi = _cached("semi", law, S, T2, progress, 0.0, 0.75, model=model, synergy=synergy, dsf=dsf,
+                       transfer=values.get("transfer", "smooth"))
     except ScrewZmpError as exc:  # no gait for these values: the figure stands, the sentence says why
         return _no_gait(b, S, exc.message)
     w = walk(semi, _STEPS)
@@ -344,8 +353,9 @@ def update(values: dict, params: dict, progress=None) -> Output:
                "the cheaper of a couple between the feet and torsion)",
                float(np.nanmax(semi.torsion_demand)), "", 2),
     ]
-    msg = (f"Law {law}, {model[-2:]} links, {semi.synergy.kind} synergy"
-           f"{', double support 20 %' if dsf else ''}: the trunk keeps the multibody ZMP on the law "
+    ds_note = f", double support 20 % ({semi.law.transfer} transfer)" if dsf else ""
+    msg = (f"Law {law}, {model[-2:]} links, {semi.synergy.kind} synergy{ds_note}: the trunk keeps "
+           "the multibody ZMP on the law "
            f"within {1000 * float(np.max(semi.zmp_error)):.1e} mm; the hip crosses the exchange at "
            f"{vx[0] / mean:.2f} × its mean speed; the trunk swings {ptp[0]:.0f}° sagittally, "
            f"{ptp[1]:.0f}° frontally." + note)
