@@ -720,10 +720,13 @@ def synthesize(biped=None, law: Any = "I", step_length: float = 0.6, half_step: 
     if np.isfinite(half_step) and 0.3 <= half_step <= 3.0 and half_step * rate > MAX_SAMPLES:
         raise InvalidInputError(f"at most {MAX_SAMPLES} samples per half-step: lower the rate",
                                 rate=rate, half_step=half_step)
-    nom = np.asarray(nominal, dtype=float)
+    try:
+        nom = np.asarray(nominal, dtype=float)
+    except (TypeError, ValueError):
+        nom = np.full(1, np.nan)
     if nom.shape != (2,) or not np.all(np.isfinite(nom)):
         raise InvalidInputError("the nominal ZMP point is (x, y) on the ground [m]",
-                                nominal=np.asarray(nominal).tolist())
+                                nominal=str(nominal))
     options = dict(synergy_options or {})
     if synergy == "pendulum" and "nominal_x" not in options and "hip_offset" not in options:
         options["nominal_x"] = float(nom[0])
