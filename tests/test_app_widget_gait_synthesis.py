@@ -114,3 +114,23 @@ def test_the_double_support_transfer_is_the_one_picked():
     assert np.allclose(tf[law_key][:2, 3], w.zmp_reference[k, :2], atol=1e-9)
     smooth = walk(synthesize(None, "I", step_length=0.4, double_support_fraction=0.2), 4)
     assert not np.allclose(smooth.zmp_reference[k, :2], w.zmp_reference[k, :2], atol=1e-3)
+
+
+def test_passive_arms_swing_in_the_walk():
+    """With the arms passive the walk's trunk and arm joints are the passive solution (the library's
+    passive_arm_effect), the fixed-arm trunk is plotted beside it, and the numbers say how much
+    the trunk's compensation changes (more than 1° frontally: why it is offered)."""
+    from screwzmp.synthesis.passive_arms import passive_arm_effect
+
+    vals = W.validate({"law": "I", "time": 0.4, "preview": False, "step": 0.4, "arms": True}, {})
+    out = W.update(vals, {})
+    r = synthesize(None, "I", step_length=0.4)
+    e = passive_arm_effect(r)
+    k = int(np.argmin(np.abs(r.t - 0.4)))
+    nums = _numbers(out)
+    assert np.allclose(nums["trunk_now"], np.rad2deg(e["trunk_passive"][k]))
+    assert np.allclose(nums["arms_effect"], np.rad2deg([e["trunk_sagittal_change"], e["trunk_frontal_change"],
+                                                        e["arm_swing"]]))
+    assert nums["arms_effect"][1] > 1.0 and "Passive arms swing" in out.message
+    names = [d.get("name", "") for d in out.plots[0].data]
+    assert any("arms fixed" in n for n in names)

@@ -59,6 +59,8 @@ def controls(params: dict) -> list:
                group="the gait", help="along the straight line from the rear foot's point to the front "
                     "foot's, with its progress λ(s) over the phase s ∈ [0, 1]: smooth 3s² − 2s³ (rate "
                     "continuous too), linear s (its rate jumps at both ends), cosine (1 − cos πs)/2"),
+        checkbox("arms", "arms swing passively (unpowered joints; a few seconds more)", False,
+                 group="the gait"),
         select("law", "ZMP law (Fig. 27.16)", laws, "I", group="the gait"),
         slider("step", "step length $S$", 0.4, 0.7, 0.6, step=0.05, unit="m", group="the gait"),
         slider("half", "half-step $T/2$", 0.6, 0.9, 0.75, step=0.05, unit="s", group="the gait"),
@@ -117,6 +119,8 @@ def cache_keys(values: dict, params: dict) -> list:
     preview-control one when it is shown (the time slider changes neither)."""
     law, S, T2, model, synergy, dsf, preview, transfer = _settings(values)
     keys = [_key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf, transfer=transfer)]
+    if values.get("arms", False):
+        keys.append(("arms",) + keys[0])
     if preview:
         keys.append(_key("prev", law, S, T2, passes=int(values.get("passes", "1"))))
     return keys
@@ -143,6 +147,26 @@ def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float =
     return CACHE.get(_key(kind, law, S, T2, passes=passes),
                      lambda: preview_synthesize(None, law, step_length=S, half_step=T2, progress=cb,
                                                 corrections=passes))
+
+
+def _passive(semi, key: tuple):
+    """The half-step ``semi`` with the arms swinging passively (unpowered arm joints, eq. 27.27
+    rows = 0; :func:`screwzmp.synthesis.passive_arms.passive_arm_effect`), computed once: the
+    result with the trunk and arm columns of q and v replaced (its ZMP still follows the law,
+    tested to 1e-6 m), and the effect (the trunk's change, the arms' swing)."""
+    from dataclasses import replace
+
+    from screwzmp.synthesis.passive_arms import passive_arm_effect
+
+    def compute():
+        e = passive_arm_effect(semi)
+        it = semi.trunk[0] - 1
+        q, v = semi.q.copy(), semi.v.copy()
+        q[:, it:it + 2], q[:, it + 2:it + 6] = e["trunk_passive"], e["arms_passive"]
+        v[:, it:it + 6] = e["rates_passive"]
+        return replace(semi, q=q, v=v), e
+
+    return CACHE.get(("arms",) + key, compute)
 
 
 def _figure(root: str, r, k: int, biped, offset, color: str) -> list:
@@ -233,13 +257,17 @@ def _hip_speed(biped, q, v) -> np.ndarray:
     return out
 
 
-def _plots(semi, w, prev, t: float, biped) -> list:
+def _plots(semi, w, prev, t: float, biped, w_fixed=None) -> list:
     it = semi.trunk[0] - 1
     names = (f"q{it + 1} sagittal (+ back)", f"q{it + 2} frontal (+ towards the stance foot)")
     data = []
     for j, dash, lab in ((it, "solid", names[0]), (it + 1, "dash", names[1])):
         data.append({"x": w.t, "y": np.rad2deg(w.q[:, j]), "type": "scatter", "mode": "lines",
                      "name": f"{lab}, semi-inverse", "line": {"color": _COL["semi"], "dash": dash, "width": 2}})
+    if w_fixed is not None:
+        for j, dash, lab in ((it, "solid", names[0]), (it + 1, "dash", names[1])):
+            data.append({"x": w_fixed.t, "y": np.rad2deg(w_fixed.q[:, j]), "type": "scatter", "mode": "lines",
+                         "name": f"{lab}, arms fixed", "line": {"color": "#999", "dash": dash, "width": 1}})
     if prev is not None:
         for j, dash, lab in ((8, "solid", "q9"), (9, "dash", "q10")):
             data.append({"x": prev.t, "y": np.rad2deg(prev.q[:, j]), "type": "scatter", "mode": "lines",
@@ -311,15 +339,30 @@ def update(values: dict, params: dict, progress=None) -> Output:
                        transfer=values.get("transfer", "smooth"))
     except ScrewZmpError as exc:  # no gait for these values: the figure stands, the sentence says why
         return _no_gait(b, S, exc.message)
+    w_fixed, effect, arms_note = None, None, ""
+    if values.get("arms", False):
+        report(progress, 0.6, "the same half-step with passive arms (collocation, scipy solve_bvp)")
+        key = _key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf,
+                   transfer=values.get("transfer", "smooth"))
+        try:
+            shown, effect = _passive(semi, key)
+        except ScrewZmpError as exc:
+            arms_note = f" No periodic passive arm swing ({exc.message}): the arms stay fixed."
+        else:
+            w_fixed, semi = walk(semi, _STEPS), shown
+            arms_note = (f" Passive arms swing sideways by up to {np.rad2deg(effect['arm_swing']):.0f}° and "
+                         f"change the trunk's frontal compensation by "
+                         f"{np.rad2deg(effect['trunk_frontal_change']):.1f}° (sagittal "
+                         f"{np.rad2deg(effect['trunk_sagittal_change']):.1f}°).")
     w = walk(semi, _STEPS)
     prev = None
-    note = ""
+    note = arms_note
     if values["preview"]:
         if model == "vukobratovic14" and dsf == 0.0:
             report(progress, 0.75, "preview control of the same law")
             prev = _cached("prev", law, S, T2, progress, 0.75, 0.95, passes=int(values.get("passes", "1")))
         else:
-            note = " (Preview control is shown for the 14-link single-support half-step only.)"
+            note += " (Preview control is shown for the 14-link single-support half-step only.)"
     report(progress, 0.95, "drawing")
     t = min(values["time"], float(w.t[-1]))
     k = int(np.argmin(np.abs(w.t - t)))
@@ -390,5 +433,10 @@ def update(values: dict, params: dict, progress=None) -> Output:
         LegendItem(_COL["semi"], "semi-inverse method (trace, plots)"),
         LegendItem(_COL["prev"], "preview control (trace, plots)"),
     ]
-    return Output(scene=cmds, numbers=numbers, plots=_plots(semi, w, prev, t, b), legend=legend,
+    if effect is not None:
+        numbers.append(Number("arms_effect", "passive arms: change of the trunk's sagittal, frontal angle; "
+                              "the arms' swing", np.rad2deg([effect["trunk_sagittal_change"],
+                                                            effect["trunk_frontal_change"], effect["arm_swing"]]),
+                              "deg", 1))
+    return Output(scene=cmds, numbers=numbers, plots=_plots(semi, w, prev, t, b, w_fixed), legend=legend,
                   message=msg, camera=camera)

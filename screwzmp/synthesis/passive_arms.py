@@ -180,7 +180,8 @@ def passive_arm_effect(fixed) -> dict:
     """How much passive arms change the trunk's compensation of the half-step ``fixed``: the
     largest change of the trunk's sagittal and frontal angles [rad], the arms' swing amplitude
     [rad], and ``offer``: True when the change exceeds 1° (then the passive swing is worth
-    showing)."""
+    showing); with the passive motion at the result's samples: ``trunk_passive`` (N, 2),
+    ``arms_passive`` (N, 4) [rad] and ``rates_passive`` (N, 6) [rad/s] (trunk, then arms)."""
     from screwzmp.models import load_biped
 
     biped = load_biped(fixed.model)
@@ -190,4 +191,4 @@ def passive_arm_effect(fixed) -> dict:
     change = np.max(np.abs(d), axis=0)
     return {"trunk_sagittal_change": float(change[0]), "trunk_frontal_change": float(change[1]),
             "arm_swing": float(np.max(np.abs(y[2:6]))), "offer": bool(np.max(change) > np.deg2rad(1.0)),
-            "t": t, "trunk_passive": y[:2].T, "arms_passive": y[2:6].T}
+            "t": t, "trunk_passive": y[:2].T, "arms_passive": y[2:6].T, "rates_passive": y[6:].T}
