@@ -2,8 +2,10 @@
 same law by preview control (lesson 6; seed 000, section 27.2, Figs. 27.15-27.18).
 
 The learner picks the model, the legs' synergy (the hip keeps moving through the exchange, or the
-human joint angles whose hip stalls there), a double-support phase, a ZMP law of Fig. 27.16, the
-step length S and the half-step duration T/2. :func:`screwzmp.synthesis.synthesize` solves the
+human joint angles whose hip stalls there), a double-support phase and how its ZMP travels to the
+front foot, fixed or passive arms (unpowered arm joints,
+:func:`screwzmp.synthesis.passive_arms.passive_arm_effect`), a ZMP law of Fig. 27.16, the step
+length S and the half-step duration T/2. :func:`screwzmp.synthesis.synthesize` solves the
 trunk joints (q9, q10; 20-link: q15, q16) so that the ZMP follows the law, with the
 repeatability conditions (27.19); :func:`screwzmp.synthesis.walk` repeats the half-step mirrored
 for four half-steps (two whole cycles). :func:`screwzmp.synthesis.preview.preview_synthesize`
@@ -17,8 +19,8 @@ full multibody dynamics) and its trace over the walk; the preview-control figure
 preview control's q10); the stance hip's forward speed; the ZMP along the foot against the law
 for both methods, with the sole's heel and toe; its y.
 
-params: none. A new model / synergy / law / S / T/2 computes (≈ 1-2 s, with progress); the time
-slider reuses it.
+params: none. A new model / synergy / law / S / T/2 computes (≈ 1-2 s, with progress; passive
+arms a few seconds more); the time slider (with its player) reuses it.
 """
 
 from __future__ import annotations
