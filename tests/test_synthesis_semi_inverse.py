@@ -169,13 +169,27 @@ def test_a_moving_hip_needs_little_trunk_swing(biped, short_steps):
 
 
 def test_mid_sole_nominal_zmp_now_has_a_periodic_solution(biped):
-    """The seed's step (S = 0.6 m): with the moving hip a nominal ZMP at mid-sole (6 cm ahead of
-    the ankle) is walkable with the same synergy (made for the ZMP under the ankle); the
-    human-angle synergy has no periodic solution there."""
+    """The seed's step (S = 0.6 m), nominal ZMP at mid-sole (6 cm ahead of the ankle): the
+    pendulum synergy made for that nominal point (the default) walks it with the trunk within a
+    few degrees of upright; the synergy made for the ZMP under the ankle walks it too, bent
+    forward by ~22° (the trunk's weight must move the ZMP 6 cm); the human-angle synergy, whose
+    hip stalls, has no periodic solution there."""
     r = synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0))
     assert np.max(r.zmp_error) < 1e-3 and np.max(np.abs(r.repeatability)) < 1e-6
+    q9 = np.rad2deg(r.q[:, 8])
+    assert np.ptp(q9) <= 10 and np.max(np.abs(q9)) <= 6
+    same = synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0), synergy_options={"nominal_x": 0.0})
+    assert -26 < np.rad2deg(same.q[:, 8]).mean() < -18 and np.ptp(np.rad2deg(same.q[:, 8])) <= 10
     with pytest.raises(SolverError, match="no periodic solution"):
         synthesize(biped, "I", step_length=0.6, nominal=(0.06, 0.0), synergy="human-angles")
+
+
+@pytest.mark.parametrize("x", [-0.06, 0.18])
+def test_a_periodic_solution_from_heel_to_toe(biped, x):
+    """With the synergy made for the nominal point, a periodic gait exists for a nominal ZMP
+    anywhere on the sole (heel −6 cm to toe +18 cm), S = 0.6 m."""
+    r = synthesize(biped, "I", step_length=0.6, nominal=(x, 0.0))
+    assert np.max(r.zmp_error) < 1e-3 and np.max(np.abs(r.repeatability)) < 1e-6
 
 
 @pytest.fixture(scope="module")
@@ -248,3 +262,29 @@ def test_vertical_friction_moment_by_the_link_sum(biped, results):
         p = r.zmp[k]
         assert np.isclose(m[2] - (p[0] * f[1] - p[1] * f[0]), r.vertical_moment[k], atol=1e-8)
     assert np.all(np.isfinite(r.torsion_demand)) and np.all(r.torsion_demand >= 0)
+
+
+def test_double_support_twist_by_a_friction_couple_or_torsion(ds):
+    """In double support the seed's split gives the feet pure forces with no moment about the
+    vertical; the M_V the motion needs comes from a friction couple between the feet (c ⊥ the
+    line between their pressure centres) or from torsion under both soles, and the cheaper is the
+    torsion demand there (finite at every sample: the twist is accounted for in both phases)."""
+    r = ds
+    dbl = r.phase == "double"
+    f = r.feet
+    assert np.all(np.isfinite(r.torsion_demand)) and np.all(r.torsion_demand >= 0)
+    pa, pb, c = f["p_a"][dbl], f["p_b"][dbl], f["couple"][dbl]
+    d = pa - pb
+    assert np.allclose(d[:, 0] * c[:, 1] - d[:, 1] * c[:, 0], r.vertical_moment[dbl], atol=1e-9)
+    assert np.allclose(np.sum(d * c, axis=1), 0.0, atol=1e-9)  # the least couple: across the feet
+    light = np.minimum(f["R_a"][dbl], f["R_b"][dbl])
+    with np.errstate(divide="ignore"):
+        assert np.allclose(f["twist_demand_couple"][dbl], np.linalg.norm(c, axis=1) / light)
+    assert np.allclose(r.torsion_demand[dbl], np.minimum(f["twist_demand_couple"][dbl],
+                                                         f["twist_demand_torsion"][dbl]))
+    by = f["twist_by"][dbl]
+    # both feet loaded (mid double support): the couple's lever, the feet's distance, wins
+    mid = (light > 0.3 * r.vertical_reaction[dbl])
+    assert mid.any() and np.all(by[mid] == "couple")
+    assert by[0] == "torsion"  # the front foot still carries nothing at touch-down
+    assert np.all(np.isnan(f["couple"][~dbl]))

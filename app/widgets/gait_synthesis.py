@@ -2,8 +2,10 @@
 same law by preview control (lesson 6; seed 000, section 27.2, Figs. 27.15-27.18).
 
 The learner picks the model, the legs' synergy (the hip keeps moving through the exchange, or the
-human joint angles whose hip stalls there), a double-support phase, a ZMP law of Fig. 27.16, the
-step length S and the half-step duration T/2. :func:`screwzmp.synthesis.synthesize` solves the
+human joint angles whose hip stalls there), a double-support phase and how its ZMP travels to the
+front foot, fixed or passive arms (unpowered arm joints,
+:func:`screwzmp.synthesis.passive_arms.passive_arm_effect`), a ZMP law of Fig. 27.16, the step
+length S and the half-step duration T/2. :func:`screwzmp.synthesis.synthesize` solves the
 trunk joints (q9, q10; 20-link: q15, q16) so that the ZMP follows the law, with the
 repeatability conditions (27.19); :func:`screwzmp.synthesis.walk` repeats the half-step mirrored
 for four half-steps (two whole cycles). :func:`screwzmp.synthesis.preview.preview_synthesize`
@@ -17,8 +19,8 @@ full multibody dynamics) and its trace over the walk; the preview-control figure
 preview control's q10); the stance hip's forward speed; the ZMP along the foot against the law
 for both methods, with the sole's heel and toe; its y.
 
-params: none. A new model / synergy / law / S / T/2 computes (≈ 1-2 s, with progress); the time
-slider reuses it.
+params: none. A new model / synergy / law / S / T/2 computes (≈ 1-2 s, with progress; passive
+arms a few seconds more); the time slider (with its player) reuses it.
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ def controls(params: dict) -> list:
             ("IV", "IV: −2 cm until 0.2 s, then 0"), ("V", "V: −2 cm, 0 at 0.2 s, 3.5 cm at 0.6 s")]
     return [
         slider("time", "show the walk at $t$ (four half-steps)", 0.0, 3.6, 0.3, step=0.01, unit="s",
-               group="view"),
+               group="view", play=7.2),  # a player: the walk at half speed
         checkbox("preview", "preview control beside it (14-link, single support)", True, group="view"),
         select("model", "biped", _MODELS, "vukobratovic14", group="the gait"),
         select("synergy", "the legs' synergy", _SYNERGIES, "pendulum", group="the gait",
@@ -55,6 +57,12 @@ def controls(params: dict) -> list:
                     "(14-link, single support)"),
         checkbox("double", "double support: 20 % of each half-step, the ZMP moves to the front foot",
                  False, group="the gait"),
+        select("transfer", "double support: how the ZMP travels to the front foot", _TRANSFERS, "smooth",
+               group="the gait", help="along the straight line from the rear foot's point to the front "
+                    "foot's, with its progress λ(s) over the phase s ∈ [0, 1]: smooth 3s² − 2s³ (rate "
+                    "continuous too), linear s (its rate jumps at both ends), cosine (1 − cos πs)/2"),
+        checkbox("arms", "arms swing passively (unpowered joints; a few seconds more)", False,
+                 group="the gait"),
         select("law", "ZMP law (Fig. 27.16)", laws, "I", group="the gait"),
         slider("step", "step length $S$", 0.4, 0.7, 0.6, step=0.05, unit="m", group="the gait"),
         slider("half", "half-step $T/2$", 0.6, 0.9, 0.75, step=0.05, unit="s", group="the gait"),
@@ -66,6 +74,7 @@ def controls(params: dict) -> list:
 
 _MODELS = [("vukobratovic14", "14 links (Table 27.1)"), ("vukobratovic20", "20 links (Table 27.2)")]
 _SYNERGIES = [("pendulum", "hip keeps moving (pendulum-like)"), ("human-angles", "human angles (hip stalls)")]
+_TRANSFERS = [("smooth", "smooth: 3s² − 2s³"), ("linear", "linear: s"), ("cosine", "cosine: (1 − cos πs)/2")]
 _STEPS = 4  # half-steps of the walk
 _PASSES = [("0", "none: the plain cart-table plan"), ("1", "one (Kajita et al. 2003)"),
            ("3", "three")]
@@ -92,25 +101,28 @@ CACHE = ResultCache(32)
 
 
 def _key(kind: str, law: str, S: float, T2: float, passes: int = 1, model: str = "vukobratovic14",
-         synergy: str = "pendulum", dsf: float = 0.0) -> tuple:
+         synergy: str = "pendulum", dsf: float = 0.0, transfer: str = "smooth") -> tuple:
     return (kind, law, S, T2, passes if kind == "prev" else None,
-            (model, synergy, dsf) if kind == "semi" else None)
+            (model, synergy, dsf, transfer if dsf else "smooth") if kind == "semi" else None)
 
 
 def _settings(values: dict) -> tuple:
-    """(law, S, T/2, model, synergy, double-support fraction, preview shown) of ``values``."""
+    """(law, S, T/2, model, synergy, double-support fraction, preview shown, transfer) of
+    ``values``."""
     model = values.get("model", "vukobratovic14")
     dsf = 0.2 if values.get("double", False) else 0.0
     preview = bool(values["preview"]) and model == "vukobratovic14" and dsf == 0.0
     return (values["law"], round(values["step"], 4), round(values["half"], 4), model,
-            values.get("synergy", "pendulum"), dsf, preview)
+            values.get("synergy", "pendulum"), dsf, preview, values.get("transfer", "smooth"))
 
 
 def cache_keys(values: dict, params: dict) -> list:
     """The heavy results the update for ``values`` reads: the semi-inverse synthesis, and the
     preview-control one when it is shown (the time slider changes neither)."""
-    law, S, T2, model, synergy, dsf, preview = _settings(values)
-    keys = [_key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf)]
+    law, S, T2, model, synergy, dsf, preview, transfer = _settings(values)
+    keys = [_key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf, transfer=transfer)]
+    if values.get("arms", False):
+        keys.append(("arms",) + keys[0])
     if preview:
         keys.append(_key("prev", law, S, T2, passes=int(values.get("passes", "1"))))
     return keys
@@ -118,9 +130,9 @@ def cache_keys(values: dict, params: dict) -> list:
 
 def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float = 0.0, hi: float = 1.0,
             passes: int = 1, model: str = "vukobratovic14", synergy: str = "pendulum",
-            dsf: float = 0.0):
+            dsf: float = 0.0, transfer: str = "smooth"):
     """The synthesis of (law, S, T/2) by ``kind`` ("semi" on ``model`` with ``synergy`` and a
-    double-support fraction ``dsf``, or "prev" with ``passes`` two-stage corrections), computed
+    double-support fraction ``dsf`` and its ZMP ``transfer``, or "prev" with ``passes`` two-stage corrections), computed
     once (the library reports its progress into [lo, hi] of the page's bar) and kept for the
     time slider."""
     from screwzmp.models import load_biped
@@ -129,12 +141,34 @@ def _cached(kind: str, law: str, S: float, T2: float, progress=None, lo: float =
 
     cb = None if progress is None else (lambda f, m: progress(lo + (hi - lo) * f, m))
     if kind == "semi":
-        return CACHE.get(_key(kind, law, S, T2, model=model, synergy=synergy, dsf=dsf),
+        transfer = transfer if dsf else "smooth"
+        return CACHE.get(_key(kind, law, S, T2, model=model, synergy=synergy, dsf=dsf, transfer=transfer),
                          lambda: synthesize(load_biped(model), law, step_length=S, half_step=T2,
-                                            progress=cb, synergy=synergy, double_support_fraction=dsf))
+                                            progress=cb, synergy=synergy, double_support_fraction=dsf,
+                                            transfer=transfer))
     return CACHE.get(_key(kind, law, S, T2, passes=passes),
                      lambda: preview_synthesize(None, law, step_length=S, half_step=T2, progress=cb,
                                                 corrections=passes))
+
+
+def _passive(semi, key: tuple):
+    """The half-step ``semi`` with the arms swinging passively (unpowered arm joints, eq. 27.27
+    rows = 0; :func:`screwzmp.synthesis.passive_arms.passive_arm_effect`), computed once: the
+    result with the trunk and arm columns of q and v replaced (its ZMP still follows the law,
+    tested to 1e-6 m), and the effect (the trunk's change, the arms' swing)."""
+    from dataclasses import replace
+
+    from screwzmp.synthesis.passive_arms import passive_arm_effect
+
+    def compute():
+        e = passive_arm_effect(semi)
+        it = semi.trunk[0] - 1
+        q, v = semi.q.copy(), semi.v.copy()
+        q[:, it:it + 2], q[:, it + 2:it + 6] = e["trunk_passive"], e["arms_passive"]
+        v[:, it:it + 6] = e["rates_passive"]
+        return replace(semi, q=q, v=v), e
+
+    return CACHE.get(("arms",) + key, compute)
 
 
 def _figure(root: str, r, k: int, biped, offset, color: str) -> list:
@@ -225,13 +259,17 @@ def _hip_speed(biped, q, v) -> np.ndarray:
     return out
 
 
-def _plots(semi, w, prev, t: float, biped) -> list:
+def _plots(semi, w, prev, t: float, biped, w_fixed=None) -> list:
     it = semi.trunk[0] - 1
     names = (f"q{it + 1} sagittal (+ back)", f"q{it + 2} frontal (+ towards the stance foot)")
     data = []
     for j, dash, lab in ((it, "solid", names[0]), (it + 1, "dash", names[1])):
         data.append({"x": w.t, "y": np.rad2deg(w.q[:, j]), "type": "scatter", "mode": "lines",
                      "name": f"{lab}, semi-inverse", "line": {"color": _COL["semi"], "dash": dash, "width": 2}})
+    if w_fixed is not None:
+        for j, dash, lab in ((it, "solid", names[0]), (it + 1, "dash", names[1])):
+            data.append({"x": w_fixed.t, "y": np.rad2deg(w_fixed.q[:, j]), "type": "scatter", "mode": "lines",
+                         "name": f"{lab}, arms fixed", "line": {"color": "#999", "dash": dash, "width": 1}})
     if prev is not None:
         for j, dash, lab in ((8, "solid", "q9"), (9, "dash", "q10")):
             data.append({"x": prev.t, "y": np.rad2deg(prev.q[:, j]), "type": "scatter", "mode": "lines",
@@ -299,18 +337,34 @@ def update(values: dict, params: dict, progress=None) -> Output:
     b = load_biped(model)
     report(progress, 0.0, "semi-inverse synthesis (multiple shooting)")
     try:
-        semi = _cached("semi", law, S, T2, progress, 0.0, 0.75, model=model, synergy=synergy, dsf=dsf)
+        semi = _cached("semi", law, S, T2, progress, 0.0, 0.75, model=model, synergy=synergy, dsf=dsf,
+                       transfer=values.get("transfer", "smooth"))
     except ScrewZmpError as exc:  # no gait for these values: the figure stands, the sentence says why
         return _no_gait(b, S, exc.message)
+    w_fixed, effect, arms_note = None, None, ""
+    if values.get("arms", False):
+        report(progress, 0.6, "the same half-step with passive arms (collocation, scipy solve_bvp)")
+        key = _key("semi", law, S, T2, model=model, synergy=synergy, dsf=dsf,
+                   transfer=values.get("transfer", "smooth"))
+        try:
+            shown, effect = _passive(semi, key)
+        except ScrewZmpError as exc:
+            arms_note = f" No periodic passive arm swing ({exc.message}): the arms stay fixed."
+        else:
+            w_fixed, semi = walk(semi, _STEPS), shown
+            arms_note = (f" Passive arms swing sideways by up to {np.rad2deg(effect['arm_swing']):.0f}° and "
+                         f"change the trunk's frontal compensation by "
+                         f"{np.rad2deg(effect['trunk_frontal_change']):.1f}° (sagittal "
+                         f"{np.rad2deg(effect['trunk_sagittal_change']):.1f}°).")
     w = walk(semi, _STEPS)
     prev = None
-    note = ""
+    note = arms_note
     if values["preview"]:
         if model == "vukobratovic14" and dsf == 0.0:
             report(progress, 0.75, "preview control of the same law")
             prev = _cached("prev", law, S, T2, progress, 0.75, 0.95, passes=int(values.get("passes", "1")))
         else:
-            note = " (Preview control is shown for the 14-link single-support half-step only.)"
+            note += " (Preview control is shown for the 14-link single-support half-step only.)"
     report(progress, 0.95, "drawing")
     t = min(values["time"], float(w.t[-1]))
     k = int(np.argmin(np.abs(w.t - t)))
@@ -340,9 +394,13 @@ def update(values: dict, params: dict, progress=None) -> Output:
         Number("mu_need", "friction needed, max $|T|/R_z$", float(semi.friction_demand.max()), "", 2),
         Number("mv_max", "vertical friction moment $M_V$ about the ZMP, max $|M_V|$ (27.13)",
                float(np.max(np.abs(semi.vertical_moment))), "N m", 1),
+        Number("mv_mu", "friction $M_V$ alone needs, max (sole torsion; double support: "
+               "the cheaper of a couple between the feet and torsion)",
+               float(np.nanmax(semi.torsion_demand)), "", 2),
     ]
-    msg = (f"Law {law}, {model[-2:]} links, {semi.synergy.kind} synergy"
-           f"{', double support 20 %' if dsf else ''}: the trunk keeps the multibody ZMP on the law "
+    ds_note = f", double support 20 % ({semi.law.transfer} transfer)" if dsf else ""
+    msg = (f"Law {law}, {model[-2:]} links, {semi.synergy.kind} synergy{ds_note}: the trunk keeps "
+           "the multibody ZMP on the law "
            f"within {1000 * float(np.max(semi.zmp_error)):.1e} mm; the hip crosses the exchange at "
            f"{vx[0] / mean:.2f} × its mean speed; the trunk swings {ptp[0]:.0f}° sagittally, "
            f"{ptp[1]:.0f}° frontally." + note)
@@ -357,6 +415,8 @@ def update(values: dict, params: dict, progress=None) -> Output:
                    [1000 * prev.passes[0]["max"], 1000 * prev.passes[0]["rms"]], "mm", 0),
             Number("prev_q10", "preview control: q10 from / to (q9 stays 0)",
                    np.rad2deg([prev.q[:, 9].min(), prev.q[:, 9].max()]), "deg", 1),
+            Number("prev_mv", "preview control: max $|M_V|$ about its own ZMP (27.13)",
+                   float(np.nanmax(np.abs(prev.vertical_moment))), "N m", 1),
         ]
         n = prev.corrections
         zp = prev.zmp
@@ -375,5 +435,10 @@ def update(values: dict, params: dict, progress=None) -> Output:
         LegendItem(_COL["semi"], "semi-inverse method (trace, plots)"),
         LegendItem(_COL["prev"], "preview control (trace, plots)"),
     ]
-    return Output(scene=cmds, numbers=numbers, plots=_plots(semi, w, prev, t, b), legend=legend,
+    if effect is not None:
+        numbers.append(Number("arms_effect", "passive arms: change of the trunk's sagittal, frontal angle; "
+                              "the arms' swing", np.rad2deg([effect["trunk_sagittal_change"],
+                                                            effect["trunk_frontal_change"], effect["arm_swing"]]),
+                              "deg", 1))
+    return Output(scene=cmds, numbers=numbers, plots=_plots(semi, w, prev, t, b, w_fixed), legend=legend,
                   message=msg, camera=camera)
