@@ -209,7 +209,7 @@ def test_fig_27_21_is_in_lesson_8(client):
 
 @pytest.mark.parametrize("path", LESSON_FILES, ids=IDS)
 def test_lesson_text_has_no_control_characters(path):
-    """A backslash lost in a Python string (``"\\a"`` is the bell) must not reach the learner:
+    r"""A backslash lost in a Python string (``"\a"`` is the bell) must not reach the learner:
     no control character but newline and tab in a lesson file."""
     bad = [(n, line) for n, line in enumerate(path.read_text().splitlines(), 1)
            if re.search(r"[\x00-\x08\x0b-\x1f\x7f]", line)]
