@@ -154,7 +154,7 @@ def test_a_custom_law_of_thousands_of_pieces_is_422_at_once(client):
 
 
 def test_preview_com_height_lets_a_slow_step_be_planned(client):
-    body = {"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "half_step_duration": 1.5}
+    body = {"model": "vukobratovic14", "zmp_law": "I", "method": "preview", "half_step": 1.5}
     r = client.post("/api/synthesis", json=body)
     assert r.status_code == 422 and "com_height" in r.json()["detail"]  # the hint names the knob
     r = client.post("/api/synthesis", json={**body, "preview_com_height": 0.7})

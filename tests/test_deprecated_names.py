@@ -40,3 +40,14 @@ def test_control_half_step_is_one_name():
     assert st.half_step == st.T == 0.6 and "T" not in st.as_dict() and st.as_dict()["half_step"] == 0.6
     nom = nominal_half_step(0.6)
     assert nom.half_step == nom.T == 0.6 and nom.describe()["half_step"] == 0.6
+
+
+def test_synthesis_answers_say_half_step():
+    """The synthesis' descriptions (synergy, walk) name the half-step's duration ``half_step``."""
+    from screwzmp.synthesis import synthesize, walk
+
+    r = synthesize(load_biped("vukobratovic14"), "I", step_length=0.4, half_step=0.75)
+    d = walk(r, steps=2).as_dict()
+    assert d["half_step"] == pytest.approx(0.75) and "half_step_duration" not in d
+    syn = r.synergy.describe()  # the pendulum synergy (the default)
+    assert syn["half_step"] == pytest.approx(0.75) and "half_step_duration" not in syn

@@ -341,7 +341,7 @@ class PelvisSynergy:
     def describe(self) -> dict:
         """Plain data for the REST answer."""
         return {"kind": self.kind, "step_length": self.step_length,
-                "half_step_duration": self.half_step, "single_support": self.single_support,
+                "half_step": self.half_step, "single_support": self.single_support,
                 "double_support": self.double_support, "swing_foot": self.swing_foot,
                 "hip_speed_variation": self.hip_speed_variation,
                 "hip_speed_at_exchange_over_mean": self.hip_speed_ratio(),

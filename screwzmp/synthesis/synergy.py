@@ -315,7 +315,7 @@ class Synergy:
     def describe(self) -> dict:
         """Plain data for the REST answer."""
         return {"kind": self.kind, "step_length": self.step_length,
-                "half_step_duration": self.half_step, "single_support": self.half_step,
+                "half_step": self.half_step, "single_support": self.half_step,
                 "double_support": 0.0, "swing_foot": self.swing_foot,
                 "thigh_scale": self.thigh_scale, "corrections": self.corrections,
                 "clearance": self.clearance}

@@ -65,12 +65,12 @@ class Walk:
         return p
 
     def as_dict(self) -> dict:
-        """The walk's arrays and scalars by name (JSON; the half-step duration as
-        ``half_step_duration``)."""
+        """The walk's arrays and scalars by name (JSON; the half-step duration as ``half_step``, the
+        library's one name for it)."""
         return {"t": self.t, "step": self.step, "phase": self.phase, "stance_side": self.stance_side,
                 "stance_foot": self.stance_foot, "mirror": self.mirror, "q": self.q, "v": self.v,
                 "a": self.a, "zmp": self.zmp, "zmp_reference": self.zmp_reference, "hip": self.hip,
-                "zmp_law_per_phase": self.law_per_phase, "half_step_duration": self.half_step,
+                "zmp_law_per_phase": self.law_per_phase, "half_step": self.half_step,
                 "step_length": self.step_length, "step_width": self.step_width,
                 "frames": "world: origin under the first stance (right) ankle, x forward, y left; "
                           "q in the model's numbering of each half-step (stance/swing leg)"}
