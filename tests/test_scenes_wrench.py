@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import umsgpack
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from screwzmp import scenes
@@ -55,6 +55,8 @@ def test_layout_carries_force_moment_and_axis(f, m, scale, near):
 
 @settings(deadline=None, max_examples=30)
 @given(f=vec, m=vec, scale=scales)
+@example(f=[0.0, 8.0, 0.0], m=[0.0, 5.960464477539063e-08, 0.0],
+         scale=scenes.Scale(newton=0.0625, newton_metre=0.7809116893248524, width=0.03125))
 def test_glyph_commands_place_the_parts_of_the_layout(f, m, scale):
     f, m = np.array(f), np.array(m)
     if np.linalg.norm(f) < 1e-3:
@@ -72,7 +74,10 @@ def test_glyph_commands_place_the_parts_of_the_layout(f, m, scale):
             assert abs(abs(y @ lay.direction) - 1) < 1e-9 and abs(np.linalg.norm(y) - 1) < 1e-12
     if vis["/meshcat/w/disc_large"]:
         drawn = np.linalg.norm(T["/meshcat/w/disc_small"][:3, 3] - T["/meshcat/w/disc_large"][:3, 3])
-        assert math.isclose(drawn, scale.newton_metre * abs(w.pitch) * np.linalg.norm(f), rel_tol=1e-9)
+        # absolute slack for a nearly pure force: the discs are then nanometres apart, and the
+        # difference of two positions of ~0.1 m carries ~1e-17 m of round-off (as in the layout test)
+        assert math.isclose(drawn, scale.newton_metre * abs(w.pitch) * np.linalg.norm(f), rel_tol=1e-9,
+                            abs_tol=1e-12)
     # the head's tip is the layout's tip: centre + half its (scaled) height along its y axis
     H = T["/meshcat/w/head"]
     tip = H[:3, 3] + 0.5 * H[:3, 1]
