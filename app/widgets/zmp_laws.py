@@ -137,7 +137,7 @@ def _scene(r, k: int) -> tuple[list, list]:
     from screwzmp.models import load_biped
     from screwzmp.models.support import SupportPolygon
     from screwzmp.scenes import COLORS
-    from screwzmp.scenes.biped import biped_points
+    from screwzmp.scenes.seed_figures import figure_camera, joint_axis_arrow
 
     b = load_biped("vukobratovic14")
     q = r.q[k]
@@ -147,20 +147,14 @@ def _scene(r, k: int) -> tuple[list, list]:
     pos, ax = b.joint_positions(q), b.joint_axes(q)
     view = np.array([0.9, -1.0, 0.45])
     for j, col in ((8, COLORS["lever"]), (9, COLORS["izmp"])):
-        d = ax[j] / np.linalg.norm(ax[j])
-        d = d if d @ view >= 0 else -d
-        cmds += scenes.arrow_glyph(f"axes/q{j + 1}", pos[j] - 0.25 * d, 0.6 * d, width=0.014, color=col)
-        cmds += scenes.label(f"labels/q{j + 1}", f"q{j + 1}", pos[j] + 0.42 * d, col)
+        cmds += joint_axis_arrow((f"axes/q{j + 1}", f"labels/q{j + 1}"), f"q{j + 1}", pos[j], ax[j], view, 0.6,
+                                 col, back=0.25, label_at=0.7, width=0.014)
     z = r.zmp[k]
     inside = bool(SupportPolygon.of_sole(b.sole).contains(z)[0])
     cmds += scenes.zmp_marker("zmp", z, radius=0.02, visible=inside)
     cmds += scenes.izmp_marker("izmp", z, radius=0.02, visible=not inside)
     cmds += scenes.point_marker("law", r.zmp_reference[k] + [0, 0, 0.004], radius=0.008, color=0x777777)
-    body = biped_points(b, q)
-    head = [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]
-    body = np.vstack([body, [head, [-0.15, -0.2, 0.0], [0.35, 0.2, 0.0]]])
-    camera = scenes.viewer_style(grid=False, background="light") + scenes.camera_frame(
-        body, direction=tuple(view), margin=1.1)
+    camera = figure_camera(b, q, view, joints=False, extra=[[-0.15, -0.2, 0.0], [0.35, 0.2, 0.0]], margin=1.1)
     return cmds, camera
 
 

@@ -28,7 +28,15 @@ from screwzmp.scenes.reference import reference_scale, screen_axes
 from screwzmp.scenes.style import COLORS, Scale
 from screwzmp.scenes.wrench import arrow_glyph, pure_force_glyph, pure_moment_glyph
 
-__all__ = ["SEED_FIGURE_SCALE", "fig4a", "fig4b", "fig5", "joint_map"]
+__all__ = [
+    "SEED_FIGURE_SCALE",
+    "fig4a",
+    "fig4b",
+    "fig5",
+    "figure_camera",
+    "joint_axis_arrow",
+    "joint_map",
+]
 
 #: reference lengths of the three decomposition figures: 10 N ↔ 0.1 m, 1 N·m ↔ 0.04 m
 SEED_FIGURE_SCALE = Scale(newton=0.01, newton_metre=0.04, width=0.012)
@@ -150,6 +158,42 @@ def fig5():
     return cmds + _reference(pts, s), _camera(pts), r
 
 
+def joint_axis_arrow(name: str, text: str, position, axis, view, length: float, color, *,
+                     back: float = 0.0, label_at: float = 1.25, width: float = 0.01,
+                     lift: float = 0.0) -> list:
+    """A joint's axis as an arrow and a label ``text``; ``name`` is the pair (arrow path, label
+    path). The axis (3,) is undirected, so it is drawn along the unit d that points towards the
+    camera direction ``view`` (3,) — no label then hides in the body: from ``position - back·d``
+    (m, world) over ``length·d``, the label at ``position + label_at·length·d``, raised by ``lift``
+    m. Returns meshcat commands."""
+    arrow_path, label_path = name
+    d = np.asarray(axis, float) / np.linalg.norm(axis)
+    if d @ view < 0:
+        d = -d
+    start = position if back == 0.0 else position - back * d
+    cmds = arrow_glyph(arrow_path, start, length * d, width=width, color=color)
+    at = position + label_at * length * d
+    if lift:
+        at = at + [0.0, 0.0, lift]
+    return cmds + label(label_path, text, at, color)
+
+
+def figure_camera(model, q, view, *, joints: bool = True, extra=None, margin: float = 1.05,
+                  head: float = 0.25) -> list:
+    """Viewer style and camera that frame the biped ``model`` at ``q`` seen along ``view`` (3,):
+    its link points (with its joint positions when ``joints``), a head ``head`` m above the top
+    point, and any ``extra`` points (k, 3) (m, world)."""
+    from screwzmp.scenes.biped import biped_points
+
+    body = biped_points(model, q)
+    if joints:
+        body = np.vstack([body, model.joint_positions(q)])
+    body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + head]])
+    if extra is not None:
+        body = np.vstack([body, extra])
+    return viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=margin)
+
+
 def joint_map(model, q=None, axis_length: float = 0.18, opacity: float = 0.45):
     """The biped ``model`` (:func:`screwzmp.models.load_biped`) in posture ``q`` (default upright),
     translucent, with every joint q1..qn as an arrow along its world axis from its position,
@@ -164,18 +208,9 @@ def joint_map(model, q=None, axis_length: float = 0.18, opacity: float = 0.45):
     view = np.array([1.0, -0.9, 0.35])
     for k in range(model.n):
         col = COLORS["lever"] if model.powered[k] else COLORS["izmp"]
-        # a joint axis is undirected: draw it towards the camera, so no label hides in the body
-        d = ax[k] / np.linalg.norm(ax[k])
-        if d @ view < 0:
-            d = -d
-        cmds += arrow_glyph(f"joints/{k + 1}", pos[k], axis_length * d, width=0.01, color=col)
-        cmds += label(f"labels/{k + 1}", str(k + 1), pos[k] + 1.25 * axis_length * d, col)
-    from screwzmp.scenes.biped import biped_points
-
-    body = np.vstack([biped_points(model, q), pos])
-    body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])  # the head
-    cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
-    return cmds, cam
+        cmds += joint_axis_arrow((f"joints/{k + 1}", f"labels/{k + 1}"), str(k + 1), pos[k], ax[k], view,
+                                 axis_length, col)
+    return cmds, figure_camera(model, q, view)
 
 
 def fig27_3(model, push_ok: float = 60.0, push_tip: float = 130.0, height: float = 1.40, gap: float = 1.1):
@@ -289,7 +324,7 @@ def fig27_25(model, joints: dict, actuators: dict | None = None, q=None, axis_le
     numbers 1..9 to the model's joint names — each an arrow along its world axis labelled with
     its new number (and its actuator type from ``actuators``, number -> "M1"/"M2"); the
     unpowered one pink. Returns (commands, camera)."""
-    from screwzmp.scenes.biped import biped, biped_points
+    from screwzmp.scenes.biped import biped
 
     q = np.zeros(model.n) if q is None else np.asarray(q, float)
     cmds = biped("biped", model, q, opacity=0.4)
@@ -300,15 +335,10 @@ def fig27_25(model, joints: dict, actuators: dict | None = None, q=None, axis_le
     for new, name in sorted(joints.items()):
         i = model.index(name)
         col = COLORS["lever"] if model.powered[i] else COLORS["izmp"]
-        d = ax[i] / np.linalg.norm(ax[i])
-        d = d if d @ view >= 0 else -d
-        cmds += arrow_glyph(f"joints/{new}", pos[i], axis_length * d, width=0.01, color=col)
         text = f"{new}' ({name}{', ' + act[new] if new in act else ''})"
         # joints at one point (the trunk's two) get their labels one above the other
         same = sum(1 for p in placed if np.linalg.norm(p - pos[i]) < 0.01)
         placed.append(pos[i])
-        cmds += label(f"labels/{new}", text, pos[i] + 1.3 * axis_length * d + [0.0, 0.0, 0.08 * same], col)
-    body = np.vstack([biped_points(model, q), pos])
-    body = np.vstack([body, [body[:, 0].mean(), body[:, 1].mean(), body[:, 2].max() + 0.25]])
-    cam = viewer_style(grid=False) + camera_frame(body, direction=tuple(view), margin=1.05)
-    return cmds, cam
+        cmds += joint_axis_arrow((f"joints/{new}", f"labels/{new}"), text, pos[i], ax[i], view, axis_length,
+                                 col, label_at=1.3, lift=0.08 * same)
+    return cmds, figure_camera(model, q, view)
